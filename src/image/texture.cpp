@@ -1,0 +1,50 @@
+#include "image/texture.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace plumb {
+
+int wrapTexelIndex(int i, int size, Wrap wrap) {
+    switch (wrap) {
+        case Wrap::Repeat: {
+            int m = i % size;
+            return m < 0 ? m + size : m;
+        }
+        case Wrap::ClampToEdge:
+            return std::clamp(i, 0, size - 1);
+        case Wrap::MirroredRepeat: {
+            // GL 4.6 Table 8.20: mirror(a) = a >= 0 ? a : -(1 + a), applied to
+            // (size - 1) - (i mod 2 size) folding.
+            int period = 2 * size;
+            int m = i % period;
+            if (m < 0) m += period;
+            return m < size ? m : period - 1 - m;
+        }
+    }
+    return 0;
+}
+
+glm::vec4 sampleBilinear(const Image &image, Wrap wrapS, Wrap wrapT, glm::vec2 uv) {
+    const int w = image.width, h = image.height;
+    const float u = uv.x * w - 0.5f, v = uv.y * h - 0.5f;
+    const float fu = std::floor(u), fv = std::floor(v);
+    const float a = u - fu, b = v - fv;
+    const int i0 = wrapTexelIndex(int(fu), w, wrapS), i1 = wrapTexelIndex(int(fu) + 1, w, wrapS);
+    const int j0 = wrapTexelIndex(int(fv), h, wrapT), j1 = wrapTexelIndex(int(fv) + 1, h, wrapT);
+    auto fetch = [&](int i, int j) {
+        const float *p = image.at(i, j);
+        glm::vec4 c(0.f, 0.f, 0.f, 1.f);
+        for (int k = 0; k < std::min(image.channels, 4); ++k) c[k] = p[k];
+        if (image.channels == 1) c = glm::vec4(p[0], p[0], p[0], 1.f);
+        return c;
+    };
+    return (1 - a) * (1 - b) * fetch(i0, j0) + a * (1 - b) * fetch(i1, j0) +
+           (1 - a) * b * fetch(i0, j1) + a * b * fetch(i1, j1);
+}
+
+glm::vec4 sampleBilinear(const Texture &texture, glm::vec2 uv) {
+    return sampleBilinear(*texture.image, texture.wrapS, texture.wrapT, uv);
+}
+
+}  // namespace plumb
