@@ -48,3 +48,34 @@ glm::vec4 sampleBilinear(const Texture &texture, glm::vec2 uv) {
 }
 
 }  // namespace plumb
+
+#include "image/color.h"
+
+namespace plumb {
+
+Texture makeTexture(const std::string &name, const Image &stored, int bitsPerChannel,
+                    TextureEncoding encoding) {
+    Image rgba(stored.width, stored.height, 4, 1.f);
+    const int c = stored.channels;
+    for (size_t p = 0; p < size_t(stored.width) * stored.height; ++p) {
+        const float *s = &stored.pixels[p * c];
+        float *d = &rgba.pixels[p * 4];
+        if (c == 1 || c == 2) {
+            d[0] = d[1] = d[2] = s[0];
+            if (c == 2) d[3] = s[1];
+        } else {
+            for (int k = 0; k < std::min(c, 4); ++k) d[k] = s[k];
+        }
+    }
+    Texture t;
+    t.name = name;
+    t.encoding = encoding;
+    t.bitsPerChannel = bitsPerChannel;
+    t.stored = std::make_shared<const Image>(rgba);
+    t.image = encoding == TextureEncoding::Srgb
+                  ? std::make_shared<const Image>(decodeSrgb(rgba))
+                  : t.stored;
+    return t;
+}
+
+}  // namespace plumb

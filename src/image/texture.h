@@ -41,3 +41,13 @@ glm::vec4 sampleBilinear(const Image &image, Wrap wrapS, Wrap wrapT, glm::vec2 u
 int wrapTexelIndex(int i, int size, Wrap wrap);
 
 }  // namespace plumb
+
+namespace plumb {
+
+// A Texture from a file's stored texel values (as readImage returns them): expanded to
+// RGBA (grey -> rgb, missing alpha = 1), and decoded from sRGB on the CPU with the exact
+// piecewise function when `encoding` is Srgb (before any filtering, DESIGN.md).
+Texture makeTexture(const std::string &name, const Image &stored, int bitsPerChannel,
+                    TextureEncoding encoding);
+
+}  // namespace plumb

@@ -106,6 +106,7 @@ struct CameraDesc {
     glm::mat4 cameraToWorld{1.f};   // looks down its local -Z, +Y up
     float yfov = 0.6981317f;        // radians (40 degrees)
     float znear = 0.f, zfar = 0.f;  // 0 when not given: derived from the scene bounds
+    float aspectRatio = 0.f;        // glTF's, when given; the image aspect wins (warning)
     std::string source;             // "scene file", "glTF camera N", "framed on bounds"
 };
 

@@ -1,0 +1,27 @@
+// Each subcommand lives in its own file and registers itself on the CLI11 app; its
+// callback returns the process exit code: 0 success, 1 the job ran but failed its check,
+// 2 bad input or usage (InputError is caught once, in main.cpp).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace plumb::cli {
+
+using Run = std::function<int()>;
+
+struct Command {
+    CLI::App *sub = nullptr;  // the subcommand CLI11 parsed into
+    Run run;                  // runs it; called only when sub->parsed()
+};
+
+// Options every command shares.
+struct GlobalOptions {
+    bool quiet = false;
+};
+GlobalOptions &globalOptions();
+
+// Registration functions, one per subcommand file.
+Command registerInfo(CLI::App &app);
+
+}  // namespace plumb::cli

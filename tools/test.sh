@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Sets up (installs missing Debian packages), builds and runs plumb's whole test suite.
+# Usage: tools/test.sh [--asan] [ctest arguments...]
+#   --asan   the AddressSanitizer + UBSan build (build/asan) instead of Release.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+preset=release
+if [[ "${1:-}" == "--asan" ]]; then preset=asan; shift; fi
+tools/setup.sh
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset"
+ctest --preset "$preset" "$@"
