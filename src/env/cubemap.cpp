@@ -219,6 +219,9 @@ glm::vec3 Cubemap::seamlessTexel(int face, int level, int x, int y) const {
 // with seamless filtering the four texels may come from the neighbouring faces.
 glm::vec3 Cubemap::sampleBilinear(glm::vec3 dir, int level) const {
     const CubeCoord c = cubeFaceSelect(dir);
+    // A NaN or infinite direction (a caller's rare numeric event, counted there) reads
+    // black rather than indexing outside the face.
+    if (!(c.s >= 0.f && c.s <= 1.f && c.t >= 0.f && c.t <= 1.f)) return glm::vec3(0.f);
     const int n = levelSize(level);
     const float u = c.s * n - 0.5f, v = c.t * n - 0.5f;
     const float fu = std::floor(u), fv = std::floor(v);
@@ -238,8 +241,8 @@ glm::vec3 Cubemap::sampleBilinear(glm::vec3 dir, int level) const {
 }
 
 glm::vec3 Cubemap::sampleTrilinear(glm::vec3 dir, float lod) const {
-    const float maxLod = float(levels() - 1);
-    lod = std::clamp(lod, 0.f, maxLod);
+    // Clamped to [0, levels - 1]; NaN reads level 0.
+    lod = lod > 0.f ? std::min(lod, float(levels() - 1)) : 0.f;
     const int l0 = int(std::floor(lod));
     const float f = lod - float(l0);
     const glm::vec3 c0 = sampleBilinear(dir, l0);

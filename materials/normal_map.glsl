@@ -1,0 +1,19 @@
+// Tangent-space normal mapping, identical on both sides (DESIGN.md "Normal mapping").
+// C++ twin: normal_map.h. Tangent space is OpenGL's (+Y up in the image), as glTF 2.0
+// specifies for normalTexture (section 3.9.3).
+
+// The shading normal from a normal-map texel (rgb in [0, 1], linear), the interpolated
+// (unnormalised) vertex normal N and tangent T with handedness w, and normalScale.
+// glTF 2.0 section 3.9.3: n_ts = normalize((texel * 2 - 1) * vec3(scale, scale, 1)).
+// The frame: N normalised, T Gram-Schmidt orthogonalised against N, B = w cross(N, T),
+// n = normalize(T n_ts.x + B n_ts.y + N n_ts.z).
+vec3 perturbNormal(vec3 texel, float normalScale, vec3 N, vec3 T, float w) {
+    vec3 t = texel * 2.0 - 1.0;
+    t.x *= normalScale;
+    t.y *= normalScale;
+    vec3 nts = normalize(t);
+    N = normalize(N);
+    T = normalize(T - N * dot(N, T));
+    vec3 B = w * cross(N, T);
+    return normalize(T * nts.x + B * nts.y + N * nts.z);
+}

@@ -1,0 +1,27 @@
+// Tangent-space normal mapping, identical on both sides (DESIGN.md "Normal mapping").
+// GLSL twin: normal_map.glsl. Tangent space is OpenGL's (+Y up in the image), as glTF 2.0
+// specifies for normalTexture (section 3.9.3).
+#pragma once
+
+#include <glm/glm.hpp>
+
+namespace plumb {
+
+// The shading normal from a normal-map texel (rgb in [0, 1], linear), the interpolated
+// (unnormalised) vertex normal N and tangent T with handedness w, and normalScale.
+// glTF 2.0 section 3.9.3: n_ts = normalize((texel * 2 - 1) * vec3(scale, scale, 1)).
+// The frame: N normalised, T Gram-Schmidt orthogonalised against N, B = w cross(N, T),
+// n = normalize(T n_ts.x + B n_ts.y + N n_ts.z).
+inline glm::vec3 perturbNormal(glm::vec3 texel, float normalScale, glm::vec3 N, glm::vec3 T,
+                               float w) {
+    glm::vec3 t = texel * 2.f - 1.f;
+    t.x *= normalScale;
+    t.y *= normalScale;
+    glm::vec3 nts = glm::normalize(t);
+    N = glm::normalize(N);
+    T = glm::normalize(T - N * glm::dot(N, T));
+    glm::vec3 B = w * glm::cross(N, T);
+    return glm::normalize(T * nts.x + B * nts.y + N * nts.z);
+}
+
+}  // namespace plumb

@@ -1,0 +1,218 @@
+#include "accel/embree_scene.h"
+
+#include <embree3/rtcore.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "core/error.h"
+
+namespace plumb {
+
+namespace {
+
+// What a filter needs to know about one mesh's geometry.
+struct GeometryData {
+    const Mesh *mesh;
+    const Material *material;
+    const Texture *baseColor;  // for alpha MASK; null when the material has none
+    bool cullBackFaces;
+    bool alphaMask;
+};
+
+// The extended context (Embree 3 tutorials' pattern): filters receive it and read the
+// world-space ray direction and the instances' normal matrices from it.
+struct Context {
+    RTCIntersectContext rtc;
+    glm::vec3 worldDir;
+    const std::vector<Instance> *instances;
+};
+
+void errorCallback(void *, RTCError code, const char *message) {
+    std::fprintf(stderr, "plumb: Embree error %d: %s\n", int(code), message ? message : "");
+}
+
+// Rejects the hit when it is a back face of a single-sided material, or an alpha-MASK
+// texel below the cutoff (glTF 2.0 section 3.9.4).
+void filter(const RTCFilterFunctionNArguments *args) {
+    const GeometryData *g = static_cast<const GeometryData *>(args->geometryUserPtr);
+    const Context *ctx = reinterpret_cast<const Context *>(args->context);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+        const unsigned inst = RTCHitN_instID(args->hit, args->N, i, 0);
+        const uint32_t *tri = &g->mesh->indices[3 * prim];
+        if (g->cullBackFaces) {
+            // The front side is the side of the object-space counter-clockwise normal,
+            // carried to world space by the normal matrix (for det M < 0 this is the
+            // side GL's glFrontFace(sign det M) keeps).
+            const glm::vec3 &p0 = g->mesh->positions[tri[0]];
+            glm::vec3 ngObj = glm::cross(g->mesh->positions[tri[1]] - p0,
+                                         g->mesh->positions[tri[2]] - p0);
+            glm::vec3 ng = (*ctx->instances)[inst].normalMatrix * ngObj;
+            if (glm::dot(ng, ctx->worldDir) >= 0.f) {
+                args->valid[i] = 0;
+                continue;
+            }
+        }
+        if (g->alphaMask) {
+            const float b1 = RTCHitN_u(args->hit, args->N, i), b2 = RTCHitN_v(args->hit, args->N, i);
+            float alpha = g->material->baseColorFactor.a;
+            if (g->baseColor) {
+                glm::vec2 uv = (1.f - b1 - b2) * g->mesh->uv0[tri[0]] + b1 * g->mesh->uv0[tri[1]] +
+                               b2 * g->mesh->uv0[tri[2]];
+                alpha *= sampleBilinear(*g->baseColor, uv).a;
+            }
+            if (alpha < g->material->alphaCutoff) args->valid[i] = 0;
+        }
+    }
+}
+
+}  // namespace
+
+struct EmbreeScene::Impl {
+    RTCDevice device = nullptr;
+    RTCScene top = nullptr;
+    std::vector<RTCScene> meshScenes;
+    std::vector<GeometryData> geometry;
+    const Scene *scene = nullptr;
+};
+
+EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
+    Impl &m = *impl_;
+    m.scene = &scene;
+    // 1. Device, with one error callback registered once.
+    m.device = rtcNewDevice(nullptr);
+    PLUMB_CHECK(m.device, "rtcNewDevice failed (error " +
+                              std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+    rtcSetDeviceErrorFunction(m.device, errorCallback, nullptr);
+
+    // 2. One child scene per mesh, holding its triangles in object space.
+    m.geometry.resize(scene.meshes.size());
+    for (size_t i = 0; i < scene.meshes.size(); ++i) {
+        const Mesh &mesh = scene.meshes[i];
+        const Material &mat = scene.materials[mesh.material];
+        GeometryData &gd = m.geometry[i];
+        gd.mesh = &mesh;
+        gd.material = &mat;
+        gd.baseColor = mat.baseColorTexture.valid() ? &scene.textures[mat.baseColorTexture.texture]
+                                                    : nullptr;
+        gd.cullBackFaces = !mat.doubleSided;
+        gd.alphaMask = mat.alphaMode == AlphaMode::Mask;
+
+        RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto *v = static_cast<float *>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+            mesh.positions.size()));
+        for (size_t k = 0; k < mesh.positions.size(); ++k)
+            std::memcpy(v + 3 * k, &mesh.positions[k], 3 * sizeof(float));
+        auto *idx = static_cast<uint32_t *>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
+            mesh.triangleCount()));
+        std::memcpy(idx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
+        rtcSetGeometryUserData(geom, &gd);
+        if (gd.cullBackFaces || gd.alphaMask) {
+            rtcSetGeometryIntersectFilterFunction(geom, filter);
+            rtcSetGeometryOccludedFilterFunction(geom, filter);
+        }
+        rtcCommitGeometry(geom);
+
+        RTCScene child = rtcNewScene(m.device);
+        rtcSetSceneBuildQuality(child, RTC_BUILD_QUALITY_HIGH);
+        rtcAttachGeometryByID(child, geom, 0);
+        rtcReleaseGeometry(geom);
+        rtcCommitScene(child);
+        m.meshScenes.push_back(child);
+    }
+
+    // 3. The top-level scene: one instance per scene Instance, geometry ID = its index.
+    m.top = rtcNewScene(m.device);
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance &inst = scene.instances[i];
+        RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_INSTANCE);
+        rtcSetGeometryInstancedScene(geom, m.meshScenes[inst.mesh]);
+        rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.model[0][0]);
+        rtcCommitGeometry(geom);
+        rtcAttachGeometryByID(m.top, geom, unsigned(i));
+        rtcReleaseGeometry(geom);
+    }
+    rtcCommitScene(m.top);
+}
+
+EmbreeScene::~EmbreeScene() {
+    if (!impl_) return;
+    if (impl_->top) rtcReleaseScene(impl_->top);
+    for (RTCScene s : impl_->meshScenes) rtcReleaseScene(s);
+    if (impl_->device) rtcReleaseDevice(impl_->device);
+}
+
+namespace {
+void initRay(RTCRay &ray, glm::vec3 o, glm::vec3 d, float tmin, float tmax) {
+    ray.org_x = o.x;
+    ray.org_y = o.y;
+    ray.org_z = o.z;
+    ray.dir_x = d.x;
+    ray.dir_y = d.y;
+    ray.dir_z = d.z;
+    ray.tnear = tmin;
+    ray.tfar = tmax;
+    ray.time = 0.f;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+}
+}  // namespace
+
+bool EmbreeScene::intersect(glm::vec3 o, glm::vec3 d, float tmin, float tmax, Hit &hit) const {
+    intersects_.fetch_add(1, std::memory_order_relaxed);
+    Context ctx;
+    rtcInitIntersectContext(&ctx.rtc);
+    ctx.worldDir = d;
+    ctx.instances = &impl_->scene->instances;
+    RTCRayHit rh;
+    initRay(rh.ray, o, d, tmin, tmax);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(impl_->top, &ctx.rtc, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    hit.t = rh.ray.tfar;
+    hit.instance = int(rh.hit.instID[0]);
+    hit.prim = int(rh.hit.primID);
+    hit.b1 = rh.hit.u;
+    hit.b2 = rh.hit.v;
+    return true;
+}
+
+bool EmbreeScene::occluded(glm::vec3 o, glm::vec3 d, float tmin, float tmax) const {
+    occludeds_.fetch_add(1, std::memory_order_relaxed);
+    Context ctx;
+    rtcInitIntersectContext(&ctx.rtc);
+    ctx.worldDir = d;
+    ctx.instances = &impl_->scene->instances;
+    RTCRay ray;
+    initRay(ray, o, d, tmin, tmax);
+    rtcOccluded1(impl_->top, &ctx.rtc, &ray);
+    return ray.tfar < 0.f;  // Embree sets tfar to -inf on a hit
+}
+
+glm::vec3 offsetRayOrigin(glm::vec3 p, glm::vec3 n) {
+    // Waechter and Binder 2019, listing 6-1: offset by a fixed number of ULPs in integer
+    // space (robust far from the origin), and by a small float near the origin, where the
+    // ULP is tiny and the absolute error of the intersection dominates.
+    constexpr float origin = 1.f / 32.f, floatScale = 1.f / 65536.f, intScale = 256.f;
+    glm::vec3 out;
+    for (int k = 0; k < 3; ++k) {
+        int32_t offset = int32_t(intScale * n[k]);
+        int32_t bits;
+        std::memcpy(&bits, &p[k], sizeof bits);
+        bits += (p[k] < 0.f) ? -offset : offset;
+        float moved;
+        std::memcpy(&moved, &bits, sizeof moved);
+        out[k] = std::fabs(p[k]) < origin ? p[k] + floatScale * n[k] : moved;
+    }
+    return out;
+}
+
+}  // namespace plumb

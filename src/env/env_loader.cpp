@@ -1,0 +1,156 @@
+// Loading environment sources into the one cube map both renderers read.
+#include "env/env_loader.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cctype>
+#include <exception>
+#include <filesystem>
+#include <memory>
+
+#include "core/error.h"
+#include "env/equirect.h"
+#include "image/color.h"
+#include "image/image_io.h"
+
+namespace plumb {
+
+namespace {
+
+std::string lowerExtension(const std::string &path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char ch) { return char(std::tolower(ch)); });
+    return ext;
+}
+
+// Float files hold linear radiance; everything else (8/16-bit PNG, JPEG, TIFF) is sRGB.
+// By extension, since readImage reports half-float EXRs as 16 bits like 16-bit PNGs.
+bool isFloatFile(const std::string &path, int bits) {
+    const std::string ext = lowerExtension(path);
+    return ext == ".hdr" || ext == ".exr" || bits == 32;
+}
+
+std::string sizeText(const Image &img) {
+    return std::to_string(img.width) + "x" + std::to_string(img.height);
+}
+
+// Resamples `source` to faces of `size` texels (DESIGN.md: `resolution`). Downsampling
+// first box-filters by halving (the 2x2 mip chain, exact area averages) while the result
+// stays at least `size`; what is left, a factor below 2 (or an upsampling), is one seamless
+// bilinear lookup of that level at each new texel centre. A power-of-two factor (Yokohama
+// 2048 -> 512) is therefore a pure box filter; bilinear lookups alone would skip texels
+// (point-ish sampling) once the factor exceeds 2.
+Cubemap resampleCube(Cubemap source, int size) {
+    if (size == source.size()) return source;
+    int level = 0;
+    if (size < source.size()) {
+        source.buildMipChain();
+        while (level + 1 < source.levels() && source.levelSize(level + 1) >= size) ++level;
+    }
+    std::array<Image, 6> faces;
+    if (source.levelSize(level) == size) {
+        for (int f = 0; f < 6; ++f) faces[f] = source.face(f, level);
+        return Cubemap(std::move(faces));
+    }
+    for (Image &face : faces) face = Image(size, size, 3);
+    tbb::parallel_for(tbb::blocked_range<int>(0, 6 * size), [&](const tbb::blocked_range<int> &r) {
+        for (int job = r.begin(); job < r.end(); ++job) {
+            const int f = job / size, y = job % size;
+            for (int x = 0; x < size; ++x) {
+                // The unnormalised centre direction: cubeFaceSelect divides by |ma| anyway.
+                const glm::vec3 d = cubeDirection(f, (x + 0.5f) / size, (y + 0.5f) / size);
+                const glm::vec3 c = source.sampleBilinear(d, level);
+                float *p = faces[f].at(x, y);
+                p[0] = c.x, p[1] = c.y, p[2] = c.z;
+            }
+        }
+    });
+    return Cubemap(std::move(faces));
+}
+
+}  // namespace
+
+Environment loadCubemapEnvironment(const std::array<std::string, 6> &files, int resolution) {
+    // Step 1: read and decode the six faces in parallel (2048^2 JPEGs dominate the load);
+    // errors are kept per face and the first in GL order is thrown, so the message does
+    // not depend on thread timing.
+    std::array<Image, 6> faces;
+    std::array<bool, 6> isFloat{};
+    std::array<std::exception_ptr, 6> errors;
+    tbb::parallel_for(0, 6, [&](int f) {
+        try {
+            int bits = 0;
+            Image stored = readImage(files[f], &bits);
+            isFloat[f] = isFloatFile(files[f], bits);
+            // LDR faces are sRGB-decoded on the CPU before any filtering (DESIGN.md
+            // "Colour and textures").
+            faces[f] = isFloat[f] ? std::move(stored) : decodeSrgb(stored);
+        } catch (...) {
+            errors[f] = std::current_exception();
+        }
+    });
+    for (const std::exception_ptr &e : errors)
+        if (e) std::rethrow_exception(e);
+
+    // Step 2: faces square, of one size and of one encoding.
+    for (int f = 0; f < 6; ++f) {
+        const Image &img = faces[f];
+        if (img.width != img.height)
+            throw InputError(files[f], "cube face is " + sizeText(img) +
+                                           ", not square; all six faces must be square "
+                                           "and of one size");
+        if (f > 0 && img.width != faces[0].width)
+            throw InputError(files[f], "cube face is " + sizeText(img) + " but the first face (" +
+                                           files[0] + ") is " + sizeText(faces[0]) +
+                                           "; all six faces must be square and of one size");
+        if (isFloat[f] != isFloat[0])
+            throw InputError(files[f], std::string("cube face is ") +
+                                           (isFloat[f] ? "float (linear)" : "8/16-bit (sRGB)") +
+                                           " but the first face (" + files[0] + ") is " +
+                                           (isFloat[0] ? "float (linear)" : "8/16-bit (sRGB)") +
+                                           "; all six faces must be of one kind");
+    }
+
+    Environment env;
+    env.kind = Environment::Kind::Cubemap;
+    env.sources.assign(files.begin(), files.end());
+    env.sourceIsSrgb = !isFloat[0];
+    env.sourceWidth = faces[0].width;
+    env.sourceHeight = faces[0].height;
+
+    // Step 3: resample to `resolution` if asked, then the mip chain.
+    Cubemap cube(std::move(faces));
+    if (resolution > 0) cube = resampleCube(std::move(cube), resolution);
+    cube.buildMipChain();
+    env.cubemap = std::make_shared<const Cubemap>(std::move(cube));
+    return env;
+}
+
+Environment loadEquirectEnvironment(const std::string &file, int resolution) {
+    const std::string ext = lowerExtension(file);
+    if (ext != ".hdr" && ext != ".exr")
+        throw InputError(file, "an equirect environment must be a float .hdr or .exr file "
+                               "(linear radiance), not \"" + ext + "\"");
+    int bits = 0;
+    const Image img = readImage(file, &bits);
+    if (img.width != 2 * img.height)
+        throw InputError(file, "equirect image is " + sizeText(img) +
+                                   "; an equirect map must be 2:1 (width = 2 x height)");
+
+    Environment env;
+    env.kind = Environment::Kind::Equirect;
+    env.sources = {file};
+    env.sourceIsSrgb = false;
+    env.sourceWidth = img.width;
+    env.sourceHeight = img.height;
+    const int faceSize = resolution > 0 ? resolution : equirectFaceSize(img.width);
+    Cubemap cube = equirectToCubemap(img, faceSize);
+    cube.buildMipChain();
+    env.cubemap = std::make_shared<const Cubemap>(std::move(cube));
+    return env;
+}
+
+}  // namespace plumb

@@ -1,0 +1,3 @@
+# Environment maps (cube maps, equirect conversion, loading) and images (colour, EXR,
+# OpenColorIO previews).
+plumb_test(env_test SOURCES cubemap_test.cpp equirect_test.cpp image_test.cpp DEPS plumb_env)
