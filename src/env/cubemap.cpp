@@ -166,6 +166,16 @@ void Cubemap::buildMipChain() {
         tbb::parallel_for(tbb::blocked_range<int>(0, 6 * m), [&](const tbb::blocked_range<int> &r) {
             for (int job = r.begin(); job < r.end(); ++job) {
                 const int face = job / m, y = job % m;
+                float *q = next[face].at(0, y);
+                if (n == 2 * m) {  // the 2x2 box, written out (the common, power-of-two case)
+                    const float *r0 = prev[face].at(0, 2 * y), *r1 = prev[face].at(0, 2 * y + 1);
+                    for (int i = 0; i < 3 * m; i += 3) {
+                        const int j = 2 * i;
+                        for (int k = 0; k < 3; ++k)
+                            q[i + k] = 0.25f * ((r0[j + k] + r0[j + 3 + k]) + (r1[j + k] + r1[j + 3 + k]));
+                    }
+                    continue;
+                }
                 for (int x = 0; x < m; ++x) {
                     glm::vec3 sum(0.f);
                     for (const Tap &ty : taps[y])
@@ -173,8 +183,7 @@ void Cubemap::buildMipChain() {
                             const float *p = prev[face].at(tx.index, ty.index);
                             sum += (tx.weight * ty.weight) * glm::vec3(p[0], p[1], p[2]);
                         }
-                    float *q = next[face].at(x, y);
-                    q[0] = sum.x, q[1] = sum.y, q[2] = sum.z;
+                    q[3 * x] = sum.x, q[3 * x + 1] = sum.y, q[3 * x + 2] = sum.z;
                 }
             }
         });

@@ -55,7 +55,8 @@ public:
     int levelSize(int level) const;
 
     // Rebuilds levels 1.. by 2x2 box filtering (what glGenerateMipmap does for
-    // power-of-two faces), down to 1x1.
+    // power-of-two faces), down to 1x1. Odd sizes halve to floor(n / 2) with an
+    // area-weighted box (GL leaves that filter to the implementation).
     void buildMipChain();
     // Replaces the level list (used by the prefiltered IBL table, whose levels are not a
     // box-filtered chain).

@@ -52,7 +52,7 @@ Cubemap resampleCube(Cubemap source, int size) {
     }
     std::array<Image, 6> faces;
     if (source.levelSize(level) == size) {
-        for (int f = 0; f < 6; ++f) faces[f] = source.face(f, level);
+        for (int f = 0; f < 6; ++f) faces[f] = std::move(source.face(f, level));
         return Cubemap(std::move(faces));
     }
     for (Image &face : faces) face = Image(size, size, 3);
@@ -87,7 +87,7 @@ Environment loadCubemapEnvironment(const std::array<std::string, 6> &files, int 
             isFloat[f] = isFloatFile(files[f], bits);
             // LDR faces are sRGB-decoded on the CPU before any filtering (DESIGN.md
             // "Colour and textures").
-            faces[f] = isFloat[f] ? std::move(stored) : decodeSrgb(stored);
+            faces[f] = isFloat[f] ? std::move(stored) : decodeSrgb(std::move(stored));
         } catch (...) {
             errors[f] = std::current_exception();
         }

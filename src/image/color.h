@@ -15,5 +15,7 @@ float linearToSrgb(float l);
 // Decodes the first three channels of `stored` (values in [0, 1]) from sRGB to linear;
 // alpha (channel 3) is linear in glTF (glTF 2.0 section 3.9.2) and is kept as is.
 Image decodeSrgb(const Image &stored);
+// The same in place, for an image the caller no longer needs (saves a copy of a large face).
+Image decodeSrgb(Image &&stored);
 
 }  // namespace plumb

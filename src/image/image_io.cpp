@@ -81,8 +81,7 @@ Image readImageFromMemory(const void *data, size_t size, const std::string &name
     return readFrom(*in, name, bitsPerChannel);
 }
 
-void writeAtomically(const std::string &path,
-                     const std::function<void(const std::string &tmpPath)> &write) {
+void checkWritable(const std::string &path) {
     fs::path target(path);
     fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
     std::error_code ec;
@@ -91,6 +90,14 @@ void writeAtomically(const std::string &path,
     if (access(dir.c_str(), W_OK) != 0)
         throw InputError(path, "cannot write: folder " + dir.string() + " is not writable");
     if (fs::is_directory(target, ec)) throw InputError(path, "cannot write: is a folder");
+}
+
+void writeAtomically(const std::string &path,
+                     const std::function<void(const std::string &tmpPath)> &write) {
+    checkWritable(path);
+    fs::path target(path);
+    fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+    std::error_code ec;
     // Same folder (rename stays atomic), same extension (OIIO picks the format from it).
     fs::path tmp = dir / ("." + target.stem().string() + ".tmp-" + std::to_string(getpid()) +
                           target.extension().string());

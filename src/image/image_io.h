@@ -47,6 +47,11 @@ void writeImage8(const std::string &path, const Image &image);
 // Writes `image` as float (EXR, HDR) atomically, no layers.
 void writeImageFloat(const std::string &path, const Image &image);
 
+// Throws InputError naming `path` when a file could not be written there (missing or
+// read-only folder, or a folder by that name). Commands call it before long work, so that
+// a bad output path fails at once rather than after the render.
+void checkWritable(const std::string &path);
+
 // Atomic-write helper used by the functions above and by report writers: calls
 // `write(tmpPath)`, then renames tmpPath over `path`; removes tmpPath on any failure.
 // Throws InputError naming `path` when the folder is not writable.
