@@ -61,7 +61,7 @@ endfunction()
 plumb_module(core DIRS src/core DEPS glm::glm Threads::Threads)
 plumb_module(image DIRS src/image DEPS plumb_core PkgConfig::OIIO PkgConfig::OCIO
              OpenEXR::OpenEXR Imath::Imath)
-plumb_module(env DIRS src/env DEPS plumb_image TBB::tbb)
+plumb_module(env DIRS src/env DEPS plumb_image plumb_materials TBB::tbb)
 plumb_module(scene DIRS src/scene DEPS plumb_env plumb_materials PkgConfig::TINYGLTF nlohmann_json::nlohmann_json)
 plumb_module(materials DIRS materials DEPS plumb_core)
 plumb_module(accel DIRS src/accel DEPS plumb_scene embree)

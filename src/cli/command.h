@@ -23,5 +23,9 @@ GlobalOptions &globalOptions();
 
 // Registration functions, one per subcommand file.
 Command registerInfo(CLI::App &app);
+Command registerRender(CLI::App &app);
+
+// The command line as typed (for EXR metadata).
+std::string &invocation();
 
 }  // namespace plumb::cli

@@ -1,0 +1,78 @@
+// The integrators (DESIGN.md "Image-based lighting: ... what each integrator computes"):
+//   path               full light transport, the ground truth
+//   local              the camera hit only, no occlusion: the exact integral of f L cos
+//   raster-equivalent  the program's own formula: split-sum IBL on the tables, exact lights
+//   aov                the layers both renderers write (normals, uv, per-term BRDF values)
+// The comparison integrators (local, raster-equivalent, aov) shade GL's k x k sub-sample
+// centres without jitter; only `path` jitters.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "integrators/film.h"
+#include "integrators/shading_point.h"
+#include "materials/brdf.h"
+#include "scene/camera.h"
+
+namespace plumb {
+
+class EmbreeScene;
+class EnvSampler;
+struct IblTables;
+
+struct RenderOptions {
+    int spp = 64;           // path: samples per pixel; local: environment samples per sub-sample
+    uint64_t seed = 0;
+    int maxDepth = 8;       // path: bounces (1 = direct light only)
+    int ssaa = 4;           // comparison integrators: k for GL's k x k sub-samples
+    Crop crop;
+    ShadeInputs inputs;     // what shading uses (comparison integrators)
+    bool quiet = false;
+};
+
+struct RenderStats {
+    double seconds = 0;
+    uint64_t cameraSamples = 0;   // one per camera path, background hits included
+    uint64_t rays = 0;            // closest-hit + shadow rays
+    uint64_t nanSamples = 0;      // NaN or Inf samples, dropped (never written)
+};
+
+// What an integrator reads. tables and envSampler are built by the caller when the
+// integrator asks for them (needsIblTables / needsEnvSampler).
+struct RenderContext {
+    const Scene &scene;
+    const Camera &camera;
+    const EmbreeScene &accel;
+    const EnvSampler *envSampler = nullptr;
+    const IblTables *tables = nullptr;
+};
+
+class Integrator {
+public:
+    virtual ~Integrator() = default;
+    // One line: name and settings (STYLE.md 11).
+    virtual std::string toString() const = 0;
+    virtual bool needsIblTables() const { return false; }
+    virtual bool needsEnvSampler() const { return false; }
+    // Renders the options' crop of the image into a film of the camera's size.
+    virtual Film render(const RenderContext &ctx, const RenderOptions &options,
+                        RenderStats &stats) const = 0;
+};
+
+// GL's k x k sub-sample centres of pixel (x, y), DESIGN.md "Pixels and samples":
+// (x + (a + 0.5) / k, y + (b + 0.5) / k), a, b in [0, k).
+inline glm::vec2 subsampleCentre(int x, int y, int a, int b, int k) {
+    return {float(x) + (float(a) + 0.5f) / float(k), float(y) + (float(b) + 0.5f) / float(k)};
+}
+
+// The material inputs of a shading point as the BRDF functions take them.
+SurfaceParams surfaceParams(const ShadingPoint &sp);
+
+// "path", "local", "raster-equivalent" or "aov"; null for an unknown name.
+std::unique_ptr<Integrator> makeIntegrator(const std::string &name, const RenderOptions &o);
+std::vector<std::string> integratorNames();
+
+}  // namespace plumb

@@ -1,0 +1,90 @@
+#include "integrators/raster_equivalent.h"
+
+#include <chrono>
+#include <limits>
+
+#include "accel/embree_scene.h"
+#include "core/progress.h"
+#include "env/ibl_tables.h"
+#include "integrators/lights.h"
+
+namespace plumb {
+
+std::string RasterEquivalentIntegrator::toString() const {
+    return "raster-equivalent (" + std::to_string(ssaa_) + "x" + std::to_string(ssaa_) +
+           " sub-samples, split-sum IBL on the shared tables, exact punctual lights)";
+}
+
+glm::vec3 RasterEquivalentIntegrator::shade(const RenderContext &ctx, const ShadingPoint &sp,
+                                            glm::vec3 v, const ShadeInputs &in) {
+    const Scene &scene = ctx.scene;
+    const SurfaceParams params = surfaceParams(sp);
+    const glm::vec3 n = sp.n;
+    const float NoV = glm::max(glm::dot(n, v), 0.f);
+    glm::vec3 color = sp.emission;
+    if (in.punctualLights) {
+        for (const Light &light : scene.lights) {
+            const LightSample ls = illuminate(light, sp.p);
+            const float NoL = glm::max(glm::dot(n, ls.l), 0.f);
+            color += evalBrdf(scene.profile, params, n, v, ls.l, LightKind::Punctual) * ls.E * NoL;
+        }
+    }
+    if ((in.diffuseIBL || in.specularIBL) && ctx.tables) {
+        const IblTables &t = *ctx.tables;
+        const float intensity = scene.environment.intensity;
+        const glm::vec3 r = 2.f * glm::dot(n, v) * n - v;  // reflect(-v, n)
+        const glm::vec3 irradiance =
+            in.diffuseIBL ? t.irradiance.sampleBilinear(n, 0) * intensity : glm::vec3(0.f);
+        const glm::vec3 prefiltered =
+            in.specularIBL ? t.prefilter.sampleTrilinear(r, sp.perceptualRoughness * kPrefilterMaxLod) *
+                                 intensity
+                           : glm::vec3(0.f);
+        const glm::vec2 AB = sampleBrdfLut(t.brdfLut, NoV, sp.perceptualRoughness);
+        color += iblCompose(scene.profile, params, NoV, irradiance, prefiltered, AB.x, AB.y,
+                            sp.occlusion);
+    }
+    return color;
+}
+
+Film RasterEquivalentIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
+                                        RenderStats &stats) const {
+    const int w = ctx.camera.width(), h = ctx.camera.height(), k = ssaa_;
+    Film film(w, h);
+    const int beauty = film.addLayer("", {"R", "G", "B", "A"});
+    const Crop crop = resolveCrop(o.crop, w, h);
+    Progress progress("raster-equivalent", uint64_t(crop.x1 - crop.x0) * (crop.y1 - crop.y0),
+                      o.quiet);
+    const uint64_t rays0 = ctx.accel.intersectCount();
+    const auto t0 = std::chrono::steady_clock::now();
+    forEachPixel(w, h, crop, progress, [&](int x, int y) {
+        glm::vec3 sum(0.f);
+        float coverage = 0.f;
+        for (int b = 0; b < k; ++b)
+            for (int a = 0; a < k; ++a) {
+                const glm::vec2 f = subsampleCentre(x, y, a, b, k);
+                const Ray ray = ctx.camera.generateRay(f.x, f.y);
+                Hit hit;
+                if (!ctx.accel.intersect(ray.origin, ray.dir, ray.tmin,
+                                         std::numeric_limits<float>::infinity(), hit)) {
+                    sum += ctx.scene.environment.radiance(ray.dir);  // the skybox
+                    continue;
+                }
+                const ShadingPoint sp = makeShadingPoint(ctx.scene, hit, ray.dir, o.inputs);
+                sum += shade(ctx, sp, -ray.dir, o.inputs);
+                coverage += 1.f;
+            }
+        float *p = film.pixel(beauty, x, y);
+        const float inv = 1.f / float(k * k);
+        p[0] = sum.x * inv;
+        p[1] = sum.y * inv;
+        p[2] = sum.z * inv;
+        p[3] = coverage * inv;
+    });
+    progress.done();
+    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats.cameraSamples = uint64_t(crop.x1 - crop.x0) * (crop.y1 - crop.y0) * k * k;
+    stats.rays = ctx.accel.intersectCount() - rays0;
+    return film;
+}
+
+}  // namespace plumb

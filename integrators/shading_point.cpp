@@ -1,0 +1,86 @@
+#include "integrators/shading_point.h"
+
+#include "materials/normal_map.h"
+
+namespace plumb {
+
+namespace {
+glm::vec4 texel(const Scene &scene, const TextureRef &ref, bool enabled, glm::vec2 uv) {
+    if (!enabled || !ref.valid()) return glm::vec4(1.f);
+    return sampleBilinear(scene.textures[ref.texture], uv);
+}
+}  // namespace
+
+ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, glm::vec3 dir,
+                              const ShadeInputs &in) {
+    const Instance &inst = scene.instances[hit.instance];
+    const Mesh &mesh = scene.meshes[inst.mesh];
+    const Material &mat = scene.materials[mesh.material];
+    const uint32_t *tri = &mesh.indices[3 * size_t(hit.prim)];
+    const float b[3] = {1.f - hit.b1 - hit.b2, hit.b1, hit.b2};
+    const glm::mat3 m3(inst.model);
+
+    ShadingPoint sp;
+    sp.instance = hit.instance;
+    sp.mesh = inst.mesh;
+    sp.material = mesh.material;
+    sp.objectId = inst.objectId;
+
+    glm::vec3 pw[3];
+    glm::vec3 N(0.f), T(0.f);
+    float w = 0.f;
+    sp.p = glm::vec3(0.f);
+    sp.uv = glm::vec2(0.f);
+    for (int k = 0; k < 3; ++k) {
+        const uint32_t v = tri[k];
+        pw[k] = glm::vec3(inst.model * glm::vec4(mesh.positions[v], 1.f));
+        sp.p += b[k] * pw[k];
+        N += b[k] * (inst.normalMatrix * mesh.normals[v]);
+        T += b[k] * (m3 * glm::vec3(mesh.tangents[v]));
+        w += b[k] * mesh.tangents[v].w;
+        sp.uv += b[k] * mesh.uv0[v];
+    }
+    // Front side: the object-space counter-clockwise side, carried by the normal matrix
+    // (GL's front face follows sign(det M); see embree_scene.cpp).
+    const glm::vec3 ngObj = glm::cross(mesh.positions[tri[1]] - mesh.positions[tri[0]],
+                                       mesh.positions[tri[2]] - mesh.positions[tri[0]]);
+    glm::vec3 ngFront = inst.normalMatrix * ngObj;
+    float len = glm::length(ngFront);
+    ngFront = len > 0.f ? ngFront / len : glm::normalize(N);
+    sp.frontFacing = glm::dot(ngFront, dir) < 0.f;
+    sp.ng = sp.frontFacing ? ngFront : -ngFront;
+
+    // Material inputs.
+    const glm::vec4 bc = texel(scene, mat.baseColorTexture, in.baseColorTexture, sp.uv);
+    sp.baseColor = glm::vec3(mat.baseColorFactor) * glm::vec3(bc);
+    sp.alpha = mat.baseColorFactor.a * bc.a;
+    const glm::vec4 mr = texel(scene, mat.metallicRoughnessTexture, in.metallicRoughnessTexture, sp.uv);
+    sp.metallic = mat.metallicFactor * mr.b;
+    sp.perceptualRoughness = mat.roughnessFactor * mr.g;
+    const glm::vec4 ao = texel(scene, mat.occlusionTexture, in.occlusionTexture, sp.uv);
+    sp.occlusion = 1.f + mat.occlusionStrength * (ao.r - 1.f);
+    const glm::vec4 em = texel(scene, mat.emissiveTexture, in.emissiveTexture, sp.uv);
+    sp.emission = in.emission ? mat.emissiveFactor * glm::vec3(em) * mat.emissiveStrength
+                              : glm::vec3(0.f);
+    sp.specularFactor = mat.specularFactor;
+
+    // Shading normal: "no normal map" equals mapping with the default texel (0.5, 0.5, 1),
+    // which perturbNormal turns into normalize(N) exactly.
+    glm::vec3 nmap(0.5f, 0.5f, 1.f);
+    if (in.normalTexture && mat.normalTexture.valid())
+        nmap = glm::vec3(sampleBilinear(scene.textures[mat.normalTexture.texture], sp.uv));
+    sp.n = perturbNormal(nmap, mat.normalScale, N, T, w);
+    sp.nInterp = glm::normalize(N);
+    glm::vec3 Tn = glm::normalize(T);
+    // Double-sided back faces: N, T and B all negate (B computed before the flip), so the
+    // mapped normal negates too (DESIGN.md "Faces").
+    if (!sp.frontFacing) {
+        sp.n = -sp.n;
+        sp.nInterp = -sp.nInterp;
+        Tn = -Tn;
+    }
+    sp.tangent = glm::vec4(Tn, w);
+    return sp;
+}
+
+}  // namespace plumb

@@ -1,0 +1,241 @@
+// The command line as a user meets it: bad input gives exit code 2 and one line naming the
+// file and the problem, never a crash, never an output file; good input gives what it says.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "image/image_io.h"
+#include "test_util.h"
+
+namespace plumb {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+    int code = -1;
+    std::string out, err;
+};
+
+// Runs `plumb ARGS` with stdout and stderr captured to files.
+Run plumb(const std::string &args) {
+    const std::string dir = test::outputDir("cli");
+    const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
+    const std::string cmd = std::string(PLUMB_EXE) + " " + args + " >" + out + " 2>" + err;
+    const int status = std::system(cmd.c_str());
+    Run r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    auto slurp = [](const std::string &p) {
+        std::ifstream in(p);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    };
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+}
+
+std::string write(const std::string &name, const std::string &text) {
+    const std::string p = test::outputDir("cli") + "/" + name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+}
+
+// Expects exit code 2, exactly one line on stderr that mentions every `needle`, and no
+// file at `output` (when given).
+void expectBadInput(const std::string &what, const std::string &args,
+                    const std::vector<std::string> &needles, const std::string &output = "") {
+    if (!output.empty()) fs::remove(output);
+    const Run r = plumb(args);
+    EXPECT_EQ(r.code, 2) << what << ": expected exit code 2, got " << r.code << "; stderr: "
+                         << r.err;
+    const size_t lines = std::count(r.err.begin(), r.err.end(), '\n');
+    EXPECT_EQ(lines, 1u) << what << ": expected one line on stderr, got:\n" << r.err;
+    for (const std::string &n : needles)
+        EXPECT_NE(r.err.find(n), std::string::npos)
+            << what << ": expected stderr to mention \"" << n << "\", got: " << r.err;
+    if (!output.empty())
+        EXPECT_FALSE(fs::exists(output)) << what << ": a failed run left " << output;
+}
+
+std::string base64(const std::string &bytes) {
+    static const char *t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    size_t i = 0;
+    for (; i + 2 < bytes.size(); i += 3) {
+        uint32_t v = (uint8_t(bytes[i]) << 16) | (uint8_t(bytes[i + 1]) << 8) | uint8_t(bytes[i + 2]);
+        for (int k = 3; k >= 0; --k) out += t[(v >> (6 * k)) & 63];
+    }
+    if (i + 1 == bytes.size()) {
+        uint32_t v = uint8_t(bytes[i]) << 16;
+        out += t[(v >> 18) & 63];
+        out += t[(v >> 12) & 63];
+        out += "==";
+    } else if (i + 2 == bytes.size()) {
+        uint32_t v = (uint8_t(bytes[i]) << 16) | (uint8_t(bytes[i + 1]) << 8);
+        out += t[(v >> 18) & 63];
+        out += t[(v >> 12) & 63];
+        out += t[(v >> 6) & 63];
+        out += '=';
+    }
+    return out;
+}
+
+// A one-triangle glTF whose positions are `p` (9 floats), in a data-URI buffer.
+std::string triangleGltf(const std::array<float, 9> &p) {
+    std::string bytes(reinterpret_cast<const char *>(p.data()), sizeof(float) * 9);
+    nlohmann::json j = {
+        {"asset", {{"version", "2.0"}}},
+        {"scene", 0},
+        {"scenes", {{{"nodes", {0}}}}},
+        {"nodes", {{{"mesh", 0}}}},
+        {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
+        {"buffers", {{{"byteLength", 36}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}}},
+        {"bufferViews", {{{"buffer", 0}, {"byteLength", 36}}}},
+        {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"},
+                        {"min", {0, 0, 0}}, {"max", {1, 1, 0}}}}}};
+    return j.dump();
+}
+
+TEST(Cli, HelpAndUsage) {
+    Run r = plumb("--help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("info"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("render"), std::string::npos) << r.out;
+    r = plumb("info --help");
+    EXPECT_EQ(r.code, 0);
+    r = plumb("");
+    EXPECT_EQ(r.code, 2) << "no subcommand is a usage error";
+    r = plumb("render");
+    EXPECT_EQ(r.code, 2) << "a missing required argument is a usage error";
+    r = plumb("frobnicate");
+    EXPECT_EQ(r.code, 2);
+}
+
+TEST(Cli, InfoOnBoxTexturedMatchesItsJson) {
+    PLUMB_REQUIRE_SHARED_ASSET(glb, "models/BoxTextured/BoxTextured.glb");
+    // Independent count from the GLB's JSON chunk: indices accessor count / 3 per
+    // primitive, summed over the nodes that use each mesh.
+    std::ifstream in(glb, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    uint32_t jsonLen;
+    std::memcpy(&jsonLen, bytes.data() + 12, 4);
+    nlohmann::json g = nlohmann::json::parse(bytes.substr(20, jsonLen));
+    size_t tris = 0;
+    for (const auto &node : g["nodes"]) {
+        if (!node.contains("mesh")) continue;
+        for (const auto &prim : g["meshes"][node["mesh"].get<int>()]["primitives"])
+            tris += g["accessors"][prim["indices"].get<int>()]["count"].get<size_t>() / 3;
+    }
+    Run r = plumb("info --json " + glb);
+    ASSERT_EQ(r.code, 0) << r.err;
+    nlohmann::json info = nlohmann::json::parse(r.out);
+    EXPECT_EQ(info["triangles"].get<size_t>(), tris);
+    EXPECT_EQ(info["materials"].size(), g["materials"].size());
+    EXPECT_EQ(info["materials"][0]["baseColorTexture"]["role"], "sRGB colour");
+    r = plumb("info " + glb);
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find(std::to_string(tris) + " triangles"), std::string::npos) << r.out;
+}
+
+TEST(Cli, InfoOnBundledDefaultScene) {
+    Run r = plumb("info --json " + std::string(PLUMB_SOURCE_DIR) + "/scenes/default/default.json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    nlohmann::json info = nlohmann::json::parse(r.out);
+    EXPECT_EQ(info["instances"].get<int>(), 4);
+    EXPECT_EQ(info["environment"]["kind"], "equirect");
+    EXPECT_EQ(info["lights"].size(), 1u);
+}
+
+TEST(Cli, BadInputGivesOneLineAndExitTwo) {
+    const std::string dir = test::outputDir("cli");
+    const std::string out = dir + "/should_not_exist.exr";
+    // A scene key typo.
+    std::string typo = write("typo.json", R"({"objects": [{"shape": "sphere"}], "enviroment": {}})");
+    expectBadInput("key typo", "info " + typo, {typo, "unknown key 'enviroment'"});
+    // Malformed JSON.
+    std::string bad = write("malformed.json", "{\"objects\": [}");
+    expectBadInput("malformed JSON", "info " + bad, {bad, "malformed JSON"});
+    // NaN positions.
+    const float nan = std::nanf("");
+    std::string nanGltf = write("nan.gltf", triangleGltf({0, 0, 0, 1, 0, 0, 0, nan, 0}));
+    expectBadInput("NaN position", "info " + nanGltf, {nanGltf, "non-finite"});
+    // A missing scene file.
+    expectBadInput("missing scene", "info " + dir + "/nope.json", {"nope.json", "not found"});
+    // A missing texture.
+    std::string tex = write("missing_tex.json",
+                            R"({"objects": [{"shape": "plane", "material": {"normalTexture": "gone.png"}}]})");
+    expectBadInput("missing texture", "info " + tex, {tex, "gone.png"});
+    // Mismatched cubemap faces: five 8x8 faces and one 4x4.
+    std::vector<std::string> faces;
+    for (int i = 0; i < 6; ++i) {
+        int s = i == 3 ? 4 : 8;
+        faces.push_back(dir + "/face" + std::to_string(i) + ".png");
+        writeImage8(faces.back(), Image(s, s, 3, 0.5f));
+    }
+    nlohmann::json cube = {{"environment", {{"cubemap", faces}}}};
+    std::string cubeScene = write("cube.json", cube.dump());
+    expectBadInput("mismatched cube faces", "info " + cubeScene, {"face3.png", "8"});
+}
+
+TEST(Cli, TruncatedGlb) {
+    PLUMB_REQUIRE_SHARED_ASSET(glb, "models/BoxTextured/BoxTextured.glb");
+    std::ifstream in(glb, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::string cut = write("truncated.glb", bytes.substr(0, bytes.size() / 2));
+    expectBadInput("truncated .glb", "info " + cut, {cut});
+}
+
+TEST(Cli, RenderToUnwritablePathFailsFirst) {
+    std::string scene = write("tiny.json", R"({"objects": [{"shape": "sphere"}],
+        "image": {"width": 8, "height": 8}})");
+    // /dev/null is a file, so /dev/null/x.exr has no folder to go in, even for root.
+    expectBadInput("unwritable output", "render " + scene + " -o /dev/null/x.exr --spp 1",
+                   {"/dev/null/x.exr", "cannot write"});
+    const std::string missingDir = test::outputDir("cli") + "/no/such/folder/out.exr";
+    expectBadInput("missing output folder", "render " + scene + " -o " + missingDir,
+                   {missingDir, "does not exist"}, missingDir);
+}
+
+TEST(Cli, RenderIsDeterministicAcrossThreadCounts) {
+    std::string scene = write("det.json", R"({
+        "objects": [{"shape": "sphere", "material": {"metallic": 0.5, "roughness": 0.4}},
+                    {"shape": "plane", "center": [0, -1, 0], "size": [6, 6]}],
+        "environment": {"constant": [0.8, 0.9, 1.0]},
+        "lights": [{"type": "point", "position": [2, 3, 2], "intensity": 10}],
+        "image": {"width": 24, "height": 16}})");
+    const std::string dir = test::outputDir("cli");
+    Run a = plumb("--quiet render " + scene + " -o " + dir + "/t1.exr --spp 4 --seed 3 --threads 1");
+    ASSERT_EQ(a.code, 0) << a.err;
+    Run b = plumb("--quiet render " + scene + " -o " + dir + "/t2.exr --spp 4 --seed 3 --threads 2");
+    ASSERT_EQ(b.code, 0) << b.err;
+    auto la = readExrLayers(dir + "/t1.exr"), lb = readExrLayers(dir + "/t2.exr");
+    ASSERT_EQ(la.size(), lb.size());
+    for (size_t i = 0; i < la.size(); ++i)
+        EXPECT_EQ(la[i].image.pixels, lb[i].image.pixels)
+            << "layer '" << la[i].name << "' differs between --threads 1 and 2 (see "
+            << dir << "/t1.exr, t2.exr)";
+    Run c = plumb("--quiet render " + scene + " -o " + dir + "/t3.exr --spp 4 --seed 4");
+    ASSERT_EQ(c.code, 0) << c.err;
+    EXPECT_NE(readExrLayers(dir + "/t3.exr")[0].image.pixels, la[0].image.pixels)
+        << "another seed should give another image";
+    std::map<std::string, std::string> meta;
+    auto layers = readExrLayers(dir + "/t1.exr", &meta);
+    EXPECT_EQ(meta["seed"], "3");
+    EXPECT_EQ(meta["spp"], "4");
+    EXPECT_NE(meta["integrator"].find("path"), std::string::npos);
+    std::vector<std::string> names;
+    for (auto &l : layers) names.push_back(l.name);
+    EXPECT_NE(std::find(names.begin(), names.end(), "variance"), names.end());
+    EXPECT_NE(std::find(names.begin(), names.end(), "spp"), names.end());
+}
+
+}  // namespace
+}  // namespace plumb
