@@ -46,10 +46,13 @@ TEST(Camera, ProjectionMatchesRays) {
             float px = u(rng) * k.width, py = u(rng) * k.height;
             Ray ray = cam.generateRay(px, py);
             float t = ray.tmin + u(rng) * (cam.zfar() - cam.znear()) * 0.9f;
-            glm::vec2 p = cam.project(ray.origin + t * ray.dir);
+            // The point on the (float) ray, formed in double so that the test measures
+            // the camera model, not the round-off of forming a point near the eye.
+            const glm::dvec3 pw = glm::dvec3(ray.origin) + double(t) * glm::dvec3(ray.dir);
+            glm::vec2 p = cam.project(pw);
             worst = std::max<double>(worst, glm::length(p - glm::vec2(px, py)));
         }
-        EXPECT_LT(worst, 1e-4 * std::max(k.width, k.height) / 64.0 + 1e-4)
+        EXPECT_LT(worst, 1e-4)
             << k.name << ": the GL projection of points on a pixel's ray lands " << worst
             << " pixels away from that pixel (expected < 1e-4 px)";
     }
@@ -65,7 +68,9 @@ TEST(Camera, RaysStartAtTheNearPlane) {
                                glm::vec2(k.width - 0.5f, 3.25f)}) {
             Ray ray = cam.generateRay(film.x, film.y);
             glm::vec3 start = ray.origin + ray.tmin * ray.dir;
-            EXPECT_NEAR(cam.viewDepth(start), cam.znear(), 1e-5f * cam.znear() + 1e-7f)
+            // Float positions carry ~1e-7 relative error of their magnitude.
+            const float tol = 4e-7f * (glm::length(start) + glm::length(ray.origin)) + 1e-7f;
+            EXPECT_NEAR(cam.viewDepth(start), cam.znear(), tol)
                 << k.name << ": ray start's view depth should equal near";
             glm::vec4 clip = cam.projection() * cam.view() * glm::vec4(start, 1.f);
             EXPECT_NEAR(clip.z / clip.w, -1.f, 1e-3f)

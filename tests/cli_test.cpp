@@ -18,18 +18,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct Result {
     int code = -1;
     std::string out, err;
 };
 
 // Runs `plumb ARGS` with stdout and stderr captured to files.
-Run plumb(const std::string &args) {
+Result plumb(const std::string &args) {
     const std::string dir = test::outputDir("cli");
     const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
     const std::string cmd = std::string(PLUMB_EXE) + " " + args + " >" + out + " 2>" + err;
     const int status = std::system(cmd.c_str());
-    Run r;
+    Result r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     auto slurp = [](const std::string &p) {
         std::ifstream in(p);
@@ -53,7 +53,7 @@ std::string write(const std::string &name, const std::string &text) {
 void expectBadInput(const std::string &what, const std::string &args,
                     const std::vector<std::string> &needles, const std::string &output = "") {
     if (!output.empty()) fs::remove(output);
-    const Run r = plumb(args);
+    const Result r = plumb(args);
     EXPECT_EQ(r.code, 2) << what << ": expected exit code 2, got " << r.code << "; stderr: "
                          << r.err;
     const size_t lines = std::count(r.err.begin(), r.err.end(), '\n');
@@ -61,8 +61,9 @@ void expectBadInput(const std::string &what, const std::string &args,
     for (const std::string &n : needles)
         EXPECT_NE(r.err.find(n), std::string::npos)
             << what << ": expected stderr to mention \"" << n << "\", got: " << r.err;
-    if (!output.empty())
+    if (!output.empty()) {
         EXPECT_FALSE(fs::exists(output)) << what << ": a failed run left " << output;
+    }
 }
 
 std::string base64(const std::string &bytes) {
@@ -105,7 +106,7 @@ std::string triangleGltf(const std::array<float, 9> &p) {
 }
 
 TEST(Cli, HelpAndUsage) {
-    Run r = plumb("--help");
+    Result r = plumb("--help");
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("info"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("render"), std::string::npos) << r.out;
@@ -134,7 +135,7 @@ TEST(Cli, InfoOnBoxTexturedMatchesItsJson) {
         for (const auto &prim : g["meshes"][node["mesh"].get<int>()]["primitives"])
             tris += g["accessors"][prim["indices"].get<int>()]["count"].get<size_t>() / 3;
     }
-    Run r = plumb("info --json " + glb);
+    Result r = plumb("info --json " + glb);
     ASSERT_EQ(r.code, 0) << r.err;
     nlohmann::json info = nlohmann::json::parse(r.out);
     EXPECT_EQ(info["triangles"].get<size_t>(), tris);
@@ -146,7 +147,7 @@ TEST(Cli, InfoOnBoxTexturedMatchesItsJson) {
 }
 
 TEST(Cli, InfoOnBundledDefaultScene) {
-    Run r = plumb("info --json " + std::string(PLUMB_SOURCE_DIR) + "/scenes/default/default.json");
+    Result r = plumb("info --json " + std::string(PLUMB_SOURCE_DIR) + "/scenes/default/default.json");
     ASSERT_EQ(r.code, 0) << r.err;
     nlohmann::json info = nlohmann::json::parse(r.out);
     EXPECT_EQ(info["instances"].get<int>(), 4);
@@ -212,9 +213,9 @@ TEST(Cli, RenderIsDeterministicAcrossThreadCounts) {
         "lights": [{"type": "point", "position": [2, 3, 2], "intensity": 10}],
         "image": {"width": 24, "height": 16}})");
     const std::string dir = test::outputDir("cli");
-    Run a = plumb("--quiet render " + scene + " -o " + dir + "/t1.exr --spp 4 --seed 3 --threads 1");
+    Result a = plumb("--quiet render " + scene + " -o " + dir + "/t1.exr --spp 4 --seed 3 --threads 1");
     ASSERT_EQ(a.code, 0) << a.err;
-    Run b = plumb("--quiet render " + scene + " -o " + dir + "/t2.exr --spp 4 --seed 3 --threads 2");
+    Result b = plumb("--quiet render " + scene + " -o " + dir + "/t2.exr --spp 4 --seed 3 --threads 2");
     ASSERT_EQ(b.code, 0) << b.err;
     auto la = readExrLayers(dir + "/t1.exr"), lb = readExrLayers(dir + "/t2.exr");
     ASSERT_EQ(la.size(), lb.size());
@@ -222,7 +223,7 @@ TEST(Cli, RenderIsDeterministicAcrossThreadCounts) {
         EXPECT_EQ(la[i].image.pixels, lb[i].image.pixels)
             << "layer '" << la[i].name << "' differs between --threads 1 and 2 (see "
             << dir << "/t1.exr, t2.exr)";
-    Run c = plumb("--quiet render " + scene + " -o " + dir + "/t3.exr --spp 4 --seed 4");
+    Result c = plumb("--quiet render " + scene + " -o " + dir + "/t3.exr --spp 4 --seed 4");
     ASSERT_EQ(c.code, 0) << c.err;
     EXPECT_NE(readExrLayers(dir + "/t3.exr")[0].image.pixels, la[0].image.pixels)
         << "another seed should give another image";

@@ -63,7 +63,9 @@ Image readImageFromMemory(const void *data, size_t size, const std::string &name
     std::string ext = fs::path(name).extension().string();
     std::string probeName = "embedded" + (ext.empty() ? std::string(".png") : ext);
     OIIO::ImageSpec config;
-    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &reader);
+    // The attribute copies the pointer value it is handed: pass the address of a pointer.
+    void *proxy = &reader;
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
     auto in = OIIO::ImageInput::open(probeName, &config);
     if (!in) {
         // Probe the common formats by content.

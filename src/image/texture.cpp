@@ -53,20 +53,25 @@ glm::vec4 sampleBilinear(const Texture &texture, glm::vec2 uv) {
 
 namespace plumb {
 
-Texture makeTexture(const std::string &name, const Image &stored, int bitsPerChannel,
-                    TextureEncoding encoding) {
-    Image rgba(stored.width, stored.height, 4, 1.f);
-    const int c = stored.channels;
-    for (size_t p = 0; p < size_t(stored.width) * stored.height; ++p) {
-        const float *s = &stored.pixels[p * c];
-        float *d = &rgba.pixels[p * 4];
-        if (c == 1 || c == 2) {
+Image expandToRgba(const Image &src) {
+    Image out(src.width, src.height, 4, 1.f);
+    const int c = src.channels;
+    for (size_t i = 0; i < size_t(src.width) * src.height; ++i) {
+        const float *s = &src.pixels[i * c];
+        float *d = &out.pixels[i * 4];
+        if (c <= 2) {
             d[0] = d[1] = d[2] = s[0];
             if (c == 2) d[3] = s[1];
         } else {
             for (int k = 0; k < std::min(c, 4); ++k) d[k] = s[k];
         }
     }
+    return out;
+}
+
+Texture makeTexture(const std::string &name, const Image &stored, int bitsPerChannel,
+                    TextureEncoding encoding) {
+    const Image rgba = expandToRgba(stored);
     Texture t;
     t.name = name;
     t.encoding = encoding;

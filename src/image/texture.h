@@ -44,6 +44,10 @@ int wrapTexelIndex(int i, int size, Wrap wrap);
 
 namespace plumb {
 
+// The texels of `src` (1 to 4 channels) as RGBA: grey -> rgb, grey+alpha -> rgb+alpha, a
+// missing alpha = 1 (glTF 2.0 section 3.9.2 reads colour from RGB, alpha from A).
+Image expandToRgba(const Image &src);
+
 // A Texture from a file's stored texel values (as readImage returns them): expanded to
 // RGBA (grey -> rgb, missing alpha = 1), and decoded from sRGB on the CPU with the exact
 // piecewise function when `encoding` is Srgb (before any filtering, DESIGN.md).

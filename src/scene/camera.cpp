@@ -46,6 +46,9 @@ Camera::Camera(const CameraDesc &desc, int width, int height, const Bounds &boun
         if (zfar_ <= znear_) zfar_ = std::max(farDist, znear_ * 2.f);
     }
     projection_ = glm::perspective(yfov_, aspect_, znear_, zfar_);
+    viewD_ = glm::inverse(glm::dmat4(cameraToWorld_));
+    projectionD_ = glm::perspective(double(yfov_), double(width_) / double(height_),
+                                    double(znear_), double(zfar_));
 }
 
 Ray Camera::generateRay(float px, float py) const {
@@ -62,16 +65,16 @@ Ray Camera::generateRay(float px, float py) const {
     return ray;
 }
 
-glm::vec2 Camera::project(glm::vec3 world) const {
-    glm::vec4 clip = projection_ * view_ * glm::vec4(world, 1.f);
-    glm::vec2 ndc = glm::vec2(clip) / clip.w;
+glm::vec2 Camera::project(glm::dvec3 world) const {
+    const glm::dvec4 clip = projectionD_ * viewD_ * glm::dvec4(world, 1.0);
+    const glm::dvec2 ndc = glm::dvec2(clip) / clip.w;
     // GL viewport: window x = (ndc.x + 1) W / 2, window y = (ndc.y + 1) H / 2 with row 0
     // at the bottom; the image is read back and flipped, so film y = H - window y.
-    return {(ndc.x + 1.f) * 0.5f * float(width_), (1.f - ndc.y) * 0.5f * float(height_)};
+    return glm::vec2((ndc.x + 1.0) * 0.5 * width_, (1.0 - ndc.y) * 0.5 * height_);
 }
 
 float Camera::viewDepth(glm::vec3 world) const {
-    return -(view_ * glm::vec4(world, 1.f)).z;
+    return float(-(viewD_ * glm::dvec4(glm::dvec3(world), 1.0)).z);
 }
 
 CameraDesc frameBounds(const Bounds &bounds, float yfov, int width, int height) {

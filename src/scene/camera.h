@@ -34,8 +34,10 @@ public:
     glm::mat4 projection() const { return projection_; }
 
     // The film position (pixel units) at which a world point projects, through the GL
-    // matrices and the GL viewport transform with image rows flipped to row 0 at the top.
-    glm::vec2 project(glm::vec3 world) const;
+    // matrices (evaluated in double) and the GL viewport transform with image rows flipped
+    // to row 0 at the top.
+    glm::vec2 project(glm::dvec3 world) const;
+    glm::vec2 project(glm::vec3 world) const { return project(glm::dvec3(world)); }
 
     glm::vec3 position() const { return glm::vec3(cameraToWorld_[3]); }
     glm::vec3 forward() const { return -glm::normalize(glm::vec3(cameraToWorld_[2])); }
@@ -51,6 +53,9 @@ public:
 
 private:
     glm::mat4 cameraToWorld_, view_, projection_;
+    // The same matrices in double, so that project() and viewDepth() measure the camera
+    // model rather than float round-off (tests check agreement to 1e-4 pixel).
+    glm::dmat4 viewD_, projectionD_;
     int width_, height_;
     float yfov_, znear_, zfar_, tanHalfFov_, aspect_;
 };

@@ -168,12 +168,21 @@ private:
     std::set<std::string> known_;
 };
 
-int addTexture(Scene &scene, Reader &r, const std::string &key, TextureEncoding encoding) {
+int addTexture(Scene &scene, Reader &r, const std::string &key, TextureEncoding encoding,
+               Wrap wrap) {
     if (!r.has(key)) return -1;
     std::string path = r.file(key);
+    // A file used again with the same encoding is one texture (the default scene's
+    // checker serves two materials).
+    for (size_t i = 0; i < scene.textures.size(); ++i)
+        if (scene.textures[i].name == path && scene.textures[i].encoding == encoding &&
+            scene.textures[i].wrapS == wrap)
+            return int(i);
     int bits = 8;
     Image stored = readImage(path, &bits);
-    scene.textures.push_back(makeTexture(path, stored, bits, encoding));
+    Texture t = makeTexture(path, stored, bits, encoding);
+    t.wrapS = t.wrapT = wrap;
+    scene.textures.push_back(std::move(t));
     return int(scene.textures.size()) - 1;
 }
 
@@ -199,19 +208,16 @@ Material readMaterial(Scene &scene, Reader &r, const std::string &defaultName) {
         scene.warnings.add(r.file() + ": '" + r.path() +
                            ".alphaMode' BLEND is rendered as OPAQUE by both renderers");
     m.alphaCutoff = r.number("alphaCutoff", 0.5f, 0.f, 1.f);
-    m.baseColorTexture.texture = addTexture(scene, r, "baseColorTexture", TextureEncoding::Srgb);
-    m.emissiveTexture.texture = addTexture(scene, r, "emissiveTexture", TextureEncoding::Srgb);
-    m.normalTexture.texture = addTexture(scene, r, "normalTexture", TextureEncoding::Linear);
-    m.metallicRoughnessTexture.texture =
-        addTexture(scene, r, "metallicRoughnessTexture", TextureEncoding::Linear);
-    m.occlusionTexture.texture =
-        addTexture(scene, r, "occlusionTexture", TextureEncoding::Linear);
     std::string wrap = r.choice("wrap", "repeat", {"repeat", "clamp", "mirror"});
     Wrap w = wrap == "clamp" ? Wrap::ClampToEdge
              : wrap == "mirror" ? Wrap::MirroredRepeat : Wrap::Repeat;
-    for (TextureRef *t : {&m.baseColorTexture, &m.emissiveTexture, &m.normalTexture,
-                          &m.metallicRoughnessTexture, &m.occlusionTexture})
-        if (t->valid()) scene.textures[t->texture].wrapS = scene.textures[t->texture].wrapT = w;
+    const TextureEncoding srgb = TextureEncoding::Srgb, linear = TextureEncoding::Linear;
+    m.baseColorTexture.texture = addTexture(scene, r, "baseColorTexture", srgb, w);
+    m.emissiveTexture.texture = addTexture(scene, r, "emissiveTexture", srgb, w);
+    m.normalTexture.texture = addTexture(scene, r, "normalTexture", linear, w);
+    m.metallicRoughnessTexture.texture =
+        addTexture(scene, r, "metallicRoughnessTexture", linear, w);
+    m.occlusionTexture.texture = addTexture(scene, r, "occlusionTexture", linear, w);
     r.finish();
     return m;
 }

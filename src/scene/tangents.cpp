@@ -11,12 +11,13 @@
 //     orthogonalised against N (Gram-Schmidt) and normalised;
 //  4. vertices whose corners fall into different groups are split.
 //
-// Handedness (DESIGN.md "Transforms, normals, tangents"): the bitangent that shaders build
-// is B = w cross(N, T), and it must point along -dP/dv: glTF's v runs down the image while
-// a normal map's +Y (OpenGL convention) points up it. So w = sign(dot(cross(N, T), -dP/dv)).
-// MikkTSpace computes w from the UV orientation of (u, v) and makes B follow +dP/dv; run on
-// (u, 1 - v) its dP/dv is ours negated, so this w equals MikkTSpace on (u, 1 - v), which is
-// also what the stored TANGENTs of glTF exporters (Blender) satisfy.
+// Handedness (DESIGN.md "Transforms, normals, tangents"): the bitangent that shaders
+// build is B = w cross(N, T), and it must point along -dP/dv: glTF's v runs down the
+// image while a normal map's +Y (OpenGL convention) points up it. So w =
+// sign(dot(cross(N, T), -dP/dv)). MikkTSpace computes w from the UV orientation of (u, v)
+// and makes B follow +dP/dv; run on (u, 1 - v) its dP/dv is ours negated, so this w
+// equals MikkTSpace on (u, 1 - v), which is also what the stored TANGENTs of glTF
+// exporters (Blender) satisfy.
 #include "scene/tangents.h"
 
 #include <algorithm>
@@ -52,7 +53,9 @@ uint32_t floatKey(float f) {
 // Exact (position, normal, uv) identity, as MikkTSpace welds vertices before grouping.
 struct VertexKey {
     uint32_t v[8];
-    bool operator==(const VertexKey &o) const { return std::memcmp(v, o.v, sizeof v) == 0; }
+    bool operator==(const VertexKey &o) const {
+        return std::memcmp(v, o.v, sizeof v) == 0;
+    }
 };
 struct VertexKeyHash {
     size_t operator()(const VertexKey &k) const {
@@ -83,7 +86,8 @@ void tangentsWithoutUVs(Mesh &mesh) {
     const size_t n = mesh.positions.size();
     mesh.uv0.assign(n, glm::vec2(0.f));
     mesh.tangents.resize(n);
-    for (size_t i = 0; i < n; ++i) mesh.tangents[i] = glm::vec4(anyPerpendicular(mesh.normals[i]), 1.f);
+    for (size_t i = 0; i < n; ++i)
+        mesh.tangents[i] = glm::vec4(anyPerpendicular(mesh.normals[i]), 1.f);
     mesh.hasUVs = false;
     mesh.generatedTangents = true;
     mesh.degenerateUVTriangles = 0;
@@ -97,8 +101,8 @@ void generateNormals(Mesh &mesh) {
     for (uint32_t i : mesh.indices) PLUMB_CHECK(i < n, "mesh index out of range");
 
     // 1. Weld positions closer than eps (1e-6 of the bounding-box diagonal) with a hash
-    //    grid of cell size eps: a vertex looks for an earlier representative within eps in
-    //    the 27 cells around it.
+    //    grid of cell size eps: a vertex looks for an earlier representative within eps
+    //    in the 27 cells around it.
     Bounds b;
     for (const glm::vec3 &p : mesh.positions) b.extend(p);
     const double diag = n ? glm::length(glm::dvec3(b.hi) - glm::dvec3(b.lo)) : 0.0;
@@ -124,7 +128,8 @@ void generateNormals(Mesh &mesh) {
         for (int dz = -1; dz <= 1 && !found; ++dz)
             for (int dy = -1; dy <= 1 && !found; ++dy)
                 for (int dx = -1; dx <= 1 && !found; ++dx) {
-                    auto range = grid.equal_range(cellHash(Cell{c.x + dx, c.y + dy, c.z + dz}));
+                    auto range =
+                        grid.equal_range(cellHash(Cell{c.x + dx, c.y + dy, c.z + dz}));
                     for (auto it = range.first; it != range.second; ++it) {
                         glm::dvec3 d = glm::dvec3(mesh.positions[it->second]) -
                                        glm::dvec3(mesh.positions[v]);
@@ -138,8 +143,8 @@ void generateNormals(Mesh &mesh) {
         if (!found) grid.emplace(cellHash(c), v);
     }
 
-    // 2. Each triangle adds cross(e1, e2) (its unit normal times twice its area) times the
-    //    corner angle to each of its corners' representatives.
+    // 2. Each triangle adds cross(e1, e2) (its unit normal times twice its area)
+    //    times the corner angle to each of its corners' representatives.
     std::vector<glm::dvec3> acc(n, glm::dvec3(0.0)), plain(n, glm::dvec3(0.0));
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
         const uint32_t i[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
@@ -157,13 +162,14 @@ void generateNormals(Mesh &mesh) {
         }
     }
 
-    // 3. Normalise; a vertex only on zero-area triangles gets +Z (any unit vector will do:
-    //    it covers no pixels).
+    // 3. Normalise; a vertex only on zero-area triangles gets +Z (any unit vector
+    //    will do: it covers no pixels).
     mesh.normals.resize(n);
     for (size_t v = 0; v < n; ++v) {
         glm::dvec3 s = acc[rep[v]];
         if (!(glm::length(s) > 0)) s = plain[rep[v]];
-        mesh.normals[v] = glm::length(s) > 0 ? glm::vec3(glm::normalize(s)) : glm::vec3(0, 0, 1);
+        mesh.normals[v] =
+            glm::length(s) > 0 ? glm::vec3(glm::normalize(s)) : glm::vec3(0, 0, 1);
     }
     mesh.generatedNormals = true;
 }
@@ -187,8 +193,8 @@ void generateTangents(Mesh &mesh) {
     for (size_t v = 0; v < nv; ++v) {
         const glm::vec3 &p = mesh.positions[v], &nn = mesh.normals[v];
         const glm::vec2 &uv = mesh.uv0[v];
-        VertexKey k{{floatKey(p.x), floatKey(p.y), floatKey(p.z), floatKey(nn.x), floatKey(nn.y),
-                     floatKey(nn.z), floatKey(uv.x), floatKey(uv.y)}};
+        VertexKey k{{floatKey(p.x), floatKey(p.y), floatKey(p.z), floatKey(nn.x),
+                     floatKey(nn.y), floatKey(nn.z), floatKey(uv.x), floatKey(uv.y)}};
         weld[v] = weldIds.emplace(k, uint32_t(weldIds.size())).first->second;
     }
 
@@ -205,8 +211,10 @@ void generateTangents(Mesh &mesh) {
     int degenerateUV = 0;
     for (size_t t = 0; t < nt; ++t) {
         const uint32_t *i = &mesh.indices[3 * t];
-        const glm::dvec3 e1 = glm::dvec3(mesh.positions[i[1]]) - glm::dvec3(mesh.positions[i[0]]);
-        const glm::dvec3 e2 = glm::dvec3(mesh.positions[i[2]]) - glm::dvec3(mesh.positions[i[0]]);
+        const glm::dvec3 e1 =
+            glm::dvec3(mesh.positions[i[1]]) - glm::dvec3(mesh.positions[i[0]]);
+        const glm::dvec3 e2 =
+            glm::dvec3(mesh.positions[i[2]]) - glm::dvec3(mesh.positions[i[0]]);
         const glm::dvec2 d1 = glm::dvec2(mesh.uv0[i[1]]) - glm::dvec2(mesh.uv0[i[0]]);
         const glm::dvec2 d2 = glm::dvec2(mesh.uv0[i[2]]) - glm::dvec2(mesh.uv0[i[0]]);
         const double det = d1.x * d2.y - d2.x * d1.y;
@@ -262,8 +270,8 @@ void generateTangents(Mesh &mesh) {
     }
 
     // 4. Each group's frame: Gram-Schmidt against N, w from the accumulated -dP/dv (the
-    //    UV orientation decides when that is ambiguous: det < 0 is glTF's unmirrored case,
-    //    where -dP/dv lies along cross(N, dP/du) for triangles facing along N).
+    //    UV orientation decides when that is ambiguous: det < 0 is glTF's unmirrored
+    //    case, where -dP/dv lies along cross(N, dP/du) for triangles facing along N).
     std::vector<uint32_t> groupVertex(groups.size(), kNone);  // any vertex of the group
     for (size_t c = 0; c < nc; ++c)
         if (cornerGroup[c] != kNone) groupVertex[cornerGroup[c]] = mesh.indices[c];
@@ -282,12 +290,13 @@ void generateTangents(Mesh &mesh) {
     }
 
     // 5. Corners without a group (UV-degenerate triangles, zero-area corners) take the
-    //    frame of a group at the same welded vertex, the heaviest one; where there is none,
-    //    one fallback group per welded vertex: any T perpendicular to N, w = 1.
+    //    frame of a group at the same welded vertex, the heaviest one; where there is
+    //    none, one fallback group per welded vertex: any T perpendicular to N, w = 1.
     std::vector<uint32_t> bestGroupOfWeld(weldIds.size(), kNone);
     for (const auto &[key, g] : groupIds) {
         uint32_t w = uint32_t(key >> 1);
-        if (bestGroupOfWeld[w] == kNone || groups[g].weight > groups[bestGroupOfWeld[w]].weight)
+        if (bestGroupOfWeld[w] == kNone ||
+            groups[g].weight > groups[bestGroupOfWeld[w]].weight)
             bestGroupOfWeld[w] = g;
     }
     for (size_t c = 0; c < nc; ++c) {
@@ -328,7 +337,8 @@ void generateTangents(Mesh &mesh) {
         mesh.indices[c] = it->second;
     }
     for (size_t v = 0; v < nv; ++v)
-        if (slotGroup[v] == kNone) tangents[v] = glm::vec4(anyPerpendicular(mesh.normals[v]), 1.f);
+        if (slotGroup[v] == kNone)
+            tangents[v] = glm::vec4(anyPerpendicular(mesh.normals[v]), 1.f);
     mesh.tangents = std::move(tangents);
     mesh.generatedTangents = true;
     mesh.degenerateUVTriangles = degenerateUV;
