@@ -1,6 +1,8 @@
 #include "integrators/aov.h"
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "accel/embree_scene.h"
@@ -40,9 +42,18 @@ Film AovIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
     const Crop crop = resolveCrop(o.crop, w, h);
     Progress progress("aov", uint64_t(crop.x1 - crop.x0) * (crop.y1 - crop.y0), o.quiet);
     const auto t0 = std::chrono::steady_clock::now();
+    // Non-finite values (a NaN texel, say) are counted and written as 0, never as NaN
+    // (STYLE.md 7); depth's +inf on the background is the layer's defined value.
+    std::atomic<uint64_t> nans{0};
     auto put = [&](int layer, int x, int y, std::initializer_list<float> values) {
         float *p = film.pixel(layer, x, y);
-        for (float v : values) *p++ = v;
+        for (float v : values) {
+            if (!std::isfinite(v) && layer != depth) {
+                nans.fetch_add(1, std::memory_order_relaxed);
+                v = 0.f;
+            }
+            *p++ = v;
+        }
     };
     const float inf = std::numeric_limits<float>::infinity();
     forEachPixel(w, h, crop, progress, [&](int x, int y) {
@@ -100,6 +111,7 @@ Film AovIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats.cameraSamples = uint64_t(crop.x1 - crop.x0) * (crop.y1 - crop.y0);
     stats.rays = stats.cameraSamples;
+    stats.nanSamples = nans.load();
     return film;
 }
 

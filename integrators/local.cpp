@@ -34,9 +34,11 @@ Film LocalIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
     const auto t0 = std::chrono::steady_clock::now();
     const bool useEnv = o.inputs.diffuseIBL || o.inputs.specularIBL;
 
+    auto finite = [](glm::dvec3 c) { return std::isfinite(c.x + c.y + c.z); };
     forEachPixel(w, h, crop, progress, [&](int x, int y) {
         glm::dvec3 sum(0.0), var(0.0);
         float coverage = 0.f;
+        int kept = 0;  // sub-samples whose value is finite (NaN/Inf ones are counted, dropped)
         for (int b = 0; b < k; ++b)
             for (int a = 0; a < k; ++a) {
                 const glm::vec2 f = subsampleCentre(x, y, a, b, k);
@@ -44,10 +46,15 @@ Film LocalIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
                 Hit hit;
                 if (!ctx.accel.intersect(ray.origin, ray.dir, ray.tmin,
                                          std::numeric_limits<float>::infinity(), hit)) {
-                    sum += glm::dvec3(env.radiance(ray.dir));
+                    const glm::dvec3 background(env.radiance(ray.dir));
+                    if (!finite(background)) {
+                        nans.fetch_add(1, std::memory_order_relaxed);
+                        continue;
+                    }
+                    sum += background;
+                    ++kept;
                     continue;
                 }
-                coverage += 1.f;
                 const ShadingPoint sp = makeShadingPoint(scene, hit, ray.dir, o.inputs);
                 const SurfaceParams params = surfaceParams(sp);
                 const glm::vec3 n = sp.n, v = -ray.dir;
@@ -59,8 +66,20 @@ Film LocalIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
                         direct += evalBrdf(profile, params, n, v, ls.l, LightKind::Punctual) *
                                   ls.E * NoL;
                     }
-                sum += glm::dvec3(direct);
-                if (!useEnv) continue;
+                // The sub-sample's value: emission and lights, the mirror's delta lobe, the
+                // environment integral; a non-finite value is counted and dropped, never
+                // written (STYLE.md 7).
+                glm::dvec3 sub(direct);
+                if (!useEnv) {
+                    if (!finite(sub)) {
+                        nans.fetch_add(1, std::memory_order_relaxed);
+                        continue;
+                    }
+                    sum += sub;
+                    coverage += 1.f;
+                    ++kept;
+                    continue;
+                }
                 // f for environment light, restricted to the lobes whose table the program
                 // reads: f = kD baseColor / pi (irradianceMap) + F D V (prefilterMap), the
                 // split of brdf.h's BrdfTerms.
@@ -80,8 +99,12 @@ Film LocalIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
                 // The mirror's delta lobe, exactly.
                 const float NoV = glm::max(glm::dot(n, v), 0.f);
                 if (isDeltaLobe(params.perceptualRoughness) && o.inputs.specularIBL)
-                    sum += glm::dvec3(deltaLobeWeight(profile, params, NoV) *
+                    sub += glm::dvec3(deltaLobeWeight(profile, params, NoV) *
                                       env.radiance(2.f * glm::dot(n, v) * n - v) * sp.occlusion);
+                if (!finite(sub)) {
+                    nans.fetch_add(1, std::memory_order_relaxed);
+                    continue;
+                }
                 // The environment integral by MIS: one environment and one BRDF sample per
                 // iteration (Veach 1997, ch. 9, multi-sample model, power heuristic).
                 const uint64_t stream = (uint64_t(y) * w + x) * uint64_t(k * k) + b * k + a;
@@ -115,10 +138,14 @@ Film LocalIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
                     mean += delta / double(count);
                     m2 += delta * (glm::dvec3(est) - mean);
                 }
-                sum += mean;
+                if (spp_ > 0 && count == 0) continue;  // every sample NaN/Inf (counted)
+                sum += sub + mean;
                 if (count > 1) var += m2 / double(count - 1) / double(count);
+                coverage += 1.f;
+                ++kept;
             }
-        const double inv = 1.0 / double(k * k);
+        // The mean over the kept sub-samples.
+        const double inv = kept > 0 ? 1.0 / double(kept) : 0.0;
         float *p = film.pixel(beauty, x, y);
         float *pv = film.pixel(variance, x, y);
         for (int c = 0; c < 3; ++c) {

@@ -1,6 +1,8 @@
 #include "integrators/raster_equivalent.h"
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "accel/embree_scene.h"
@@ -55,26 +57,33 @@ Film RasterEquivalentIntegrator::render(const RenderContext &ctx, const RenderOp
     Progress progress("raster-equivalent", uint64_t(crop.x1 - crop.x0) * (crop.y1 - crop.y0),
                       o.quiet);
     const uint64_t rays0 = ctx.accel.intersectCount();
+    std::atomic<uint64_t> nans{0};
     const auto t0 = std::chrono::steady_clock::now();
     forEachPixel(w, h, crop, progress, [&](int x, int y) {
         glm::vec3 sum(0.f);
         float coverage = 0.f;
+        int kept = 0;  // sub-samples whose value is finite (NaN/Inf ones are counted, dropped)
         for (int b = 0; b < k; ++b)
             for (int a = 0; a < k; ++a) {
                 const glm::vec2 f = subsampleCentre(x, y, a, b, k);
                 const Ray ray = ctx.camera.generateRay(f.x, f.y);
                 Hit hit;
-                if (!ctx.accel.intersect(ray.origin, ray.dir, ray.tmin,
-                                         std::numeric_limits<float>::infinity(), hit)) {
-                    sum += ctx.scene.environment.radiance(ray.dir);  // the skybox
+                const bool surface = ctx.accel.intersect(
+                    ray.origin, ray.dir, ray.tmin, std::numeric_limits<float>::infinity(), hit);
+                const glm::vec3 c =
+                    surface ? shade(ctx, makeShadingPoint(ctx.scene, hit, ray.dir, o.inputs),
+                                    -ray.dir, o.inputs)
+                            : ctx.scene.environment.radiance(ray.dir);  // the skybox
+                if (!std::isfinite(c.x + c.y + c.z)) {
+                    nans.fetch_add(1, std::memory_order_relaxed);  // STYLE.md 7: never written
                     continue;
                 }
-                const ShadingPoint sp = makeShadingPoint(ctx.scene, hit, ray.dir, o.inputs);
-                sum += shade(ctx, sp, -ray.dir, o.inputs);
-                coverage += 1.f;
+                sum += c;
+                coverage += surface ? 1.f : 0.f;
+                ++kept;
             }
         float *p = film.pixel(beauty, x, y);
-        const float inv = 1.f / float(k * k);
+        const float inv = kept > 0 ? 1.f / float(kept) : 0.f;  // the mean over kept sub-samples
         p[0] = sum.x * inv;
         p[1] = sum.y * inv;
         p[2] = sum.z * inv;
@@ -84,6 +93,7 @@ Film RasterEquivalentIntegrator::render(const RenderContext &ctx, const RenderOp
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats.cameraSamples = uint64_t(crop.x1 - crop.x0) * (crop.y1 - crop.y0) * k * k;
     stats.rays = ctx.accel.intersectCount() - rays0;
+    stats.nanSamples = nans.load();
     return film;
 }
 

@@ -26,13 +26,6 @@ std::string lowerExtension(const std::string &path) {
     return ext;
 }
 
-// Float files hold linear radiance; everything else (8/16-bit PNG, JPEG, TIFF) is sRGB.
-// By extension, since readImage reports half-float EXRs as 16 bits like 16-bit PNGs.
-bool isFloatFile(const std::string &path, int bits) {
-    const std::string ext = lowerExtension(path);
-    return ext == ".hdr" || ext == ".exr" || bits == 32;
-}
-
 std::string sizeText(const Image &img) {
     return std::to_string(img.width) + "x" + std::to_string(img.height);
 }
@@ -84,7 +77,7 @@ Environment loadCubemapEnvironment(const std::array<std::string, 6> &files, int 
         try {
             int bits = 0;
             Image stored = readImage(files[f], &bits);
-            isFloat[f] = isFloatFile(files[f], bits);
+            isFloat[f] = isFloatImageFile(files[f], bits);
             // LDR faces are sRGB-decoded on the CPU before any filtering (DESIGN.md
             // "Colour and textures").
             faces[f] = isFloat[f] ? std::move(stored) : decodeSrgb(std::move(stored));

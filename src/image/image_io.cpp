@@ -42,6 +42,12 @@ Image readFrom(OIIO::ImageInput &in, const std::string &name, int *bitsPerChanne
 
 }  // namespace
 
+bool isFloatImageFile(const std::string &path, int bitsPerChannel) {
+    std::string ext = fs::path(path).extension().string();
+    for (char &c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".hdr" || ext == ".exr" || bitsPerChannel == 32;
+}
+
 Image readImage(const std::string &path, int *bitsPerChannel) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw InputError(path, "file not found");

@@ -10,6 +10,11 @@
 
 namespace plumb {
 
+// Float image files (.hdr, .exr, or 32-bit data) hold linear values; everything else
+// (8/16-bit PNG, JPEG, TIFF) holds display-encoded values (sRGB for colour). Decided by
+// extension first, since readImage reports half-float EXRs as 16 bits like 16-bit PNGs.
+bool isFloatImageFile(const std::string &path, int bitsPerChannel);
+
 // Reads an image file as float, channel values as stored (8- and 16-bit integers scaled
 // to [0, 1], no colour conversion). `bitsPerChannel`, when given, receives the file's bit
 // depth (32 for float files). Throws InputError naming the file when it is missing,

@@ -180,6 +180,12 @@ int addTexture(Scene &scene, Reader &r, const std::string &key, TextureEncoding 
             return int(i);
     int bits = 8;
     Image stored = readImage(path, &bits);
+    if (encoding == TextureEncoding::Srgb && isFloatImageFile(path, bits)) {
+        // A float file holds linear values already: decoding it as sRGB would be wrong.
+        scene.warnings.add(r.file() + ": '" + r.keyPath(key) + "' is a float image, read as "
+                           "linear colour (not sRGB-decoded)");
+        encoding = TextureEncoding::Linear;
+    }
     Texture t = makeTexture(path, stored, bits, encoding);
     t.wrapS = t.wrapT = wrap;
     scene.textures.push_back(std::move(t));
