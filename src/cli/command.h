@@ -24,6 +24,7 @@ GlobalOptions &globalOptions();
 // Registration functions, one per subcommand file.
 Command registerInfo(CLI::App &app);
 Command registerRender(CLI::App &app);
+Command registerRaster(CLI::App &app);
 
 // The command line as typed (for EXR metadata).
 std::string &invocation();

@@ -1,0 +1,93 @@
+// The surface as a fragment sees it: GLSL twin of integrators/shading_point.cpp
+// (makeShadingPoint) and of the alpha-MASK test of src/accel/embree_scene.cpp (filter).
+// Reads surface.vert's outputs and the contract's material uniforms (DESIGN.md "Shader
+// contract"); #included by the reference programs after normal_map.glsl and brdf.glsl.
+#ifndef PLUMB_SHADING_POINT_GLSL
+#define PLUMB_SHADING_POINT_GLSL
+
+#include "normal_map.glsl"
+
+in vec3 vWorldPos;
+in vec3 vNormal;   // M^-T N, interpolated, unnormalised
+in vec4 vTangent;  // M T.xyz, w
+in vec2 vUv;
+
+// glTF 2.0 section 3.9.2: factors x textures. Missing textures are bound to 1x1 defaults
+// (white; (0.5, 0.5, 1) for normalTexture), so no program needs a "has texture" switch.
+uniform vec4 baseColorFactor;
+uniform float metallicFactor;
+uniform float roughnessFactor;
+uniform float normalScale;
+uniform float occlusionStrength;
+uniform float specularFactor;
+uniform vec3 emissiveFactor;  // x KHR_materials_emissive_strength (the harness multiplies)
+uniform float alphaCutoff;    // MASK: the cutoff; OPAQUE and BLEND: 0 (never discards)
+uniform sampler2D colorTexture;              // sRGB decoded by the harness: linear floats
+uniform sampler2D normalTexture;             // linear, OpenGL (+Y) tangent space
+uniform sampler2D metallicRoughnessTexture;  // G = roughness, B = metallic
+uniform sampler2D occlusionTexture;          // R
+uniform sampler2D emissiveTexture;           // sRGB decoded by the harness
+
+struct ShadingPoint {
+    vec3 p;            // world position
+    vec3 nInterp;      // unit interpolated vertex normal (flipped on back faces)
+    vec3 n;            // unit shading normal (normal-mapped, flipped on back faces)
+    vec4 tangent;      // unit interpolated tangent (flipped on back faces), w
+    vec2 uv;
+    bool frontFacing;
+    vec3 baseColor;
+    float alpha;
+    float metallic;
+    float perceptualRoughness;
+    float occlusion;   // 1 + strength (texel.r - 1)
+    vec3 emission;     // factor x texture x emissive strength
+    float specularFactor;
+};
+
+// C++ twin: makeShadingPoint(scene, hit, dir, inputs). Discards an alpha-MASK fragment below
+// the cutoff (glTF 2.0 section 3.9.4), as the path tracer's intersection filter rejects it.
+ShadingPoint makeShadingPoint() {
+    ShadingPoint sp;
+    sp.p = vWorldPos;
+    sp.uv = vUv;
+    // GL's front face follows sign(det M) (glFrontFace, set by the harness), which is the
+    // side of the object-space counter-clockwise normal carried by the normal matrix.
+    sp.frontFacing = gl_FrontFacing;
+
+    // Material inputs.
+    vec4 bc = texture(colorTexture, sp.uv);
+    sp.baseColor = baseColorFactor.rgb * bc.rgb;
+    sp.alpha = baseColorFactor.a * bc.a;
+    if (sp.alpha < alphaCutoff) discard;
+    vec4 mr = texture(metallicRoughnessTexture, sp.uv);
+    sp.metallic = metallicFactor * mr.b;
+    sp.perceptualRoughness = roughnessFactor * mr.g;
+    vec4 ao = texture(occlusionTexture, sp.uv);
+    sp.occlusion = 1.0 + occlusionStrength * (ao.r - 1.0);
+    vec4 em = texture(emissiveTexture, sp.uv);
+    sp.emission = emissiveFactor * em.rgb;
+    sp.specularFactor = specularFactor;
+
+    // Shading normal: "no normal map" is the default texel (0.5, 0.5, 1), which
+    // perturbNormal turns into normalize(N) exactly.
+    vec3 nmap = texture(normalTexture, sp.uv).rgb;
+    sp.n = perturbNormal(nmap, normalScale, vNormal, vTangent.xyz, vTangent.w);
+    sp.nInterp = normalize(vNormal);
+    vec3 Tn = normalize(vTangent.xyz);
+    // Double-sided back faces: N, T and B all negate (B computed before the flip), so the
+    // mapped normal negates too (DESIGN.md "Faces"). Single-sided back faces are culled.
+    if (!sp.frontFacing) {
+        sp.n = -sp.n;
+        sp.nInterp = -sp.nInterp;
+        Tn = -Tn;
+    }
+    sp.tangent = vec4(Tn, vTangent.w);
+    return sp;
+}
+
+// C++ twin: surfaceParams(sp) (integrators/integrator.cpp).
+SurfaceParams surfaceParams(ShadingPoint sp) {
+    return SurfaceParams(sp.baseColor, sp.metallic, sp.perceptualRoughness, sp.specularFactor);
+}
+
+#endif  // PLUMB_SHADING_POINT_GLSL

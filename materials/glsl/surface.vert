@@ -1,0 +1,31 @@
+#version 410 core
+// The reference programs' vertex shader (and the harness's AOV pass). DESIGN.md "Transforms,
+// normals, tangents": world position M p, normal M^-T N (normalMatrix), tangent M T.xyz with
+// its handedness w passed through (not corrected for det M < 0). The fragment shader
+// receives them interpolated unnormalised, as integrators/shading_point.cpp blends them
+// barycentrically, and normalises per fragment (shading_point.glsl).
+
+// DESIGN.md "Shader contract": attribute locations.
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec4 tangent;  // w = handedness
+layout(location = 3) in vec2 uv0;      // glTF convention, uploaded unflipped
+
+uniform mat4 model;
+uniform mat4 view;
+uniform mat4 projection;
+uniform mat3 normalMatrix;  // transpose(inverse(mat3(model)))
+
+out vec3 vWorldPos;
+out vec3 vNormal;
+out vec4 vTangent;
+out vec2 vUv;
+
+void main() {
+    vec4 world = model * vec4(position, 1.0);
+    vWorldPos = world.xyz;
+    vNormal = normalMatrix * normal;
+    vTangent = vec4(mat3(model) * tangent.xyz, tangent.w);
+    vUv = uv0;
+    gl_Position = projection * view * world;
+}

@@ -1,0 +1,144 @@
+// plumb raster SCENE -o OUT.exr: the GL side, headless (EGL), running a reference program
+// (materials/glsl/) and writing the same EXR layers as `plumb render` (DESIGN.md "Layers
+// both renderers write"), linear float32, with metadata.
+#include <cstdio>
+#include <ctime>
+
+#include "cli/command.h"
+#include "core/error.h"
+#include "env/ibl_tables.h"
+#include "image/image_io.h"
+#include "raster/egl_context.h"
+#include "raster/raster_renderer.h"
+#include "raster/shader_contract.h"
+#include "scene/scene_file.h"
+
+namespace plumb::cli {
+
+namespace {
+
+struct RasterArgs {
+    std::string scene, output, shader = "pbr-ibl", textureFormat = "float", profile;
+    std::string vert, frag, bindings, outputEncoding = "linear", textureDecode = "auto";
+    int ssaa = 4, width = 0, height = 0;
+    bool quiet = false, explain = false;
+};
+
+}  // namespace
+
+Command registerRaster(CLI::App &app) {
+    auto a = std::make_shared<RasterArgs>();
+    CLI::App *sub = app.add_subcommand("raster", "Render a scene with headless OpenGL");
+    sub->add_option("scene", a->scene, "Scene file (.json) or glTF")->required();
+    sub->add_option("-o,--output", a->output, "Output EXR (float32, layers)")->required();
+    CLI::Option *shader = sub->add_option("--shader", a->shader, "Reference program")
+                              ->check(CLI::IsMember(rasterShaderNames()));
+    CLI::Option *vert = sub->add_option("--vert", a->vert,
+                                        "Your vertex shader (DESIGN.md "
+                                        "\"Shader contract\")")
+                            ->check(CLI::ExistingFile);
+    CLI::Option *frag = sub->add_option("--frag", a->frag, "Your fragment shader")
+                            ->check(CLI::ExistingFile);
+    vert->needs(frag);
+    frag->needs(vert);
+    shader->excludes(vert);
+    sub->add_option("--bindings", a->bindings,
+                    "JSON mapping contract names to your uniforms ({\"cameraPosition\": "
+                    "\"viewPos\"})")
+        ->check(CLI::ExistingFile)
+        ->needs(frag);
+    sub->add_option(
+           "--output-encoding", a->outputEncoding,
+           "What your program writes: linear | srgb | gamma2.2 | reinhard-gamma2.2")
+        ->check(CLI::IsMember(outputEncodingNames()))
+        ->needs(frag);
+    sub->add_option(
+           "--texture-decode", a->textureDecode,
+           "auto: baseColor textures arrive decoded; manual: as stored (your program "
+           "applies pow(2.2))")
+        ->check(CLI::IsMember({"auto", "manual"}))
+        ->needs(frag);
+    sub->add_flag("--explain", a->explain, "Print what your program consumes")
+        ->needs(frag);
+    sub->add_option("--ssaa", a->ssaa, "k of the k x k sub-samples per pixel")
+        ->check(CLI::Range(1, 16));
+    sub->add_option(
+           "--texture-format", a->textureFormat,
+           "float: CPU-decoded float textures (comparisons); native: the stored "
+           "8-bit texels as GL_SRGB8_ALPHA8 / GL_RGBA8, as an application uploads them")
+        ->check(CLI::IsMember({"float", "native"}));
+    sub->add_option("--profile", a->profile, "BRDF profile, overrides the scene's")
+        ->check(CLI::IsMember({"learnopengl", "gltf"}));
+    sub->add_option("--width", a->width, "Image width, overrides the scene's")
+        ->check(CLI::Range(1, 16384));
+    sub->add_option("--height", a->height, "Image height, overrides the scene's")
+        ->check(CLI::Range(1, 16384));
+    sub->add_flag("-q,--quiet", a->quiet, "No progress output (as the global -q)");
+    return {
+        sub, [a]() {
+            checkWritable(a->output);
+            const bool quiet = a->quiet || globalOptions().quiet;
+            Scene scene = loadScene(a->scene);
+            if (!a->profile.empty()) scene.profile = *parseProfile(a->profile);
+            if (a->width) scene.width = a->width;
+            if (a->height) scene.height = a->height;
+            for (const std::string &w : scene.warnings.list())
+                std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
+
+            RasterOptions o;
+            o.shader = a->shader;
+            o.vertPath = a->vert;
+            o.fragPath = a->frag;
+            if (!a->bindings.empty()) o.bindings = readBindings(a->bindings);
+            o.outputEncoding = parseOutputEncoding(a->outputEncoding);
+            o.decodeSrgbTextures = a->textureDecode != "manual";
+            o.ssaa = a->ssaa;
+            o.textureFormat = a->textureFormat == "native" ? TextureFormat::Native
+                                                           : TextureFormat::Float;
+
+            // The GL context first: without one nothing else is worth computing.
+            GlContext context;
+            Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
+            // The IBL tables exactly as `plumb render` builds them, only when the linked
+            // program reads one.
+            std::unique_ptr<IblTables> tables;
+            auto getTables = [&]() -> const IblTables * {
+                IblOptions io;
+                io.quiet = quiet;
+                tables = std::make_unique<IblTables>(
+                    buildIblTables(scene.environment, scene.profile, io));
+                return tables.get();
+            };
+            Warnings warnings;
+            RasterResult r = renderRaster(context, scene, camera, getTables, o, warnings);
+            for (const std::string &w : warnings.list())
+                std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
+            if (a->explain) std::fputs(r.explanation.c_str(), stdout);
+
+            std::time_t now = std::time(nullptr);
+            char when[64];
+            std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+            std::map<std::string, std::string> meta = {
+                {"scene", scene.file},
+                {"command", invocation()},
+                {"profile", profileName(scene.profile)},
+                {"shader", o.fragPath.empty() ? o.shader : "user"},
+                {"outputEncoding", a->outputEncoding},
+                {"program", r.program},
+                {"ssaa", std::to_string(o.ssaa)},
+                {"textureFormat", a->textureFormat},
+                {"gl", context.description()},
+                {"time", when},
+                {"seconds", std::to_string(r.seconds)}};
+            writeExr(a->output, r.layers, meta);
+            if (!quiet)
+                std::fprintf(stderr,
+                             "plumb raster: %s (%s), %dx%d, ssaa %d, %.2f s, %s -> %s\n",
+                             o.fragPath.empty() ? o.shader.c_str() : "user program",
+                             r.program.c_str(), scene.width, scene.height, o.ssaa,
+                             r.seconds, context.description().c_str(), a->output.c_str());
+            return 0;
+        }};
+}
+
+}  // namespace plumb::cli

@@ -1,0 +1,380 @@
+#include "raster/gl_program.h"
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace plumb {
+
+namespace fs = std::filesystem;
+
+std::string materialsDir() {
+    if (const char *data = std::getenv("PLUMB_DATA_DIR"); data && *data)
+        return std::string(data) + "/materials";
+    return PLUMB_SOURCE_DIR "/materials";
+}
+
+namespace {
+
+std::string readText(const std::string &path, const std::string &from, int fromLine) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        if (from.empty()) throw InputError(path, "cannot read the shader file");
+        throw InputError(from, "line " + std::to_string(fromLine) + ": #include names " +
+                                   path + ", which cannot be read");
+    }
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+struct Preprocessor {
+    GlslSource out;
+    std::set<std::string> included;
+
+    int fileIndex(const std::string &path) {
+        out.files.push_back(path);
+        return int(out.files.size()) - 1;
+    }
+
+    // Appends `path` (string number `index`) to out.text; `defines` go right after its
+    // #version line (or before its first line when it has none).
+    void process(const std::string &path, int index,
+                 const std::vector<std::string> &defines, bool topLevel) {
+        static const std::regex includeRe(
+            R"re(^\s*#\s*include\s+"([^"]+)"\s*(//.*)?$)re");
+        static const std::regex versionRe(R"(^\s*#\s*version\b.*$)");
+        std::vector<std::string> lines;
+        {
+            std::istringstream in(readText(path, "", 0));
+            std::string line;
+            while (std::getline(in, line)) {
+                if (!line.empty() && line.back() == '\r') line.pop_back();
+                lines.push_back(line);
+            }
+        }
+        int versionLine = -1;  // 0-based
+        if (topLevel)
+            for (size_t i = 0; i < lines.size() && versionLine < 0; ++i)
+                if (std::regex_match(lines[i], versionRe)) versionLine = int(i);
+        auto emitDefines = [&](int nextLine) {
+            if (!topLevel || defines.empty()) return;
+            for (const std::string &d : defines) out.text += "#define " + d + "\n";
+            out.text +=
+                "#line " + std::to_string(nextLine) + " " + std::to_string(index) + "\n";
+        };
+        if (versionLine < 0) emitDefines(1);
+        for (size_t i = 0; i < lines.size(); ++i) {
+            const int lineNo = int(i) + 1;
+            std::smatch m;
+            if (std::regex_match(lines[i], m, includeRe)) {
+                const std::string name = m[1];
+                const fs::path beside = fs::path(path).parent_path() / name;
+                const fs::path found =
+                    fs::exists(beside) ? beside : fs::path(materialsDir()) / name;
+                if (!fs::exists(found))
+                    throw InputError(
+                        path, "line " + std::to_string(lineNo) + ": #include \"" + name +
+                                  "\" is found neither beside the file nor in " +
+                                  materialsDir());
+                const std::string canonical = fs::weakly_canonical(found).string();
+                if (included.insert(canonical).second) {
+                    const std::string file = found.lexically_normal().string();
+                    const int child = fileIndex(file);
+                    out.text += "#line 1 " + std::to_string(child) + "\n";
+                    process(file, child, {}, false);
+                }
+                out.text += "#line " + std::to_string(lineNo + 1) + " " +
+                            std::to_string(index) + "\n";
+                continue;
+            }
+            out.text += lines[i] + "\n";
+            if (int(i) == versionLine) emitDefines(lineNo + 1);
+        }
+    }
+};
+
+}  // namespace
+
+GlslSource preprocessGlsl(const std::string &path,
+                          const std::vector<std::string> &defines) {
+    Preprocessor p;
+    p.included.insert(fs::weakly_canonical(path).string());
+    const int index = p.fileIndex(path);
+    p.process(path, index, defines, true);
+    return p.out;
+}
+
+std::string mapGlslLog(const std::string &log, const std::vector<std::string> &files) {
+    // Mesa: "0:12(5): error: ..."; NVIDIA: "0(12) : error C0000: ...".
+    static const std::regex mesaRe(R"(^(\d+):(\d+)\((\d+)\):\s*(.*)$)");
+    static const std::regex nvRe(R"(^(\d+)\((\d+)\)\s*:\s*(.*)$)");
+    std::istringstream in(log);
+    std::string line, out;
+    auto fileName = [&](const std::string &n) {
+        const size_t i = size_t(std::stoul(n));
+        return i < files.size() ? files[i] : "<string " + n + ">";
+    };
+    while (std::getline(in, line)) {
+        std::smatch m;
+        if (std::regex_match(line, m, mesaRe))
+            out += fileName(m[1]) + ":" + std::string(m[2]) + ":" + std::string(m[3]) +
+                   ": " + std::string(m[4]) + "\n";
+        else if (std::regex_match(line, m, nvRe))
+            out += fileName(m[1]) + ":" + std::string(m[2]) + ": " + std::string(m[3]) +
+                   "\n";
+        else if (!line.empty())
+            out += line + "\n";
+    }
+    while (!out.empty() && out.back() == '\n') out.pop_back();
+    return out;
+}
+
+std::string glslTypeName(GLenum type) {
+    switch (type) {
+        case GL_FLOAT:
+            return "float";
+        case GL_FLOAT_VEC2:
+            return "vec2";
+        case GL_FLOAT_VEC3:
+            return "vec3";
+        case GL_FLOAT_VEC4:
+            return "vec4";
+        case GL_INT:
+            return "int";
+        case GL_INT_VEC2:
+            return "ivec2";
+        case GL_INT_VEC3:
+            return "ivec3";
+        case GL_INT_VEC4:
+            return "ivec4";
+        case GL_UNSIGNED_INT:
+            return "uint";
+        case GL_BOOL:
+            return "bool";
+        case GL_FLOAT_MAT2:
+            return "mat2";
+        case GL_FLOAT_MAT3:
+            return "mat3";
+        case GL_FLOAT_MAT4:
+            return "mat4";
+        case GL_SAMPLER_2D:
+            return "sampler2D";
+        case GL_SAMPLER_CUBE:
+            return "samplerCube";
+        case GL_SAMPLER_3D:
+            return "sampler3D";
+        case GL_SAMPLER_2D_ARRAY:
+            return "sampler2DArray";
+        case GL_SAMPLER_2D_SHADOW:
+            return "sampler2DShadow";
+        default:
+            return "type 0x" + [&] {
+                std::ostringstream s;
+                s << std::hex << type;
+                return s.str();
+            }();
+    }
+}
+
+namespace {
+
+GLuint compile(GLenum stage, const std::string &path,
+               const std::vector<std::string> &defines, std::string *text) {
+    const GlslSource src = preprocessGlsl(path, defines);
+    if (text) *text = src.text;
+    const GLuint s = glCreateShader(stage);
+    const char *p = src.text.c_str();
+    glShaderSource(s, 1, &p, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        GLint n = 0;
+        glGetShaderiv(s, GL_INFO_LOG_LENGTH, &n);
+        std::string log(size_t(std::max(n, 1)), '\0');
+        glGetShaderInfoLog(s, n, nullptr, log.data());
+        glDeleteShader(s);
+        log.resize(std::strlen(log.c_str()));
+        throw InputError(path,
+                         std::string(stage == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+                             " shader does not compile:\n" + mapGlslLog(log, src.files));
+    }
+    return s;
+}
+
+}  // namespace
+
+GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
+                     const std::vector<std::string> &defines)
+    : name_(fs::path(vertPath).filename().string() + " + " +
+            fs::path(fragPath).filename().string()) {
+    const GLuint vs = compile(GL_VERTEX_SHADER, vertPath, defines, nullptr);
+    GLuint fs_;
+    try {
+        fs_ = compile(GL_FRAGMENT_SHADER, fragPath, defines, &fragText_);
+    } catch (...) {
+        glDeleteShader(vs);
+        throw;
+    }
+    id_ = glCreateProgram();
+    glAttachShader(id_, vs);
+    glAttachShader(id_, fs_);
+    // The contract's attribute locations (DESIGN.md "Shader contract"), for programs that
+    // do not say layout(location = ...) themselves.
+    glBindAttribLocation(id_, 0, "position");
+    glBindAttribLocation(id_, 1, "normal");
+    glBindAttribLocation(id_, 2, "tangent");
+    glBindAttribLocation(id_, 3, "uv0");
+    glLinkProgram(id_);
+    glDeleteShader(vs);
+    glDeleteShader(fs_);
+    GLint ok = 0;
+    glGetProgramiv(id_, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        GLint n = 0;
+        glGetProgramiv(id_, GL_INFO_LOG_LENGTH, &n);
+        std::string log(size_t(std::max(n, 1)), '\0');
+        glGetProgramInfoLog(id_, n, nullptr, log.data());
+        log.resize(std::strlen(log.c_str()));
+        glDeleteProgram(id_);
+        id_ = 0;
+        throw InputError(fragPath, "the program (" + vertPath + " + " + fragPath +
+                                       ") does not link:\n" + log);
+    }
+    // Active uniforms (GL 4.6 section 7.3.1): name, type and array size.
+    GLint count = 0, maxLen = 0;
+    glGetProgramiv(id_, GL_ACTIVE_UNIFORMS, &count);
+    glGetProgramiv(id_, GL_ACTIVE_UNIFORM_MAX_LENGTH, &maxLen);
+    std::vector<char> buf(size_t(std::max(maxLen, 1)) + 1);
+    for (GLint i = 0; i < count; ++i) {
+        ActiveUniform u;
+        GLsizei len = 0;
+        glGetActiveUniform(id_, GLuint(i), GLsizei(buf.size()), &len, &u.size, &u.type,
+                           buf.data());
+        u.name.assign(buf.data(), size_t(len));
+        u.location = glGetUniformLocation(id_, u.name.c_str());
+        if (u.location < 0) continue;  // a uniform block member
+        if (u.name.size() > 3 && u.name.compare(u.name.size() - 3, 3, "[0]") == 0)
+            u.name.resize(u.name.size() - 3);
+        byName_[u.name] = uniforms_.size();
+        uniforms_.push_back(u);
+    }
+    // Active attributes (GL 4.6 section 11.1.1).
+    glGetProgramiv(id_, GL_ACTIVE_ATTRIBUTES, &count);
+    glGetProgramiv(id_, GL_ACTIVE_ATTRIBUTE_MAX_LENGTH, &maxLen);
+    buf.assign(size_t(std::max(maxLen, 1)) + 1, '\0');
+    for (GLint i = 0; i < count; ++i) {
+        ActiveUniform a;
+        GLsizei len = 0;
+        glGetActiveAttrib(id_, GLuint(i), GLsizei(buf.size()), &len, &a.size, &a.type,
+                          buf.data());
+        a.name.assign(buf.data(), size_t(len));
+        a.location = glGetAttribLocation(id_, a.name.c_str());
+        if (a.location < 0) continue;  // built-ins (gl_VertexID)
+        attributes_.push_back(a);
+    }
+}
+
+void GlProgram::setBindings(const std::map<std::string, std::string> &contractToProgram) {
+    toProgram_ = contractToProgram;
+    toContract_.clear();
+    for (const auto &[c, p] : contractToProgram) toContract_[p] = c;
+}
+
+std::string GlProgram::programName(const std::string &contractName) const {
+    auto it = toProgram_.find(contractName);
+    return it == toProgram_.end() ? contractName : it->second;
+}
+
+std::string GlProgram::contractName(const std::string &programName) const {
+    auto it = toContract_.find(programName);
+    if (it != toContract_.end()) return it->second;
+    // A program name that a binding moved elsewhere is not the contract's any more.
+    return toProgram_.count(programName) ? std::string() : programName;
+}
+
+GlProgram::~GlProgram() {
+    if (id_) glDeleteProgram(id_);
+}
+
+GlProgram::GlProgram(GlProgram &&o) noexcept {
+    *this = std::move(o);
+}
+
+GlProgram &GlProgram::operator=(GlProgram &&o) noexcept {
+    if (this != &o) {
+        if (id_) glDeleteProgram(id_);
+        id_ = o.id_;
+        o.id_ = 0;
+        name_ = std::move(o.name_);
+        fragText_ = std::move(o.fragText_);
+        uniforms_ = std::move(o.uniforms_);
+        attributes_ = std::move(o.attributes_);
+        byName_ = std::move(o.byName_);
+        toProgram_ = std::move(o.toProgram_);
+        toContract_ = std::move(o.toContract_);
+    }
+    return *this;
+}
+
+const ActiveUniform *GlProgram::uniform(const std::string &name) const {
+    const std::string program = programName(name);
+    if (contractName(program) != name) return nullptr;
+    auto it = byName_.find(program);
+    return it == byName_.end() ? nullptr : &uniforms_[it->second];
+}
+
+GLint GlProgram::location(const std::string &name) const {
+    const ActiveUniform *u = uniform(name);
+    return u ? u->location : -1;
+}
+
+void GlProgram::set(const std::string &name, int v) const {
+    if (GLint l = location(name); l >= 0) glUniform1i(l, v);
+}
+void GlProgram::set(const std::string &name, float v) const {
+    if (GLint l = location(name); l >= 0) glUniform1f(l, v);
+}
+void GlProgram::set(const std::string &name, glm::vec3 v) const {
+    if (const ActiveUniform *u = uniform(name)) {
+        if (u->type == GL_FLOAT_VEC4)
+            glUniform4f(u->location, v.x, v.y, v.z, 1.f);
+        else
+            glUniform3f(u->location, v.x, v.y, v.z);
+    }
+}
+void GlProgram::set(const std::string &name, glm::vec4 v) const {
+    if (const ActiveUniform *u = uniform(name)) {
+        if (u->type == GL_FLOAT_VEC3)
+            glUniform3f(u->location, v.x, v.y, v.z);
+        else
+            glUniform4f(u->location, v.x, v.y, v.z, v.w);
+    }
+}
+void GlProgram::set(const std::string &name, const glm::mat3 &m) const {
+    if (GLint l = location(name); l >= 0) glUniformMatrix3fv(l, 1, GL_FALSE, &m[0][0]);
+}
+void GlProgram::set(const std::string &name, const glm::mat4 &m) const {
+    if (GLint l = location(name); l >= 0) glUniformMatrix4fv(l, 1, GL_FALSE, &m[0][0]);
+}
+void GlProgram::setArray(const std::string &name, const int *v, int count) const {
+    if (const ActiveUniform *u = uniform(name))
+        glUniform1iv(u->location, std::min(count, u->size), v);
+}
+void GlProgram::setArray(const std::string &name, const float *v, int count) const {
+    if (const ActiveUniform *u = uniform(name))
+        glUniform1fv(u->location, std::min(count, u->size), v);
+}
+void GlProgram::setArray(const std::string &name, const glm::vec3 *v, int count) const {
+    if (const ActiveUniform *u = uniform(name))
+        glUniform3fv(u->location, std::min(count, u->size), &v[0].x);
+}
+
+}  // namespace plumb

@@ -1,0 +1,113 @@
+// GLSL programs: a tiny #include preprocessor, compile and link with errors that name the
+// right file and line, and the program's active uniforms (what it reads: DESIGN.md "The
+// reference shades with exactly the inputs the program reads").
+#pragma once
+
+#include <epoxy/gl.h>
+
+#include <glm/glm.hpp>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace plumb {
+
+// The folder holding the shading models' GLSL twins (ggx.glsl, brdf.glsl, ...) and the
+// reference programs (glsl/): $PLUMB_DATA_DIR/materials, else the source tree's
+// materials/.
+std::string materialsDir();
+
+// A shader's text after preprocessing, with the file behind each GLSL source-string
+// number.
+struct GlslSource {
+    std::string text;
+    std::vector<std::string> files;  // files[n] = the file of `#line L n`
+};
+
+// Reads `path` and inlines every `#include "file.glsl"` line (recursively): the file is
+// looked up beside the including file, then in materialsDir(). Each file is inlined once
+// (later includes of it are dropped, like #pragma once). `#line L n` directives are kept
+// around every inlined file, n numbering the files, so that compiler messages can be
+// mapped back (GLSL 4.50 section 3.4: the line after `#line L n` is line L of string n).
+// `defines` ("NAME" or "NAME VALUE") are inserted after #version. Throws InputError
+// naming the file and line of a bad or missing include.
+GlslSource preprocessGlsl(const std::string &path,
+                          const std::vector<std::string> &defines = {});
+
+// Rewrites a compiler log's "0:12(5): error" (Mesa) and "0(12) : error" (NVIDIA) prefixes
+// into "file:12: error".
+std::string mapGlslLog(const std::string &log, const std::vector<std::string> &files);
+
+// One active uniform as glGetActiveUniform reports it ("lightColors[0]" is reported as
+// "lightColors" with size 8).
+struct ActiveUniform {
+    std::string name;  // without a trailing "[0]"
+    GLenum type = 0;   // GL_FLOAT_VEC3, GL_SAMPLER_2D, ...
+    GLint size = 1;    // array length (1 for non-arrays)
+    GLint location = -1;
+};
+
+// "vec3", "sampler2D", ... for a uniform type (messages and --explain).
+std::string glslTypeName(GLenum type);
+
+class GlProgram {
+  public:
+    GlProgram() = default;
+    // Compiles and links the two files. Throws InputError naming the user's file and line
+    // on a compile error, and both files on a link error.
+    GlProgram(const std::string &vertPath, const std::string &fragPath,
+              const std::vector<std::string> &defines = {});
+    ~GlProgram();
+    GlProgram(GlProgram &&other) noexcept;
+    GlProgram &operator=(GlProgram &&other) noexcept;
+    GlProgram(const GlProgram &) = delete;
+    GlProgram &operator=(const GlProgram &) = delete;
+
+    GLuint id() const { return id_; }
+    void use() const { glUseProgram(id_); }
+    const std::string &name() const { return name_; }  // "vert + frag" file names
+
+    // Active uniforms after linking (uniform blocks' members excluded), by the program's
+    // own names; and its active vertex attributes (location in ActiveUniform::location).
+    const std::vector<ActiveUniform> &uniforms() const { return uniforms_; }
+    const std::vector<ActiveUniform> &attributes() const { return attributes_; }
+
+    // Maps the contract's names onto the program's ({"cameraPosition": "viewPos"}, a
+    // bindings file). uniform(), reads() and set() take contract names from then on.
+    void setBindings(const std::map<std::string, std::string> &contractToProgram);
+    // The program's name for a contract name, and the contract name of a program's
+    // uniform.
+    std::string programName(const std::string &contractName) const;
+    std::string contractName(const std::string &programName) const;
+
+    // The active uniform behind contract name `name` (null when the program does not read
+    // it).
+    const ActiveUniform *uniform(const std::string &name) const;
+    bool reads(const std::string &name) const { return uniform(name) != nullptr; }
+    // The preprocessed fragment source (for the dFdx/dFdy/fwidth check).
+    const std::string &fragmentText() const { return fragText_; }
+
+    // Sets an active uniform; silently does nothing when the program does not read it. A
+    // vec4 value set on a vec3 uniform sets its rgb, a vec3 on a vec4 sets (v, 1) (the
+    // contract's colour-factor adaptation, warned by checkProgramInterface). The program
+    // must be in use.
+    void set(const std::string &name, int v) const;
+    void set(const std::string &name, float v) const;
+    void set(const std::string &name, glm::vec3 v) const;
+    void set(const std::string &name, glm::vec4 v) const;
+    void set(const std::string &name, const glm::mat3 &m) const;
+    void set(const std::string &name, const glm::mat4 &m) const;
+    void setArray(const std::string &name, const int *v, int count) const;
+    void setArray(const std::string &name, const float *v, int count) const;
+    void setArray(const std::string &name, const glm::vec3 *v, int count) const;
+
+  private:
+    GLint location(const std::string &name) const;
+    GLuint id_ = 0;
+    std::string name_, fragText_;
+    std::vector<ActiveUniform> uniforms_, attributes_;
+    std::map<std::string, size_t> byName_;
+    std::map<std::string, std::string> toProgram_, toContract_;
+};
+
+}  // namespace plumb
