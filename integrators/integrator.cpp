@@ -16,6 +16,15 @@ SurfaceParams surfaceParams(const ShadingPoint &sp) {
     return p;
 }
 
+const char *shadingModelName(ShadingModel m) {
+    switch (m) {
+        case ShadingModel::BlinnPhong: return "blinn-phong";
+        case ShadingModel::Unlit: return "unlit";
+        case ShadingModel::Mirror: return "mirror";
+        default: return "pbr";
+    }
+}
+
 std::vector<std::string> integratorNames() {
     return {"path", "local", "raster-equivalent", "aov"};
 }

@@ -23,6 +23,11 @@ class EmbreeScene;
 class EnvSampler;
 struct IblTables;
 
+// The shading model a comparison integrator evaluates: the course's levels (DESIGN.md
+// "Shading models"). `path` and `local` are always the PBR profile.
+enum class ShadingModel { Pbr, BlinnPhong, Unlit, Mirror };
+const char *shadingModelName(ShadingModel m);
+
 struct RenderOptions {
     int spp = 64;           // path: samples per pixel; local: environment samples per sub-sample
     uint64_t seed = 0;
@@ -30,6 +35,9 @@ struct RenderOptions {
     int ssaa = 4;           // comparison integrators: k for GL's k x k sub-samples
     Crop crop;
     ShadeInputs inputs;     // what shading uses (comparison integrators)
+    ShadingModel model = ShadingModel::Pbr;  // raster-equivalent's model
+    // Blinn-Phong constants (the phong-normalmap level's uniforms, DESIGN.md defaults).
+    float ambientStrength = 0.1f, specularStrength = 0.2f, shininess = 32.f;
     bool quiet = false;
 };
 

@@ -9,11 +9,13 @@
 #include "core/progress.h"
 #include "env/ibl_tables.h"
 #include "integrators/lights.h"
+#include "materials/blinn_phong.h"
 
 namespace plumb {
 
 std::string RasterEquivalentIntegrator::toString() const {
-    return "raster-equivalent (" + std::to_string(ssaa_) + "x" + std::to_string(ssaa_) +
+    return "raster-equivalent (" + std::string(shadingModelName(model_)) + ", " +
+           std::to_string(ssaa_) + "x" + std::to_string(ssaa_) +
            " sub-samples, split-sum IBL on the shared tables, exact punctual lights)";
 }
 
@@ -48,6 +50,39 @@ glm::vec3 RasterEquivalentIntegrator::shade(const RenderContext &ctx, const Shad
     return color;
 }
 
+glm::vec3 RasterEquivalentIntegrator::shadeModel(const RenderContext &ctx,
+                                                 const ShadingPoint &sp, glm::vec3 v,
+                                                 const RenderOptions &o) {
+    switch (o.model) {
+        case ShadingModel::Unlit:
+            return sp.baseColor;
+        case ShadingModel::Mirror: {
+            // reflect(I, normalize(N_interp)) with I = -v; the source cubemap at level 0.
+            const glm::vec3 n = sp.nInterp;
+            return ctx.scene.environment.radiance(2.f * glm::dot(n, v) * n - v);
+        }
+        case ShadingModel::BlinnPhong: {
+            // The course's level uses the first point light (DESIGN.md "Shader contract":
+            // lightPosition, lightColor); E = lightColor / d^2.
+            const Light *light = nullptr;
+            for (const Light &l : ctx.scene.lights)
+                if (l.type == Light::Type::Point) {
+                    light = &l;
+                    break;
+                }
+            if (!light) return sp.baseColor * o.ambientStrength;
+            const LightSample ls = illuminate(*light, sp.p);
+            const glm::vec3 vl = v + ls.l;
+            const glm::vec3 h = glm::dot(vl, vl) > 1e-12f ? glm::normalize(vl) : sp.n;
+            return shadeBlinnPhong(sp.baseColor, glm::max(glm::dot(sp.n, ls.l), 0.f),
+                                   glm::max(glm::dot(sp.n, h), 0.f), ls.E, o.ambientStrength,
+                                   o.specularStrength, o.shininess);
+        }
+        default:
+            return shade(ctx, sp, v, o.inputs);
+    }
+}
+
 Film RasterEquivalentIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
                                         RenderStats &stats) const {
     const int w = ctx.camera.width(), h = ctx.camera.height(), k = ssaa_;
@@ -71,8 +106,8 @@ Film RasterEquivalentIntegrator::render(const RenderContext &ctx, const RenderOp
                 const bool surface = ctx.accel.intersect(
                     ray.origin, ray.dir, ray.tmin, std::numeric_limits<float>::infinity(), hit);
                 const glm::vec3 c =
-                    surface ? shade(ctx, makeShadingPoint(ctx.scene, hit, ray.dir, o.inputs),
-                                    -ray.dir, o.inputs)
+                    surface ? shadeModel(ctx, makeShadingPoint(ctx.scene, hit, ray.dir, o.inputs),
+                                         -ray.dir, o)
                             : ctx.scene.environment.radiance(ray.dir);  // the skybox
                 if (!std::isfinite(c.x + c.y + c.z)) {
                     nans.fetch_add(1, std::memory_order_relaxed);  // STYLE.md 7: never written

@@ -3,7 +3,10 @@
 // light only), image-based lighting by the split-sum approximation evaluated on the very
 // tables GL is given (irradianceMap, prefilterMap, brdfLUT) through the same seamless
 // bilinear and trilinear lookups (src/env), plus emission. A correct GL program matches
-// it to well under 1% (DESIGN.md).
+// it to well under 1% (DESIGN.md). The lower course levels have their own models
+// (RenderOptions::model): `unlit` (baseColor), `blinn-phong` (the phong-normalmap level:
+// albedo (ambientStrength + NoL E) + specularStrength NoH^shininess E for the first point
+// light, E = lightColor / d^2) and `mirror` (env(reflect(I, normalize(N_interp))) at level 0).
 #pragma once
 
 #include "integrators/integrator.h"
@@ -12,18 +15,23 @@ namespace plumb {
 
 class RasterEquivalentIntegrator : public Integrator {
 public:
-    explicit RasterEquivalentIntegrator(const RenderOptions &o) : ssaa_(o.ssaa) {}
+    explicit RasterEquivalentIntegrator(const RenderOptions &o) : ssaa_(o.ssaa), model_(o.model) {}
     std::string toString() const override;
     bool needsIblTables() const override { return true; }
     Film render(const RenderContext &ctx, const RenderOptions &options,
                 RenderStats &stats) const override;
 
-    // The colour of one shading point (exposed for the diagnosis and tests).
+    // The colour of one shading point under the PBR profile (exposed for the diagnosis and
+    // tests).
     static glm::vec3 shade(const RenderContext &ctx, const ShadingPoint &sp, glm::vec3 v,
                            const ShadeInputs &inputs);
+    // The colour of one shading point under the options' shading model.
+    static glm::vec3 shadeModel(const RenderContext &ctx, const ShadingPoint &sp, glm::vec3 v,
+                                const RenderOptions &options);
 
 private:
     int ssaa_;
+    ShadingModel model_;
 };
 
 }  // namespace plumb

@@ -24,6 +24,7 @@ namespace {
 struct RenderArgs {
     std::string scene, output, integrator = "path", profile, crop, preview, view = "Standard",
                                 tablesDir;
+    std::string model = "pbr";
     int spp = 64, threads = 0, width = 0, height = 0, maxDepth = 8, ssaa = 4;
     uint64_t seed = 0;
 };
@@ -69,6 +70,9 @@ Command registerRender(CLI::App &app) {
         ->check(CLI::Range(1, 1024));
     sub->add_option("--ssaa", a->ssaa, "k of GL's k x k sub-samples (comparison integrators)")
         ->check(CLI::Range(1, 16));
+    sub->add_option("--model", a->model,
+                    "raster-equivalent's shading model: pbr | blinn-phong | unlit | mirror")
+        ->check(CLI::IsMember({"pbr", "blinn-phong", "unlit", "mirror"}));
     sub->add_option("--crop", a->crop, "Render only x0,y0,x1,y1 (pixels; x1, y1 exclusive)");
     sub->add_option("--preview", a->preview, "Also write a PNG preview (OpenColorIO)");
     sub->add_option("--view", a->view, "OCIO view of the preview (Standard, Filmic, Raw)");
@@ -90,6 +94,9 @@ Command registerRender(CLI::App &app) {
                 o.maxDepth = a->maxDepth;
                 o.ssaa = a->ssaa;
                 o.crop = parseCrop(a->crop);
+                for (ShadingModel m : {ShadingModel::Pbr, ShadingModel::BlinnPhong,
+                                       ShadingModel::Unlit, ShadingModel::Mirror})
+                    if (a->model == shadingModelName(m)) o.model = m;
                 o.quiet = globalOptions().quiet;
                 auto integrator = makeIntegrator(a->integrator, o);
 

@@ -1,0 +1,1 @@
+plumb_test(accel_test SOURCES accel_test.cpp DEPS plumb_integrators)
