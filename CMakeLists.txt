@@ -67,7 +67,7 @@ plumb_module(materials DIRS materials DEPS plumb_core)
 plumb_module(accel DIRS src/accel DEPS plumb_scene embree)
 plumb_module(integrators DIRS integrators DEPS plumb_accel plumb_materials plumb_env TBB::tbb)
 plumb_module(raster DIRS src/raster DEPS plumb_scene plumb_materials PkgConfig::EGL PkgConfig::EPOXY)
-plumb_module(compare DIRS src/compare DEPS plumb_image)
+plumb_module(compare DIRS src/compare DEPS plumb_image nlohmann_json::nlohmann_json)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(plumb ${cli_srcs})

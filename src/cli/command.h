@@ -25,6 +25,7 @@ GlobalOptions &globalOptions();
 Command registerInfo(CLI::App &app);
 Command registerRender(CLI::App &app);
 Command registerRaster(CLI::App &app);
+Command registerCompare(CLI::App &app);
 
 // The command line as typed (for EXR metadata).
 std::string &invocation();

@@ -24,7 +24,7 @@ int main(int argc, char **argv) {
     app.add_flag("-q,--quiet", globalOptions().quiet, "No progress output");
     app.set_version_flag("--version", "plumb 0.1");
     std::vector<Command> commands = {registerInfo(app), registerRender(app),
-                                     registerRaster(app)};
+                                     registerRaster(app), registerCompare(app)};
     for (int i = 0; i < argc; ++i) invocation() += (i ? " " : "") + std::string(argv[i]);
     try {
         app.parse(argc, argv);

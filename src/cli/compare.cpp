@@ -1,0 +1,87 @@
+// plumb compare TEST.exr REFERENCE.exr -o DIR: metrics per region, error maps and an HTML
+// report; exit 0 when every threshold holds, 1 when one is past, 2 on bad input.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "cli/command.h"
+#include "compare/comparison.h"
+#include "compare/report.h"
+#include "core/error.h"
+#include "image/image_io.h"
+
+namespace plumb::cli {
+
+namespace {
+
+struct CompareArgs {
+    std::string test, reference, outDir, json;
+    std::vector<std::string> thresholds;
+    bool quiet = false;
+};
+
+std::string cell(double v) {
+    char buf[32];
+    if (std::isnan(v)) return "-";
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return buf;
+}
+
+void printTable(const Comparison &c) {
+    std::printf("%-14s %9s %10s %10s %10s %8s %7s %10s\n", "region", "pixels", "mae",
+                "rmse", "relmse", "psnr", "ssim", "max");
+    for (const RegionFigures &f : c.figures)
+        std::printf("%-14s %9zu %10s %10s %10s %8s %7s %10s\n", f.name.c_str(), f.pixels,
+                    cell(f.rgb.mae).c_str(), cell(f.rgb.rmse).c_str(),
+                    cell(f.rgb.relmse).c_str(), cell(f.rgb.psnr).c_str(),
+                    cell(f.ssim).c_str(), cell(f.rgb.maxAbs).c_str());
+    for (const Threshold &t : c.thresholds)
+        std::printf("%s: %s (seen %s)\n", t.toString().c_str(),
+                    !t.applies ? "n/a"
+                    : t.pass   ? "pass"
+                               : "FAIL",
+                    cell(t.seen).c_str());
+    std::printf("%s\n", c.pass ? "PASS" : "FAIL");
+}
+
+}  // namespace
+
+Command registerCompare(CLI::App &app) {
+    auto a = std::make_shared<CompareArgs>();
+    CLI::App *sub = app.add_subcommand(
+        "compare",
+        "Compare a test EXR with a reference EXR: metrics, error maps, HTML report");
+    sub->add_option("test", a->test, "Test EXR (e.g. from plumb raster)")->required();
+    sub->add_option("reference", a->reference, "Reference EXR (e.g. from plumb render)")
+        ->required();
+    sub->add_option("-o,--output", a->outDir, "Report folder (index.html and maps)")
+        ->required();
+    sub->add_option("--json", a->json, "Write every figure as JSON to this file");
+    sub->add_option(
+        "--threshold", a->thresholds,
+        "[REGION.]METRIC=VALUE (metric: mae rmse relmse psnr ssim max p50 p90 p99 "
+        "significant; region default interior); default interior.relmse=0.01");
+    sub->add_flag("--quiet", a->quiet, "No table on the terminal");
+    return {sub, [a]() {
+                std::vector<Threshold> thresholds;
+                for (const std::string &s :
+                     a->thresholds.empty() ? defaultThresholds() : a->thresholds)
+                    thresholds.push_back(parseThreshold(s));
+                if (!a->json.empty()) checkWritable(a->json);
+                const Comparison c = compareFiles(a->test, a->reference, thresholds);
+                writeReport(a->outDir, c);
+                if (!a->json.empty()) {
+                    const std::string text = toJson(c).dump(2) + "\n";
+                    writeAtomically(a->json, [&](const std::string &tmp) {
+                        std::ofstream f(tmp, std::ios::binary);
+                        f << text;
+                        if (!f) throw InputError(a->json, "cannot write");
+                    });
+                }
+                if (!a->quiet && !globalOptions().quiet) printTable(c);
+                return c.pass ? 0 : 1;
+            }};
+}
+
+}  // namespace plumb::cli

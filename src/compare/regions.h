@@ -1,0 +1,51 @@
+// Pixel masks from the layers both renderers write (DESIGN.md "Layers both renderers
+// write"): where to look at an error, and which pixels to leave out.
+//
+//   all         every pixel whose beauty R G B is finite on both sides
+//   background  the reference (or, lacking the layer, the test) says nothing is there:
+//               depth.Z = +inf, or objectId.Y = -1, or beauty A = 0, whichever it has
+//   geometry    all minus background
+//   silhouette  on either side: a depth discontinuity (one side of a 4-neighbour pair
+//               infinite, or a relative step > kDepthStep) or an objectId change with any
+//               4-neighbour, or fractional coverage 0 < A < 1
+//   interior    geometry minus silhouette (default thresholds apply here: silhouettes
+//               differ by sampling pattern alone, jittered path tracer against GL's grid)
+//   object:N, material:N   geometry pixels with the reference's objectId / materialId N
+// Pixels whose test beauty is not finite (GL NaN) are counted apart and excluded from
+// every mask; so are the reference's.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "image/image_io.h"
+
+namespace plumb {
+
+constexpr double kDepthStep = 0.05;
+
+struct Mask {
+    std::string name;
+    std::vector<uint8_t> in;  // width x height, 1 inside
+    size_t count() const;
+};
+
+struct Regions {
+    int width = 0, height = 0;
+    std::vector<Mask> masks;               // in the order listed above
+    size_t nanTest = 0, nanReference = 0;  // pixels with non-finite beauty R G B
+    const Mask *find(const std::string &name) const;
+};
+
+// The layer named `name` ("" is beauty), or null.
+const ExrLayer *findLayer(const std::vector<ExrLayer> &layers, const std::string &name);
+// Index of channel `channel` in `layer`, or -1.
+int channelIndex(const ExrLayer &layer, const std::string &channel);
+
+// Both sides must have the same size and a beauty layer with R G B (checked by the
+// caller).
+Regions buildRegions(const std::vector<ExrLayer> &test,
+                     const std::vector<ExrLayer> &reference);
+
+}  // namespace plumb

@@ -1,0 +1,3 @@
+# plumb compare: metrics, SSIM, regions, z-test, colour maps, report, CLI.
+plumb_test(compare_test SOURCES compare_test.cpp DEPS plumb_compare plumb_image nlohmann_json::nlohmann_json)
+add_dependencies(compare_test plumb)

@@ -1,0 +1,470 @@
+// plumb compare: each metric against values computed independently (by hand here, or by
+// OpenImageIO's own ImageBufAlgo), SSIM closed forms, region masks on synthetic layers,
+// the z-test on images with known Gaussian noise, the report in headless Chromium, and
+// the command line's exit codes.
+#include <OpenImageIO/imagebufalgo.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "compare/colormap.h"
+#include "compare/comparison.h"
+#include "compare/metrics.h"
+#include "compare/noise.h"
+#include "compare/regions.h"
+#include "compare/report.h"
+#include "compare/ssim.h"
+#include "image/image_io.h"
+#include "test_util.h"
+
+namespace plumb {
+namespace {
+
+namespace fs = std::filesystem;
+
+Image randomImage(int w, int h, int c, uint32_t seed, float lo = 0.f, float hi = 1.f) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(lo, hi);
+    Image im(w, h, c);
+    for (float &v : im.pixels) v = u(rng);
+    return im;
+}
+
+OIIO::ImageBuf toBuf(const Image &im) {
+    OIIO::ImageSpec spec(im.width, im.height, im.channels, OIIO::TypeDesc::FLOAT);
+    OIIO::ImageBuf b(spec);
+    b.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, im.pixels.data());
+    return b;
+}
+
+// ---- metrics
+// ---------------------------------------------------------------------------
+
+TEST(Metrics, HandComputedValues) {
+    // 2x2, one channel. r = {0, 0.5, 1, 2}, t - r = {0.1, 0, -0.3, 0.4}.
+    Image r(2, 2, 1), t(2, 2, 1);
+    r.pixels = {0.f, 0.5f, 1.f, 2.f};
+    t.pixels = {0.1f, 0.5f, 0.7f, 2.4f};
+    const ErrorStats s = errorStats(t, r, {0});
+    EXPECT_EQ(s.count, 4u);
+    EXPECT_NEAR(s.mae, 0.8 / 4, 1e-6);               // (0.1 + 0 + 0.3 + 0.4) / 4
+    EXPECT_NEAR(s.rmse, std::sqrt(0.26 / 4), 1e-6);  // (0.01 + 0.09 + 0.16) / 4
+    EXPECT_NEAR(s.relmse, (0.01 / 0.01 + 0.09 / 1.01 + 0.16 / 4.01) / 4, 1e-6);
+    EXPECT_NEAR(s.peak, 2.0, 1e-9);  // max of the reference
+    EXPECT_NEAR(s.psnr, 10 * std::log10(4.0 / 0.065), 1e-4);
+    EXPECT_NEAR(s.maxAbs, 0.4, 1e-6);
+    EXPECT_EQ(s.maxX, 1);
+    EXPECT_EQ(s.maxY, 1);
+    // |e| sorted {0, 0.1, 0.3, 0.4}; nearest rank ceil(p n): p50 -> 2nd, p90, p99 -> 4th.
+    EXPECT_NEAR(s.p50, 0.1, 1e-6);
+    EXPECT_NEAR(s.p90, 0.4, 1e-6);
+    EXPECT_NEAR(s.p99, 0.4, 1e-6);
+}
+
+TEST(Metrics, MaskAndNonFiniteSamplesAreLeftOut) {
+    Image r(3, 1, 1), t(3, 1, 1);
+    r.pixels = {1.f, 1.f, 1.f};
+    t.pixels = {1.5f, std::nanf(""), 3.f};
+    std::vector<uint8_t> mask = {1, 1, 0};
+    const ErrorStats s = errorStats(t, r, {0}, &mask);
+    EXPECT_EQ(s.count, 1u);
+    EXPECT_EQ(s.skipped, 1u);
+    EXPECT_NEAR(s.mae, 0.5, 1e-6);
+}
+
+TEST(Metrics, IdenticalImagesHaveInfinitePsnr) {
+    const Image a = randomImage(4, 4, 3, 1);
+    const ErrorStats s = errorStats(a, a, {0, 1, 2});
+    EXPECT_EQ(s.mae, 0);
+    EXPECT_TRUE(std::isinf(s.psnr));
+}
+
+TEST(Metrics, MatchOpenImageIoCompareAndPixelStats) {
+    Image r = randomImage(16, 12, 3, 7), t = randomImage(16, 12, 3, 8);
+    r.at(3, 4)[1] = 1.f;  // peak exactly 1: OIIO's PSNR is 20 log10(1 / RMS)
+    const ErrorStats s = errorStats(t, r, {0, 1, 2});
+    const OIIO::ImageBuf tb = toBuf(t), rb = toBuf(r);
+    const auto cr = OIIO::ImageBufAlgo::compare(tb, rb, 1e9f, 1e9f);
+    EXPECT_NEAR(s.mae, cr.meanerror, 1e-6);
+    EXPECT_NEAR(s.rmse, cr.rms_error, 1e-6);
+    EXPECT_NEAR(s.psnr, cr.PSNR, 1e-4);
+    EXPECT_NEAR(s.maxAbs, cr.maxerror, 1e-6);
+    EXPECT_EQ(s.maxX, cr.maxx);
+    EXPECT_EQ(s.maxY, cr.maxy);
+    // Per channel: MAE and max |e| from computePixelStats of |t - r|.
+    const OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(tb, rb);
+    const auto ps = OIIO::ImageBufAlgo::computePixelStats(diff);
+    for (int c = 0; c < 3; ++c) {
+        const ErrorStats sc = errorStats(t, r, {c});
+        EXPECT_NEAR(sc.mae, ps.avg[c], 1e-6) << "channel " << c;
+        EXPECT_NEAR(sc.maxAbs, ps.max[c], 1e-6) << "channel " << c;
+    }
+}
+
+TEST(Metrics, LuminanceIsRec709) {
+    Image rgb(1, 1, 3);
+    rgb.pixels = {1.f, 2.f, 4.f};
+    EXPECT_NEAR(luminance(rgb).pixels[0], 0.2126 + 2 * 0.7152 + 4 * 0.0722, 1e-6);
+}
+
+// ---- SSIM
+// ------------------------------------------------------------------------------
+
+TEST(Ssim, IdenticalImagesGiveOne) {
+    const Image a = randomImage(24, 20, 1, 3);
+    const SsimResult s = ssimMap(a, a);
+    EXPECT_NEAR(meanSsim(s.map), 1.0, 1e-6);
+    EXPECT_TRUE(std::isnan(s.map.pixels[0])) << "no full window at the corner";
+}
+
+TEST(Ssim, ConstantImagesClosedForm) {
+    // Constant x = 0.25, y = 0.5: the structure term is C2 / C2 = 1, so
+    // SSIM = (2 x y + C1) / (x^2 + y^2 + C1); L falls back to 1 (constant reference).
+    Image t(11, 11, 1, 0.25f), r(11, 11, 1, 0.5f);
+    const SsimResult s = ssimMap(t, r);
+    const double C1 = 0.01 * 0.01;
+    EXPECT_NEAR(s.dynamicRange, 1.0, 0);
+    EXPECT_NEAR(s.map.at(5, 5)[0], (2 * 0.25 * 0.5 + C1) / (0.0625 + 0.25 + C1), 1e-6);
+}
+
+TEST(Ssim, SingleWindowMatchesDirectFormula) {
+    // 11x11 images have exactly one window; compute eq. 13 directly with a 2D Gaussian.
+    const Image t = randomImage(11, 11, 1, 11), r = randomImage(11, 11, 1, 12);
+    double wsum = 0, mx = 0, my = 0, lo = 1e9, hi = -1e9;
+    double w[11][11];
+    for (int j = 0; j < 11; ++j)
+        for (int i = 0; i < 11; ++i)
+            wsum += w[j][i] = std::exp(-((i - 5) * (i - 5) + (j - 5) * (j - 5)) / 4.5);
+    for (int j = 0; j < 11; ++j)
+        for (int i = 0; i < 11; ++i) {
+            w[j][i] /= wsum;
+            mx += w[j][i] * t.at(i, j)[0];
+            my += w[j][i] * r.at(i, j)[0];
+            lo = std::min(lo, double(r.at(i, j)[0]));
+            hi = std::max(hi, double(r.at(i, j)[0]));
+        }
+    double vx = 0, vy = 0, cxy = 0;
+    for (int j = 0; j < 11; ++j)
+        for (int i = 0; i < 11; ++i) {
+            const double dx = t.at(i, j)[0] - mx, dy = r.at(i, j)[0] - my;
+            vx += w[j][i] * dx * dx;
+            vy += w[j][i] * dy * dy;
+            cxy += w[j][i] * dx * dy;
+        }
+    const double L = hi - lo, C1 = (0.01 * L) * (0.01 * L), C2 = (0.03 * L) * (0.03 * L);
+    const double expected =
+        (2 * mx * my + C1) * (2 * cxy + C2) / ((mx * mx + my * my + C1) * (vx + vy + C2));
+    const SsimResult s = ssimMap(t, r);
+    EXPECT_NEAR(s.dynamicRange, L, 1e-6);
+    EXPECT_NEAR(s.map.at(5, 5)[0], expected, 1e-5) << "expected " << expected;
+    EXPECT_NEAR(meanSsim(s.map), expected, 1e-5);
+}
+
+// ---- regions
+// ---------------------------------------------------------------------------
+
+// 8x8: a 4x4 object square at x, y in [2, 5] (depth 1, objectId 3, column x = 5 objectId
+// 4, materialId 0), background elsewhere (depth inf, ids -1, A 0) except A = 0.5 at (0,
+// 7).
+std::vector<ExrLayer> syntheticLayers() {
+    const float inf = std::numeric_limits<float>::infinity();
+    ExrLayer beauty{"", {"R", "G", "B", "A"}, Image(8, 8, 4, 0.5f)};
+    ExrLayer depth{"depth", {"Z"}, Image(8, 8, 1, inf)};
+    ExrLayer obj{"objectId", {"Y"}, Image(8, 8, 1, -1.f)};
+    ExrLayer mat{"materialId", {"Y"}, Image(8, 8, 1, -1.f)};
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) {
+            const bool in = x >= 2 && x <= 5 && y >= 2 && y <= 5;
+            beauty.image.at(x, y)[3] = in ? 1.f : 0.f;
+            if (!in) continue;
+            depth.image.at(x, y)[0] = 1.f;
+            obj.image.at(x, y)[0] = x == 5 ? 4.f : 3.f;
+            mat.image.at(x, y)[0] = 0.f;
+        }
+    beauty.image.at(0, 7)[3] = 0.5f;
+    return {beauty, depth, obj, mat};
+}
+
+TEST(Regions, MasksOfSyntheticLayers) {
+    const auto ref = syntheticLayers();
+    auto test = ref;
+    test[0].image.at(0, 0)[1] = std::nanf("");  // a GL NaN pixel
+    const Regions r = buildRegions(test, ref);
+    EXPECT_EQ(r.nanTest, 1u);
+    EXPECT_EQ(r.nanReference, 0u);
+    EXPECT_EQ(r.find("all")->count(), 63u);
+    EXPECT_EQ(r.find("geometry")->count(), 16u);
+    EXPECT_EQ(r.find("background")->count(), 47u);
+    // Silhouette: the square's inner ring (12) and the outer 4-neighbours (16), the id
+    // step between columns 4 and 5 (adds (4,3) and (4,4)), and the fractional A at (0,7).
+    EXPECT_EQ(r.find("silhouette")->count(), 31u);
+    const Mask *interior = r.find("interior");
+    ASSERT_TRUE(interior);
+    EXPECT_EQ(interior->count(), 2u);
+    EXPECT_TRUE(interior->in[3 * 8 + 3]);
+    EXPECT_TRUE(interior->in[4 * 8 + 3]);
+    ASSERT_TRUE(r.find("object:3"));
+    EXPECT_EQ(r.find("object:3")->count(), 12u);
+    EXPECT_EQ(r.find("object:4")->count(), 4u);
+    EXPECT_EQ(r.find("material:0")->count(), 16u);
+    EXPECT_FALSE(r.find("object:-1"));
+}
+
+// ---- noise
+// -----------------------------------------------------------------------------
+
+Image smoothBase(int w, int h) {
+    Image im(w, h, 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 3; ++c)
+                im.at(x, y)[c] = 0.3f + 0.4f * float(x + y + c) / float(w + h);
+    return im;
+}
+
+Image addNoise(const Image &base, float sigma, uint32_t seed, float gain = 1.f) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> n(0.f, sigma);
+    Image out = base;
+    for (float &v : out.pixels) v = v * gain + n(rng);
+    return out;
+}
+
+TEST(Noise, NoFalseAlarmOnTwoRealisations) {
+    const int w = 64, h = 64;
+    const float sigma = 0.01f;
+    const Image base = smoothBase(w, h), var(w, h, 3, sigma * sigma);
+    const std::vector<uint8_t> valid(size_t(w) * h, 1);
+    for (uint32_t seed = 1; seed <= 5; ++seed) {
+        const Image r = addNoise(base, sigma, 2 * seed),
+                    t = addNoise(base, sigma, 2 * seed + 1);
+        const NoiseTest nt = zTest(t, r, var, &var, valid);
+        EXPECT_EQ(nt.tests, size_t(w) * h * 3);
+        EXPECT_EQ(nt.rejected, 0u) << "seed " << seed << ": a false alarm at alpha 0.01";
+        EXPECT_EQ(significantShare(nt, valid), 0.0);
+    }
+}
+
+TEST(Noise, AlarmOnTwoPercentShift) {
+    // z of the shift: 0.02 r / sqrt(2 sigma^2) ~ 0.02 * 0.5 / 0.0028 = 3.5 per channel.
+    const int w = 64, h = 64;
+    const float sigma = 0.002f;
+    const Image base = smoothBase(w, h), var(w, h, 3, sigma * sigma);
+    const std::vector<uint8_t> valid(size_t(w) * h, 1);
+    const Image r = addNoise(base, sigma, 21), t = addNoise(base, sigma, 22, 1.02f);
+    const NoiseTest nt = zTest(t, r, var, &var, valid);
+    EXPECT_GT(significantShare(nt, valid), 0.5)
+        << "rejected " << nt.rejected << " of " << nt.tests;
+}
+
+// ---- colour maps
+// -----------------------------------------------------------------------
+
+TEST(Colormap, ViridisMatchesPublishedEntries) {
+    const Rgb a = viridis(0), b = viridis(1), m = viridis(128.0 / 255.0);
+    EXPECT_NEAR(a[0], 0.267004, 1e-6);
+    EXPECT_NEAR(a[2], 0.329415, 1e-6);
+    EXPECT_NEAR(b[0], 0.993248, 1e-6);
+    EXPECT_NEAR(b[1], 0.906157, 1e-6);
+    EXPECT_NEAR(m[1], 0.566949, 1e-6);  // matplotlib entry 128
+    // Entry 100 (not a control point): 0.166617, 0.463708, 0.558119, within
+    // interpolation.
+    const Rgb e = viridis(100.0 / 255.0);
+    EXPECT_NEAR(e[0], 0.166617, 3e-3);
+    EXPECT_NEAR(e[1], 0.463708, 3e-3);
+}
+
+TEST(Colormap, DivergingIsWhiteAtZeroAndSymmetric) {
+    const Rgb z = blueWhiteRed(0), lo = blueWhiteRed(-1), hi = blueWhiteRed(1);
+    EXPECT_EQ(z[0], 1.f);
+    EXPECT_EQ(z[2], 1.f);
+    EXPECT_GT(lo[2], lo[0]);  // blue
+    EXPECT_GT(hi[0], hi[2]);  // red
+}
+
+TEST(Colormap, MapHasBarAndScaleDigits) {
+    Image err(40, 20, 1, 0.f);
+    err.at(0, 0)[0] = -1.f;
+    err.at(39, 19)[0] = 1.f;
+    const std::vector<uint8_t> mask(40 * 20, 1);
+    const Image im = signedErrorMap(err, mask, 1.0);
+    ASSERT_GE(im.height, 20 + 20);
+    ASSERT_GE(im.width, 40);
+    // The band holds black digit pixels and bar ends of the two colours.
+    size_t black = 0;
+    for (int y = 20; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x)
+            black +=
+                im.at(x, y)[0] == 0.f && im.at(x, y)[1] == 0.f && im.at(x, y)[2] == 0.f;
+    EXPECT_GT(black, 20u);
+    const float *left = im.at(7, 26), *right = im.at(im.width - 8, 26);
+    EXPECT_GT(left[2], left[0]);
+    EXPECT_GT(right[0], right[2]);
+    EXPECT_EQ(formatScale(0.0123), "0.0123");
+    EXPECT_EQ(formatScale(-2.5e-5), "-2.5e-05");
+}
+
+// ---- the command line and the report
+// ---------------------------------------------------
+
+struct CliRun {
+    int code = -1;
+    std::string out, err;
+};
+
+CliRun plumb(const std::string &args) {
+    const std::string dir = test::outputDir("compare");
+    const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
+    const int status = std::system(
+        (std::string(PLUMB_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
+    auto slurp = [](const std::string &p) {
+        std::ifstream in(p);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    };
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out),
+            slurp(err)};
+}
+
+// A 32x24 scene-like EXR: a gradient object in the middle over a background, with the
+// layers of regions.h; `gain` scales the beauty (the "bug").
+std::string writeScene(const std::string &name, float gain, int w = 32, int h = 24) {
+    const float inf = std::numeric_limits<float>::infinity();
+    ExrLayer beauty{"", {"R", "G", "B", "A"}, Image(w, h, 4)};
+    ExrLayer depth{"depth", {"Z"}, Image(w, h, 1, inf)};
+    ExrLayer obj{"objectId", {"Y"}, Image(w, h, 1, -1.f)};
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const bool in = std::abs(x - w / 2) < w / 4 && std::abs(y - h / 2) < h / 4;
+            float *p = beauty.image.at(x, y);
+            p[0] = in ? gain * (0.2f + 0.6f * x / w) : 0.1f;
+            p[1] = in ? gain * (0.3f + 0.5f * y / h) : 0.2f;
+            p[2] = in ? gain * 0.5f : 0.4f;
+            p[3] = in ? 1.f : 0.f;
+            if (in) {
+                depth.image.at(x, y)[0] = 2.f + 0.01f * x;
+                obj.image.at(x, y)[0] = 0.f;
+            }
+        }
+    const std::string path = test::outputDir("compare") + "/" + name;
+    writeExr(path, {beauty, depth, obj}, {{"integrator", "test " + name}, {"spp", "1"}});
+    return path;
+}
+
+size_t lines(const std::string &s) {
+    return size_t(std::count(s.begin(), s.end(), '\n'));
+}
+
+TEST(CompareCli, IdenticalImagesPassWithJson) {
+    const std::string a = writeScene("a.exr", 1.f), dir = test::outputDir("compare/same");
+    const std::string json = dir + "/figures.json";
+    const CliRun r = plumb("compare " + a + " " + a + " -o " + dir + " --json " + json);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("PASS"), std::string::npos) << r.out;
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["pass"], true);
+    for (const char *region :
+         {"all", "geometry", "interior", "background", "silhouette"}) {
+        ASSERT_TRUE(j["regions"].contains(region)) << region;
+        for (const char *k : {"mae", "rmse", "relmse", "psnr", "ssim", "flip", "max"})
+            EXPECT_TRUE(j["regions"][region].contains(k)) << region << "." << k;
+    }
+    EXPECT_EQ(j["regions"]["all"]["mae"], 0.0);
+    EXPECT_NEAR(j["regions"]["all"]["ssim"].get<double>(), 1.0, 1e-6);
+    EXPECT_TRUE(j["layers"].contains("depth"));
+    EXPECT_EQ(j["settings"]["reference"]["integrator"], "test a.exr");
+    for (const char *f : {"index.html", "test.png", "reference.png", "error_signed.png",
+                          "error_magnitude.png"})
+        EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+}
+
+TEST(CompareCli, PastThresholdExitsOne) {
+    const std::string a = writeScene("a.exr", 1.f), b = writeScene("b.exr", 1.5f);
+    const std::string dir = test::outputDir("compare/diff");
+    CliRun r = plumb("compare " + b + " " + a + " -o " + dir + " --quiet");
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    EXPECT_EQ(r.out, "") << "--quiet prints no table";
+    // A loose threshold makes it pass; a region-qualified one is honoured.
+    r = plumb("compare " + b + " " + a + " -o " + dir +
+              " --threshold interior.relmse=10 --quiet");
+    EXPECT_EQ(r.code, 0) << r.err;
+    r = plumb("compare " + b + " " + a + " -o " + dir +
+              " --threshold all.ssim=0.9999 --quiet");
+    EXPECT_EQ(r.code, 1) << r.err;
+}
+
+TEST(CompareCli, BadInputExitsTwoWithOneLine) {
+    const std::string a = writeScene("a.exr", 1.f),
+                      small = writeScene("small.exr", 1.f, 16, 12);
+    const std::string dir = test::outputDir("compare/bad");
+    ExrLayer onlyN{"N", {"X", "Y", "Z"}, Image(32, 24, 3, 0.f)};
+    const std::string noBeauty = test::outputDir("compare") + "/nobeauty.exr";
+    writeExr(noBeauty, {onlyN});
+    struct Case {
+        std::string what, args, needle;
+    } cases[] = {
+        {"mismatched sizes", "compare " + small + " " + a + " -o " + dir, small},
+        {"missing file", "compare " + a + " /nonexistent/ref.exr -o " + dir,
+         "/nonexistent/ref.exr"},
+        {"missing beauty", "compare " + noBeauty + " " + a + " -o " + dir, noBeauty},
+        {"bad threshold", "compare " + a + " " + a + " -o " + dir + " --threshold nope=1",
+         "nope"},
+    };
+    for (const Case &c : cases) {
+        const CliRun r = plumb(c.args);
+        EXPECT_EQ(r.code, 2) << c.what << ": " << r.err;
+        EXPECT_EQ(lines(r.err), 1u) << c.what << ": " << r.err;
+        EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.what << ": " << r.err;
+    }
+}
+
+TEST(CompareReport, OpensInHeadlessChromium) {
+    const std::string chromium = "/usr/bin/chromium";
+    if (!fs::exists(chromium))
+        GTEST_SKIP() << chromium
+                     << " is absent (Debian package chromium, tools/setup.sh "
+                        "--with-chromium): the report is not rendered";
+    const std::string a = writeScene("a.exr", 1.f), b = writeScene("b.exr", 1.3f);
+    const std::string dir = test::outputDir("compare/report");
+    const Comparison c = compareFiles(b, a, {parseThreshold("relmse=0.01")});
+    writeReport(dir, c);
+    const std::string shot = dir + "/screenshot.png", profile = dir + "/chromium-profile";
+    fs::remove(shot);
+    fs::remove_all(profile);
+    const std::string cmd =
+        "timeout 90 " + chromium +
+        " --headless --no-sandbox --disable-gpu --disable-quic "
+        "--no-first-run --disable-background-networking "
+        "--disable-component-update --disable-sync --user-data-dir=" +
+        profile + " --screenshot=" + shot + " --window-size=1200,900 file://" +
+        fs::absolute(dir).string() + "/index.html >" + dir + "/chromium.log 2>&1";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(fs::exists(shot)) << "chromium wrote no screenshot (status " << status
+                                  << "); see " << dir << "/chromium.log";
+    const Image im = readImage(shot);
+    double sum = 0, sum2 = 0;
+    size_t nonWhite = 0, n = 0;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x)
+            for (int k = 0; k < std::min(3, im.channels); ++k) {
+                const double v = im.at(x, y)[k];
+                sum += v;
+                sum2 += v * v;
+                ++n;
+                nonWhite += v < 0.9;
+            }
+    const double var = sum2 / n - (sum / n) * (sum / n);
+    EXPECT_GT(var, 1e-4) << "the screenshot is blank";
+    EXPECT_GT(nonWhite, 1000u) << "the screenshot is all white";
+}
+
+}  // namespace
+}  // namespace plumb
