@@ -707,13 +707,18 @@ TEST(RasterLayers, MatchTheAovIntegrator) {
      "material": {"metallic": 0.9, "roughness": 0.2}},
     {"shape": "plane", "center": [0, -0.5, -0.4], "normal": [0.1, -1, -0.3], "size": [3, 2],
      "material": {"doubleSided": true, "roughness": 0.7, "metallic": 0, "baseColor": [0.3, 0.6, 0.9]}}],
+  "lights": [{"type": "point", "position": [1.5, 2, 2.5], "intensity": 20}],
   "camera": {"position": [0.2, 0.8, 3], "target": [0, -0.1, 0], "yfovDeg": 45},
-  "image": {"width": 96, "height": 72}
+  "image": {"width": 96, "height": 72},
+  "environment": {"equirect": "ENV", "resolution": 32}
 })";
-    const Scene scene = loadScene(writeText(dir + "/scene.json", json));
+    std::string text = json;
+    text.replace(text.find("ENV"), 3, studioHdr());
+    const Scene scene = loadScene(writeText(dir + "/scene.json", text));
+    const IblTables tables = tablesFor(scene);
     RenderOptions o;
-    const Film aov = renderCpp(scene, "aov", o, nullptr);
-    const RasterResult glr = renderGl(scene, "pbr-direct", 1, nullptr);
+    const Film aov = renderCpp(scene, "aov", o, &tables);
+    const RasterResult glr = renderGl(scene, "pbr-ibl", 1, &tables);
     const std::vector<ExrLayer> &A = glr.layers;
     const std::vector<ExrLayer> &B = aov.layers();
     const Image *idA = findLayer(A, "objectId"), *idB = findLayer(B, "objectId");
@@ -784,6 +789,42 @@ TEST(RasterLayers, MatchTheAovIntegrator) {
             if (idB->at(x, y)[0] == 2.f && findLayer(B, "N")->at(x, y)[1] > 0.f)
                 ++backFacing;
         }
+    // The per-term layers (first light, and the tables at n and reflect(-v, n)), relative
+    // to max(1, |value|): they inherit N's float differences through dot products (D at
+    // roughness 0.2 most, measured 1.8e-4; the rest <= 2e-5), and GL filters the tables.
+    const Check terms[] = {{"brdf.D", 2e-3f},         {"brdf.G", 2e-3f},
+                           {"brdf.F", 2e-3f},         {"brdf.kD", 2e-3f},
+                           {"ibl.irradiance", 2e-3f}, {"ibl.prefiltered", 2e-3f},
+                           {"ibl.dfg", 2e-3f},        {"ibl.lod", 1e-5f}};
+    for (const Check &c : terms) {
+        const Image *a = findLayer(A, c.layer), *b = findLayer(B, c.layer);
+        ASSERT_TRUE(a && b) << "layer " << c.layer << " missing";
+        ASSERT_EQ(a->channels, b->channels) << c.layer;
+        int bad = 0, n = 0, nonzero = 0;
+        double worst = 0;
+        std::string first;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                if (silhouette(x, y)) continue;
+                ++n;
+                for (int k = 0; k < a->channels; ++k) {
+                    const float va = a->at(x, y)[k], vb = b->at(x, y)[k];
+                    nonzero += vb != 0.f;
+                    const double e = std::abs(va - vb) / std::max(1.f, std::abs(vb));
+                    worst = std::max(worst, e);
+                    if (!(e <= c.tolerance) && !bad++)
+                        first = "(" + std::to_string(x) + ", " + std::to_string(y) + ") " +
+                                std::to_string(va) + " vs " + std::to_string(vb);
+                }
+            }
+        // As Ng: a pixel centre on a sphere's triangle edge may interpolate differently.
+        EXPECT_LE(bad, n / 100) << "layer " << c.layer << ": " << bad << " of " << n
+                                << " values differ by more than " << c.tolerance
+                                << " (relative); first at " << first;
+        EXPECT_GT(nonzero, n / 4) << "layer " << c.layer << " is mostly zero";
+        std::printf("[ measured ] layer %-16s max rel. difference %.3g, %d over %g\n",
+                    c.layer, worst, bad, double(c.tolerance));
+    }
     EXPECT_GT(compared, 3000);
     // The plane's normal points down and away; the camera sees its back face: N flipped
     // up.

@@ -9,6 +9,8 @@
 #include "env/ibl_tables.h"
 #include "image/image_io.h"
 #include "raster/egl_context.h"
+#include "raster/gpu_precompute.h"
+#include "raster/precompute_check.h"
 #include "raster/raster_renderer.h"
 #include "raster/shader_contract.h"
 #include "scene/scene_file.h"
@@ -20,6 +22,8 @@ namespace {
 struct RasterArgs {
     std::string scene, output, shader = "pbr-ibl", textureFormat = "float", profile;
     std::string vert, frag, bindings, outputEncoding = "linear", textureDecode = "auto";
+    std::string irradiance, prefilter, brdfLut, writePrecompute;
+    bool gpuPrecompute = false;
     int ssaa = 4, width = 0, height = 0;
     bool quiet = false, explain = false;
 };
@@ -73,6 +77,21 @@ Command registerRaster(CLI::App &app) {
         ->check(CLI::Range(1, 16384));
     sub->add_option("--height", a->height, "Image height, overrides the scene's")
         ->check(CLI::Range(1, 16384));
+    sub->add_flag("--gpu-precompute", a->gpuPrecompute,
+                  "Also compute the split-sum tables on the GPU (the reference precompute "
+                  "shaders, or yours below) and check them against the CPU tables; the "
+                  "render still uses the CPU tables. Exit 1 when a table fails");
+    sub->add_option("--irradiance", a->irradiance,
+                    "Your irradiance precompute fragment shader (implies --gpu-precompute)")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--prefilter", a->prefilter,
+                    "Your prefilter precompute fragment shader (implies --gpu-precompute)")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--brdf-lut", a->brdfLut,
+                    "Your BRDF LUT precompute fragment shader (implies --gpu-precompute)")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--write-precompute", a->writePrecompute,
+                    "Write the GPU tables as EXR into this folder (implies --gpu-precompute)");
     sub->add_flag("-q,--quiet", a->quiet, "No progress output (as the global -q)");
     return {
         sub, [a]() {
@@ -110,7 +129,35 @@ Command registerRaster(CLI::App &app) {
                 return tables.get();
             };
             Warnings warnings;
-            RasterResult r = renderRaster(context, scene, camera, getTables, o, warnings);
+            // --gpu-precompute: the GPU tables against the CPU ones, table against table
+            // (DESIGN.md "Image-based lighting"); the render below uses the CPU tables.
+            bool precomputeFailed = false;
+            if (a->gpuPrecompute || !a->irradiance.empty() || !a->prefilter.empty() ||
+                !a->brdfLut.empty() || !a->writePrecompute.empty()) {
+                const IblTables *cpu = getTables();
+                GpuPrecomputeOptions po = precomputeOptionsLike(*cpu);
+                po.irradianceShader = a->irradiance;
+                po.prefilterShader = a->prefilter;
+                po.brdfLutShader = a->brdfLut;
+                const GpuPrecomputeResult gpu = gpuPrecomputeIblTables(
+                    context, scene.environment, scene.profile, po, warnings);
+                if (!a->writePrecompute.empty()) writeIblTables(gpu.tables, a->writePrecompute);
+                std::printf("gpu precompute: %.2f s (irradiance %.2f, prefilter %.2f, LUT %.2f) "
+                            "with %s\n",
+                            gpu.irradianceSeconds + gpu.prefilterSeconds + gpu.brdfLutSeconds,
+                            gpu.irradianceSeconds, gpu.prefilterSeconds, gpu.brdfLutSeconds,
+                            gpu.programs.c_str());
+                for (const TableCheck &c : checkIblTables(gpu.tables, *cpu)) {
+                    std::printf("gpu precompute: %s\n", c.toString().c_str());
+                    precomputeFailed |= !c.pass;
+                }
+                std::fflush(stdout);
+            }
+            const bool reuse = tables != nullptr;
+            auto getOnce = [&]() -> const IblTables * {
+                return reuse ? tables.get() : getTables();
+            };
+            RasterResult r = renderRaster(context, scene, camera, getOnce, o, warnings);
             for (const std::string &w : warnings.list())
                 std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
             if (a->explain) std::fputs(r.explanation.c_str(), stdout);
@@ -137,7 +184,7 @@ Command registerRaster(CLI::App &app) {
                              o.fragPath.empty() ? o.shader.c_str() : "user program",
                              r.program.c_str(), scene.width, scene.height, o.ssaa,
                              r.seconds, context.description().c_str(), a->output.c_str());
-            return 0;
+            return precomputeFailed ? 1 : 0;
         }};
 }
 

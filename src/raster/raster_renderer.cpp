@@ -467,6 +467,47 @@ RasterResult renderRaster(const GlContext &context, const Scene &scene,
             result.layers.push_back(std::move(layer));
         }
     }
+    // 4. The per-term layers (integrators/aov.cpp's brdf.* and ibl.*): a second AOV
+    //    program, 1x at pixel centres, five RGBA32F targets (aov_terms.frag's packing).
+    if (o.layers) {
+        GlProgram terms(glslPath("surface.vert"), glslPath("aov_terms.frag"));
+        terms.use();
+        terms.set("hasIblTables", gs.irradiance() != 0 ? 1 : 0);
+        Framebuffer fb(w, h, 5);
+        drawScene(&terms, gs, camera, nullptr);
+        std::vector<std::vector<float>> t;
+        for (int i = 0; i < 5; ++i) t.push_back(fb.readColor(i));
+        struct Out {
+            std::string name;
+            std::vector<std::string> channels;
+            std::vector<std::pair<int, int>> from;  // (target, channel) per channel
+        };
+        const bool gltf = scene.profile == Profile::Gltf;
+        const Out outs[] = {
+            {"brdf.D", {"Y"}, {{0, 0}}},
+            {gltf ? "brdf.V" : "brdf.G", {"Y"}, {{0, 1}}},
+            {"brdf.F", {"R", "G", "B"}, {{1, 0}, {1, 1}, {1, 2}}},
+            {"brdf.kD", {"R", "G", "B"}, {{2, 0}, {2, 1}, {2, 2}}},
+            {"ibl.irradiance", {"R", "G", "B"}, {{3, 0}, {3, 1}, {3, 2}}},
+            {"ibl.prefiltered", {"R", "G", "B"}, {{4, 0}, {4, 1}, {4, 2}}},
+            {"ibl.dfg", {"A", "B"}, {{1, 3}, {2, 3}}},
+            {"ibl.lod", {"Y"}, {{0, 2}}}};
+        for (const Out &out : outs) {
+            const int nc = int(out.channels.size());
+            ExrLayer layer{out.name, out.channels, Image(w, h, nc)};
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    const size_t i = size_t(h - 1 - y) * w + size_t(x);
+                    if (!(t[0][i * 4 + 3] > 0.5f)) continue;  // background: 0
+                    float *p = layer.image.at(x, y);
+                    for (int c = 0; c < nc; ++c) {
+                        const auto [target, channel] = out.from[size_t(c)];
+                        p[c] = t[size_t(target)][i * 4 + size_t(channel)];
+                    }
+                }
+            result.layers.push_back(std::move(layer));
+        }
+    }
     checkGl("readback");
     result.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
