@@ -238,5 +238,37 @@ TEST(Cli, RenderIsDeterministicAcrossThreadCounts) {
     EXPECT_NE(std::find(names.begin(), names.end(), "spp"), names.end());
 }
 
+TEST(Cli, CheckPassesTheReferenceAndFailsAPlantedBug) {
+    const std::string dir = test::outputDir("cli");
+    const std::string src = PLUMB_SOURCE_DIR;
+    const std::string scene = src + "/scenes/normal_map_plane.json";
+    const std::string small = " --width 64 --height 40 --ssaa 2 --no-path";
+    // The reference program against the reference formula: pass, with a report.
+    Result r = plumb("--quiet check " + scene + " -o " + dir + "/check_ref" + small +
+                     " --json " + dir + "/check_ref.json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir + "/check_ref/index.html"));
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(dir + "/check_ref.json"));
+    EXPECT_TRUE(j["pass"].get<bool>());
+    // The course-style program (Blinn-Phong with a normal map) through its bindings: pass.
+    const std::string course = src + "/examples/course/";
+    const std::string user = " --vert " + course + "normal_mapping.vert --bindings " + course +
+                             "bindings.json --output-encoding gamma2.2 --model blinn-phong";
+    r = plumb("--quiet check " + scene + " -o " + dir + "/check_course" + small + user +
+              " --frag " + course + "normal_mapping.frag");
+    EXPECT_EQ(r.code, 0) << "the course example should match blinn-phong: " << r.err;
+    // The same program with the normal map's green channel flipped: exit 1.
+    std::ifstream in(course + "normal_mapping.frag");
+    std::string frag((std::istreambuf_iterator<char>(in)), {});
+    const std::string line = "    normal = normalize(mat3(T, B, N) * normal);";
+    ASSERT_NE(frag.find(line), std::string::npos) << "the example changed: update this test";
+    frag.replace(frag.find(line), 0, "    normal.y = -normal.y;  // planted bug\n");
+    const std::string bad = write("normal_mapping_green_flipped.frag", frag);
+    r = plumb("--quiet check " + scene + " -o " + dir + "/check_bug" + small + user +
+              " --frag " + bad);
+    EXPECT_EQ(r.code, 1) << "a flipped green channel must fail the check (see " << dir
+                         << "/check_bug/index.html); stderr: " << r.err;
+}
+
 }  // namespace
 }  // namespace plumb

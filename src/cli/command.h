@@ -26,6 +26,12 @@ Command registerInfo(CLI::App &app);
 Command registerRender(CLI::App &app);
 Command registerRaster(CLI::App &app);
 Command registerCompare(CLI::App &app);
+Command registerCheck(CLI::App &app);
+
+// Runs one subcommand of a fresh command line (`args` without the program name), as if
+// typed: `plumb check` composes render, raster and compare this way, so that each keeps
+// one implementation. Returns its exit code.
+int runSubcommand(const std::vector<std::string> &args);
 
 // The command line as typed (for EXR metadata).
 std::string &invocation();

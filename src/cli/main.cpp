@@ -14,28 +14,59 @@ GlobalOptions &globalOptions() {
 }
 }  // namespace plumb::cli
 
-int main(int argc, char **argv) {
-    using namespace plumb::cli;
+namespace plumb::cli {
+namespace {
+
+// The whole command line: the top-level app and every subcommand registered on it.
+struct Cli {
     CLI::App app{"plumb: a reference path tracer that validates rasterized PBR.\n"
                  "Renders one scene with an Embree path tracer and with OpenGL, compares,\n"
                  "and names the likely bug.",
                  "plumb"};
-    app.require_subcommand(1);
-    app.add_flag("-q,--quiet", globalOptions().quiet, "No progress output");
-    app.set_version_flag("--version", "plumb 0.1");
-    std::vector<Command> commands = {registerInfo(app), registerRender(app),
-                                     registerRaster(app), registerCompare(app)};
+    std::vector<Command> commands;
+    Cli() {
+        app.require_subcommand(1);
+        app.add_flag("-q,--quiet", globalOptions().quiet, "No progress output");
+        app.set_version_flag("--version", "plumb 0.1");
+        commands = {registerInfo(app), registerRender(app), registerRaster(app),
+                    registerCompare(app), registerCheck(app)};
+    }
+    // Runs the parsed subcommand; InputError and other exceptions propagate.
+    int runParsed() const {
+        for (const Command &c : commands)
+            if (c.sub->parsed()) return c.run();
+        return 2;
+    }
+};
+
+}  // namespace
+
+int runSubcommand(const std::vector<std::string> &args) {
+    Cli cli;
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11's order
+    try {
+        cli.app.parse(reversed);
+    } catch (const CLI::ParseError &e) {
+        return cli.app.exit(e) == 0 ? 0 : 2;
+    }
+    return cli.runParsed();
+}
+
+}  // namespace plumb::cli
+
+int main(int argc, char **argv) {
+    using namespace plumb::cli;
+    Cli cli;
     for (int i = 0; i < argc; ++i) invocation() += (i ? " " : "") + std::string(argv[i]);
     try {
-        app.parse(argc, argv);
+        cli.app.parse(argc, argv);
     } catch (const CLI::ParseError &e) {
         // --help and --version are "errors" with exit code 0; usage errors exit 2.
-        int code = app.exit(e);
+        int code = cli.app.exit(e);
         return code == 0 ? 0 : 2;
     }
     try {
-        for (const Command &c : commands)
-            if (c.sub->parsed()) return c.run();
+        return cli.runParsed();
     } catch (const plumb::InputError &e) {
         std::fprintf(stderr, "plumb: error: %s\n", e.what());
         return 2;
@@ -43,5 +74,4 @@ int main(int argc, char **argv) {
         std::fprintf(stderr, "plumb: error: %s\n", e.what());
         return 2;
     }
-    return 2;
 }

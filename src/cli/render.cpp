@@ -25,6 +25,7 @@ struct RenderArgs {
     std::string scene, output, integrator = "path", profile, crop, preview, view = "Standard",
                                 tablesDir;
     std::string model = "pbr";
+    bool noLights = false, noIbl = false;
     int spp = 64, threads = 0, width = 0, height = 0, maxDepth = 8, ssaa = 4;
     uint64_t seed = 0;
 };
@@ -73,6 +74,8 @@ Command registerRender(CLI::App &app) {
     sub->add_option("--model", a->model,
                     "raster-equivalent's shading model: pbr | blinn-phong | unlit | mirror")
         ->check(CLI::IsMember({"pbr", "blinn-phong", "unlit", "mirror"}));
+    sub->add_flag("--no-lights", a->noLights, "Comparison integrators: leave punctual lights out");
+    sub->add_flag("--no-ibl", a->noIbl, "Comparison integrators: leave the environment terms out");
     sub->add_option("--crop", a->crop, "Render only x0,y0,x1,y1 (pixels; x1, y1 exclusive)");
     sub->add_option("--preview", a->preview, "Also write a PNG preview (OpenColorIO)");
     sub->add_option("--view", a->view, "OCIO view of the preview (Standard, Filmic, Raw)");
@@ -94,6 +97,8 @@ Command registerRender(CLI::App &app) {
                 o.maxDepth = a->maxDepth;
                 o.ssaa = a->ssaa;
                 o.crop = parseCrop(a->crop);
+                o.inputs.punctualLights = !a->noLights;
+                o.inputs.diffuseIBL = o.inputs.specularIBL = !a->noIbl;
                 for (ShadingModel m : {ShadingModel::Pbr, ShadingModel::BlinnPhong,
                                        ShadingModel::Unlit, ShadingModel::Mirror})
                     if (a->model == shadingModelName(m)) o.model = m;

@@ -242,6 +242,7 @@ nlohmann::json toJson(const Comparison &c) {
          "alpha 0.01 (null without variance.R/G/B in the reference)"}};
     j["ssimDynamicRange"] = c.ssim.dynamicRange;
     j["nanPixels"] = {{"test", c.regions.nanTest}, {"reference", c.regions.nanReference}};
+    j["clippedPixels"] = c.regions.clippedTest;
     nlohmann::json regions = nlohmann::json::object();
     for (const RegionFigures &f : c.figures) {
         nlohmann::json r = statsJson(f.rgb);

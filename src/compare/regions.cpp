@@ -83,11 +83,14 @@ Regions buildRegions(const std::vector<ExrLayer> &test,
         return std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]);
     };
     Mask all{"all", std::vector<uint8_t>(n, 0)};
+    const auto clipped = plane(test, "clipped", "Y");
     for (size_t p = 0; p < n; ++p) {
         const bool t = finiteRgb(tb, p), ref = finiteRgb(rb, p);
+        const bool clip = !clipped.empty() && clipped[p] > 0.f;
         r.nanTest += !t;
         r.nanReference += !ref;
-        all.in[p] = t && ref;
+        r.clippedTest += t && clip;
+        all.in[p] = t && ref && !clip;
     }
 
     // Background from the reference's layers, else the test's.

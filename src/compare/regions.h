@@ -12,7 +12,9 @@
 //               differ by sampling pattern alone, jittered path tracer against GL's grid)
 //   object:N, material:N   geometry pixels with the reference's objectId / materialId N
 // Pixels whose test beauty is not finite (GL NaN) are counted apart and excluded from
-// every mask; so are the reference's.
+// every mask; so are the reference's, and the test's display-clipped pixels (a `clipped.Y`
+// layer > 0, written by plumb raster for display-encoded user output: the value there is
+// only known to be >= 1, so it cannot be compared).
 #pragma once
 
 #include <cstdint>
@@ -35,6 +37,7 @@ struct Regions {
     int width = 0, height = 0;
     std::vector<Mask> masks;               // in the order listed above
     size_t nanTest = 0, nanReference = 0;  // pixels with non-finite beauty R G B
+    size_t clippedTest = 0;                // display-clipped test pixels (excluded)
     const Mask *find(const std::string &name) const;
 };
 

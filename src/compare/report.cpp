@@ -153,7 +153,8 @@ font-size:13px;text-align:right}th{background:#eee}td:first-child{text-align:lef
       << "</p>\n<p>test: <code>" << html(c.testPath) << "</code><br>reference: <code>"
       << html(c.referencePath) << "</code><br>" << c.width << " x " << c.height
       << " pixels; non-finite beauty pixels (excluded): test " << c.regions.nanTest
-      << ", reference " << c.regions.nanReference << "</p>\n";
+      << ", reference " << c.regions.nanReference
+      << "; display-clipped test pixels (excluded): " << c.regions.clippedTest << "</p>\n";
     o << R"HTML(<h2>Images</h2>
 <div class="pair"><figure style="display:inline-block"><img src="test.png" alt="test")HTML"
       << imgW << R"HTML(>

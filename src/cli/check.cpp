@@ -1,0 +1,137 @@
+// plumb check SCENE [raster options] -o DIR: renders the scene with the reference
+// (`raster-equivalent`, the program's own formula, and `path`, the ground truth view) and
+// with the rasterizer, compares the rasterizer against raster-equivalent, and writes the
+// report; exit 1 past the thresholds, so renderer authors can use it in CI.
+//
+// Which reference: each reference program is compared with the model and the inputs it
+// implements (DESIGN.md "The reference shades with exactly the inputs the program reads"):
+//   unlit-texture -> unlit, phong-normalmap -> blinn-phong, mirror -> mirror,
+//   skybox -> the background (unlit on no geometry), pbr-direct -> pbr without IBL,
+//   pbr-ibl and user programs -> pbr with lights and IBL (--model names another for yours).
+#include <filesystem>
+#include <vector>
+
+#include "cli/command.h"
+#include "core/error.h"
+#include "image/image_io.h"
+
+namespace plumb::cli {
+
+namespace {
+
+struct CheckArgs {
+    std::string scene, outDir, shader = "pbr-ibl", vert, frag, bindings, outputEncoding,
+                                textureDecode, textureFormat, profile, json, model;
+    std::vector<std::string> thresholds;
+    int ssaa = 4, width = 0, height = 0, spp = 64;
+    bool noPath = false;
+};
+
+// The reference model and inputs for a reference program (see the file comment).
+std::vector<std::string> referenceOptions(const CheckArgs &a) {
+    if (!a.model.empty()) return {"--model", a.model};
+    if (!a.frag.empty()) return {};
+    if (a.shader == "unlit-texture" || a.shader == "skybox") return {"--model", "unlit"};
+    if (a.shader == "phong-normalmap") return {"--model", "blinn-phong"};
+    if (a.shader == "mirror") return {"--model", "mirror"};
+    if (a.shader == "pbr-direct") return {"--no-ibl"};
+    return {};
+}
+
+}  // namespace
+
+Command registerCheck(CLI::App &app) {
+    auto a = std::make_shared<CheckArgs>();
+    CLI::App *sub = app.add_subcommand(
+        "check", "Render with the reference and the rasterizer, compare, write the report; "
+                 "exit 1 past the thresholds");
+    sub->add_option("scene", a->scene, "Scene file (.json) or glTF")->required();
+    sub->add_option("-o,--output", a->outDir, "Report folder (created)")->required();
+    sub->add_option("--shader", a->shader, "Reference program to check (default pbr-ibl)");
+    sub->add_option("--vert", a->vert, "Your vertex shader")->check(CLI::ExistingFile);
+    sub->add_option("--frag", a->frag, "Your fragment shader")->check(CLI::ExistingFile);
+    sub->add_option("--bindings", a->bindings, "Your bindings file")->check(CLI::ExistingFile);
+    sub->add_option("--model", a->model,
+                    "The model your program implements (reference side): pbr | blinn-phong | "
+                    "unlit | mirror (default: pbr, or the reference program's)")
+        ->check(CLI::IsMember({"pbr", "blinn-phong", "unlit", "mirror"}));
+    sub->add_option("--output-encoding", a->outputEncoding, "What your program writes");
+    sub->add_option("--texture-decode", a->textureDecode, "auto | manual");
+    sub->add_option("--texture-format", a->textureFormat, "float | native");
+    sub->add_option("--profile", a->profile, "BRDF profile, overrides the scene's");
+    sub->add_option("--ssaa", a->ssaa, "k of the k x k sub-samples (both sides)")
+        ->check(CLI::Range(1, 16));
+    sub->add_option("--width", a->width, "Image width")->check(CLI::Range(1, 16384));
+    sub->add_option("--height", a->height, "Image height")->check(CLI::Range(1, 16384));
+    sub->add_option("--spp", a->spp, "Samples per pixel of the path-traced view")
+        ->check(CLI::Range(1, 1 << 20));
+    sub->add_flag("--no-path", a->noPath, "Skip the path-traced ground-truth view");
+    sub->add_option("--threshold", a->thresholds, "As plumb compare --threshold");
+    sub->add_option("--json", a->json, "Write every figure as JSON to this file");
+    return {sub, [a]() {
+                namespace fs = std::filesystem;
+                std::error_code ec;
+                fs::create_directories(a->outDir, ec);
+                if (ec || !fs::is_directory(a->outDir))
+                    throw InputError(a->outDir, "cannot create the report folder");
+                const std::string dir = fs::path(a->outDir).string();
+                const std::string reference = dir + "/reference.exr", raster = dir + "/raster.exr",
+                                  path = dir + "/path.exr";
+                std::vector<std::string> common;
+                if (!a->profile.empty()) common.insert(common.end(), {"--profile", a->profile});
+                if (a->width) common.insert(common.end(), {"--width", std::to_string(a->width)});
+                if (a->height)
+                    common.insert(common.end(), {"--height", std::to_string(a->height)});
+                const std::vector<std::string> quiet =
+                    globalOptions().quiet ? std::vector<std::string>{"--quiet"}
+                                          : std::vector<std::string>{};
+                auto run = [&](std::vector<std::string> args) {
+                    args.insert(args.begin(), quiet.begin(), quiet.end());
+                    args.insert(args.end(), common.begin(), common.end());
+                    return runSubcommand(args);
+                };
+
+                // 1. The rasterizer: the reference program or the user's.
+                std::vector<std::string> r = {"raster", a->scene, "-o", raster, "--ssaa",
+                                              std::to_string(a->ssaa)};
+                if (!a->frag.empty()) {
+                    r.insert(r.end(), {"--vert", a->vert, "--frag", a->frag});
+                    if (!a->bindings.empty()) r.insert(r.end(), {"--bindings", a->bindings});
+                    if (!a->outputEncoding.empty())
+                        r.insert(r.end(), {"--output-encoding", a->outputEncoding});
+                    if (!a->textureDecode.empty())
+                        r.insert(r.end(), {"--texture-decode", a->textureDecode});
+                } else {
+                    r.insert(r.end(), {"--shader", a->shader});
+                }
+                if (!a->textureFormat.empty())
+                    r.insert(r.end(), {"--texture-format", a->textureFormat});
+                if (int code = run(r); code != 0) return code;
+
+                // 2. The reference: the program's own formula at the same sub-samples.
+                std::vector<std::string> ref = {"render", a->scene, "-o", reference,
+                                                "--integrator", "raster-equivalent", "--ssaa",
+                                                std::to_string(a->ssaa)};
+                for (const std::string &s : referenceOptions(*a)) ref.push_back(s);
+                if (int code = run(ref); code != 0) return code;
+
+                // 3. The ground-truth view, for the report reader (not held to thresholds:
+                //    a rasterizer leaves out shadows and interreflection by design).
+                if (!a->noPath) {
+                    if (int code = run({"render", a->scene, "-o", path, "--spp",
+                                        std::to_string(a->spp), "--preview",
+                                        dir + "/path.png"});
+                        code != 0)
+                        return code;
+                }
+
+                // 4. Compare and report.
+                std::vector<std::string> c = {"compare", raster, reference, "-o", dir};
+                for (const std::string &t : a->thresholds) c.insert(c.end(), {"--threshold", t});
+                if (!a->json.empty()) c.insert(c.end(), {"--json", a->json});
+                if (globalOptions().quiet) c.push_back("--quiet");
+                return runSubcommand(c);
+            }};
+}
+
+}  // namespace plumb::cli
