@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "core/error.h"
 #include "env/ibl_tables.h"
@@ -93,9 +94,14 @@ class Framebuffer {
         const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
         PLUMB_CHECK(status == GL_FRAMEBUFFER_COMPLETE,
                     "RGBA32F + DEPTH32F framebuffer incomplete");
-        glViewport(0, 0, w, h);
+        clear();
+    }
+    // Binds the framebuffer, sets the viewport, clears colours to 0 and depth to 1.
+    void clear() const {
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+        glViewport(0, 0, w_, h_);
         const float zero[4] = {0.f, 0.f, 0.f, 0.f};
-        for (int i = 0; i < colors; ++i) glClearBufferfv(GL_COLOR, i, zero);
+        for (int i = 0; i < int(color_.size()); ++i) glClearBufferfv(GL_COLOR, i, zero);
         const float one = 1.f;
         glClearBufferfv(GL_DEPTH, 0, &one);
     }
@@ -336,30 +342,46 @@ RasterResult renderRaster(const GlContext &context, const Scene &scene,
         context, scene, camera, [tables]() { return tables; }, o, warnings);
 }
 
-RasterResult renderRaster(const GlContext &context, const Scene &scene,
-                          const Camera &camera,
-                          const std::function<const IblTables *()> &getTables,
-                          const RasterOptions &o, Warnings &warnings) {
+struct RasterFrame::Impl {
+    const Camera &camera;
+    RasterOptions o;
+    bool objects = true;
+    int w = 0, h = 0, k = 1;
+    std::unique_ptr<GlProgram> program, skybox;
+    std::string explanation;
+    std::unique_ptr<GlScene> gs;
+    std::unique_ptr<Framebuffer> fb;
+    Impl(const Camera &c, const RasterOptions &options) : camera(c), o(options) {}
+};
+
+RasterFrame::RasterFrame(const GlContext &context, const Scene &scene,
+                         const Camera &camera,
+                         const std::function<const IblTables *()> &getTables,
+                         const RasterOptions &o, Warnings &warnings)
+    : impl_(std::make_unique<Impl>(camera, o)) {
+    Impl &f = *impl_;
     context.makeCurrent();
     const bool user = !o.fragPath.empty() || !o.vertPath.empty();
     if (user && (o.fragPath.empty() || o.vertPath.empty()))
         throw InputError("", "a program needs both --vert and --frag");
     const ProgramFiles &files = user ? kPrograms[0] : programFiles(o.shader);
-    const bool objects = user || files.objects;
-    const auto t0 = std::chrono::steady_clock::now();
-    const int w = camera.width(), h = camera.height(), k = std::max(1, o.ssaa);
+    f.objects = user || files.objects;
+    f.w = camera.width();
+    f.h = camera.height();
+    f.k = std::max(1, o.ssaa);
 
     // 1. Programs (compile errors name the file and line), the contract check, the tables
     // if
     //    the program reads them, and the scene's upload.
-    GlProgram program = user ? GlProgram(o.vertPath, o.fragPath)
-                             : GlProgram(glslPath(files.vert), glslPath(files.frag));
-    GlProgram skybox(glslPath("skybox.vert"), glslPath("skybox.frag"));
-    std::string explanation;
+    f.program = user ? std::make_unique<GlProgram>(o.vertPath, o.fragPath)
+                     : std::make_unique<GlProgram>(glslPath(files.vert),
+                                                   glslPath(files.frag));
+    GlProgram &program = *f.program;
+    f.skybox = std::make_unique<GlProgram>(glslPath("skybox.vert"), glslPath("skybox.frag"));
     if (user) {
         const ProgramInterface pi =
             checkProgramInterface(program, o.fragPath, o.bindings, warnings);
-        explanation = explainProgram(program, pi);
+        f.explanation = explainProgram(program, pi);
     }
     const IblTables *tables = nullptr;
     if (program.reads("irradianceMap") || program.reads("prefilterMap") ||
@@ -369,19 +391,35 @@ RasterResult renderRaster(const GlContext &context, const Scene &scene,
             warnings.add(
                 "the program reads the IBL tables but none were built: it sees black");
     }
-    if (objects && int(scene.lights.size()) > kMaxLights)
+    if (f.objects && int(scene.lights.size()) > kMaxLights)
         warnings.add("the scene has " + std::to_string(scene.lights.size()) +
                      " lights; GL programs get the first " + std::to_string(kMaxLights));
-    GlScene gs(scene, tables, o.textureFormat, warnings, o.decodeSrgbTextures);
+    f.gs = std::make_unique<GlScene>(scene, tables, o.textureFormat, warnings,
+                                     o.decodeSrgbTextures);
+    f.fb = std::make_unique<Framebuffer>(f.k * f.w, f.k * f.h, 1);
+}
 
-    RasterResult result;
-    result.program = program.name();
-    result.explanation = explanation;
+RasterFrame::~RasterFrame() = default;
 
-    // 2. Beauty: k x k supersampled, objects then the skybox behind them.
+const GlScene &RasterFrame::glScene() const { return *impl_->gs; }
+
+// 2. Beauty: k x k supersampled, objects then the skybox behind them.
+void RasterFrame::draw() {
+    Impl &f = *impl_;
+    PLUMB_CHECK(f.fb != nullptr, "RasterFrame::draw after finish");
+    f.fb->clear();
+    drawScene(f.objects ? f.program.get() : nullptr, *f.gs, f.camera,
+              f.objects ? f.skybox.get() : f.program.get());
+}
+
+std::vector<ExrLayer> RasterFrame::readBeauty() const {
+    const Impl &f = *impl_;
+    const RasterOptions &o = f.o;
+    const int w = f.w, h = f.h, k = f.k;
+    PLUMB_CHECK(f.fb != nullptr, "RasterFrame::readBeauty after finish");
+    std::vector<ExrLayer> layers;
     {
-        Framebuffer fb(k * w, k * h, 1);
-        drawScene(objects ? &program : nullptr, gs, camera, objects ? &skybox : &program);
+        const Framebuffer &fb = *f.fb;
         const std::vector<float> color = fb.readColor(0);
         const std::vector<float> depth = fb.readDepth();
         ExrLayer beauty{"", {"R", "G", "B", "A"}, Image(w, h, 4)};
@@ -416,9 +454,31 @@ RasterResult renderRaster(const GlContext &context, const Scene &scene,
                 p[3] = float(covered) * inv;
                 clipped.image.at(x, y)[0] = float(clip) * inv;
             }
-        result.layers.push_back(std::move(beauty));
-        if (display) result.layers.push_back(std::move(clipped));
+        layers.push_back(std::move(beauty));
+        if (display) layers.push_back(std::move(clipped));
     }
+    return layers;
+}
+
+RasterResult RasterFrame::finish() {
+    RasterResult result;
+    result.program = impl_->program->name();
+    result.explanation = impl_->explanation;
+    result.layers = readBeauty();
+    impl_->fb.reset();
+    return result;
+}
+
+RasterResult renderRaster(const GlContext &context, const Scene &scene,
+                          const Camera &camera,
+                          const std::function<const IblTables *()> &getTables,
+                          const RasterOptions &o, Warnings &warnings) {
+    const auto t0 = std::chrono::steady_clock::now();
+    RasterFrame frame(context, scene, camera, getTables, o, warnings);
+    frame.draw();
+    RasterResult result = frame.finish();
+    const GlScene &gs = frame.glScene();
+    const int w = camera.width(), h = camera.height();
 
     // 3. Layers: the harness's AOV program, 1x at pixel centres, six RGBA32F targets.
     if (o.layers) {

@@ -15,6 +15,7 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,32 @@ struct RasterResult {
     std::string program;           // "surface.vert + pbr-ibl.frag"
     std::string explanation;       // what the program consumes (--explain)
     double seconds = 0;            // GL work and readback
+};
+
+// renderRaster's beauty pass, for a caller that draws it repeatedly (tools/bench_raster):
+// the constructor does renderRaster's setup (programs, contract check, tables, scene upload,
+// the k W x k H framebuffer; same arguments, errors and warnings); draw() clears that
+// framebuffer and draws one frame into it; readBeauty() reads it back as renderRaster's
+// beauty layer (+ `clipped` for a display encoding); finish() does that once more, frees
+// the framebuffer and returns a RasterResult with the beauty, program and explanation (no
+// draw() after it). `scene` and `camera` must outlive the object.
+class RasterFrame {
+  public:
+    RasterFrame(const GlContext &context, const Scene &scene, const Camera &camera,
+                const std::function<const IblTables *()> &tables,
+                const RasterOptions &options, Warnings &warnings);
+    ~RasterFrame();
+    RasterFrame(const RasterFrame &) = delete;
+    RasterFrame &operator=(const RasterFrame &) = delete;
+
+    void draw();
+    std::vector<ExrLayer> readBeauty() const;
+    RasterResult finish();
+    const GlScene &glScene() const;  // the uploaded scene (renderRaster's AOV passes)
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
 };
 
 // Renders `scene` through `camera` (its size is the image size). `tables` is called
