@@ -1,6 +1,7 @@
 // The command line as a user meets it: bad input gives exit code 2 and one line naming the
 // file and the problem, never a crash, never an output file; good input gives what it says.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -26,7 +27,10 @@ struct Result {
 // Runs `plumb ARGS` with stdout and stderr captured to files.
 Result plumb(const std::string &args) {
     const std::string dir = test::outputDir("cli");
-    const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
+    // ctest runs tests in parallel processes: each call captures into files of its own.
+    static int call = 0;
+    const std::string tag = std::to_string(getpid()) + "-" + std::to_string(call++);
+    const std::string out = dir + "/stdout-" + tag + ".txt", err = dir + "/stderr-" + tag + ".txt";
     const std::string cmd = std::string(PLUMB_EXE) + " " + args + " >" + out + " 2>" + err;
     const int status = std::system(cmd.c_str());
     Result r;
