@@ -18,6 +18,15 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 float maxComponent(glm::vec3 v) { return std::max(v.x, std::max(v.y, v.z)); }
+
+// The path tracer computes occlusion itself and never reads ShadingPoint::occlusion: skip
+// that texture's lookup (one of five bilinear reads per hit).
+ShadeInputs pathInputs() {
+    ShadeInputs in;
+    in.occlusionTexture = false;
+    return in;
+}
+const ShadeInputs kPathInputs = pathInputs();
 }  // namespace
 
 std::string PathIntegrator::toString() const {
@@ -49,7 +58,7 @@ glm::vec3 PathIntegrator::Li(const RenderContext &ctx, const Ray &cameraRay, Rng
             break;
         }
         if (depth == 0) hitGeometry = true;
-        const ShadingPoint sp = makeShadingPoint(scene, hit, d);
+        const ShadingPoint sp = makeShadingPoint(scene, hit, d, kPathInputs);
 
         // 2. Emission (emissive surfaces are found by BRDF sampling only: weight 1).
         L += beta * sp.emission;

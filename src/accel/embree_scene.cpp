@@ -1,7 +1,9 @@
 #include "accel/embree_scene.h"
 
 #include <embree3/rtcore.h>
+#include <tbb/enumerable_thread_specific.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +12,14 @@
 #include "core/error.h"
 
 namespace plumb {
+
+// One thread's ray counts, and its recorded rays while recording (`seen` counts the rays it
+// cast since startRecording).
+struct ThreadRecord {
+    uint64_t intersects = 0, occludeds = 0;
+    uint64_t seen = 0;
+    std::vector<RecordedRay> rays;
+};
 
 namespace {
 
@@ -78,6 +88,13 @@ struct EmbreeScene::Impl {
     std::vector<RTCScene> meshScenes;
     std::vector<GeometryData> geometry;
     const Scene *scene = nullptr;
+    // Per-thread counts and recordings. ets_key_per_instance: local() is one native TLS
+    // lookup; cache-aligned, so two threads never write to one cache line.
+    tbb::enumerable_thread_specific<ThreadRecord, tbb::cache_aligned_allocator<ThreadRecord>,
+                                    tbb::ets_key_per_instance>
+        threads;
+    bool recording = false;  // benchmarks only
+    unsigned recordEvery = 1;
 };
 
 EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
@@ -166,7 +183,9 @@ void initRay(RTCRay &ray, glm::vec3 o, glm::vec3 d, float tmin, float tmax) {
 }  // namespace
 
 bool EmbreeScene::intersect(glm::vec3 o, glm::vec3 d, float tmin, float tmax, Hit &hit) const {
-    intersects_.fetch_add(1, std::memory_order_relaxed);
+    ThreadRecord &r = impl_->threads.local();
+    ++r.intersects;
+    if (__builtin_expect(impl_->recording, false)) record(r, {o, d, tmin, tmax, false});
     Context ctx;
     rtcInitIntersectContext(&ctx.rtc);
     ctx.worldDir = d;
@@ -186,7 +205,9 @@ bool EmbreeScene::intersect(glm::vec3 o, glm::vec3 d, float tmin, float tmax, Hi
 }
 
 bool EmbreeScene::occluded(glm::vec3 o, glm::vec3 d, float tmin, float tmax) const {
-    occludeds_.fetch_add(1, std::memory_order_relaxed);
+    ThreadRecord &r = impl_->threads.local();
+    ++r.occludeds;
+    if (__builtin_expect(impl_->recording, false)) record(r, {o, d, tmin, tmax, true});
     Context ctx;
     rtcInitIntersectContext(&ctx.rtc);
     ctx.worldDir = d;
@@ -195,6 +216,66 @@ bool EmbreeScene::occluded(glm::vec3 o, glm::vec3 d, float tmin, float tmax) con
     initRay(ray, o, d, tmin, tmax);
     rtcOccluded1(impl_->top, &ctx.rtc, &ray);
     return ray.tfar < 0.f;  // Embree sets tfar to -inf on a hit
+}
+
+uint64_t EmbreeScene::intersectCount() const {
+    uint64_t n = 0;
+    for (const ThreadRecord &r : impl_->threads) n += r.intersects;
+    return n;
+}
+
+uint64_t EmbreeScene::occludedCount() const {
+    uint64_t n = 0;
+    for (const ThreadRecord &r : impl_->threads) n += r.occludeds;
+    return n;
+}
+
+void EmbreeScene::startRecording(unsigned every) {
+    for (ThreadRecord &r : impl_->threads) {
+        r.seen = 0;
+        r.rays.clear();
+    }
+    impl_->recordEvery = std::max(1u, every);
+    impl_->recording = true;
+}
+
+void EmbreeScene::record(ThreadRecord &r, const RecordedRay &ray) const {
+    if (r.seen++ % impl_->recordEvery == 0) r.rays.push_back(ray);
+}
+
+std::vector<RecordedRay> EmbreeScene::stopRecording() {
+    impl_->recording = false;
+    std::vector<RecordedRay> all;
+    for (ThreadRecord &r : impl_->threads) {
+        all.insert(all.end(), r.rays.begin(), r.rays.end());
+        r.rays = {};
+    }
+    return all;
+}
+
+uint64_t EmbreeScene::retrace(const RecordedRay *rays, size_t count) const {
+    uint64_t hits = 0;
+    Context ctx;
+    ctx.instances = &impl_->scene->instances;
+    for (size_t k = 0; k < count; ++k) {
+        const RecordedRay &r = rays[k];
+        rtcInitIntersectContext(&ctx.rtc);
+        ctx.worldDir = r.d;
+        if (r.shadow) {
+            RTCRay ray;
+            initRay(ray, r.o, r.d, r.tmin, r.tmax);
+            rtcOccluded1(impl_->top, &ctx.rtc, &ray);
+            hits += ray.tfar < 0.f;
+        } else {
+            RTCRayHit rh;
+            initRay(rh.ray, r.o, r.d, r.tmin, r.tmax);
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(impl_->top, &ctx.rtc, &rh);
+            hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        }
+    }
+    return hits;
 }
 
 glm::vec3 offsetRayOrigin(glm::vec3 p, glm::vec3 n) {

@@ -29,22 +29,81 @@ double rectSolidAngle(double s0, double s1, double t0, double t1) {
 // Rec. 709 Y of a radiance with negative channels (not physical) read as 0.
 float luminance(glm::vec3 c) { return luminanceRec709(glm::max(c, glm::vec3(0.f))); }
 
-// Index k with cdf[k] <= x < cdf[k + 1] among `count` bins (cdf has count + 1 entries,
+// A CDF's entries through one interface: the marginal's plain doubles, a row's Bins.
+struct PlainCdf {
+    const double *p;
+    double operator()(int k) const { return p[k]; }
+};
+template <class Bin>
+struct BinCdf {
+    const Bin *p;
+    double operator()(int k) const { return p[k].cdf; }
+};
+
+// The first index in [lo, hi) whose entry exceeds x, else hi: std::upper_bound's algorithm
+// (for a nondecreasing CDF the answer is unique, so any range that holds it gives it).
+template <class Cdf>
+int upperBound(const Cdf &cdf, int lo, int hi, double x) {
+    for (int len = hi - lo; len > 0;) {
+        const int half = len / 2;
+        if (!(x < cdf(lo + half))) {
+            lo += half + 1;
+            len -= half + 1;
+        } else {
+            len = half;
+        }
+    }
+    return lo;
+}
+
+// Guide tables (Chen and Asau 1974, "On generating random variates from an empirical
+// distribution"): with step = total / B, entry b < B of a table of B buckets is the first
+// CDF index above b x step, and entry B is count + 1. For b x step <= x < (b + 1) x step
+// (or x >= b x step in the last bucket) the CDF is monotone, so the first index above x lies
+// in [guide[b], guide[b + 1]]: searching that range gives exactly what the full search gives,
+// in a few steps instead of log2(count). step is computed the same way in both places.
+template <class Cdf>
+void buildGuide(const Cdf &cdf, int count, int buckets, int32_t *guide) {
+    const double step = cdf(count) / double(buckets);
+    for (int b = 0; b < buckets; ++b) guide[b] = upperBound(cdf, 0, count + 1, double(b) * step);
+    guide[buckets] = count + 1;
+}
+
+template <class Cdf>
+int guidedUpperBound(const Cdf &cdf, int count, double total, const int32_t *guide,
+                     int buckets, double x) {
+    const double step = total / double(buckets);
+    if (!(step > 0.0 && std::isfinite(step) && x >= 0.0 && x < total))
+        return upperBound(cdf, 0, count + 1, x);  // not a case the guide covers
+    int b = std::min(int(x / step), buckets - 1);
+    while (b > 0 && x < double(b) * step) --b;  // x / step rounded up past a boundary
+    while (b < buckets - 1 && !(x < double(b + 1) * step)) ++b;  // ... or down
+    return upperBound(cdf, guide[b], guide[b + 1], x);
+}
+
+// Index k with cdf(k) <= x < cdf(k + 1) among `count` bins (cdf has count + 1 entries,
 // nondecreasing from 0), never a bin of zero width; `frac` receives the position of x inside
-// it, in [0, 1). x at or past the end picks the last bin of positive width.
-int pickBin(const double *cdf, int count, double x, double &frac) {
-    int k = int(std::upper_bound(cdf, cdf + count + 1, x) - cdf) - 1;
-    if (k >= count || k < 0 || !(cdf[k + 1] > cdf[k])) {
+// it, in [0, 1). x at or past the end picks the last bin of positive width. `total` is
+// cdf(count), passed in from a compact copy; `guide` (buckets + 1 entries, buildGuide) only
+// speeds up the search.
+template <class Cdf>
+int pickBin(const Cdf &cdf, int count, double total, const int32_t *guide, int buckets,
+            double x, double &frac) {
+    int k = guidedUpperBound(cdf, count, total, guide, buckets, x) - 1;
+    if (k >= count || k < 0 || !(cdf(k + 1) > cdf(k))) {
         // x rounded onto or past the total (or below 0): the last (first) nonempty bin.
         k = std::clamp(k, 0, count - 1);
-        if (x >= cdf[count]) k = count - 1;
-        while (k > 0 && !(cdf[k + 1] > cdf[k])) --k;
-        while (k < count - 1 && !(cdf[k + 1] > cdf[k])) ++k;
+        if (x >= total) k = count - 1;
+        while (k > 0 && !(cdf(k + 1) > cdf(k))) --k;
+        while (k < count - 1 && !(cdf(k + 1) > cdf(k))) ++k;
     }
-    const double width = cdf[k + 1] - cdf[k];
-    frac = width > 0 ? std::clamp((x - cdf[k]) / width, 0.0, std::nextafter(1.0, 0.0)) : 0.0;
+    const double width = cdf(k + 1) - cdf(k);
+    frac = width > 0 ? std::clamp((x - cdf(k)) / width, 0.0, std::nextafter(1.0, 0.0)) : 0.0;
     return k;
 }
+
+// Buckets of a row's guide table (its N + 1 cells: about 8 cells a bucket).
+int rowBuckets(int cellsPerRow) { return std::max(1, cellsPerRow / 8); }
 
 }  // namespace
 
@@ -68,14 +127,14 @@ void EnvSampler::cellRect(int i, int j, float &s0, float &s1, float &t0, float &
 
 double EnvSampler::cellWeight(int face, int i, int j) const {
     if (constant_) return 0;
-    return weight_[(size_t(face) * cellsPerRow() + j) * cellsPerRow() + i];
+    return rows_[(size_t(face) * cellsPerRow() + j) * (cellsPerRow() + 1) + i].weight;
 }
 
 void EnvSampler::build(const Cubemap &cube) {
     PLUMB_CHECK(cube.size() > 0, "environment sampler on an empty cube map");
     constant_ = false;
     n_ = cube.size();
-    const int N = n_, C = cellsPerRow(), rows = 6 * C;
+    const int N = n_, C = cellsPerRow(), rows = 6 * C, RB = rowBuckets(C);
     // Luminance of every texel the seamless filter can read: indices -1 .. N per axis.
     const int P = N + 2;
     std::vector<float> lum(size_t(6) * P * P);
@@ -88,41 +147,48 @@ void EnvSampler::build(const Cubemap &cube) {
         }
     });
     // Cell (i, j): max Y of texels (i - 1 .. i, j - 1 .. j), i.e. lum indices (i .. i + 1).
-    weight_.assign(size_t(rows) * C, 0.0);
-    rowCdf_.assign(size_t(rows) * (C + 1), 0.0);
+    rows_.assign(size_t(rows) * (C + 1), Bin{0.0, 0.0});
+    rowGuides_.assign(size_t(rows) * (RB + 1), 0);
     tbb::parallel_for(tbb::blocked_range<int>(0, rows), [&](const tbb::blocked_range<int> &r) {
         for (int row = r.begin(); row < r.end(); ++row) {
             const int face = row / C, j = row % C;
             const float *l0 = &lum[(size_t(face) * P + j) * P];
             const float *l1 = l0 + P;
-            double *w = &weight_[size_t(row) * C];
-            double *cdf = &rowCdf_[size_t(row) * (C + 1)];
+            Bin *bins = &rows_[size_t(row) * (C + 1)];
             for (int i = 0; i < C; ++i) {
                 const float m = std::max({l0[i], l0[i + 1], l1[i], l1[i + 1]});
                 float s0, s1, t0, t1;
                 cellRect(i, j, s0, s1, t0, t1);
-                w[i] = m > 0.f ? double(m) * rectSolidAngle(s0, s1, t0, t1) : 0.0;
-                cdf[i + 1] = cdf[i] + w[i];
+                bins[i].weight = m > 0.f ? double(m) * rectSolidAngle(s0, s1, t0, t1) : 0.0;
+                bins[i + 1].cdf = bins[i].cdf + bins[i].weight;
             }
+            buildGuide(BinCdf<Bin>{bins}, C, RB, &rowGuides_[size_t(row) * (RB + 1)]);
         }
     });
     marginalCdf_.assign(size_t(rows) + 1, 0.0);
-    for (int row = 0; row < rows; ++row)
-        marginalCdf_[row + 1] = marginalCdf_[row] + rowCdf_[size_t(row) * (C + 1) + C];
+    rowTotals_.assign(size_t(rows), 0.0);
+    for (int row = 0; row < rows; ++row) {
+        rowTotals_[row] = rows_[size_t(row) * (C + 1) + C].cdf;
+        marginalCdf_[row + 1] = marginalCdf_[row] + rowTotals_[row];
+    }
     total_ = marginalCdf_[rows];
     black_ = !(total_ > 0);
+    marginalGuide_.assign(size_t(rows) + 1, 0);
+    buildGuide(PlainCdf{marginalCdf_.data()}, rows, rows, marginalGuide_.data());
 }
 
 EnvSample EnvSampler::sample(glm::vec2 u) const {
     if (black_) return {};
     if (constant_) return sampleUniformSphere(u);
-    const int C = cellsPerRow(), rows = 6 * C;
+    const int C = cellsPerRow(), rows = 6 * C, RB = rowBuckets(C);
     // 1. The row (face, j) from the marginal, then the cell i from the row's conditional; the
     //    remainders place the point uniformly in the cell.
     double fu, fv;
-    const int row = pickBin(marginalCdf_.data(), rows, double(u.x) * total_, fu);
-    const double *cdf = &rowCdf_[size_t(row) * (C + 1)];
-    const int i = pickBin(cdf, C, double(u.y) * cdf[C], fv);
+    const int row = pickBin(PlainCdf{marginalCdf_.data()}, rows, total_, marginalGuide_.data(),
+                            rows, double(u.x) * total_, fu);
+    const double rowTotal = rowTotals_[row];
+    const int i = pickBin(BinCdf<Bin>{&rows_[size_t(row) * (C + 1)]}, C, rowTotal,
+                          &rowGuides_[size_t(row) * (RB + 1)], RB, double(u.y) * rowTotal, fv);
     const int face = row / C, j = row % C;
     float s0, s1, t0, t1;
     cellRect(i, j, s0, s1, t0, t1);
@@ -150,8 +216,7 @@ float EnvSampler::pdf(glm::vec3 dir) const {
     const double area = double(s1 - s0) * double(t1 - t0);
     // p(omega) = P(cell) / A_st * (1/4) (1 + u^2 + v^2)^(3/2) (env_sampling.h).
     const double u = 2.0 * c.s - 1, v = 2.0 * c.t - 1;
-    const double r2 = 1 + u * u + v * v;
-    const double jacobian = 0.25 * r2 * std::sqrt(r2);
+    const double jacobian = 0.25 * std::pow(1 + u * u + v * v, 1.5);
     return float(w / total_ / area * jacobian);
 }
 

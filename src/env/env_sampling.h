@@ -15,9 +15,10 @@
 //    maximum, and a direction where the bilinear radiance is nonzero lies in a cell of
 //    positive weight: the estimator stays unbiased for any radiance the cube map holds.
 //  - Sampling: a cell from the discrete distribution (marginal over the 6 (N + 1) rows, then
-//    the row's conditional over its N + 1 cells, by binary search in double CDFs:
-//    deterministic given u), then a uniform point (s, t) in the cell, reusing the remainders
-//    of the two uniforms; the direction is normalize(cubeDirection(face, s, t)).
+//    the row's conditional over its N + 1 cells, by binary search in double CDFs narrowed
+//    by guide tables: deterministic given u), then a uniform point (s, t) in the cell,
+//    reusing the remainders of the two uniforms; the direction is
+//    normalize(cubeDirection(face, s, t)).
 //  - Density over solid angle: p(omega) = P(cell) / A_st(cell) * |d(s,t) / d omega|, with
 //    A_st the cell's area in (s, t) and the per-point Jacobian of the cube projection
 //        |d(s,t) / d omega| = (1/4) (1 + u^2 + v^2)^(3/2),  u = 2 s - 1, v = 2 t - 1:
@@ -30,6 +31,7 @@
 // environment sampling. A Kind::Constant environment is sampled uniformly over the sphere.
 #pragma once
 
+#include <cstdint>
 #include <glm/glm.hpp>
 #include <memory>
 #include <vector>
@@ -76,15 +78,23 @@ public:
     void cellRect(int i, int j, float &s0, float &s1, float &t0, float &t1) const;
 
 private:
+    // Entry k of a row: its CDF up to cell k beside cell k's weight, so that pdf() of a
+    // sampled direction reads the cache line the search has just read.
+    struct Bin {
+        double cdf;     // weight of cells 0 .. k - 1
+        double weight;  // max luminance x solid angle of cell k; 0 in the last entry (k = N + 1)
+    };
     void build(const Cubemap &cube);
     int cellsPerRow() const { return n_ + 1; }
 
     bool constant_ = false, black_ = true;
     int n_ = 0;                        // face size N
-    std::vector<double> weight_;       // per cell: 6 (N + 1) rows of N + 1 cells
-    std::vector<double> rowCdf_;       // per row: N + 2 entries, 0 .. row weight
+    std::vector<Bin> rows_;            // 6 (N + 1) rows of N + 2 entries (N + 1 cells)
     std::vector<double> marginalCdf_;  // 6 (N + 1) + 1 entries, 0 .. total
+    std::vector<double> rowTotals_;    // each row's last CDF entry, compact (cache)
     double total_ = 0;
+    // Guide tables (env_sampling.cpp): the marginal's, and one per row.
+    std::vector<int32_t> marginalGuide_, rowGuides_;
 };
 
 }  // namespace plumb
