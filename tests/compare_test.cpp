@@ -2,6 +2,8 @@
 // OpenImageIO's own ImageBufAlgo), SSIM closed forms, region masks on synthetic layers,
 // the z-test on images with known Gaussian noise, the report in headless Chromium, and
 // the command line's exit codes.
+#include <unistd.h>
+
 #include <OpenImageIO/imagebufalgo.h>
 #include <sys/wait.h>
 
@@ -320,7 +322,10 @@ struct CliRun {
 
 CliRun plumb(const std::string &args) {
     const std::string dir = test::outputDir("compare");
-    const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
+    // ctest runs tests in parallel processes: each call captures into files of its own.
+    static int call = 0;
+    const std::string tag = std::to_string(getpid()) + "-" + std::to_string(call++);
+    const std::string out = dir + "/stdout-" + tag + ".txt", err = dir + "/stderr-" + tag + ".txt";
     const int status = std::system(
         (std::string(PLUMB_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
     auto slurp = [](const std::string &p) {
@@ -363,7 +368,7 @@ size_t lines(const std::string &s) {
 }
 
 TEST(CompareCli, IdenticalImagesPassWithJson) {
-    const std::string a = writeScene("a.exr", 1.f), dir = test::outputDir("compare/same");
+    const std::string a = writeScene("same_a.exr", 1.f), dir = test::outputDir("compare/same");
     const std::string json = dir + "/figures.json";
     const CliRun r = plumb("compare " + a + " " + a + " -o " + dir + " --json " + json);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -380,14 +385,14 @@ TEST(CompareCli, IdenticalImagesPassWithJson) {
     EXPECT_EQ(j["regions"]["all"]["mae"], 0.0);
     EXPECT_NEAR(j["regions"]["all"]["ssim"].get<double>(), 1.0, 1e-6);
     EXPECT_TRUE(j["layers"].contains("depth"));
-    EXPECT_EQ(j["settings"]["reference"]["integrator"], "test a.exr");
+    EXPECT_EQ(j["settings"]["reference"]["integrator"], "test same_a.exr");
     for (const char *f : {"index.html", "test.png", "reference.png", "error_signed.png",
                           "error_magnitude.png"})
         EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
 }
 
 TEST(CompareCli, PastThresholdExitsOne) {
-    const std::string a = writeScene("a.exr", 1.f), b = writeScene("b.exr", 1.5f);
+    const std::string a = writeScene("diff_a.exr", 1.f), b = writeScene("diff_b.exr", 1.5f);
     const std::string dir = test::outputDir("compare/diff");
     CliRun r = plumb("compare " + b + " " + a + " -o " + dir + " --quiet");
     EXPECT_EQ(r.code, 1) << r.out << r.err;
@@ -402,8 +407,8 @@ TEST(CompareCli, PastThresholdExitsOne) {
 }
 
 TEST(CompareCli, BadInputExitsTwoWithOneLine) {
-    const std::string a = writeScene("a.exr", 1.f),
-                      small = writeScene("small.exr", 1.f, 16, 12);
+    const std::string a = writeScene("bad_a.exr", 1.f),
+                      small = writeScene("bad_small.exr", 1.f, 16, 12);
     const std::string dir = test::outputDir("compare/bad");
     ExrLayer onlyN{"N", {"X", "Y", "Z"}, Image(32, 24, 3, 0.f)};
     const std::string noBeauty = test::outputDir("compare") + "/nobeauty.exr";
@@ -432,7 +437,7 @@ TEST(CompareReport, OpensInHeadlessChromium) {
         GTEST_SKIP() << chromium
                      << " is absent (Debian package chromium, tools/setup.sh "
                         "--with-chromium): the report is not rendered";
-    const std::string a = writeScene("a.exr", 1.f), b = writeScene("b.exr", 1.3f);
+    const std::string a = writeScene("report_a.exr", 1.f), b = writeScene("report_b.exr", 1.3f);
     const std::string dir = test::outputDir("compare/report");
     const Comparison c = compareFiles(b, a, {parseThreshold("relmse=0.01")});
     writeReport(dir, c);
