@@ -5,6 +5,10 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <map>
+#include <string>
+
+#include "scene/scene.h"
 
 namespace plumb::cli {
 
@@ -35,5 +39,12 @@ int runSubcommand(const std::vector<std::string> &args);
 
 // The command line as typed (for EXR metadata).
 std::string &invocation();
+
+// What the render and raster commands share: the scene with the command line's
+// overrides (profile, width, height; empty / 0 keeps the scene's), its warnings printed
+// on stderr; and the EXR metadata every output carries (scene, command, profile, time).
+Scene loadSceneWithOverrides(const std::string &path, const std::string &profile, int width,
+                             int height);
+std::map<std::string, std::string> commonMetadata(const Scene &scene);
 
 }  // namespace plumb::cli

@@ -97,12 +97,7 @@ Command registerRaster(CLI::App &app) {
         sub, [a]() {
             checkWritable(a->output);
             const bool quiet = a->quiet || globalOptions().quiet;
-            Scene scene = loadScene(a->scene);
-            if (!a->profile.empty()) scene.profile = *parseProfile(a->profile);
-            if (a->width) scene.width = a->width;
-            if (a->height) scene.height = a->height;
-            for (const std::string &w : scene.warnings.list())
-                std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
+            Scene scene = loadSceneWithOverrides(a->scene, a->profile, a->width, a->height);
 
             RasterOptions o;
             o.shader = a->shader;
@@ -162,21 +157,15 @@ Command registerRaster(CLI::App &app) {
                 std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
             if (a->explain) std::fputs(r.explanation.c_str(), stdout);
 
-            std::time_t now = std::time(nullptr);
-            char when[64];
-            std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-            std::map<std::string, std::string> meta = {
-                {"scene", scene.file},
-                {"command", invocation()},
-                {"profile", profileName(scene.profile)},
+            std::map<std::string, std::string> meta = commonMetadata(scene);
+            meta.insert({
                 {"shader", o.fragPath.empty() ? o.shader : "user"},
                 {"outputEncoding", a->outputEncoding},
                 {"program", r.program},
                 {"ssaa", std::to_string(o.ssaa)},
                 {"textureFormat", a->textureFormat},
                 {"gl", context.description()},
-                {"time", when},
-                {"seconds", std::to_string(r.seconds)}};
+                {"seconds", std::to_string(r.seconds)}});
             writeExr(a->output, r.layers, meta);
             if (!quiet)
                 std::fprintf(stderr,

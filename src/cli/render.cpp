@@ -84,12 +84,8 @@ Command registerRender(CLI::App &app) {
     return {sub, [a]() {
                 checkWritable(a->output);
                 if (!a->preview.empty()) checkWritable(a->preview);
-                Scene scene = loadScene(a->scene);
-                if (!a->profile.empty()) scene.profile = *parseProfile(a->profile);
-                if (a->width) scene.width = a->width;
-                if (a->height) scene.height = a->height;
-                for (const std::string &w : scene.warnings.list())
-                    std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
+                Scene scene =
+                    loadSceneWithOverrides(a->scene, a->profile, a->width, a->height);
 
                 RenderOptions o;
                 o.spp = a->spp;
@@ -128,19 +124,13 @@ Command registerRender(CLI::App &app) {
                 RenderStats stats;
                 Film film = integrator->render(ctx, o, stats);
 
-                std::time_t now = std::time(nullptr);
-                char when[64];
-                std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-                std::map<std::string, std::string> meta = {
-                    {"scene", scene.file},
-                    {"command", invocation()},
-                    {"profile", profileName(scene.profile)},
+                std::map<std::string, std::string> meta = commonMetadata(scene);
+                meta.insert({
                     {"integrator", integrator->toString()},
                     {"spp", std::to_string(o.spp)},
                     {"seed", std::to_string(o.seed)},
                     {"ssaa", std::to_string(o.ssaa)},
-                    {"time", when},
-                    {"seconds", std::to_string(stats.seconds)}};
+                    {"seconds", std::to_string(stats.seconds)}});
                 writeExr(a->output, film.layers(), meta);
                 if (!a->preview.empty()) {
                     PreviewOptions po;
