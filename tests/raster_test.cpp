@@ -1032,6 +1032,49 @@ TEST(UserProgram, ManualTextureDecodeAndSrgbOutput) {
                    bound, "manual decode + srgb output of a constant texture");
 }
 
+// A program that declares samplers nothing in the contract provides (of both types, 2D
+// and cube): each still gets a unit of its own with a dummy of its type (DESIGN.md "Shader
+// contract"). Were they left on unit 0 beside colorTexture, GL would refuse to draw (two
+// sampler types on one unit) and the image would be black.
+TEST(UserProgram, UnboundSamplersDoNotBlackenTheImage) {
+    const std::string dir = caseDir("user_unbound_samplers");
+    Image tex(4, 4, 3);
+    for (size_t i = 0; i < tex.pixels.size(); i += 3) {
+        tex.pixels[i] = 0.3f;
+        tex.pixels[i + 1] = 0.6f;
+        tex.pixels[i + 2] = 0.9f;
+    }
+    writeImage8(dir + "/flat.png", tex);
+    const std::string json = R"({
+  "objects": [{"shape": "sphere", "radius": 0.8, "rings": 32, "material": {"baseColorTexture": "flat.png"}}],
+  "camera": {"position": [0, 0, 3], "target": [0, 0, 0], "yfovDeg": 40},
+  "image": {"width": 40, "height": 40}
+})";
+    const Scene scene = loadScene(writeText(dir + "/scene.json", json));
+    const Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
+    const std::string prog = writeProgram(
+        dir, "unbound",
+        "#version 410 core\nin vec2 vUv;\nuniform sampler2D colorTexture;\n"
+        "uniform sampler2D myDetailMap;\nuniform samplerCube myCube;\nout vec4 c;\n"
+        "void main() {\n"
+        "    vec3 unused = texture(myDetailMap, vUv).rgb + texture(myCube, vec3(0, 0, 1)).rgb;\n"
+        "    c = vec4(texture(colorTexture, vUv).rgb + 0.0 * unused, 1.0);\n}\n");
+    RasterOptions o;
+    o.vertPath = prog + ".vert";
+    o.fragPath = prog + ".frag";
+    o.ssaa = 2;
+    o.layers = false;
+    Warnings warnings;
+    const RasterResult r = renderRaster(gl(), scene, camera, nullptr, o, warnings);
+    RenderOptions ro;
+    ro.ssaa = 1;
+    const Film aov = renderCpp(scene, "aov", ro, nullptr);
+    const double bound = 1e-5;
+    EXPECT_MATCHES(compare(r.layers[0].image, aov.layers()[0].image, Region::Geometry,
+                           "user_unbound_samplers", bound),
+                   bound, "a program with samplers nothing provides");
+}
+
 TEST(UserProgram, OutputEncodingsInvert) {
     for (float x : {0.f, 0.001f, 0.02f, 0.18f, 0.5f, 0.9f}) {
         EXPECT_NEAR(decodeOutput(OutputEncoding::Srgb, linearToSrgb(x)), x,
