@@ -14,6 +14,8 @@
 #include "env/ibl_tables.h"
 #include "integrators/integrator.h"
 #include "scene/procedural.h"
+#include "cube_util.h"
+#include "render_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -145,19 +147,14 @@ struct Rendered {
 };
 
 Rendered renderModel(const Scene &scene, ShadingModel model, int ssaa) {
-    Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
-    EmbreeScene accel(scene);
     IblOptions io;
     io.quiet = true;
-    IblTables tables = buildIblTables(scene.environment, scene.profile, io);
-    RenderContext ctx{scene, camera, accel, nullptr, &tables};
+    const IblTables tables = buildIblTables(scene.environment, scene.profile, io);
     RenderOptions o;
     o.ssaa = ssaa;
     o.model = model;
-    o.quiet = true;
-    RenderStats stats;
-    Film film = makeIntegrator("raster-equivalent", o)->render(ctx, o, stats);
-    return {std::move(film), camera};
+    Film film = test::renderFilm(scene, "raster-equivalent", o, nullptr, &tables);
+    return {std::move(film), Camera(scene.camera, scene.width, scene.height, scene.worldBounds())};
 }
 
 Scene planeScene(glm::vec3 baseColor) {
@@ -219,19 +216,8 @@ TEST(ShadingModels, MirrorReflectsEnvironmentAlongInterpolatedNormal) {
     // normal z, d' = (d.x, d.y, -d.z), computed here, to within a texel (1/32 of a face).
     Scene scene = planeScene({1, 1, 1});
     const int n = 32;
-    std::array<Image, 6> faces;
-    for (int f = 0; f < 6; ++f) {
-        faces[f] = Image(n, n, 3);
-        for (int y = 0; y < n; ++y)
-            for (int x = 0; x < n; ++x) {
-                const glm::vec3 d = cubeTexelDirection(f, x, y, n);
-                std::copy(&d.x, &d.x + 3, faces[f].at(x, y));
-            }
-    }
-    auto cube = std::make_shared<Cubemap>(std::move(faces));
-    cube->buildMipChain();
-    scene.environment.kind = Environment::Kind::Cubemap;
-    scene.environment.cubemap = cube;
+    scene.environment =
+        test::cubeEnvironment(test::cubeFromDirections(n, [](glm::vec3 d) { return d; }), true);
     Rendered r = renderModel(scene, ShadingModel::Mirror, 1);
     double worst = 0;
     for (int y = 0; y < scene.height; ++y)

@@ -16,6 +16,7 @@
 #include "env/env_loader.h"
 #include "image/color.h"
 #include "image/image_io.h"
+#include "cube_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -26,20 +27,7 @@ std::string str(glm::vec3 v) {
 }
 
 // A cube of `n` texels per side, every texel from f(face, x, y).
-template <typename F>
-Cubemap makeCube(int n, F f) {
-    std::array<Image, 6> faces;
-    for (int face = 0; face < 6; ++face) {
-        faces[face] = Image(n, n, 3);
-        for (int y = 0; y < n; ++y)
-            for (int x = 0; x < n; ++x) {
-                const glm::vec3 c = f(face, x, y);
-                float *p = faces[face].at(x, y);
-                p[0] = c.x, p[1] = c.y, p[2] = c.z;
-            }
-    }
-    return Cubemap(std::move(faces));
-}
+const auto makeCube = test::cubeFromTexels;
 
 // Per face: its value in the constant-face tests (distinct sums for every pair and triple).
 constexpr float kFaceValue[6] = {1, 20, 2, 60, 6, 200};  // +X +Y +Z are 1, 2, 6 as in DESIGN.md

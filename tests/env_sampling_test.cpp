@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "chi2.h"
+#include "cube_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -18,19 +19,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Cubemap makeCube(int size, const std::function<glm::vec3(int, int, int)> &texel) {
-    std::array<Image, 6> faces;
-    for (int f = 0; f < 6; ++f) {
-        faces[f] = Image(size, size, 3);
-        for (int y = 0; y < size; ++y)
-            for (int x = 0; x < size; ++x) {
-                const glm::vec3 v = texel(f, x, y);
-                float *p = faces[f].at(x, y);
-                p[0] = v.x, p[1] = v.y, p[2] = v.z;
-            }
-    }
-    return Cubemap(std::move(faces));
-}
+const auto makeCube = test::cubeFromTexels;
 
 // Smooth radiance plus a bright texel inside a face, one on an edge and one at a corner.
 Cubemap testCube(int n) {

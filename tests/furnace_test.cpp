@@ -34,6 +34,7 @@
 #include "integrators/integrator.h"
 #include "scene/procedural.h"
 #include "scene/scene_file.h"
+#include "render_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -43,32 +44,13 @@ namespace {
 
 Film render(const Scene &scene, const std::string &integrator, RenderOptions o,
             RenderStats *stats = nullptr) {
-    o.quiet = true;
-    const std::unique_ptr<Integrator> in = makeIntegrator(integrator, o);
-    const Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
-    const EmbreeScene accel(scene);
-    std::unique_ptr<EnvSampler> envSampler;
-    if (in->needsEnvSampler()) envSampler = std::make_unique<EnvSampler>(scene.environment);
-    const RenderContext ctx{scene, camera, accel, envSampler.get(), nullptr};
-    RenderStats s;
-    Film film = in->render(ctx, o, s);
-    if (stats) *stats = s;
-    return film;
+    return test::renderFilm(scene, integrator, o, stats);
 }
-
 const Image &layer(const Film &film, const std::string &name) {
-    for (const ExrLayer &l : film.layers())
-        if (l.name == name) return l.image;
-    ADD_FAILURE() << "the film has no layer '" << name << "'";
-    static const Image none(film.width(), film.height(), 4, 0.f);
-    return none;
+    return test::filmLayer(film, name);
 }
-
-// Writes the film under the test output folder and returns the path, for failure messages.
 std::string dumpFilm(const Film &film, const std::string &name) {
-    const std::string path = test::outputDir("furnace") + "/" + name + ".exr";
-    writeExr(path, film.layers());
-    return path;
+    return test::dumpFilm(film, "furnace", name);
 }
 
 // ---- The albedo table of tools/albedo_quadrature.cpp --------------------------------------

@@ -41,6 +41,7 @@
 
 #include "core/warnings.h"
 #include "image/image_io.h"
+#include "cube_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -49,26 +50,9 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 
-// A cube map of `size` whose texel (face, x, y) holds radiance(centre direction).
+using test::cubeEnvironment;
 Cubemap makeCube(int size, const std::function<glm::vec3(glm::vec3)> &radiance) {
-    std::array<Image, 6> faces;
-    for (int f = 0; f < 6; ++f) {
-        faces[f] = Image(size, size, 3);
-        for (int y = 0; y < size; ++y)
-            for (int x = 0; x < size; ++x) {
-                const glm::vec3 v = radiance(cubeTexelDirection(f, x, y, size));
-                float *p = faces[f].at(x, y);
-                p[0] = v.x, p[1] = v.y, p[2] = v.z;
-            }
-    }
-    return Cubemap(std::move(faces));
-}
-
-Environment cubeEnvironment(Cubemap cube) {
-    Environment env;
-    env.kind = Environment::Kind::Cubemap;
-    env.cubemap = std::make_shared<const Cubemap>(std::move(cube));
-    return env;
+    return test::cubeFromDirections(size, radiance);
 }
 
 // The synthetic test environment: smooth and different per channel, plus a bright 2x2

@@ -37,6 +37,8 @@
 #include "integrators/integrator.h"
 #include "scene/procedural.h"
 #include "scene/scene_file.h"
+#include "cube_util.h"
+#include "render_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -104,22 +106,7 @@ void setConstantEnvironment(Scene &scene, glm::vec3 c, float intensity = 1.f) {
 
 // A cube map of `size` whose texel (face, x, y) holds radiance(centre direction).
 Environment cubeEnvironment(int size, const std::function<glm::vec3(glm::vec3)> &radiance) {
-    std::array<Image, 6> faces;
-    for (int f = 0; f < 6; ++f) {
-        faces[f] = Image(size, size, 3);
-        for (int y = 0; y < size; ++y)
-            for (int x = 0; x < size; ++x) {
-                const glm::vec3 v = radiance(cubeTexelDirection(f, x, y, size));
-                float *p = faces[f].at(x, y);
-                p[0] = v.x, p[1] = v.y, p[2] = v.z;
-            }
-    }
-    Cubemap cube(std::move(faces));
-    cube.buildMipChain();
-    Environment env;
-    env.kind = Environment::Kind::Cubemap;
-    env.cubemap = std::make_shared<const Cubemap>(std::move(cube));
-    return env;
+    return test::cubeEnvironment(test::cubeFromDirections(size, radiance), true);
 }
 
 // ---- Renders (the set-up of src/cli/render.cpp) ---------------------------------------------
@@ -132,28 +119,18 @@ IblOptions tableOptions(int lutSize = kBrdfLutSize) {
     return opt;
 }
 
+// raster-equivalent gets tables of its own when none are given (small LUT: for tests whose
+// environment is black or irrelevant); aov fills its ibl.* layers only when given tables,
+// and no test here reads them.
 Film render(const Scene &scene, const std::string &integrator, RenderOptions o,
             RenderStats *stats = nullptr, const IblTables *tables = nullptr) {
-    o.quiet = true;
-    const std::unique_ptr<Integrator> in = makeIntegrator(integrator, o);
-    EXPECT_TRUE(in) << "no integrator " << integrator;
-    const Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
-    const EmbreeScene accel(scene);
-    // raster-equivalent gets tables of its own when none are given (small LUT: for tests
-    // whose environment is black or irrelevant); aov fills its ibl.* layers only when given
-    // tables, and no test here reads them.
     std::unique_ptr<IblTables> own;
     if (integrator == "raster-equivalent" && !tables) {
-        own = std::make_unique<IblTables>(buildIblTables(scene.environment, scene.profile, tableOptions(16)));
+        own = std::make_unique<IblTables>(
+            buildIblTables(scene.environment, scene.profile, tableOptions(16)));
         tables = own.get();
     }
-    std::unique_ptr<EnvSampler> envSampler;
-    if (in->needsEnvSampler()) envSampler = std::make_unique<EnvSampler>(scene.environment);
-    const RenderContext ctx{scene, camera, accel, envSampler.get(), tables};
-    RenderStats s;
-    Film film = in->render(ctx, o, s);
-    if (stats) *stats = s;
-    return film;
+    return test::renderFilm(scene, integrator, o, stats, tables);
 }
 
 Camera cameraOf(const Scene &scene) {
@@ -161,17 +138,11 @@ Camera cameraOf(const Scene &scene) {
 }
 
 const Image &layer(const Film &film, const std::string &name) {
-    for (const ExrLayer &l : film.layers())
-        if (l.name == name) return l.image;
-    ADD_FAILURE() << "the film has no layer '" << name << "'";
-    static const Image none(film.width(), film.height(), 4, 0.f);
-    return none;
+    return test::filmLayer(film, name);
 }
 
 std::string dumpFilm(const Film &film, const std::string &name) {
-    const std::string path = test::outputDir("integrators") + "/" + name + ".exr";
-    writeExr(path, film.layers());
-    return path;
+    return test::dumpFilm(film, "integrators", name);
 }
 
 // A closed form at film position (px, py); false where it is undefined (the ray misses).
