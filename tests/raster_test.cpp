@@ -994,13 +994,19 @@ TEST(UserProgram, ContractChecksOnActiveUniforms) {
 // --texture-decode manual uploads baseColor as stored; a program that outputs it as is,
 // read with --output-encoding srgb, gives back the decoded colour. A constant texture
 // makes the filter exact, so the match is to float precision.
-TEST(UserProgram, ManualTextureDecodeAndSrgbOutput) {
-    const std::string dir = caseDir("user_manual_decode");
+// A user program on a sphere with a constant base-colour texture `rgb`, against the aov
+// integrator's baseColor layer on geometry pixels (bound 1e-5: both sides read the same
+// float texel). `configure` sets the program's options beyond its shader files.
+void expectUserProgramShowsBaseColor(const std::string &name, glm::vec3 rgb,
+                                     const std::string &frag,
+                                     const std::function<void(RasterOptions &)> &configure,
+                                     const std::string &what) {
+    const std::string dir = caseDir(name);
     Image tex(4, 4, 3);
     for (size_t i = 0; i < tex.pixels.size(); i += 3) {
-        tex.pixels[i] = 0.2f;
-        tex.pixels[i + 1] = 0.5f;
-        tex.pixels[i + 2] = 0.8f;
+        tex.pixels[i] = rgb.r;
+        tex.pixels[i + 1] = rgb.g;
+        tex.pixels[i + 2] = rgb.b;
     }
     writeImage8(dir + "/flat.png", tex);
     const std::string json = R"({
@@ -1010,26 +1016,34 @@ TEST(UserProgram, ManualTextureDecodeAndSrgbOutput) {
 })";
     const Scene scene = loadScene(writeText(dir + "/scene.json", json));
     const Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
-    const std::string prog = writeProgram(
-        dir, "raw",
-        "#version 410 core\nin vec2 vUv;\nuniform sampler2D colorTexture;\nout vec4 c;\n"
-        "void main() { c = vec4(texture(colorTexture, vUv).rgb, 1.0); }\n");
+    const std::string prog = writeProgram(dir, "program", frag);
     RasterOptions o;
     o.vertPath = prog + ".vert";
     o.fragPath = prog + ".frag";
-    o.decodeSrgbTextures = false;
-    o.outputEncoding = OutputEncoding::Srgb;
     o.ssaa = 2;
     o.layers = false;
+    configure(o);
     Warnings warnings;
     const RasterResult r = renderRaster(gl(), scene, camera, nullptr, o, warnings);
     RenderOptions ro;
     ro.ssaa = 1;
     const Film aov = renderCpp(scene, "aov", ro, nullptr);
     const double bound = 1e-5;
-    EXPECT_MATCHES(compare(r.layers[0].image, aov.layers()[0].image, Region::Geometry,
-                           "user_manual_decode", bound),
-                   bound, "manual decode + srgb output of a constant texture");
+    EXPECT_MATCHES(compare(r.layers[0].image, aov.layers()[0].image, Region::Geometry, name,
+                           bound),
+                   bound, what);
+}
+
+TEST(UserProgram, ManualTextureDecodeAndSrgbOutput) {
+    expectUserProgramShowsBaseColor(
+        "user_manual_decode", {0.2f, 0.5f, 0.8f},
+        "#version 410 core\nin vec2 vUv;\nuniform sampler2D colorTexture;\nout vec4 c;\n"
+        "void main() { c = vec4(texture(colorTexture, vUv).rgb, 1.0); }\n",
+        [](RasterOptions &o) {
+            o.decodeSrgbTextures = false;
+            o.outputEncoding = OutputEncoding::Srgb;
+        },
+        "manual decode + srgb output of a constant texture");
 }
 
 // A program that declares samplers nothing in the contract provides (of both types, 2D
@@ -1037,42 +1051,14 @@ TEST(UserProgram, ManualTextureDecodeAndSrgbOutput) {
 // contract"). Were they left on unit 0 beside colorTexture, GL would refuse to draw (two
 // sampler types on one unit) and the image would be black.
 TEST(UserProgram, UnboundSamplersDoNotBlackenTheImage) {
-    const std::string dir = caseDir("user_unbound_samplers");
-    Image tex(4, 4, 3);
-    for (size_t i = 0; i < tex.pixels.size(); i += 3) {
-        tex.pixels[i] = 0.3f;
-        tex.pixels[i + 1] = 0.6f;
-        tex.pixels[i + 2] = 0.9f;
-    }
-    writeImage8(dir + "/flat.png", tex);
-    const std::string json = R"({
-  "objects": [{"shape": "sphere", "radius": 0.8, "rings": 32, "material": {"baseColorTexture": "flat.png"}}],
-  "camera": {"position": [0, 0, 3], "target": [0, 0, 0], "yfovDeg": 40},
-  "image": {"width": 40, "height": 40}
-})";
-    const Scene scene = loadScene(writeText(dir + "/scene.json", json));
-    const Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
-    const std::string prog = writeProgram(
-        dir, "unbound",
+    expectUserProgramShowsBaseColor(
+        "user_unbound_samplers", {0.3f, 0.6f, 0.9f},
         "#version 410 core\nin vec2 vUv;\nuniform sampler2D colorTexture;\n"
         "uniform sampler2D myDetailMap;\nuniform samplerCube myCube;\nout vec4 c;\n"
         "void main() {\n"
         "    vec3 unused = texture(myDetailMap, vUv).rgb + texture(myCube, vec3(0, 0, 1)).rgb;\n"
-        "    c = vec4(texture(colorTexture, vUv).rgb + 0.0 * unused, 1.0);\n}\n");
-    RasterOptions o;
-    o.vertPath = prog + ".vert";
-    o.fragPath = prog + ".frag";
-    o.ssaa = 2;
-    o.layers = false;
-    Warnings warnings;
-    const RasterResult r = renderRaster(gl(), scene, camera, nullptr, o, warnings);
-    RenderOptions ro;
-    ro.ssaa = 1;
-    const Film aov = renderCpp(scene, "aov", ro, nullptr);
-    const double bound = 1e-5;
-    EXPECT_MATCHES(compare(r.layers[0].image, aov.layers()[0].image, Region::Geometry,
-                           "user_unbound_samplers", bound),
-                   bound, "a program with samplers nothing provides");
+        "    c = vec4(texture(colorTexture, vUv).rgb + 0.0 * unused, 1.0);\n}\n",
+        [](RasterOptions &) {}, "a program with samplers nothing provides");
 }
 
 TEST(UserProgram, OutputEncodingsInvert) {
