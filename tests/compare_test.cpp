@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -201,9 +202,15 @@ TEST(Regions, MasksOfSyntheticLayers) {
     const Regions r = buildRegions(test, ref);
     EXPECT_EQ(r.nanTest, 1u);
     EXPECT_EQ(r.nanReference, 0u);
-    EXPECT_EQ(r.find("all")->count(), 63u);
+    // Fail closed: the test's NaN pixel stays in its regions, marked as failed outright.
+    EXPECT_EQ(r.find("all")->count(), 64u);
+    EXPECT_EQ(r.nonFinite[0], 1u);
+    EXPECT_EQ(r.valid[0], 0u) << "its value is not compared";
+    size_t nonFinite = 0;
+    for (uint8_t v : r.nonFinite) nonFinite += v;
+    EXPECT_EQ(nonFinite, 1u);
     EXPECT_EQ(r.find("geometry")->count(), 16u);
-    EXPECT_EQ(r.find("background")->count(), 47u);
+    EXPECT_EQ(r.find("background")->count(), 48u);
     // Silhouette: the square's inner ring (12) and the outer 4-neighbours (16), the id
     // step between columns 4 and 5 (adds (4,3) and (4,4)), and the fractional A at (0,7).
     EXPECT_EQ(r.find("silhouette")->count(), 31u);
@@ -212,10 +219,12 @@ TEST(Regions, MasksOfSyntheticLayers) {
     EXPECT_EQ(interior->count(), 2u);
     EXPECT_TRUE(interior->in[3 * 8 + 3]);
     EXPECT_TRUE(interior->in[4 * 8 + 3]);
+    // Object and material regions are interior pixels: object 4 is all silhouette.
     ASSERT_TRUE(r.find("object:3"));
-    EXPECT_EQ(r.find("object:3")->count(), 12u);
-    EXPECT_EQ(r.find("object:4")->count(), 4u);
-    EXPECT_EQ(r.find("material:0")->count(), 16u);
+    EXPECT_EQ(r.find("object:3")->count(), 2u);
+    EXPECT_FALSE(r.find("object:4"));
+    ASSERT_TRUE(r.find("material:0"));
+    EXPECT_EQ(r.find("material:0")->count(), 2u);
     EXPECT_FALSE(r.find("object:-1"));
 }
 
@@ -245,7 +254,7 @@ TEST(Regions, BackfaceRegionFromFrontFacingLayers) {
     EXPECT_EQ(out.find("all")->count(), 59u);
     EXPECT_EQ(out.find("geometry")->count(), 11u);
     EXPECT_EQ(out.find("interior")->count(), 1u) << "(3, 3) is a back face now";
-    EXPECT_EQ(out.find("object:3")->count(), 7u);  // 12 minus column 2 (4) and (3, 3)
+    EXPECT_EQ(out.find("object:3")->count(), 1u);  // interior (3, 3), (3, 4) minus (3, 3)
     EXPECT_EQ(out.find("background")->count(), 48u);
     size_t valid = 0;
     for (uint8_t v : out.valid) valid += v;
@@ -596,6 +605,218 @@ TEST(CompareCli, BadInputExitsTwoWithOneLine) {
         EXPECT_EQ(lines(r.err), 1u) << c.what << ": " << r.err;
         EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.what << ": " << r.err;
     }
+}
+
+// ---- fail-closed verdicts (docs/VERDICTS.md) ------------------------------------------
+
+// Reads `from`, lets `edit` change its layers and metadata, writes `to`.
+std::string edited(const std::string &from, const std::string &to,
+                   const std::function<void(std::vector<ExrLayer> &,
+                                            std::map<std::string, std::string> &)> &edit) {
+    std::map<std::string, std::string> meta;
+    auto layers = readExrLayers(from, &meta);
+    edit(layers, meta);
+    const std::string path = test::outputDir("compare") + "/" + to;
+    writeExr(path, layers, meta);
+    return path;
+}
+
+nlohmann::json readJson(const std::string &path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+}
+
+// Runs `plumb compare TEST REF -o DIR --json` (DIR and the JSON removed first).
+CliRun compareRun(const std::string &test, const std::string &ref, const std::string &dir,
+                  const std::string &extra = "") {
+    fs::remove_all(dir);
+    return plumb("compare " + test + " " + ref + " -o " + dir + " --json " + dir +
+                 "/figures.json --quiet " + extra);
+}
+
+TEST(CompareVerdict, AllNanTestImageFails) {
+    const std::string ref = writeScene("v_nan_ref.exr", 1.f);
+    const std::string test = edited(ref, "v_nan_test.exr", [](auto &layers, auto &) {
+        for (size_t p = 0; p < layers[0].image.pixels.size(); ++p)
+            if (p % 4 != 3) layers[0].image.pixels[p] = std::nanf("");
+    });
+    const std::string dir = test::outputDir("compare/v_nan");
+    const CliRun r = compareRun(test, ref, dir);
+    EXPECT_EQ(r.code, 1) << "an all-NaN test image must fail: " << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find("nonFinite"), std::string::npos) << r.err;
+    const nlohmann::json j = readJson(dir + "/figures.json");
+    EXPECT_EQ(j["verdict"], "fail");
+    EXPECT_EQ(j["regions"]["all"]["nonFinite"], 32 * 24) << "every pixel is counted";
+    EXPECT_EQ(j["regions"]["interior"]["failed"], 1.0);
+}
+
+TEST(CompareVerdict, NegativeTestPixelsFail) {
+    const std::string ref = writeScene("v_neg_ref.exr", 1.f);
+    const std::string test = edited(ref, "v_neg_test.exr", [](auto &layers, auto &) {
+        layers[0].image.at(16, 12)[1] = -0.25f;  // one pixel, on the object
+    });
+    const std::string dir = test::outputDir("compare/v_neg");
+    const CliRun r = compareRun(test, ref, dir);
+    EXPECT_EQ(r.code, 1) << r.err;
+    const nlohmann::json j = readJson(dir + "/figures.json");
+    EXPECT_EQ(j["regions"]["all"]["nonFinite"], 1);
+    EXPECT_EQ(j["negativePixels"], 1);
+}
+
+// A 4x4 image whose 2x2 object is all silhouette: the reference has no interior. Ten
+// times the reference there cannot pass: it cannot be judged (exit 2), and nothing is
+// written.
+TEST(CompareVerdict, RegionEmptyInTheReferenceCannotBeJudged) {
+    const std::string ref = writeScene("v_tiny_ref.exr", 1.f, 4, 4);
+    const std::string test = writeScene("v_tiny_test.exr", 10.f, 4, 4);
+    const std::string dir = test::outputDir("compare/v_tiny");
+    const CliRun r = compareRun(test, ref, dir);
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find("region `interior` is empty in the reference"), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << "no report for a comparison that cannot be judged";
+}
+
+// Clipped test pixels below the reference are explained by the clip and left out: when
+// that leaves a region empty, the test emptied it (exit 1). Clipped pixels above the
+// reference stay in: the clip cannot explain an excess.
+TEST(CompareVerdict, ClippedPixelsAreLeftOutOnlyWhereTheClipExplainsThem) {
+    const std::string ref = writeScene("v_clip_ref.exr", 2.f);  // object above 1
+    auto clippedCopy = [&](const std::string &name, float gain) {
+        return edited(ref, name, [gain](auto &layers, auto &meta) {
+            ExrLayer clipped{"clipped", {"Y"}, Image(32, 24, 1, 0.f)};
+            for (int y = 0; y < 24; ++y)
+                for (int x = 0; x < 32; ++x) {
+                    float *p = layers[0].image.at(x, y);
+                    if (p[3] == 0.f) continue;
+                    for (int c = 0; c < 3; ++c) p[c] = std::min(1.f, p[c] * gain);
+                    clipped.image.at(x, y)[0] = 1.f;
+                }
+            layers.push_back(clipped);
+            meta["outputEncoding"] = "srgb";
+        });
+    };
+    const std::string dir = test::outputDir("compare/v_clip");
+    CliRun r = compareRun(clippedCopy("v_clip_below.exr", 1.f), ref, dir);
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    EXPECT_NE(r.err.find("emptied"), std::string::npos) << r.err;
+    // Half the reference, clipped: below it everywhere, still left out (the clip could
+    // explain it); but a test above the reference where it clips is judged and fails.
+    const std::string above = edited(ref, "v_clip_above.exr", [](auto &layers, auto &) {
+        ExrLayer clipped{"clipped", {"Y"}, Image(32, 24, 1, 0.f)};
+        clipped.image.at(16, 12)[0] = 1.f;
+        layers[0].image.at(16, 12)[0] += 0.5f;  // above the reference, on a clipped pixel
+        layers.push_back(clipped);
+    });
+    r = compareRun(above, ref, dir);
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    const nlohmann::json j = readJson(dir + "/figures.json");
+    EXPECT_EQ(j["clippedPixels"], 1);
+    EXPECT_EQ(j["clippedExcluded"], 0);
+    EXPECT_EQ(j["regions"]["interior"]["failedPixels"], 1);
+}
+
+// Coverage per sub-sample: with the same 2 x 2 grid on both sides (plumb/ssaa 2), one
+// sub-sample of difference fails the pixel; a program that draws nothing fails them all.
+TEST(CompareVerdict, CoverageIsCountedPerSubsample) {
+    auto withSsaa = [](auto &, auto &meta) { meta["ssaa"] = "2"; };
+    const std::string ref = edited(writeScene("v_cov_src.exr", 1.f), "v_cov_ref.exr", withSsaa);
+    const std::string one = edited(ref, "v_cov_one.exr", [](auto &layers, auto &) {
+        layers[0].image.at(16, 12)[3] = 0.75f;  // 3 of 4 sub-samples
+    });
+    const std::string nothing = edited(ref, "v_cov_nothing.exr", [](auto &layers, auto &) {
+        for (int y = 0; y < 24; ++y)
+            for (int x = 0; x < 32; ++x) {
+                float *p = layers[0].image.at(x, y);
+                if (p[3] > 0.f) p[0] = 0.1f, p[1] = 0.2f, p[2] = 0.4f, p[3] = 0.f;
+            }
+    });
+    const std::string dir = test::outputDir("compare/v_cov");
+    CliRun r = compareRun(one, ref, dir, "--threshold all.coverage=0");
+    EXPECT_EQ(r.code, 1) << r.err;
+    nlohmann::json j = readJson(dir + "/figures.json");
+    EXPECT_EQ(j["regions"]["all"]["coverageFailed"], 1);
+    EXPECT_EQ(j["coverageBySubsample"], true);
+    r = compareRun(nothing, ref, dir);
+    EXPECT_EQ(r.code, 1) << "a program that draws nothing must fail: " << r.err;
+    j = readJson(dir + "/figures.json");
+    // writeScene's object: |x - 16| < 8 and |y - 12| < 6, 15 x 11 pixels.
+    EXPECT_EQ(j["regions"]["all"]["coverageFailed"], 15 * 11);
+    EXPECT_EQ(j["regions"]["object:0"]["coverageFailed"],
+              j["regions"]["object:0"]["pixels"]);
+}
+
+// Two objects: a large one and a small one (1% of the image). An error confined to the
+// small one passes every whole-image bound but fails its object's.
+TEST(CompareVerdict, ErrorOnOneSmallObjectFails) {
+    const std::string ref = edited(writeScene("v_obj_src.exr", 1.f, 64, 48), "v_obj_ref.exr",
+                                   [](auto &layers, auto &) {
+                                       // objectId 1 on a 6 x 5 block inside the object
+                                       for (int y = 20; y < 25; ++y)
+                                           for (int x = 30; x < 36; ++x)
+                                               layers[2].image.at(x, y)[0] = 1.f;
+                                   });
+    const std::string test = edited(ref, "v_obj_test.exr", [](auto &layers, auto &) {
+        for (int y = 20; y < 25; ++y)
+            for (int x = 30; x < 36; ++x)
+                for (int c = 0; c < 3; ++c) layers[0].image.at(x, y)[c] *= 1.03f;
+    });
+    const std::string dir = test::outputDir("compare/v_obj");
+    // The whole interior: 32 x 24 object minus its ring and the block's ring; the block's
+    // interior (4 x 3 = 12 pixels) is 3% off: rell1 over the interior stays well below 1%.
+    CliRun r = compareRun(test, ref, dir, "--threshold interior.rell1=0.002");
+    EXPECT_EQ(r.code, 0) << "the interior alone does not see it: " << r.err;
+    r = compareRun(test, ref, dir);
+    EXPECT_EQ(r.code, 1) << "the defaults judge every object: " << r.err;
+    const nlohmann::json j = readJson(dir + "/figures.json");
+    EXPECT_EQ(j["regions"]["object:1"]["pixels"], 12);
+    EXPECT_NEAR(j["regions"]["object:1"]["rell1"].get<double>(), 0.03, 1e-4);
+    EXPECT_EQ(j["regions"]["object:1"]["failedPixels"], 12) << "3% > the 2% tolerance";
+}
+
+TEST(CompareVerdict, NonFiniteReferenceCannotBeJudged) {
+    const std::string ok = writeScene("v_refnan_test.exr", 1.f);
+    const std::string ref = edited(ok, "v_refnan_ref.exr", [](auto &layers, auto &) {
+        layers[0].image.at(3, 3)[0] = std::nanf("");
+    });
+    const CliRun r = compareRun(ok, ref, test::outputDir("compare/v_refnan"));
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("the reference has 1 non-finite pixels"), std::string::npos) << r.err;
+}
+
+TEST(CompareVerdict, PerObjectBoundWithoutIdsCannotBeJudged) {
+    const std::string a = edited(writeScene("v_noid_src.exr", 1.f), "v_noid.exr",
+                                 [](auto &layers, auto &) { layers.pop_back(); });
+    CliRun r = compareRun(a, a, test::outputDir("compare/v_noid"),
+                          "--threshold object:*.rell1=0.01");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("no objectId layer"), std::string::npos) << r.err;
+    // The defaults judge objects only where the reference has them.
+    r = compareRun(a, a, test::outputDir("compare/v_noid"));
+    EXPECT_EQ(r.code, 0) << r.err;
+}
+
+// The fail-closed figures against a hand computation on a 2 x 1 image.
+TEST(CompareVerdict, FiguresByHand) {
+    ExrLayer rb{"", {"R", "G", "B", "A"}, Image(2, 1, 4, 1.f)};
+    rb.image.pixels = {0.5f, 0.5f, 0.5f, 1.f, 1.f, 2.f, 0.f, 1.f};
+    ExrLayer tb = rb;
+    tb.image.pixels[0] = 0.515f;  // |e| / (0.5 + 0.01) = 0.0294 > 0.02: fails
+    tb.image.pixels[5] = 2.02f;   // 0.02 / 2.01 = 0.00995: holds
+    const std::string dir = test::outputDir("compare");
+    writeExr(dir + "/v_hand_ref.exr", {rb});
+    writeExr(dir + "/v_hand_test.exr", {tb});
+    const Comparison c = compareFiles(dir + "/v_hand_test.exr", dir + "/v_hand_ref.exr",
+                                      {parseThreshold("all.failed=0.5")});
+    const RegionFigures &all = c.figures.front();
+    ASSERT_EQ(all.name, "all");
+    EXPECT_EQ(all.failedPixels, 1u);
+    EXPECT_DOUBLE_EQ(all.failed, 0.5);
+    EXPECT_NEAR(all.rell1, (0.015 + 0.02) / (1.5 + 3.0), 1e-6);
+    EXPECT_NEAR(all.pixelErrorMax, 0.015 / 0.51, 1e-5);
+    EXPECT_TRUE(c.pass) << c.summary();
 }
 
 // Both renderers' AOV passes mark back faces: a double-sided plane seen from behind beside

@@ -5,8 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <string>
 #include <vector>
 
 #include "core/error.h"
@@ -40,8 +41,58 @@ struct Context {
     const std::vector<Instance> *instances;
 };
 
-void errorCallback(void *, RTCError code, const char *message) {
-    std::fprintf(stderr, "plumb: Embree error %d: %s\n", int(code), message ? message : "");
+// Embree's name for an error code (rtcore_device.h).
+const char *embreeErrorName(RTCError code) {
+    switch (code) {
+        case RTC_ERROR_NONE:
+            return "no error";
+        case RTC_ERROR_UNKNOWN:
+            return "unknown error";
+        case RTC_ERROR_INVALID_ARGUMENT:
+            return "invalid argument";
+        case RTC_ERROR_INVALID_OPERATION:
+            return "invalid operation";
+        case RTC_ERROR_OUT_OF_MEMORY:
+            return "out of memory";
+        case RTC_ERROR_UNSUPPORTED_CPU:
+            return "unsupported CPU";
+        case RTC_ERROR_CANCELLED:
+            return "cancelled";
+    }
+    return "unknown error code";
+}
+
+// The first error the device reported since the last check (Embree 3 reports errors to
+// the device's error function and keeps only a code for rtcGetDeviceError; the function
+// keeps the message as well). Embree may call it from its build threads.
+struct EmbreeErrorLog {
+    std::mutex mutex;
+    RTCError code = RTC_ERROR_NONE;
+    std::string message;
+
+    static void record(void *self, RTCError code, const char *message) {
+        auto *log = static_cast<EmbreeErrorLog *>(self);
+        std::lock_guard<std::mutex> lock(log->mutex);
+        if (log->code != RTC_ERROR_NONE) return;
+        log->code = code;
+        log->message = message ? message : "";
+    }
+};
+
+std::string embreeErrorText(RTCError code, const std::string &message) {
+    std::string s = "Embree error " + std::to_string(int(code)) + " (" +
+                    embreeErrorName(code) + ")";
+    if (!message.empty() && message != embreeErrorName(code)) s += ": " + message;
+    return s;
+}
+
+void checkEmbreeDevice(RTCDevice device, EmbreeErrorLog &log, const std::string &what) {
+    const RTCError pending = rtcGetDeviceError(device);  // also clears it
+    std::lock_guard<std::mutex> lock(log.mutex);
+    const RTCError code = log.code != RTC_ERROR_NONE ? log.code : pending;
+    if (code == RTC_ERROR_NONE) return;
+    throw DeviceError(embreeErrorText(code, log.code != RTC_ERROR_NONE ? log.message : "") +
+                      " while " + what);
 }
 
 // Rejects the hit when it is a back face of a single-sided material, or an alpha-MASK
@@ -86,6 +137,7 @@ struct EmbreeScene::Impl {
     RTCDevice device = nullptr;
     RTCScene top = nullptr;
     std::vector<RTCScene> meshScenes;
+    EmbreeErrorLog errors;
     std::vector<GeometryData> geometry;
     const Scene *scene = nullptr;
     // Per-thread counts and recordings. ets_key_per_instance: local() is one native TLS
@@ -95,16 +147,29 @@ struct EmbreeScene::Impl {
         threads;
     bool recording = false;  // benchmarks only
     unsigned recordEvery = 1;
+    // Releases whatever the constructor made, also when it throws half-way.
+    ~Impl() {
+        if (top) rtcReleaseScene(top);
+        for (RTCScene s : meshScenes) rtcReleaseScene(s);
+        if (device) rtcReleaseDevice(device);
+    }
 };
 
+// Every step that can fail is checked (rtcGetDeviceError and the error function: an
+// out-of-memory build otherwise leaves a scene without the geometry, which renders as
+// background: DESIGN.md "Verdicts fail closed"); the first error throws DeviceError.
 EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
     Impl &m = *impl_;
     m.scene = &scene;
-    // 1. Device, with one error callback registered once.
+    // 1. Device, with one error function registered once.
     m.device = rtcNewDevice(nullptr);
-    PLUMB_CHECK(m.device, "rtcNewDevice failed (error " +
-                              std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
-    rtcSetDeviceErrorFunction(m.device, errorCallback, nullptr);
+    if (!m.device) {
+        const RTCError code = rtcGetDeviceError(nullptr);
+        throw DeviceError(embreeErrorText(code, "") + " while creating the Embree device");
+    }
+    rtcSetDeviceErrorFunction(m.device, &EmbreeErrorLog::record, &m.errors);
+    auto check = [&](const std::string &what) { checkEmbreeDevice(m.device, m.errors, what); };
+    const std::string meshes = std::to_string(scene.meshes.size());
 
     // 2. One child scene per mesh, holding its triangles in object space.
     m.geometry.resize(scene.meshes.size());
@@ -119,15 +184,22 @@ EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
         gd.cullBackFaces = !mat.doubleSided;
         gd.alphaMask = mat.alphaMode == AlphaMode::Mask;
 
+        const std::string which = "building mesh " + std::to_string(i + 1) + " of " + meshes;
         RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        check(which);
+        // Released on every way out; the child scene holds its own reference.
+        const std::unique_ptr<RTCGeometryTy, void (*)(RTCGeometry)> held(
+            geom, [](RTCGeometry g) { rtcReleaseGeometry(g); });
         auto *v = static_cast<float *>(rtcSetNewGeometryBuffer(
             geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
             mesh.positions.size()));
+        check(which + " (its vertex buffer)");
         for (size_t k = 0; k < mesh.positions.size(); ++k)
             std::memcpy(v + 3 * k, &mesh.positions[k], 3 * sizeof(float));
         auto *idx = static_cast<uint32_t *>(rtcSetNewGeometryBuffer(
             geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
             mesh.triangleCount()));
+        check(which + " (its index buffer)");
         std::memcpy(idx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
         rtcSetGeometryUserData(geom, &gd);
         if (gd.cullBackFaces || gd.alphaMask) {
@@ -135,34 +207,55 @@ EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
             rtcSetGeometryOccludedFilterFunction(geom, filter);
         }
         rtcCommitGeometry(geom);
+        check(which);
 
         RTCScene child = rtcNewScene(m.device);
+        check(which);
+        m.meshScenes.push_back(child);
         rtcSetSceneBuildQuality(child, RTC_BUILD_QUALITY_HIGH);
         rtcAttachGeometryByID(child, geom, 0);
-        rtcReleaseGeometry(geom);
         rtcCommitScene(child);
-        m.meshScenes.push_back(child);
+        check(which + " (its BVH)");
     }
 
     // 3. The top-level scene: one instance per scene Instance, geometry ID = its index.
+    const std::string instances = std::to_string(scene.instances.size());
     m.top = rtcNewScene(m.device);
+    check("building the top-level scene");
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const Instance &inst = scene.instances[i];
         RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_INSTANCE);
+        const std::string which = "building instance " + std::to_string(i + 1) + " of " + instances;
+        check(which);
         rtcSetGeometryInstancedScene(geom, m.meshScenes[inst.mesh]);
         rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.model[0][0]);
         rtcCommitGeometry(geom);
         rtcAttachGeometryByID(m.top, geom, unsigned(i));
         rtcReleaseGeometry(geom);
+        check(which);
     }
     rtcCommitScene(m.top);
+    check("building the top-level BVH (" + instances + " instances)");
 }
 
-EmbreeScene::~EmbreeScene() {
-    if (!impl_) return;
-    if (impl_->top) rtcReleaseScene(impl_->top);
-    for (RTCScene s : impl_->meshScenes) rtcReleaseScene(s);
-    if (impl_->device) rtcReleaseDevice(impl_->device);
+EmbreeScene::~EmbreeScene() = default;
+
+std::string embreeRefusedRequestMessage() {
+    EmbreeScene::Impl m;
+    m.device = rtcNewDevice(nullptr);
+    if (!m.device) return "no Embree device";
+    rtcSetDeviceErrorFunction(m.device, &EmbreeErrorLog::record, &m.errors);
+    RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    const std::unique_ptr<RTCGeometryTy, void (*)(RTCGeometry)> held(
+        geom, [](RTCGeometry g) { rtcReleaseGeometry(g); });
+    rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                            3 * sizeof(float), size_t(1) << 40);
+    try {
+        checkEmbreeDevice(m.device, m.errors, "building a test mesh");
+    } catch (const DeviceError &e) {
+        return e.what();
+    }
+    return "";
 }
 
 namespace {

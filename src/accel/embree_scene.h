@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "scene/scene.h"
@@ -68,6 +69,13 @@ private:
     void record(ThreadRecord &r, const RecordedRay &ray) const;
     std::unique_ptr<Impl> impl_;
 };
+
+// The error path of EmbreeScene's constructor (tests/accel_test.cpp): a fresh device asked
+// for a vertex buffer it refuses (2^40 vertices); returns the DeviceError's message, ""
+// when nothing was thrown. EmbreeScene throws DeviceError (core/error.h) when any step of
+// its build fails (out of memory above all), so that no scene is judged without its
+// geometry.
+std::string embreeRefusedRequestMessage();
 
 // Moves a ray origin off the surface at p with geometric normal ng (unit, on the side the
 // new ray leaves towards), by a few ULPs of p's coordinates: Waechter and Binder 2019, "A

@@ -16,6 +16,7 @@
 
 #include "cli/command.h"
 #include "core/error.h"
+#include "core/staged_folder.h"
 #include "diagnose/program_reading.h"
 #include "image/image_io.h"
 #include "raster/egl_context.h"
@@ -30,6 +31,7 @@ struct CheckArgs {
                                 textureDecode, textureFormat, profile, json, model;
     std::vector<std::string> thresholds;
     int ssaa = 4, width = 0, height = 0, spp = 64;
+    double tolerance = 0;  // 0: compare's default for the texture format
     bool noPath = false;
 };
 
@@ -98,14 +100,16 @@ Command registerCheck(CLI::App &app) {
         ->check(CLI::Range(1, 1 << 20));
     sub->add_flag("--no-path", a->noPath, "Skip the path-traced ground-truth view");
     sub->add_option("--threshold", a->thresholds, "As plumb compare --threshold");
+    sub->add_option("--tolerance", a->tolerance, "As plumb compare --tolerance")
+        ->check(CLI::PositiveNumber);
     sub->add_option("--json", a->json, "Write every figure as JSON to this file");
     return {sub, [a]() {
-                namespace fs = std::filesystem;
-                std::error_code ec;
-                fs::create_directories(a->outDir, ec);
-                if (ec || !fs::is_directory(a->outDir))
-                    throw InputError(a->outDir, "cannot create the report folder");
-                const std::string dir = fs::path(a->outDir).string();
+                // The report appears whole or not at all (core/staged_folder.h): every
+                // step writes into the staging folder, committed after the verdict.
+                checkReportFolder(a->outDir);
+                if (!a->json.empty()) checkJsonPath(a->json, a->outDir);
+                StagedFolder staged(a->outDir);
+                const std::string dir = staged.path();
                 const std::string reference = dir + "/reference.exr", raster = dir + "/raster.exr",
                                   path = dir + "/path.exr";
                 std::vector<std::string> common;
@@ -159,9 +163,14 @@ Command registerCheck(CLI::App &app) {
                 // 4. Compare and report.
                 std::vector<std::string> c = {"compare", raster, reference, "-o", dir};
                 for (const std::string &t : a->thresholds) c.insert(c.end(), {"--threshold", t});
-                if (!a->json.empty()) c.insert(c.end(), {"--json", a->json});
+                if (a->tolerance > 0)
+                    c.insert(c.end(), {"--tolerance", std::to_string(a->tolerance)});
+                if (!a->json.empty())
+                    c.insert(c.end(), {"--json", stagedPath(a->json, a->outDir, staged)});
                 if (globalOptions().quiet) c.push_back("--quiet");
-                return runSubcommand(c);
+                const int code = runSubcommand(c);
+                if (code == 0 || code == 1) staged.commit();  // judged: the report stays
+                return code;
             }};
 }
 

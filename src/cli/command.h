@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "core/staged_folder.h"
 #include "scene/scene.h"
 
 namespace plumb::cli {
@@ -22,7 +23,12 @@ struct Command {
 // Options every command shares.
 struct GlobalOptions {
     bool quiet = false;
+    // --memory-limit SIZE ("512M", "8G"): the memory budget of one input (an image, a cube
+    // map, a mesh; core/memory_budget.h); "" keeps the default, half the physical memory.
+    std::string memoryLimit;
 };
+// Applies --memory-limit (setMemoryBudget); CLI::ValidationError when `size` is not a size.
+void applyMemoryLimit(const std::string &size);
 GlobalOptions &globalOptions();
 
 // Registration functions, one per subcommand file.
@@ -55,5 +61,20 @@ std::map<std::string, std::string> commonMetadata(const Scene &scene);
 void checkReportFolder(const std::string &dir);
 // --json FILE: its folder exists and is writable, or is (inside) the report folder `dir`.
 void checkJsonPath(const std::string &json, const std::string &dir);
+// `file` inside the report folder `dir` is written into its staging folder instead (the
+// report appears whole at commit); any other path is returned as it is.
+std::string stagedPath(const std::string &file, const std::string &dir,
+                       const StagedFolder &staged);
+// An output must not be one of the inputs: InputError naming `output` when it is the same
+// file as `input` (equal paths, or the same file through links).
+void checkNotSameFile(const std::string &output, const std::string &input);
+// Checks before long work that the files a command writes destroy none of its inputs and
+// not each other: every output (a file) against every other and against `inputs` (the
+// files the scene read, Scene::inputFiles, and the command's own: shaders, bindings); and
+// each table folder (--write-tables, --write-precompute) against the inputs in it that a
+// table file would replace. InputError naming the output.
+void checkOutputs(const std::vector<std::string> &outputs,
+                  const std::vector<std::string> &tableFolders,
+                  const std::vector<std::string> &inputs);
 
 }  // namespace plumb::cli

@@ -1,6 +1,7 @@
 // plumb compare TEST.exr REFERENCE.exr -o DIR: metrics per region, error maps and an HTML
 // report; exit 0 when every threshold holds, 1 when one is past, 2 on bad input.
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 
@@ -8,6 +9,7 @@
 #include "compare/comparison.h"
 #include "compare/report.h"
 #include "core/error.h"
+#include "core/staged_folder.h"
 #include "image/image_io.h"
 
 namespace plumb::cli {
@@ -17,6 +19,7 @@ namespace {
 struct CompareArgs {
     std::string test, reference, outDir, json;
     std::vector<std::string> thresholds;
+    double tolerance = std::numeric_limits<double>::quiet_NaN();
     bool quiet = false;
 };
 
@@ -41,12 +44,9 @@ void printTable(const Comparison &c) {
         std::printf("backface: left out of the other regions and of pass/fail (the program "
                     "does not read gl_FrontFacing)\n");
     for (const Threshold &t : c.thresholds)
-        std::printf("%s: %s (seen %s)\n", t.toString().c_str(),
-                    !t.applies ? "n/a"
-                    : t.pass   ? "pass"
-                               : "FAIL",
+        std::printf("%s: %s (seen %s)\n", t.toString().c_str(), verdictName(t.verdict),
                     cell(t.seen).c_str());
-    std::printf("%s\n", c.pass ? "PASS" : "FAIL");
+    std::printf("%s\n", c.pass ? "PASS" : c.verdict == Verdict::Fail ? "FAIL" : "CANNOT JUDGE");
 }
 
 }  // namespace
@@ -65,25 +65,41 @@ Command registerCompare(CLI::App &app) {
     sub->add_option(
         "--threshold", a->thresholds,
         "[REGION.]METRIC=VALUE (metric: mae rmse relmse psnr ssim flip flipLdr max p50 "
-        "p90 p99 significant; region default interior); default interior.relmse=0.01");
+        "p90 p99 rell1 failed nonFinite coverage significant; region default interior; "
+        "object:* for every object); default: the calibrated set for the test's texture "
+        "format (README)");
+    sub->add_option("--tolerance", a->tolerance,
+                    "Per-pixel relative error past which a pixel fails (the `failed` "
+                    "figures); default 0.02 for float textures, 0.08 for native 8-bit")
+        ->check(CLI::PositiveNumber);
     sub->add_flag("--quiet", a->quiet, "No table on the terminal");
     return {sub, [a]() {
                 std::vector<Threshold> thresholds;
-                for (const std::string &s :
-                     a->thresholds.empty() ? defaultThresholds() : a->thresholds)
+                for (const std::string &s : a->thresholds)
                     thresholds.push_back(parseThreshold(s));
-                if (!a->json.empty()) checkWritable(a->json);
-                const Comparison c = compareFiles(a->test, a->reference, thresholds);
-                writeReport(a->outDir, c);
+                for (const std::string &in : {a->test, a->reference})
+                    if (!a->json.empty()) checkNotSameFile(a->json, in);
+                checkReportFolder(a->outDir);
+                if (!a->json.empty()) checkJsonPath(a->json, a->outDir);
+                const Comparison c =
+                    compareFiles(a->test, a->reference, thresholds, a->tolerance);
+                // Fail closed: a comparison that cannot be judged writes nothing.
+                if (c.verdict == Verdict::CannotJudge)
+                    throw InputError(a->test, c.summary());
+                StagedFolder out(a->outDir);
+                writeReport(out.path(), c);
                 if (!a->json.empty()) {
                     const std::string text = toJson(c).dump(2) + "\n";
-                    writeAtomically(a->json, [&](const std::string &tmp) {
-                        std::ofstream f(tmp, std::ios::binary);
-                        f << text;
-                        if (!f) throw InputError(a->json, "cannot write");
-                    });
+                    writeAtomically(stagedPath(a->json, a->outDir, out),
+                                    [&](const std::string &tmp) {
+                                        std::ofstream f(tmp, std::ios::binary);
+                                        f << text;
+                                        if (!f) throw InputError(a->json, "cannot write");
+                                    });
                 }
+                out.commit();
                 if (!a->quiet && !globalOptions().quiet) printTable(c);
+                if (!c.pass) std::fprintf(stderr, "plumb compare: %s\n", c.summary().c_str());
                 return c.pass ? 0 : 1;
             }};
 }

@@ -4,8 +4,11 @@
 #include <exception>
 #include <vector>
 
+#include <new>
+
 #include "cli/command.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace plumb::cli {
 GlobalOptions &globalOptions() {
@@ -27,6 +30,10 @@ struct Cli {
     Cli() {
         app.require_subcommand(1);
         app.add_flag("-q,--quiet", globalOptions().quiet, "No progress output");
+        app.add_option("--memory-limit", globalOptions().memoryLimit,
+                       "Memory budget of one input (image, environment cube map, mesh), "
+                       "e.g. 512M, 8G; default half the physical memory")
+            ->each(applyMemoryLimit);
         app.set_version_flag("--version", "plumb 0.1");
         commands = {registerInfo(app), registerRender(app), registerRaster(app),
                     registerCompare(app), registerCheck(app), registerDiagnose(app), registerFurnace(app)};
@@ -56,6 +63,8 @@ int runSubcommand(const std::vector<std::string> &args) {
 
 int main(int argc, char **argv) {
     using namespace plumb::cli;
+    // Before any thread exists: SIGINT / SIGTERM remove partial output (core/interrupt.h).
+    plumb::installInterruptCleanup();
     Cli cli;
     for (int i = 0; i < argc; ++i) invocation() += (i ? " " : "") + std::string(argv[i]);
     try {
@@ -69,6 +78,11 @@ int main(int argc, char **argv) {
         return cli.runParsed();
     } catch (const plumb::InputError &e) {
         std::fprintf(stderr, "plumb: error: %s\n", e.what());
+        return 2;
+    } catch (const std::bad_alloc &) {
+        // The loaders say what they were loading (InputError); this is the last net.
+        std::fprintf(stderr, "plumb: error: out of memory (try a smaller image, "
+                             "environment resolution or --memory-limit)\n");
         return 2;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "plumb: error: %s\n", e.what());

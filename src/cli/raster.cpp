@@ -1,11 +1,13 @@
 // plumb raster SCENE -o OUT.exr: the GL side, headless (EGL), running a reference program
 // (materials/glsl/) and writing the same EXR layers as `plumb render` (DESIGN.md "Layers
 // both renderers write"), linear float32, with metadata.
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 
 #include "cli/command.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "env/ibl_tables.h"
 #include "image/image_io.h"
 #include "raster/egl_context.h"
@@ -96,8 +98,19 @@ Command registerRaster(CLI::App &app) {
     return {
         sub, [a]() {
             checkWritable(a->output);
+            // No output may overwrite an input: the command's own files first, the scene's
+            // once it is loaded.
+            std::vector<std::string> inputs = {a->scene, a->vert, a->frag, a->bindings,
+                                               a->irradiance, a->prefilter, a->brdfLut};
+            inputs.erase(std::remove(inputs.begin(), inputs.end(), std::string()), inputs.end());
+            checkOutputs({a->output}, {a->writePrecompute}, inputs);
+            // Only regular files are read (core/input_file.h): CLI::ExistingFile lets a
+            // FIFO through, and reading one would block forever.
+            for (size_t i = 1; i < inputs.size(); ++i) checkRegularFile(inputs[i], "a file");
             const bool quiet = a->quiet || globalOptions().quiet;
             Scene scene = loadSceneWithOverrides(a->scene, a->profile, a->width, a->height);
+            inputs.insert(inputs.end(), scene.inputFiles.begin(), scene.inputFiles.end());
+            checkOutputs({a->output}, {a->writePrecompute}, inputs);
 
             RasterOptions o;
             o.shader = a->shader;

@@ -42,6 +42,15 @@ Crop parseCrop(const std::string &s) {
     return c;
 }
 
+// The crop must lie inside the image: x1 and y1 are exclusive.
+void checkCrop(const Crop &c, const std::string &text, int width, int height) {
+    if (text.empty()) return;
+    if (c.x0 < 0 || c.y0 < 0 || c.x1 > width || c.y1 > height)
+        throw InputError("", "--crop " + text + " is outside the " + std::to_string(width) +
+                                 "x" + std::to_string(height) +
+                                 " image (0 <= x0 < x1 <= width, 0 <= y0 < y1 <= height)");
+}
+
 }  // namespace
 
 std::string &invocation() {
@@ -89,15 +98,20 @@ Command registerRender(CLI::App &app) {
     return {sub, [a]() {
                 checkWritable(a->output);
                 if (!a->preview.empty()) checkWritable(a->preview);
+                const Crop crop = parseCrop(a->crop);
+                // Cheap checks first; the scene's own files are known once it is loaded.
+                checkOutputs({a->output, a->preview}, {a->tablesDir}, {a->scene});
                 Scene scene =
                     loadSceneWithOverrides(a->scene, a->profile, a->width, a->height);
+                checkOutputs({a->output, a->preview}, {a->tablesDir}, scene.inputFiles);
+                checkCrop(crop, a->crop, scene.width, scene.height);
 
                 RenderOptions o;
                 o.spp = a->spp;
                 o.seed = a->seed;
                 o.maxDepth = a->maxDepth;
                 o.ssaa = a->ssaa;
-                o.crop = parseCrop(a->crop);
+                o.crop = crop;
                 o.inputs = parseShadeInputs(a->inputs, "--inputs");
                 if (a->noLights) o.inputs.punctualLights = false;
                 if (a->noIbl) o.inputs.diffuseIBL = o.inputs.specularIBL = false;

@@ -1,6 +1,8 @@
 #include "compare/comparison.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <limits>
 
@@ -11,6 +13,12 @@ namespace plumb {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The calibrated defaults (docs/CALIBRATION.md has the table they come from).
+constexpr double kFloatTolerance = 0.02, kNativeTolerance = 0.08;
+const std::string kCoverageShare = "0.002";
+const std::string kFloatFailedShare = "0.001", kNativeFailedShare = "0.01";
+const std::string kFloatRell1 = "0.002", kNativeRell1 = "0.01";
 
 // The beauty layer's R G B as a 3-channel image; throws naming `path` when absent.
 Image beautyRgb(const std::vector<ExrLayer> &layers, const std::string &path) {
@@ -67,13 +75,51 @@ nlohmann::json statsJson(const ErrorStats &s) {
 
 const std::vector<std::string> &thresholdMetrics() {
     static const std::vector<std::string> m = {
-        "mae", "rmse", "relmse", "psnr", "ssim", "flip", "flipLdr",
-        "max", "p50",  "p90",    "p99",  "significant"};
+        "mae", "rmse",      "relmse",   "psnr",  "ssim", "flip", "flipLdr",     "max",
+        "p50", "p90",       "p99",      "rell1", "failed", "nonFinite", "coverage",
+        "significant"};
     return m;
 }
 
-std::vector<std::string> defaultThresholds() {
-    return {"interior.relmse=0.01"};
+const char *verdictName(Verdict v) {
+    switch (v) {
+    case Verdict::Pass: return "pass";
+    case Verdict::Fail: return "FAIL";
+    case Verdict::CannotJudge: return "cannot judge";
+    }
+    return "?";
+}
+
+CompareDefaults compareDefaults(const std::string &textureFormat) {
+    // Calibrated on every reference program x bundled scene x profile x texture format on
+    // llvmpipe, and every mutation of the catalogue (tools/calibrate.py,
+    // docs/CALIBRATION.md): each bound is the worst correct program's figure with its
+    // margin. `object:*` holds every object to the same bound as the whole interior.
+    if (textureFormat == "native")
+        return {kNativeTolerance,
+                {"all.nonFinite=0", "all.coverage=" + kCoverageShare,
+                 "object:*.coverage=" + kCoverageShare,
+                 "interior.failed=" + kNativeFailedShare,
+                 "object:*.failed=" + kNativeFailedShare, "interior.rell1=" + kNativeRell1,
+                 "object:*.rell1=" + kNativeRell1}};
+    return {kFloatTolerance,
+            {"all.nonFinite=0", "all.coverage=" + kCoverageShare,
+             "object:*.coverage=" + kCoverageShare, "interior.failed=" + kFloatFailedShare,
+             "object:*.failed=" + kFloatFailedShare, "interior.rell1=" + kFloatRell1,
+             "object:*.rell1=" + kFloatRell1}};
+}
+
+std::vector<std::string> defaultThresholds() { return compareDefaults("float").thresholds; }
+
+std::string Comparison::summary() const {
+    if (verdict == Verdict::Pass) return "PASS";
+    std::string out = verdict == Verdict::Fail ? "FAIL: " : "cannot judge: ";
+    // One line: the first few reasons (every one is in the report and the JSON).
+    const size_t shown = std::min<size_t>(reasons.size(), 4);
+    for (size_t i = 0; i < shown; ++i) out += (i ? "; " : "") + reasons[i];
+    if (reasons.size() > shown)
+        out += "; and " + std::to_string(reasons.size() - shown) + " more (see the report)";
+    return out;
 }
 
 std::string Threshold::toString() const {
@@ -123,11 +169,169 @@ double figure(const RegionFigures &f, const std::string &metric) {
     if (metric == "p90") return s.p90;
     if (metric == "p99") return s.p99;
     if (metric == "significant") return f.significant;
+    if (metric == "rell1") return f.rell1;
+    const double n = double(f.pixels);
+    if (metric == "failed") return f.pixels ? f.failed : kNaN;
+    if (metric == "nonFinite") return f.pixels ? double(f.nonFinite) / n : kNaN;
+    if (metric == "coverage") return f.pixels ? double(f.coverageFailed) / n : kNaN;
     return kNaN;
 }
 
+namespace {
+
+int metaInt(const std::map<std::string, std::string> &meta, const std::string &key) {
+    auto it = meta.find(key);
+    if (it == meta.end()) return 0;
+    char *end = nullptr;
+    const long v = std::strtol(it->second.c_str(), &end, 10);
+    return end && *end == '\0' && v > 0 && v <= 1024 ? int(v) : 0;
+}
+
+// The figures that fail closed (comparison.h): outright failures, the per-pixel relative
+// error and its percentiles, and the relative L1 over the compared samples.
+void failClosedFigures(const Comparison &c, const Mask &m, RegionFigures &f) {
+    const Regions &r = c.regions;
+    std::vector<double> e;
+    double sumAbs = 0, sumRef = 0;
+    for (size_t p = 0; p < m.in.size(); ++p) {
+        if (!m.in[p]) continue;
+        f.nonFinite += r.nonFinite[p];
+        f.coverageFailed += r.coverageFailed[p];
+        bool failed = r.nonFinite[p] || r.coverageFailed[p];
+        if (r.valid[p]) {
+            double worst = 0;
+            for (int ch = 0; ch < 3; ++ch) {
+                const double t = c.test.pixels[p * 3 + ch], ref = c.reference.pixels[p * 3 + ch];
+                const double d = std::abs(t - ref);
+                sumAbs += d;
+                sumRef += std::abs(ref);
+                worst = std::max(worst, d / (std::abs(ref) + kPixelErrorFloor));
+            }
+            e.push_back(worst);
+            failed = failed || worst > c.tolerance;
+        }
+        f.failedPixels += failed;
+    }
+    f.failed = f.pixels ? double(f.failedPixels) / double(f.pixels) : kNaN;
+    f.rell1 = sumRef > 0 ? sumAbs / sumRef : sumAbs > 0 ? HUGE_VAL : e.empty() ? kNaN : 0.0;
+    if (e.empty()) {
+        f.pixelErrorP50 = f.pixelErrorP90 = f.pixelErrorP99 = f.pixelErrorP999 =
+            f.pixelErrorMax = kNaN;
+        return;
+    }
+    f.pixelErrorMax = *std::max_element(e.begin(), e.end());
+    f.pixelErrorP50 = percentile(e, 50);
+    f.pixelErrorP90 = percentile(e, 90);
+    f.pixelErrorP99 = percentile(e, 99);
+    f.pixelErrorP999 = percentile(e, 99.9);
+}
+
+std::string count(size_t n, const char *what) { return std::to_string(n) + " " + what; }
+
+// One threshold on one region's figures (fail closed: see comparison.h).
+void judgeOne(Threshold &t, const RegionFigures *f, size_t referencePixels) {
+    if (!f || f->pixels == 0) {
+        t.seen = kNaN;
+        if (referencePixels == 0) {
+            t.verdict = Verdict::CannotJudge;
+            t.reason = "region `" + t.region + "` is empty in the reference";
+        } else {
+            t.verdict = Verdict::Fail;
+            t.reason = "region `" + t.region + "` has no pixel left to judge: the test "
+                       "emptied its " + std::to_string(referencePixels) +
+                       " pixels (clipped where the reference is too, or silhouettes)";
+        }
+        return;
+    }
+    t.seen = figure(*f, t.metric);
+    if (std::isnan(t.seen)) {
+        if (f->nonFinite > 0) {
+            t.verdict = Verdict::Fail;
+            t.reason = t.toString() + " is undefined: " +
+                       count(f->nonFinite, "test pixels are NaN, Inf or negative");
+        } else {
+            t.verdict = Verdict::CannotJudge;
+            t.reason = t.metric + " is undefined on region `" + t.region + "` (" +
+                       count(f->pixels, "pixels") + ")";
+        }
+        return;
+    }
+    const bool holds = t.higherIsBetter ? t.seen >= t.value : t.seen <= t.value;
+    t.verdict = holds ? Verdict::Pass : Verdict::Fail;
+    if (!holds) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.4g", t.seen);
+        t.reason = t.toString() + " (seen " + buf;
+        if (t.metric == "nonFinite") t.reason += ": " + count(f->nonFinite, "pixels");
+        if (t.metric == "coverage") t.reason += ": " + count(f->coverageFailed, "pixels");
+        if (t.metric == "failed") t.reason += ": " + count(f->failedPixels, "pixels");
+        t.reason += ")";
+    }
+}
+
+void judge(Comparison &c, const std::vector<Threshold> &thresholds, const Regions &refOnly) {
+    auto figuresOf = [&](const std::string &name) -> const RegionFigures * {
+        for (const RegionFigures &f : c.figures)
+            if (f.name == name) return &f;
+        return nullptr;
+    };
+    if (c.regions.nanReference > 0)
+        c.reasons.push_back("the reference has " +
+                            count(c.regions.nanReference, "non-finite pixels") +
+                            " (they cannot be judged)");
+    for (const Threshold &given : thresholds) {
+        std::vector<std::string> names;
+        const bool wildcard =
+            given.region.size() > 2 && given.region.compare(given.region.size() - 2, 2, ":*") == 0;
+        if (wildcard) {
+            const std::string prefix = given.region.substr(0, given.region.size() - 1);
+            for (const Mask &m : refOnly.masks)
+                if (m.name.compare(0, prefix.size(), prefix) == 0) names.push_back(m.name);
+            if (names.empty()) {
+                // A default per-object bound needs the reference's id layers; a bound the
+                // user asked for cannot be judged without them.
+                if (c.defaults) continue;
+                Threshold t = given;
+                t.seen = kNaN;
+                t.verdict = Verdict::CannotJudge;
+                t.reason = "no `" + given.region + "` region: the reference has no " +
+                           (prefix == "object:" ? "objectId" : "materialId") + " layer";
+                t.pass = false;
+                c.thresholds.push_back(t);
+                continue;
+            }
+        } else {
+            names.push_back(given.region);
+        }
+        for (const std::string &name : names) {
+            Threshold t = given;
+            t.region = name;
+            const Mask *rm = refOnly.find(name);
+            judgeOne(t, figuresOf(name), rm ? rm->count() : 0);
+            t.pass = t.verdict == Verdict::Pass;
+            c.thresholds.push_back(t);
+        }
+    }
+    bool cannot = c.regions.nanReference > 0, failed = false;
+    for (const Threshold &t : c.thresholds) {
+        if (t.verdict == Verdict::Pass) continue;
+        cannot = cannot || t.verdict == Verdict::CannotJudge;
+        failed = failed || t.verdict == Verdict::Fail;
+        c.reasons.push_back(t.reason);
+    }
+    if (c.thresholds.empty() && !cannot) {
+        cannot = true;
+        c.reasons.push_back("no threshold applies");
+    }
+    // A definite failure is the test's fault whatever else could not be judged.
+    c.verdict = failed ? Verdict::Fail : cannot ? Verdict::CannotJudge : Verdict::Pass;
+    c.pass = c.verdict == Verdict::Pass;
+}
+
+}  // namespace
+
 Comparison compareFiles(const std::string &testPath, const std::string &referencePath,
-                        const std::vector<Threshold> &thresholds) {
+                        const std::vector<Threshold> &thresholdsGiven, double tolerance) {
     Comparison c;
     c.testPath = testPath;
     c.referencePath = referencePath;
@@ -148,7 +352,28 @@ Comparison compareFiles(const std::string &testPath, const std::string &referenc
     // gl_FrontFacing), SSIM on luminance, FLIP, the z-test when the reference has variance.
     if (auto it = c.testMeta.find("readsFrontFacing"); it != c.testMeta.end())
         c.readsFrontFacing = it->second;
-    c.regions = buildRegions(testLayers, refLayers, c.readsFrontFacing == "false");
+    const bool excludeBackfaces = c.readsFrontFacing == "false";
+    const int ssaaTest = metaInt(c.testMeta, "ssaa"), ssaaRef = metaInt(c.referenceMeta, "ssaa");
+    c.regions = buildRegions(testLayers, refLayers, excludeBackfaces, ssaaTest, ssaaRef);
+    // The regions as the reference's layers alone make them: a region empty there cannot
+    // be judged (exit 2); one the test emptied is the test's failure (exit 1).
+    // The reference's layers, with the test's geometry layers where the reference has
+    // none (plumb raster writes them from the harness's own AOV program, not from the
+    // program under test), and never the test's beauty.
+    std::vector<ExrLayer> refView = refLayers;
+    for (const char *name : {"depth", "objectId", "materialId", "frontFacing"})
+        if (!findLayer(refView, name))
+            if (const ExrLayer *l = findLayer(testLayers, name)) refView.push_back(*l);
+    const Regions refOnly = buildRegions(refView, refView, excludeBackfaces);
+    if (auto it = c.testMeta.find("textureFormat"); it != c.testMeta.end())
+        c.textureFormat = it->second;
+    const CompareDefaults defaults = compareDefaults(c.textureFormat);
+    c.tolerance = std::isnan(tolerance) ? defaults.tolerance : tolerance;
+    c.defaults = thresholdsGiven.empty();
+    std::vector<Threshold> thresholds = thresholdsGiven;
+    if (c.defaults)
+        for (const std::string &spec : defaults.thresholds)
+            thresholds.push_back(parseThreshold(spec));
     const std::vector<uint8_t> &valid = c.regions.valid;
     const Image testY = luminance(c.test), refY = luminance(c.reference);
     c.ssim = ssimMap(testY, refY, &valid);
@@ -186,6 +411,8 @@ Comparison compareFiles(const std::string &testPath, const std::string &referenc
         f.flip = meanOver(c.flip.map, &m.in);
         f.flipLdr = meanOver(c.flipLdr, &m.in);
         f.significant = c.hasVariance ? significantShare(c.noise, m.in) : kNaN;
+        failClosedFigures(c, m, f);
+        if (const Mask *rm = refOnly.find(m.name)) f.referencePixels = rm->count();
         c.figures.push_back(std::move(f));
     }
 
@@ -228,23 +455,21 @@ Comparison compareFiles(const std::string &testPath, const std::string &referenc
         c.layers.push_back(std::move(lf));
     }
 
-    // Step 4: thresholds.
-    for (Threshold t : thresholds) {
-        const RegionFigures *f = nullptr;
-        for (const RegionFigures &r : c.figures)
-            if (r.name == t.region) f = &r;
-        t.seen = f && f->pixels ? figure(*f, t.metric) : kNaN;
-        t.applies = !std::isnan(t.seen);
-        t.pass = !t.applies || (t.higherIsBetter ? t.seen >= t.value : t.seen <= t.value);
-        c.pass = c.pass && t.pass;
-        c.thresholds.push_back(t);
-    }
+    // Step 4: the verdict.
+    judge(c, thresholds, refOnly);
     return c;
 }
 
 nlohmann::json toJson(const Comparison &c) {
     nlohmann::json j;
     j["pass"] = c.pass;
+    j["verdict"] = c.verdict == Verdict::Pass ? "pass"
+                   : c.verdict == Verdict::Fail ? "fail"
+                                                : "cannot judge";
+    j["reasons"] = c.reasons;
+    j["tolerance"] = c.tolerance;
+    j["defaultThresholds"] = c.defaults;
+    j["textureFormat"] = c.textureFormat;
     j["test"] = c.testPath;
     j["reference"] = c.referencePath;
     j["width"] = c.width;
@@ -266,12 +491,24 @@ nlohmann::json toJson(const Comparison &c) {
         {"backface",
          "pixels either side's frontFacing.Y marks 0 (a back face); with the test's "
          "plumb/readsFrontFacing false they are in this region only (backfaces.excluded)"},
+        {"nonFinite", "test pixels NaN, Inf or negative where the reference is finite"},
+        {"coverageFailed",
+         "pixels whose covered sub-sample counts differ (beauty A x k^2; with no common "
+         "sub-sample grid, shares differing by more than 0.5)"},
+        {"pixelError", "max over R G B of |t - r| / (r + 0.01), per pixel"},
+        {"failed",
+         "share of the region's pixels that are nonFinite, coverageFailed or whose "
+         "pixelError exceeds tolerance"},
+        {"rell1", "sum |t - r| / sum |r| over the compared samples"},
         {"significant",
          "share of pixels whose z-test is rejected by Benjamini-Hochberg at "
          "alpha 0.01 (null without variance.R/G/B in the reference)"}};
     j["ssimDynamicRange"] = c.ssim.dynamicRange;
     j["nanPixels"] = {{"test", c.regions.nanTest}, {"reference", c.regions.nanReference}};
+    j["negativePixels"] = c.regions.negativeTest;
     j["clippedPixels"] = c.regions.clippedTest;
+    j["clippedExcluded"] = c.regions.clippedExcluded;
+    j["coverageBySubsample"] = c.regions.coverageBySubsample;
     j["flipSettings"] = {{"ppd", c.flipPpd},
                          {"exposureStart", c.flip.exposures.start},
                          {"exposureStop", c.flip.exposures.stop},
@@ -289,6 +526,17 @@ nlohmann::json toJson(const Comparison &c) {
         r["flip"] = num(f.flip);
         r["flipLdr"] = num(f.flipLdr);
         r["significant"] = num(f.significant);
+        r["referencePixels"] = f.referencePixels;
+        r["nonFinite"] = f.nonFinite;
+        r["coverageFailed"] = f.coverageFailed;
+        r["failedPixels"] = f.failedPixels;
+        r["failed"] = num(f.failed);
+        r["rell1"] = f.rell1 == HUGE_VAL ? nlohmann::json("inf") : num(f.rell1);
+        r["pixelError"] = {{"p50", num(f.pixelErrorP50)},
+                           {"p90", num(f.pixelErrorP90)},
+                           {"p99", num(f.pixelErrorP99)},
+                           {"p999", num(f.pixelErrorP999)},
+                           {"max", num(f.pixelErrorMax)}};
         for (const auto &ch : f.channels) r["channels"][ch.first] = statsJson(ch.second);
         regions[f.name] = r;
     }
@@ -320,7 +568,8 @@ nlohmann::json toJson(const Comparison &c) {
                       {"metric", t.metric},
                       {"value", t.value},
                       {"seen", num(t.seen)},
-                      {"applies", t.applies},
+                      {"verdict", verdictName(t.verdict)},
+                      {"reason", t.reason},
                       {"pass", t.pass}});
     j["thresholds"] = th;
     j["settings"] = {{"test", c.testMeta}, {"reference", c.referenceMeta}};

@@ -72,7 +72,8 @@ void markSilhouettes(const std::vector<ExrLayer> &side, int w, int h,
 }  // namespace
 
 Regions buildRegions(const std::vector<ExrLayer> &test,
-                     const std::vector<ExrLayer> &reference, bool excludeBackfaces) {
+                     const std::vector<ExrLayer> &reference, bool excludeBackfaces,
+                     int testSsaa, int referenceSsaa) {
     const Image &tb = findLayer(test, "")->image, &rb = findLayer(reference, "")->image;
     Regions r;
     r.width = rb.width;
@@ -82,7 +83,23 @@ Regions buildRegions(const std::vector<ExrLayer> &test,
         const float *c = &im.pixels[p * im.channels];
         return std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]);
     };
+    auto negativeRgb = [](const Image &im, size_t p) {
+        const float *c = &im.pixels[p * im.channels];
+        return std::min({c[0], c[1], c[2]}) < -kNegativeTolerance;
+    };
+    // A clipped pixel's value is a lower bound of the program's (display encodings clamp
+    // at 1): it is explained by the clip when no channel is above the reference's.
+    auto clippedBelowReference = [](const Image &t, const Image &ref, size_t p) {
+        const float *a = &t.pixels[p * t.channels], *b = &ref.pixels[p * ref.channels];
+        for (int c = 0; c < 3; ++c)
+            if (double(a[c]) - b[c] > kClipSlack * (std::abs(double(b[c])) + 0.01))
+                return false;
+        return true;
+    };
     Mask all{"all", std::vector<uint8_t>(n, 0)};
+    r.valid.assign(n, 0);
+    r.nonFinite.assign(n, 0);
+    r.coverageFailed.assign(n, 0);
     const auto clipped = plane(test, "clipped", "Y");
     for (size_t p = 0; p < n; ++p) {
         const bool t = finiteRgb(tb, p), ref = finiteRgb(rb, p);
@@ -90,7 +107,35 @@ Regions buildRegions(const std::vector<ExrLayer> &test,
         r.nanTest += !t;
         r.nanReference += !ref;
         r.clippedTest += t && clip;
-        all.in[p] = t && ref && !clip;
+        if (!ref) continue;  // cannot be judged: the comparison says so
+        const bool negative = t && negativeRgb(tb, p);
+        r.negativeTest += negative;
+        // Left out only where the reference is at or above the clipped value too
+        // (regions.h).
+        const bool leaveOut = t && clip && clippedBelowReference(tb, rb, p);
+        r.clippedExcluded += leaveOut;
+        all.in[p] = !leaveOut;
+        r.nonFinite[p] = !t || negative;
+        r.valid[p] = t && !leaveOut;
+    }
+
+    // Coverage per sub-sample (regions.h): counts of a k x k grid when both sides say k.
+    const auto alphaTest = plane(test, "", "A"), alphaRef = plane(reference, "", "A");
+    r.coverageBySubsample = testSsaa > 0 && testSsaa == referenceSsaa;
+    if (!alphaTest.empty() && !alphaRef.empty()) {
+        const double kk = double(testSsaa) * testSsaa;
+        for (size_t p = 0; p < n; ++p) {
+            if (!all.in[p]) continue;
+            const double at = alphaTest[p], ar = alphaRef[p];
+            bool differ;
+            if (!std::isfinite(at) || !std::isfinite(ar))
+                differ = std::isfinite(at) != std::isfinite(ar);
+            else if (r.coverageBySubsample)
+                differ = std::lround(at * kk) != std::lround(ar * kk);
+            else
+                differ = std::abs(at - ar) > 0.5;
+            r.coverageFailed[p] = differ;
+        }
     }
 
     // Background from the reference's layers, else the test's.
@@ -119,7 +164,6 @@ Regions buildRegions(const std::vector<ExrLayer> &test,
         silhouette.in[p] = silhouette.in[p] && all.in[p];
         interior.in[p] = geometry.in[p] && !silhouette.in[p];
     }
-    r.valid = all.in;
     r.masks = {all, background, geometry, interior, silhouette};
 
     // Back faces, from either side's frontFacing layer (0 = back; NaN = background).
@@ -135,7 +179,10 @@ Regions buildRegions(const std::vector<ExrLayer> &test,
         if (excludeBackfaces) {
             for (Mask &m : r.masks)
                 for (size_t p = 0; p < n; ++p) m.in[p] = m.in[p] && !backface.in[p];
-            for (size_t p = 0; p < n; ++p) geometry.in[p] = geometry.in[p] && !backface.in[p];
+            for (size_t p = 0; p < n; ++p) {
+                geometry.in[p] = geometry.in[p] && !backface.in[p];
+                interior.in[p] = interior.in[p] && !backface.in[p];
+            }
         }
         r.masks.push_back(std::move(backface));
     }
@@ -144,7 +191,7 @@ Regions buildRegions(const std::vector<ExrLayer> &test,
     auto perId = [&](const std::vector<float> &ids, const std::string &prefix) {
         std::map<long, Mask> byId;
         for (size_t p = 0; p < ids.size(); ++p) {
-            if (!geometry.in[p] || !std::isfinite(ids[p]) || ids[p] < 0) continue;
+            if (!interior.in[p] || !std::isfinite(ids[p]) || ids[p] < 0) continue;
             const long id = std::lround(ids[p]);
             Mask &m = byId[id];
             if (m.in.empty())

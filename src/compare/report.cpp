@@ -25,17 +25,17 @@ std::string fmt(double v) {
     return buf;
 }
 
+const char *verdictClass(Verdict v) {
+    return v == Verdict::Pass ? "pass" : v == Verdict::Fail ? "fail" : "na";
+}
+
 // The pass/fail cell of a region's row: the verdicts of the thresholds on that region.
 std::string verdict(const Comparison &c, const std::string &region) {
     std::string out;
     for (const Threshold &t : c.thresholds) {
         if (t.region != region) continue;
-        const char *cls = !t.applies ? "na" : t.pass ? "pass" : "fail";
-        out += std::string("<span class=\"") + cls + "\">" + html(t.toString()) + ": " +
-               (!t.applies ? "n/a"
-                : t.pass   ? "pass"
-                           : "FAIL") +
-               "</span> ";
+        out += std::string("<span class=\"") + verdictClass(t.verdict) + "\">" +
+               html(t.toString()) + ": " + verdictName(t.verdict) + "</span> ";
     }
     return out.empty() ? "&ndash;" : out;
 }
@@ -122,14 +122,34 @@ void writeReport(const std::string &dir, const Comparison &c) {
         ".maps img,.pair img{margin:4px}\n"
         ".slider{position:relative;display:inline-block}.slider img{display:block}\n"
         ".slider .top{position:absolute;left:0;top:0;clip-path:inset(0 50% 0 0)}");
-    o << "<p class=\"verdict\">"
-      << (c.pass ? "<span class=\"pass\">PASS</span>"
-                 : "<span class=\"fail\">FAIL</span>")
-      << "</p>\n<p>test: <code>" << html(c.testPath) << "</code><br>reference: <code>"
+    o << "<p class=\"verdict\"><span class=\"" << verdictClass(c.verdict) << "\">"
+      << (c.verdict == Verdict::Pass ? "PASS"
+          : c.verdict == Verdict::Fail ? "FAIL"
+                                       : "CANNOT JUDGE")
+      << "</span></p>\n";
+    if (!c.reasons.empty()) {
+        o << "<ul class=\"reasons\">";
+        for (const std::string &r : c.reasons) o << "<li>" << html(r) << "</li>";
+        o << "</ul>\n";
+    }
+    o << "<p>test: <code>" << html(c.testPath) << "</code><br>reference: <code>"
       << html(c.referencePath) << "</code><br>" << c.width << " x " << c.height
-      << " pixels; non-finite beauty pixels (excluded): test " << c.regions.nanTest
-      << ", reference " << c.regions.nanReference
-      << "; display-clipped test pixels (excluded): " << c.regions.clippedTest;
+      << " pixels; failed outright (in their regions): test pixels NaN, Inf or negative "
+      << c.regions.nanTest + c.regions.negativeTest << ", coverage differing "
+      << [&] {
+             size_t n = 0;
+             for (uint8_t v : c.regions.coverageFailed) n += v;
+             return n;
+         }()
+      << "; reference non-finite (cannot be judged) " << c.regions.nanReference
+      << "; display-clipped test pixels " << c.regions.clippedTest << " (left out where "
+      << "the reference is above the clip too: " << c.regions.clippedExcluded
+      << "); per-pixel tolerance " << fmt(c.tolerance)
+      << (c.defaults ? " (defaults for " + std::string(c.textureFormat == "native"
+                                                           ? "native 8-bit"
+                                                           : "float") +
+                           " textures)"
+                     : std::string());
     if (const Mask *bf = c.regions.find("backface"))
         o << "<br>back faces: " << bf->count() << " pixels, "
           << (c.regions.backfacesExcluded
@@ -192,7 +212,8 @@ if(document.getElementById('auto').checked)timer=setInterval(toggle,500);}
       << mapW
       << "><figcaption>LDR-FLIP of the clamped sRGB image, magma, 0 to 1</figcaption>"
          "</figure>\n";
-    o << "</div><p>Grey: pixels left out (non-finite on either side). Map scale: the "
+    o << "</div><p>Grey: pixels with no value to compare (non-finite on either side, or "
+         "clipped on both). Map scale: the "
          "99th "
          "percentile of |&Delta;Y|.</p>\n";
 
@@ -200,7 +221,8 @@ if(document.getElementById('auto').checked)timer=setInterval(toggle,500);}
          "pooled)</h2>\n<table><tr><th>region</th>"
          "<th>pixels</th><th>MAE</th><th>RMSE</th><th>relMSE</th><th>PSNR dB</th>"
          "<th>SSIM</th><th>FLIP</th><th>LDR-FLIP</th><th>max |e|</th><th>at</th><th>p50</th><th>p90</th>"
-         "<th>p99</th><th>significant</th><th>thresholds</th></tr>\n";
+         "<th>p99</th><th>significant</th><th>relL1</th><th>non-finite</th><th>coverage "
+         "differs</th><th>failed</th><th>pixel error p99</th><th>thresholds</th></tr>\n";
     for (const RegionFigures &f : c.figures) {
         const ErrorStats &s = f.rgb;
         o << "<tr><td>" << html(f.name) << "</td><td>" << f.pixels << "</td><td>"
@@ -211,7 +233,9 @@ if(document.getElementById('auto').checked)timer=setInterval(toggle,500);}
           << (s.maxX >= 0 ? std::to_string(s.maxX) + "," + std::to_string(s.maxY) : "")
           << "</td><td>" << fmt(s.p50) << "</td><td>" << fmt(s.p90) << "</td><td>"
           << fmt(s.p99) << "</td><td>" << fmt(f.significant) << "</td><td>"
-          << verdict(c, f.name) << "</td></tr>\n";
+          << fmt(f.rell1) << "</td><td>" << f.nonFinite << "</td><td>" << f.coverageFailed
+          << "</td><td>" << f.failedPixels << " (" << fmt(f.failed) << ")</td><td>"
+          << fmt(f.pixelErrorP99) << "</td><td>" << verdict(c, f.name) << "</td></tr>\n";
     }
     o << "</table>\n<p>relMSE: mean (t &minus; r)&sup2; / (r&sup2; + 0.01). PSNR: peak = "
          "maximum of the reference over the region. SSIM: Wang et al. 2004 on Rec.709 "
@@ -222,17 +246,16 @@ if(document.getElementById('auto').checked)timer=setInterval(toggle,500);}
          "et al. 2020) of the clamped sRGB image; "
       << fmt(c.flipPpd) << " pixels per degree. "
          "Significant: share of pixels rejected by the z-test with Benjamini-Hochberg at "
-         "&alpha; = 0.01.</p>\n";
+         "&alpha; = 0.01. relL1: &sum;|t &minus; r| / &sum;|r|. Pixel error: max over R G B "
+         "of |t &minus; r| / (r + 0.01); a pixel fails when it exceeds the tolerance, or "
+         "is NaN, Inf or negative, or its covered sub-sample count differs.</p>\n";
 
-    o << "<h2>Thresholds</h2><table><tr><th>threshold</th><th>seen</th><th>verdict</th></"
-         "tr>\n";
+    o << "<h2>Thresholds</h2><table><tr><th>threshold</th><th>seen</th><th>verdict</th>"
+         "<th>why</th></tr>\n";
     for (const Threshold &t : c.thresholds)
         o << "<tr><td>" << html(t.toString()) << "</td><td>" << fmt(t.seen)
-          << "</td><td class=\""
-          << (!t.applies ? "na\">n/a"
-              : t.pass   ? "pass\">pass"
-                         : "fail\">FAIL")
-          << "</td></tr>\n";
+          << "</td><td class=\"" << verdictClass(t.verdict) << "\">"
+          << verdictName(t.verdict) << "</td><td>" << html(t.reason) << "</td></tr>\n";
     o << "</table>\n";
 
     o << "<h2>Other layers (region <code>all</code>; every region in the JSON)</h2>"

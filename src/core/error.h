@@ -26,6 +26,25 @@ private:
     std::string file_, message_;
 };
 
+// A device failed (Embree, GL, EGL: out of memory, no context, an incomplete framebuffer):
+// the command could not judge. Caught in main, one line, exit code 2.
+class DeviceError : public std::runtime_error {
+public:
+    explicit DeviceError(const std::string &message) : std::runtime_error(message) {}
+};
+
+// The user's GLSL program did not finish (a loop ran past plumb's limit, or the driver cut
+// one short): judged, and it does not hold. Caught in main, one line, exit code 1
+// (DESIGN.md "Verdicts fail closed": a frame cut short is never judged).
+class ProgramDidNotFinish : public std::runtime_error {
+public:
+    explicit ProgramDidNotFinish(const std::string &message) : std::runtime_error(message) {}
+};
+
+// `s` on one line: line breaks become "; " (library messages span lines; an InputError is
+// printed as one line).
+std::string oneLine(const std::string &s);
+
 [[noreturn]] void checkFailed(const char *expr, const char *file, int line,
                               const std::string &what);
 

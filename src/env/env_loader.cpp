@@ -11,7 +11,9 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/memory_budget.h"
 #include "env/equirect.h"
+#include "env/radiance_check.h"
 #include "image/color.h"
 #include "image/image_io.h"
 
@@ -64,20 +66,59 @@ Cubemap resampleCube(Cubemap source, int size) {
     return Cubemap(std::move(faces));
 }
 
-}  // namespace
+// The radiance check of one decoded source image (env_loader.h): throws, or clamps and
+// returns the warning ("" when every texel is radiance).
+std::string checkRadiance(Image &img, const std::string &file, bool clamp) {
+    if (clamp) {
+        const BadTexels b = clampBadTexels(img);
+        return b.any() ? file + ": " + describeBadTexels(b) +
+                             "; clamped (\"clamp\": true): NaN and negative to 0, Inf to the "
+                             "largest finite value"
+                       : std::string();
+    }
+    const BadTexels b = findBadTexels(img);
+    if (b.any())
+        throw InputError(file, describeBadTexels(b) +
+                                   "; an environment must hold finite, non-negative radiance "
+                                   "(\"clamp\": true in the scene's \"environment\" clamps "
+                                   "them, with a warning)");
+    return "";
+}
 
-Environment loadCubemapEnvironment(const std::array<std::string, 6> &files, int resolution) {
-    // Step 1: read and decode the six faces in parallel (2048^2 JPEGs dominate the load);
-    // errors are kept per face and the first in GL order is thrown, so the message does
-    // not depend on thread timing.
+void checkCubeBudget(const std::string &file, int faceSize) {
+    checkMemoryBudget(file,
+                      "the environment's cube map of face size " + std::to_string(faceSize) +
+                          " (6 RGB float faces with mips)",
+                      cubemapBytes(faceSize));
+}
+
+std::string outOfMemory(int faceSize) {
+    return "out of memory while loading the environment" +
+           (faceSize > 0 ? " (a cube map of face size " + std::to_string(faceSize) + ", " +
+                               formatBytes(cubemapBytes(faceSize)) + ")"
+                         : std::string());
+}
+
+Environment loadCubemap(const std::array<std::string, 6> &files, int resolution, bool clamp,
+                        Warnings *warnings) {
+    // Step 1: read, check and decode the six faces in parallel (2048^2 JPEGs dominate the
+    // load); errors are kept per face and the first in GL order is thrown, so the message
+    // does not depend on thread timing.
     std::array<Image, 6> faces;
     std::array<bool, 6> isFloat{};
     std::array<std::exception_ptr, 6> errors;
+    std::array<std::string, 6> clamped;
     tbb::parallel_for(0, 6, [&](int f) {
         try {
             int bits = 0;
             Image stored = readImage(files[f], &bits);
+            // Cubemap stores RGB: it drops alpha and replicates grey, nothing else.
+            if (stored.channels > 4)
+                throw InputError(files[f], "cube face has " + std::to_string(stored.channels) +
+                                               " channels; a face has 1 to 4 (grey, grey + "
+                                               "alpha, RGB, RGBA)");
             isFloat[f] = isFloatImageFile(files[f], bits);
+            clamped[f] = checkRadiance(stored, files[f], clamp);
             // LDR faces are sRGB-decoded on the CPU before any filtering (DESIGN.md
             // "Colour and textures").
             faces[f] = isFloat[f] ? std::move(stored) : decodeSrgb(std::move(stored));
@@ -87,6 +128,9 @@ Environment loadCubemapEnvironment(const std::array<std::string, 6> &files, int 
     });
     for (const std::exception_ptr &e : errors)
         if (e) std::rethrow_exception(e);
+    if (warnings)
+        for (const std::string &w : clamped)
+            if (!w.empty()) warnings->add(w);
 
     // Step 2: faces square, of one size and of one encoding.
     for (int f = 0; f < 6; ++f) {
@@ -122,16 +166,19 @@ Environment loadCubemapEnvironment(const std::array<std::string, 6> &files, int 
     return env;
 }
 
-Environment loadEquirectEnvironment(const std::string &file, int resolution) {
+Environment loadEquirect(const std::string &file, int resolution, bool clamp,
+                         Warnings *warnings) {
     const std::string ext = lowerExtension(file);
     if (ext != ".hdr" && ext != ".exr")
         throw InputError(file, "an equirect environment must be a float .hdr or .exr file "
                                "(linear radiance), not \"" + ext + "\"");
     int bits = 0;
-    const Image img = readImage(file, &bits);
+    Image img = readImage(file, &bits);
     if (img.width != 2 * img.height)
         throw InputError(file, "equirect image is " + sizeText(img) +
                                    "; an equirect map must be 2:1 (width = 2 x height)");
+    const std::string clamped = checkRadiance(img, file, clamp);
+    if (warnings && !clamped.empty()) warnings->add(clamped);
 
     Environment env;
     env.kind = Environment::Kind::Equirect;
@@ -140,10 +187,39 @@ Environment loadEquirectEnvironment(const std::string &file, int resolution) {
     env.sourceWidth = img.width;
     env.sourceHeight = img.height;
     const int faceSize = resolution > 0 ? resolution : equirectFaceSize(img.width);
+    checkCubeBudget(file, faceSize);
     Cubemap cube = equirectToCubemap(img, faceSize);
     cube.buildMipChain();
     env.cubemap = std::make_shared<const Cubemap>(std::move(cube));
     return env;
+}
+
+}  // namespace
+
+uint64_t cubemapBytes(int faceSize) {
+    // 6 faces x size^2 x RGB float, and the mip chain: 1 + 1/4 + 1/16 + ... < 4/3.
+    const uint64_t n = uint64_t(std::max(faceSize, 0));
+    return saturatingProduct({6, n, n, 3 * sizeof(float), 4}) / 3;
+}
+
+Environment loadCubemapEnvironment(const std::array<std::string, 6> &files, int resolution,
+                                   bool clampBadTexels, Warnings *warnings) {
+    if (resolution > 0) checkCubeBudget(files[0], resolution);
+    try {
+        return loadCubemap(files, resolution, clampBadTexels, warnings);
+    } catch (const std::bad_alloc &) {
+        throw InputError(files[0], outOfMemory(resolution));
+    }
+}
+
+Environment loadEquirectEnvironment(const std::string &file, int resolution,
+                                    bool clampBadTexels, Warnings *warnings) {
+    if (resolution > 0) checkCubeBudget(file, resolution);
+    try {
+        return loadEquirect(file, resolution, clampBadTexels, warnings);
+    } catch (const std::bad_alloc &) {
+        throw InputError(file, outOfMemory(resolution));
+    }
 }
 
 }  // namespace plumb

@@ -11,6 +11,10 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/memory_budget.h"
+#include "image/quiet_stderr.h"
+#include "core/interrupt.h"
 
 namespace plumb {
 
@@ -27,14 +31,33 @@ int bitsOf(const OIIO::ImageSpec &spec) {
     }
 }
 
+// The header first (DESIGN.md "Verdicts fail closed"): ImageInput::open has read only the
+// header, so the size the decode would allocate (width x height x channels floats: all
+// plumb's decodes are to float) is held to the memory budget before any pixel is read. A
+// decompression bomb (a 100-byte PNG whose IHDR claims 65535 x 65535) stops here, named.
 Image readFrom(OIIO::ImageInput &in, const std::string &name, int *bitsPerChannel) {
     const OIIO::ImageSpec &spec = in.spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        throw InputError(name, "image has no pixels");
-    Image img(spec.width, spec.height, spec.nchannels);
-    if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
-        std::string err = in.geterror();
-        throw InputError(name, "cannot decode image: " + (err.empty() ? "unknown error" : err));
+        throw InputError(name, "image has no pixels (" + std::to_string(spec.width) + "x" +
+                                   std::to_string(spec.height) + ", " +
+                                   std::to_string(spec.nchannels) + " channels)");
+    const uint64_t bytes = saturatingProduct(
+        {uint64_t(spec.width), uint64_t(spec.height), uint64_t(spec.nchannels), sizeof(float)});
+    const std::string what = "image " + std::to_string(spec.width) + "x" +
+                             std::to_string(spec.height) + " x " +
+                             std::to_string(spec.nchannels) + " channels, decoded as float,";
+    checkMemoryBudget(name, what, bytes);
+    Image img;
+    try {
+        img = Image(spec.width, spec.height, spec.nchannels);
+        if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
+            std::string err = oneLine(in.geterror());
+            throw InputError(name,
+                             "cannot decode image: " + (err.empty() ? "unknown error" : err));
+        }
+    } catch (const std::bad_alloc &) {
+        throw InputError(name, "out of memory while loading (" + what + " " +
+                                   formatBytes(bytes) + ")");
     }
     if (bitsPerChannel) *bitsPerChannel = bitsOf(spec);
     return img;
@@ -49,12 +72,11 @@ bool isFloatImageFile(const std::string &path, int bitsPerChannel) {
 }
 
 Image readImage(const std::string &path, int *bitsPerChannel) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) throw InputError(path, "file not found");
-    if (fs::is_directory(path, ec)) throw InputError(path, "is a folder, not an image");
+    checkRegularFile(path, "an image");
+    const QuietStderr quiet;  // libpng prints its errors itself (quiet_stderr.h)
     auto in = OIIO::ImageInput::open(path);
     if (!in) {
-        std::string err = OIIO::geterror();
+        std::string err = oneLine(OIIO::geterror());
         throw InputError(path, "cannot read image: " + (err.empty() ? "unknown format" : err));
     }
     return readFrom(*in, path, bitsPerChannel);
@@ -63,6 +85,7 @@ Image readImage(const std::string &path, int *bitsPerChannel) {
 Image readImageFromMemory(const void *data, size_t size, const std::string &name,
                           int *bitsPerChannel) {
     if (!data || size == 0) throw InputError(name, "embedded image is empty");
+    const QuietStderr quiet;  // libpng prints its errors itself (quiet_stderr.h)
     OIIO::Filesystem::IOMemReader reader(data, size);
     // OIIO picks the decoder from the file name's extension, then tries every format when
     // that one fails; a name without one makes it probe.
@@ -82,7 +105,7 @@ Image readImageFromMemory(const void *data, size_t size, const std::string &name
         }
     }
     if (!in) {
-        std::string err = OIIO::geterror();
+        std::string err = oneLine(OIIO::geterror());
         throw InputError(name, "cannot decode embedded image: " +
                                    (err.empty() ? "unknown format" : err));
     }
@@ -98,6 +121,12 @@ void checkWritable(const std::string &path) {
     if (access(dir.c_str(), W_OK) != 0)
         throw InputError(path, "cannot write: folder " + dir.string() + " is not writable");
     if (fs::is_directory(target, ec)) throw InputError(path, "cannot write: is a folder");
+    // The file is renamed over `path`: a device or FIFO there (/dev/null) would be replaced,
+    // not written to.
+    const fs::file_type type = fs::status(target, ec).type();
+    if (type != fs::file_type::not_found && type != fs::file_type::regular &&
+        type != fs::file_type::none)
+        throw InputError(path, "cannot write: exists and is not a regular file");
 }
 
 void writeAtomically(const std::string &path,
@@ -109,13 +138,16 @@ void writeAtomically(const std::string &path,
     // Same folder (rename stays atomic), same extension (OIIO picks the format from it).
     fs::path tmp = dir / ("." + target.stem().string() + ".tmp-" + std::to_string(getpid()) +
                           target.extension().string());
+    registerPartial(tmp.string());  // removed on SIGINT / SIGTERM (core/interrupt.h)
     try {
         write(tmp.string());
     } catch (...) {
         fs::remove(tmp, ec);
+        unregisterPartial(tmp.string());
         throw;
     }
     fs::rename(tmp, target, ec);
+    unregisterPartial(tmp.string());
     if (ec) {
         fs::remove(tmp, ec);
         throw InputError(path, "cannot write: " + ec.message());
@@ -171,14 +203,11 @@ void writeExr(const std::string &path, const std::vector<ExrLayer> &layers,
     });
 }
 
-std::vector<ExrLayer> readExrLayers(const std::string &path,
-                                    std::map<std::string, std::string> *metadata) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) throw InputError(path, "file not found");
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw InputError(path, "cannot read image: " + OIIO::geterror());
-    const OIIO::ImageSpec spec = in->spec();
-    Image all = readFrom(*in, path, nullptr);
+namespace {
+
+// The channels of one decoded EXR grouped into layers as writeExr names them.
+std::vector<ExrLayer> splitLayers(const Image &all, const OIIO::ImageSpec &spec,
+                                  std::map<std::string, std::string> *metadata) {
     if (metadata) {
         for (const auto &p : spec.extra_attribs) {
             std::string name = p.name().string();
@@ -215,6 +244,40 @@ std::vector<ExrLayer> readExrLayers(const std::string &path,
         return a.name.empty() && !b.name.empty();
     });
     return layers;
+}
+
+}  // namespace
+
+std::vector<ExrLayer> readExrLayers(const std::string &path,
+                                    std::map<std::string, std::string> *metadata) {
+    checkRegularFile(path, "an EXR image");
+    const QuietStderr quiet;  // libpng prints its errors itself (quiet_stderr.h)
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw InputError(path, "cannot read image: " + oneLine(OIIO::geterror()));
+    // Layers, metadata and float data are what an EXR holds: a PNG read as "layers" would
+    // be compared as if it were a render.
+    if (std::string(in->format_name()) != "openexr")
+        throw InputError(path, std::string("is a ") + in->format_name() +
+                                   " file, not an OpenEXR image (plumb render and plumb "
+                                   "raster write EXR)");
+    const OIIO::ImageSpec spec = in->spec();
+    // The decode, then its copy split into layers: twice the decoded size at the peak.
+    checkMemoryBudget(path,
+                      "EXR " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                          " x " + std::to_string(spec.nchannels) +
+                          " channels, decoded and split into layers,",
+                      saturatingProduct({uint64_t(std::max(spec.width, 0)),
+                                         uint64_t(std::max(spec.height, 0)),
+                                         uint64_t(std::max(spec.nchannels, 0)), 2 * sizeof(float)}));
+    Image all = readFrom(*in, path, nullptr);
+    try {
+        return splitLayers(all, spec, metadata);
+    } catch (const std::bad_alloc &) {
+        throw InputError(path, "out of memory while splitting the EXR into layers (" +
+                                   std::to_string(spec.width) + "x" +
+                                   std::to_string(spec.height) + " x " +
+                                   std::to_string(spec.nchannels) + " channels)");
+    }
 }
 
 void writeImage8(const std::string &path, const Image &image) {

@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "raster/egl_context.h"
+#include "raster/gl_errors.h"
 
 namespace plumb {
 
@@ -204,13 +205,14 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
     }
     if (platform.empty()) {
         if (why.size() >= 2) why.resize(why.size() - 2);
-        throw InputError("",
-                         "no headless OpenGL 4.1+ core context is available (needs EGL "
-                         "with EGL_MESA_platform_surfaceless or EGL_EXT_platform_device "
-                         "and a GL driver, e.g. Debian's libegl-mesa0 and "
-                         "libgl1-mesa-dri): " +
-                             why);
+        throw DeviceError("no headless OpenGL 4.1+ core context is available (needs EGL "
+                          "with EGL_MESA_platform_surfaceless or EGL_EXT_platform_device "
+                          "and a GL driver, e.g. Debian's libegl-mesa0 and "
+                          "libgl1-mesa-dri): " +
+                          why);
     }
+    // The driver's own words for GL errors, where it has KHR_debug (gl_errors.h).
+    installGlDebugMessages();
 
     // 4. What we got.
     glGetIntegerv(GL_MAJOR_VERSION, &major_);
@@ -228,7 +230,8 @@ GlContext::~GlContext() {
 
 void GlContext::makeCurrent() const {
     const Impl &m = *impl_;
-    eglMakeCurrent(m.display, m.surface, m.surface, m.context);
+    if (!eglMakeCurrent(m.display, m.surface, m.surface, m.context))
+        throw DeviceError("EGL: eglMakeCurrent failed (" + eglErrorName(eglGetError()) + ")");
 }
 
 }  // namespace plumb

@@ -5,7 +5,7 @@
 // driver), then EGL_EXT_platform_device (NVIDIA's driver, which has no surfaceless
 // platform). $PLUMB_EGL_PLATFORM=surfaceless|device forces one of them (a machine with
 // both Mesa and an NVIDIA GPU otherwise gets Mesa first). Context versions 4.5 down
-// to 4.1, core profile. When nothing works, the constructor throws ONE InputError naming
+// to 4.1, core profile. When nothing works, the constructor throws ONE DeviceError naming
 // what is missing (the CLI exits 2).
 //
 // The GL layer (src/raster) is the only code that includes EGL or GL headers.
@@ -24,7 +24,8 @@ class GlContext {
     GlContext(const GlContext &) = delete;
     GlContext &operator=(const GlContext &) = delete;
 
-    // Makes the context current on the calling thread (again).
+    // Makes the context current on the calling thread (again); DeviceError when EGL
+    // refuses.
     void makeCurrent() const;
 
     // One line: "OpenGL 4.5 (Core Profile) Mesa 22.3.6, llvmpipe (LLVM 15.0.6, 256 bits)

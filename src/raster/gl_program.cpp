@@ -4,11 +4,15 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <regex>
+#include <stdexcept>
 #include <set>
 #include <sstream>
 
 #include "core/error.h"
+#include "raster/glsl_tokens.h"
+#include "raster/loop_guard.h"
 
 namespace plumb {
 
@@ -185,56 +189,167 @@ std::string glslTypeName(GLenum type) {
 
 namespace {
 
-GLuint compile(GLenum stage, const std::string &path,
-               const std::vector<std::string> &defines, std::string *text) {
-    const GlslSource src = preprocessGlsl(path, defines);
-    if (text) *text = src.text;
+const char *stageName(GLenum stage) {
+    return stage == GL_VERTEX_SHADER ? "vertex" : "fragment";
+}
+
+// Whether the text starts, comments and white space aside, with #version (GLSL 4.60
+// section 3.3: "The #version directive must occur in a shader before anything else,
+// except for comments and white space"). Without it the compiler takes GLSL 1.10, which a
+// core context refuses, often with a message about something else.
+bool startsWithVersion(const std::string &text) {
+    const std::vector<GlslToken> tokens = tokenizeGlsl(text);
+    return !tokens.empty() && tokens[0].kind == GlslToken::Kind::Directive &&
+           parseDirective(text, tokens[0]).name == "version";
+}
+
+// Compiles `text`; 0 and the log when it does not compile.
+GLuint compileText(GLenum stage, const std::string &text, std::string &log) {
     const GLuint s = glCreateShader(stage);
-    const char *p = src.text.c_str();
+    const char *p = text.c_str();
     glShaderSource(s, 1, &p, nullptr);
     glCompileShader(s);
     GLint ok = 0;
     glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        GLint n = 0;
-        glGetShaderiv(s, GL_INFO_LOG_LENGTH, &n);
-        std::string log(size_t(std::max(n, 1)), '\0');
-        glGetShaderInfoLog(s, n, nullptr, log.data());
-        glDeleteShader(s);
-        log.resize(std::strlen(log.c_str()));
-        throw InputError(path,
-                         std::string(stage == GL_VERTEX_SHADER ? "vertex" : "fragment") +
-                             " shader does not compile:\n" + mapGlslLog(log, src.files));
+    if (ok) return s;
+    GLint n = 0;
+    glGetShaderiv(s, GL_INFO_LOG_LENGTH, &n);
+    log.assign(size_t(std::max(n, 1)), '\0');
+    glGetShaderInfoLog(s, n, nullptr, log.data());
+    log.resize(std::strlen(log.c_str()));
+    glDeleteShader(s);
+    return 0;
+}
+
+struct CompiledStage {
+    GLuint shader = 0;
+    int loops = 0;  // guarded loops
+};
+
+// Preprocesses and compiles one stage, with the loop guard when `guard`. The user's
+// errors are always the compiler's messages on the user's own text (the guard keeps the
+// line numbers, but its names would only confuse).
+CompiledStage compile(GLenum stage, const std::string &path,
+                      const std::vector<std::string> &defines, std::string *text,
+                      bool guard) {
+    const GlslSource src = preprocessGlsl(path, defines);
+    if (text) *text = src.text;
+    auto userError = [&](const std::string &log) {
+        std::string message = std::string(stageName(stage)) + " shader does not compile:\n" +
+                              mapGlslLog(log, src.files);
+        if (!startsWithVersion(src.text))
+            message += "\nthe first line must be `#version 330 core` or later";
+        return InputError(path, message);
+    };
+    auto compilesWithoutGuard = [&]() {
+        std::string log;
+        const GLuint plain = compileText(stage, src.text, log);
+        if (!plain) throw userError(log);
+        glDeleteShader(plain);
+    };
+    GuardedGlsl guarded{src.text, 0};
+    if (guard) {
+        try {
+            guarded = guardLoops(src.text,
+                                 stage == GL_VERTEX_SHADER ? ShaderStage::Vertex
+                                                           : ShaderStage::Fragment,
+                                 src.files);
+        } catch (const LoopGuardError &e) {
+            compilesWithoutGuard();  // a plain compile error comes first
+            throw InputError(e.file().empty() ? path : e.file(),
+                             "line " + std::to_string(e.line()) + ": plumb cannot guard the " +
+                                 stageName(stage) + " shader's loops here: " + e.what() +
+                                 " (plumb rewrites each loop condition to notice a "
+                                 "program that does not finish: README \"plumb raster\")");
+        }
     }
-    return s;
+    std::string log;
+    const GLuint s = compileText(stage, guarded.text, log);
+    if (s) return {s, guarded.loops};
+    if (guarded.loops == 0) throw userError(log);
+    compilesWithoutGuard();
+    throw std::runtime_error("plumb's loop guard broke the " + std::string(stageName(stage)) +
+                             " shader " + path +
+                             ", which compiles without it (a bug in plumb): " +
+                             oneLine(mapGlslLog(log, src.files)));
+}
+
+// A fragment output location the program leaves free, for the loop guard's flag: the
+// highest below GL_MAX_DRAW_BUFFERS that no `location = N` in the text names.
+int freeOutputLocation(const std::string &fragText, const std::string &fragPath) {
+    GLint maxBuffers = 0;
+    glGetIntegerv(GL_MAX_DRAW_BUFFERS, &maxBuffers);
+    std::set<int> used;
+    static const std::regex locationRe(R"(\blocation\s*=\s*(\d+))");
+    for (auto it = std::sregex_iterator(fragText.begin(), fragText.end(), locationRe);
+         it != std::sregex_iterator(); ++it)
+        used.insert(std::atoi((*it)[1].str().c_str()));
+    for (int l = maxBuffers - 1; l >= 1; --l)
+        if (!used.count(l)) return l;
+    throw InputError(fragPath, "names every fragment output location below " +
+                                   std::to_string(maxBuffers) +
+                                   ": plumb needs one for its loop guard");
+}
+
+// The program's active outputs other than the guard's and the built-ins (GL 4.6 section
+// 7.3.1, GL_PROGRAM_OUTPUT); -1 when the GL cannot say (no program interface query).
+int userOutputCount(GLuint program) {
+    if (!(epoxy_gl_version() >= 43 || epoxy_has_gl_extension("GL_ARB_program_interface_query")))
+        return -1;
+    GLint count = 0;
+    glGetProgramInterfaceiv(program, GL_PROGRAM_OUTPUT, GL_ACTIVE_RESOURCES, &count);
+    int user = 0;
+    char name[256];
+    for (GLint i = 0; i < count; ++i) {
+        GLsizei len = 0;
+        glGetProgramResourceName(program, GL_PROGRAM_OUTPUT, GLuint(i), sizeof name, &len, name);
+        const std::string n(name, size_t(std::max(len, 0)));
+        if (n != kFragmentLoopFlag && n.compare(0, 3, "gl_") != 0) ++user;
+    }
+    return user;
 }
 
 }  // namespace
 
 GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
-                     const std::vector<std::string> &defines)
+                     const std::vector<std::string> &defines, GuardLoops guard)
     : name_(fs::path(vertPath).filename().string() + " + " +
-            fs::path(fragPath).filename().string()) {
-    const GLuint vs = compile(GL_VERTEX_SHADER, vertPath, defines, nullptr);
-    GLuint fs_;
+            fs::path(fragPath).filename().string()),
+      vertPath_(vertPath),
+      fragPath_(fragPath) {
+    const CompiledStage vs = compile(GL_VERTEX_SHADER, vertPath, defines, nullptr,
+                                     guard == GuardLoops::VertexAndFragment);
+    CompiledStage fs_;
     try {
-        fs_ = compile(GL_FRAGMENT_SHADER, fragPath, defines, &fragText_);
+        fs_ = compile(GL_FRAGMENT_SHADER, fragPath, defines, &fragText_,
+                      guard != GuardLoops::None);
+        if (fs_.loops > 0) fragmentFlagLocation_ = freeOutputLocation(fragText_, fragPath);
     } catch (...) {
-        glDeleteShader(vs);
+        glDeleteShader(vs.shader);
+        if (fs_.shader) glDeleteShader(fs_.shader);
         throw;
     }
+    vertexLoops_ = vs.loops;
     id_ = glCreateProgram();
-    glAttachShader(id_, vs);
-    glAttachShader(id_, fs_);
+    glAttachShader(id_, vs.shader);
+    glAttachShader(id_, fs_.shader);
     // The contract's attribute locations (DESIGN.md "Shader contract"), for programs that
     // do not say layout(location = ...) themselves.
     glBindAttribLocation(id_, 0, "position");
     glBindAttribLocation(id_, 1, "normal");
     glBindAttribLocation(id_, 2, "tangent");
     glBindAttribLocation(id_, 3, "uv0");
+    // The guard's outputs (GL 4.6 sections 15.2.3 and 11.1.2.1); both must be named
+    // before linking.
+    if (fragmentFlagLocation_ >= 0)
+        glBindFragDataLocation(id_, GLuint(fragmentFlagLocation_), kFragmentLoopFlag);
+    if (vertexLoops_ > 0) {
+        const char *varyings[] = {kVertexLoopFlag};
+        glTransformFeedbackVaryings(id_, 1, varyings, GL_INTERLEAVED_ATTRIBS);
+    }
     glLinkProgram(id_);
-    glDeleteShader(vs);
-    glDeleteShader(fs_);
+    glDeleteShader(vs.shader);
+    glDeleteShader(fs_.shader);
     GLint ok = 0;
     glGetProgramiv(id_, GL_LINK_STATUS, &ok);
     if (!ok) {
@@ -245,8 +360,25 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
         log.resize(std::strlen(log.c_str()));
         glDeleteProgram(id_);
         id_ = 0;
+        if (vs.loops > 0 || fs_.loops > 0) {
+            // The user's link error, if the program has one, is the one to report.
+            const GlProgram plain(vertPath, fragPath, defines, GuardLoops::None);
+            throw std::runtime_error("plumb's loop guard broke the link of " + vertPath +
+                                     " + " + fragPath +
+                                     ", which links without it (a bug in plumb): " +
+                                     oneLine(log));
+        }
         throw InputError(fragPath, "the program (" + vertPath + " + " + fragPath +
                                        ") does not link:\n" + log);
+    }
+    // Without an active output the framebuffer gets whatever memory held (measured on
+    // llvmpipe): a bad program, not an image.
+    if (userOutputCount(id_) == 0) {
+        glDeleteProgram(id_);
+        id_ = 0;
+        throw InputError(fragPath,
+                         "the fragment shader declares no output variable (or never "
+                         "writes one): write `layout(location = 0) out vec4 ...`");
     }
     // Active uniforms (GL 4.6 section 7.3.1): name, type and array size.
     GLint count = 0, maxLen = 0;
@@ -261,6 +393,7 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
         u.name.assign(buf.data(), size_t(len));
         u.location = glGetUniformLocation(id_, u.name.c_str());
         if (u.location < 0) continue;  // a uniform block member
+        if (u.name.compare(0, 6, "plumb_") == 0) continue;  // the loop guard's
         if (u.name.size() > 3 && u.name.compare(u.name.size() - 3, 3, "[0]") == 0)
             u.name.resize(u.name.size() - 3);
         byName_[u.name] = uniforms_.size();
@@ -315,6 +448,10 @@ GlProgram &GlProgram::operator=(GlProgram &&o) noexcept {
         o.id_ = 0;
         name_ = std::move(o.name_);
         fragText_ = std::move(o.fragText_);
+        vertPath_ = std::move(o.vertPath_);
+        fragPath_ = std::move(o.fragPath_);
+        fragmentFlagLocation_ = o.fragmentFlagLocation_;
+        vertexLoops_ = o.vertexLoops_;
         uniforms_ = std::move(o.uniforms_);
         attributes_ = std::move(o.attributes_);
         byName_ = std::move(o.byName_);

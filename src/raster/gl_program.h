@@ -50,13 +50,21 @@ struct ActiveUniform {
 // "vec3", "sampler2D", ... for a uniform type (messages and --explain).
 std::string glslTypeName(GLenum type);
 
+// Which stages of a program get the loop guard (raster/loop_guard.h): the user's.
+enum class GuardLoops { None, Fragment, VertexAndFragment };
+
 class GlProgram {
   public:
     GlProgram() = default;
     // Compiles and links the two files. Throws InputError naming the user's file and line
-    // on a compile error, and both files on a link error.
+    // on a compile error (with a hint when the file does not start with #version), both
+    // files on a link error, and the fragment file when it has no active output. `guard`
+    // names the stages whose loops are guarded (loop_guard.h); a guarded fragment stage
+    // gets its flag output at fragmentLoopFlagLocation(), a guarded vertex stage its flag
+    // varying as transform-feedback output 0.
     GlProgram(const std::string &vertPath, const std::string &fragPath,
-              const std::vector<std::string> &defines = {});
+              const std::vector<std::string> &defines = {},
+              GuardLoops guard = GuardLoops::None);
     ~GlProgram();
     GlProgram(GlProgram &&other) noexcept;
     GlProgram &operator=(GlProgram &&other) noexcept;
@@ -84,8 +92,17 @@ class GlProgram {
     // it).
     const ActiveUniform *uniform(const std::string &name) const;
     bool reads(const std::string &name) const { return uniform(name) != nullptr; }
-    // The preprocessed fragment source (for the dFdx/dFdy/fwidth check).
+    // The preprocessed fragment source (for the dFdx/dFdy/fwidth check), without the
+    // loop guard.
     const std::string &fragmentText() const { return fragText_; }
+
+    // The loop guard's outputs: the fragment flag's location (its draw buffer; -1 when the
+    // fragment stage has no guarded loop) and whether the vertex stage has guarded loops
+    // (its flags are transform-feedback output 0, a vec2 per vertex).
+    int fragmentLoopFlagLocation() const { return fragmentFlagLocation_; }
+    bool vertexLoopsGuarded() const { return vertexLoops_ > 0; }
+    const std::string &vertexPath() const { return vertPath_; }
+    const std::string &fragmentPath() const { return fragPath_; }
 
     // Sets an active uniform; silently does nothing when the program does not read it. A
     // vec4 value set on a vec3 uniform sets its rgb, a vec3 on a vec4 sets (v, 1) (the
@@ -104,7 +121,8 @@ class GlProgram {
   private:
     GLint location(const std::string &name) const;
     GLuint id_ = 0;
-    std::string name_, fragText_;
+    std::string name_, fragText_, vertPath_, fragPath_;
+    int fragmentFlagLocation_ = -1, vertexLoops_ = 0;
     std::vector<ActiveUniform> uniforms_, attributes_;
     std::map<std::string, size_t> byName_;
     std::map<std::string, std::string> toProgram_, toContract_;

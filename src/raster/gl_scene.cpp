@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "env/ibl_tables.h"
+#include "raster/gl_errors.h"
 
 namespace plumb {
 
@@ -202,6 +203,16 @@ GlScene::GlScene(const Scene &scene, const IblTables *tables, TextureFormat form
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
     glBindVertexArray(0);
+    // GL_OUT_OF_MEMORY from any upload above ends the command (a device error).
+    checkGlErrors("uploading the scene (" + std::to_string(scene.meshes.size()) +
+                  " meshes, " + std::to_string(scene.textures.size()) +
+                  " textures, the environment and its tables)");
+}
+
+size_t GlScene::drawnVertexCount() const {
+    size_t n = 0;
+    for (const Instance &inst : scene_.instances) n += size_t(meshes_[size_t(inst.mesh)].count);
+    return n;
 }
 
 GlScene::~GlScene() {

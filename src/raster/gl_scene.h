@@ -20,6 +20,7 @@
 
 #include <epoxy/gl.h>
 
+#include <cstddef>
 #include <vector>
 
 #include "scene/scene.h"
@@ -51,6 +52,9 @@ class GlScene {
     void drawInstance(int i) const;
     // Draws the unit cube of the skybox (36 vertices, attribute 0), culling off.
     void drawSkyboxCube() const;
+    // The vertices that drawing every instance once sends down the pipeline (3 per
+    // triangle: what transform feedback captures).
+    size_t drawnVertexCount() const;
 
     // GL texture of scene texture `t`.
     GLuint texture(int t) const { return textures_[size_t(t)]; }

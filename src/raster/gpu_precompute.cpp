@@ -5,12 +5,16 @@
 #include <array>
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <cmath>
 
 #include "core/error.h"
 #include "core/warnings.h"
 #include "raster/egl_context.h"
+#include "raster/gl_errors.h"
 #include "raster/gl_program.h"
+#include "raster/loop_flags.h"
+#include "raster/loop_guard.h"
 
 namespace plumb {
 
@@ -18,12 +22,6 @@ namespace {
 
 std::string referenceShader(const char *file) {
     return materialsDir() + "/glsl/" + file;
-}
-
-void checkGl(const char *what) {
-    const GLenum e = glGetError();
-    PLUMB_CHECK(e == GL_NO_ERROR, std::string("GL error after ") + what + " (" +
-                                      std::to_string(unsigned(e)) + ")");
 }
 
 // The source: the environment's level 0 and its box-filtered mips (Cubemap::buildMipChain,
@@ -63,6 +61,7 @@ GLuint uploadEnvironment(const Environment &env) {
     glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, cube.levels() - 1);
     for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
         glTexParameteri(GL_TEXTURE_CUBE_MAP, w, GL_CLAMP_TO_EDGE);
+    checkGlErrors("uploading the environment for the GPU precompute");
     return t;
 }
 
@@ -72,27 +71,57 @@ struct Pass {
     std::string name;
 };
 
+// The user's fragment shader gets the loop guard (loop_guard.h); the vertex stage is
+// plumb's.
 Pass makePass(const std::string &userFrag, const char *referenceFrag) {
     const std::string frag = userFrag.empty() ? referenceShader(referenceFrag) : userFrag;
-    Pass p{GlProgram(referenceShader("precompute.vert"), frag), ""};
+    Pass p{GlProgram(referenceShader("precompute.vert"), frag, {},
+                     userFrag.empty() ? GuardLoops::None : GuardLoops::Fragment),
+           ""};
     p.name = p.program.name();
     return p;
 }
 
 // Renders `pass` into level `level` of every face (cube) or into the 2D texture `target`,
-// and reads the result back as `channels`-channel Images (row 0 = GL row 0).
-Image renderTexel(GLuint fbo, GLenum target, GLuint texture, int level, int size, int channels) {
+// and reads the result back as `channels`-channel Images (row 0 = GL row 0). A guarded
+// program's loop flags go to a target of their own at its flag location for the draw: a
+// flagged texel ends the command (ProgramDidNotFinish) before any table is compared.
+Image renderTexel(const Pass &pass, GLuint fbo, GLenum target, GLuint texture, int level,
+                  int size, int channels) {
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, target, texture, level);
-    PLUMB_CHECK(glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE,
-                "RGBA32F precompute framebuffer incomplete");
+    const int flagLocation = pass.program.fragmentLoopFlagLocation();
+    std::unique_ptr<FragmentLoopFlags> flags;
+    if (flagLocation >= 0) {
+        flags = std::make_unique<FragmentLoopFlags>(size, size);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D,
+                               flags->texture(), 0);
+        std::vector<GLenum> buffers(size_t(flagLocation) + 1, GL_NONE);
+        buffers[0] = GL_COLOR_ATTACHMENT0;
+        buffers[size_t(flagLocation)] = GL_COLOR_ATTACHMENT1;
+        glDrawBuffers(GLsizei(buffers.size()), buffers.data());
+        const float zero[4] = {0.f, 0.f, 0.f, 0.f};
+        glClearBufferfv(GL_COLOR, flagLocation, zero);
+        FragmentLoopFlags::enableBlending(flagLocation);
+    }
+    checkFramebufferComplete("setting up the " + std::to_string(size) + " x " +
+                             std::to_string(size) + " RGBA32F precompute target");
     glViewport(0, 0, size, size);
     glDrawArrays(GL_TRIANGLES, 0, 3);
-    checkGl("precompute draw");
+    checkGlErrors("drawing with " + pass.name);
+    if (flags) {
+        FragmentLoopFlags::disableBlending(flagLocation);
+        const LoopFlags f = flags->read(GL_COLOR_ATTACHMENT1);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, 0, 0);
+        const GLenum first = GL_COLOR_ATTACHMENT0;
+        glDrawBuffers(1, &first);
+        throwIfDidNotFinish(f, pass.program.fragmentPath());
+    }
     std::vector<float> px(size_t(size) * size * 4);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, size, size, GL_RGBA, GL_FLOAT, px.data());
+    checkGlErrors("reading " + pass.name + "'s table back");
     Image img(size, size, channels);
     for (size_t i = 0; i < size_t(size) * size; ++i)
         for (int k = 0; k < channels; ++k) img.pixels[i * size_t(channels) + size_t(k)] = px[i * 4 + size_t(k)];
@@ -125,13 +154,13 @@ Cubemap renderCube(const Pass &pass, GLuint fbo, int base, int levels,
         for (int f = 0; f < 6; ++f) {
             pass.program.set("face", f);
             faces[size_t(f)] =
-                renderTexel(fbo, GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), tex, level, n, 3);
+                renderTexel(pass, fbo, GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), tex, level, n, 3);
         }
         all.push_back(std::move(faces));
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glDeleteTextures(1, &tex);
-    checkGl(pass.name.c_str());
+    checkGlErrors("computing a table with " + pass.name);
     Cubemap c;
     c.setLevels(std::move(all));
     return c;
@@ -237,10 +266,10 @@ GpuPrecomputeResult gpuPrecomputeIblTables(const GlContext &context, const Envir
         glActiveTexture(GL_TEXTURE0);
         lut.program.set("face", 0);
         lut.program.set("mipLevel", 0);
-        r.tables.brdfLut = renderTexel(fbo, GL_TEXTURE_2D, tex, 0, o.brdfLutSize, 2);
+        r.tables.brdfLut = renderTexel(lut, fbo, GL_TEXTURE_2D, tex, 0, o.brdfLutSize, 2);
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
         glDeleteTextures(1, &tex);
-        checkGl(lut.name.c_str());
+        checkGlErrors("computing the BRDF LUT with " + lut.name);
     }
     r.brdfLutSeconds = secondsSince(t0);
 

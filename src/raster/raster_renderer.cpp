@@ -11,7 +11,10 @@
 #include "image/color.h"
 #include "materials/blinn_phong.h"
 #include "raster/egl_context.h"
+#include "raster/gl_errors.h"
 #include "raster/gl_program.h"
+#include "raster/loop_flags.h"
+#include "raster/loop_guard.h"
 #include "raster/shader_contract.h"
 
 namespace plumb {
@@ -48,20 +51,13 @@ std::string glslPath(const char *file) {
     return materialsDir() + "/glsl/" + file;
 }
 
-void checkGl(const char *what) {
-    const GLenum e = glGetError();
-    PLUMB_CHECK(
-        e == GL_NO_ERROR, std::string("GL error 0x") + [&] {
-            char buf[16];
-            std::snprintf(buf, sizeof buf, "%04x", unsigned(e));
-            return std::string(buf);
-        }() + " after " + what);
-}
-
-// A framebuffer of `colors` RGBA32F attachments and a 32-bit float depth buffer.
+// A framebuffer of `colors` RGBA32F attachments (draw buffers 0 .. colors - 1) and a
+// 32-bit float depth buffer; with `flagLocation` >= colors, also the loop guard's flag
+// target (loop_flags.h) as attachment `colors` on draw buffer `flagLocation`.
 class Framebuffer {
   public:
-    Framebuffer(int w, int h, int colors) : w_(w), h_(h) {
+    Framebuffer(int w, int h, int colors, int flagLocation = -1)
+        : w_(w), h_(h), colors_(colors), flagLocation_(flagLocation) {
         GLint maxSize = 0;
         glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
         if (w > maxSize || h > maxSize)
@@ -85,23 +81,39 @@ class Framebuffer {
                                    GL_TEXTURE_2D, color_[size_t(i)], 0);
             buffers.push_back(GLenum(GL_COLOR_ATTACHMENT0 + i));
         }
-        glDrawBuffers(colors, buffers.data());
+        if (flagLocation >= colors) {
+            // Draw buffers between the program's and the flag's stay GL_NONE: the
+            // program's outputs there are discarded, as without the guard.
+            flags_ = std::make_unique<FragmentLoopFlags>(w, h);
+            glFramebufferTexture2D(GL_FRAMEBUFFER, GLenum(GL_COLOR_ATTACHMENT0 + colors),
+                                   GL_TEXTURE_2D, flags_->texture(), 0);
+            buffers.resize(size_t(flagLocation) + 1, GL_NONE);
+            buffers[size_t(flagLocation)] = GLenum(GL_COLOR_ATTACHMENT0 + colors);
+        }
+        glDrawBuffers(GLsizei(buffers.size()), buffers.data());
         glGenRenderbuffers(1, &depth_);
         glBindRenderbuffer(GL_RENDERBUFFER, depth_);
         glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
         glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                                   depth_);
-        const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-        PLUMB_CHECK(status == GL_FRAMEBUFFER_COMPLETE,
-                    "RGBA32F + DEPTH32F framebuffer incomplete");
+        checkFramebufferComplete("setting up the " + std::to_string(w) + " x " +
+                                 std::to_string(h) + " RGBA32F + DEPTH32F framebuffer");
         clear();
+        checkGlErrors("setting up the " + std::to_string(w) + " x " + std::to_string(h) +
+                      " framebuffer");
     }
     // Binds the framebuffer, sets the viewport, clears colours to 0 and depth to 1.
     void clear() const {
         glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
         glViewport(0, 0, w_, h_);
         const float zero[4] = {0.f, 0.f, 0.f, 0.f};
-        for (int i = 0; i < int(color_.size()); ++i) glClearBufferfv(GL_COLOR, i, zero);
+        for (int i = 0; i < colors_; ++i) glClearBufferfv(GL_COLOR, i, zero);
+        if (flags_) {
+            // drawScene masks the flags after the guarded program's draws (clears obey
+            // the mask, GL 4.6 section 17.4.3).
+            glColorMaski(GLuint(flagLocation_), GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+            glClearBufferfv(GL_COLOR, flagLocation_, zero);
+        }
         const float one = 1.f;
         glClearBufferfv(GL_DEPTH, 0, &one);
     }
@@ -117,19 +129,28 @@ class Framebuffer {
         glReadBuffer(GLenum(GL_COLOR_ATTACHMENT0 + i));
         glPixelStorei(GL_PACK_ALIGNMENT, 1);
         glReadPixels(0, 0, w_, h_, GL_RGBA, GL_FLOAT, px.data());
+        checkGlErrors("reading the framebuffer back");
         return px;
     }
     std::vector<float> readDepth() const {
         std::vector<float> px(size_t(w_) * h_);
         glPixelStorei(GL_PACK_ALIGNMENT, 1);
         glReadPixels(0, 0, w_, h_, GL_DEPTH_COMPONENT, GL_FLOAT, px.data());
+        checkGlErrors("reading the depth buffer back");
         return px;
+    }
+    // The fragment stage's loop flags since the last clear() (none without the target).
+    LoopFlags readLoopFlags() const {
+        if (!flags_) return {};
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+        return flags_->read(GLenum(GL_COLOR_ATTACHMENT0 + colors_));
     }
 
   private:
-    int w_, h_;
+    int w_, h_, colors_, flagLocation_;
     GLuint fbo_ = 0, depth_ = 0;
     std::vector<GLuint> color_;
+    std::unique_ptr<FragmentLoopFlags> flags_;
 };
 
 // The contract's per-frame uniforms (DESIGN.md "Shader contract").
@@ -260,9 +281,11 @@ void setInstanceUniforms(const GlProgram &p, const Instance &inst, const Materia
 }
 
 // Draws every instance with program `p` (in use), then, if `skybox` is given, the
-// environment behind them.
+// environment behind them. A program with a guarded fragment stage writes its loop flags
+// with MAX blending (the framebuffer has their target); one with a guarded vertex stage
+// has its flags captured into `vertexFlags` (loop_flags.h).
 void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
-               const GlProgram *skybox) {
+               const GlProgram *skybox, LoopFlags *vertexFlags = nullptr) {
     const Scene &scene = gs.scene();
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
@@ -272,6 +295,13 @@ void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
         setFrameUniforms(*p, scene, camera, gs.prefilterLevels());
         const std::vector<SamplerSlot> slots = assignSamplerUnits(*p);
         glDepthFunc(GL_LESS);
+        const int flagLocation = p->fragmentLoopFlagLocation();
+        if (flagLocation >= 0) FragmentLoopFlags::enableBlending(flagLocation);
+        std::unique_ptr<VertexLoopCapture> capture;
+        if (vertexFlags && p->vertexLoopsGuarded()) {
+            capture = std::make_unique<VertexLoopCapture>(gs.drawnVertexCount());
+            capture->begin();
+        }
         for (size_t i = 0; i < scene.instances.size(); ++i) {
             const Instance &inst = scene.instances[i];
             const int materialId = scene.meshes[size_t(inst.mesh)].material;
@@ -280,7 +310,17 @@ void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
             bindSamplers(slots, gs, &mat);
             gs.drawInstance(int(i));
         }
-        checkGl(p->name().c_str());
+        if (capture) {
+            capture->end();
+            *vertexFlags = capture->read();
+        }
+        if (flagLocation >= 0) {
+            // A program that does not write the flag output (the skybox, next) leaves its
+            // draw buffer undefined (GL 4.6 section 17.4.1): no other draw may touch it.
+            FragmentLoopFlags::disableBlending(flagLocation);
+            glColorMaski(GLuint(flagLocation), GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        }
+        checkGlErrors("drawing with " + p->name());
     }
     if (skybox) {
         // Behind everything: the skybox writes depth = far (gl_Position = clip.xyww),
@@ -295,7 +335,7 @@ void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
         gs.drawSkyboxCube();
         glDepthMask(GL_TRUE);
         glDepthFunc(GL_LESS);
-        checkGl("skybox");
+        checkGlErrors("drawing the skybox");
     }
 }
 
@@ -351,6 +391,7 @@ struct RasterFrame::Impl {
     std::string explanation;
     std::unique_ptr<GlScene> gs;
     std::unique_ptr<Framebuffer> fb;
+    LoopFlags vertexFlags;  // the last draw's
     Impl(const Camera &c, const RasterOptions &options) : camera(c), o(options) {}
 };
 
@@ -370,10 +411,13 @@ RasterFrame::RasterFrame(const GlContext &context, const Scene &scene,
     f.h = camera.height();
     f.k = std::max(1, o.ssaa);
 
-    // 1. Programs (compile errors name the file and line), the contract check, the tables
-    // if
-    //    the program reads them, and the scene's upload.
-    f.program = user ? std::make_unique<GlProgram>(o.vertPath, o.fragPath)
+    // 1. Programs (compile errors name the file and line; the user's loops guarded,
+    //    loop_guard.h), the contract check, the tables if the program reads them, and the
+    //    scene's upload.
+    f.program = user ? std::make_unique<GlProgram>(o.vertPath, o.fragPath,
+                                                   std::vector<std::string>{},
+                                                   o.guardLoops ? GuardLoops::VertexAndFragment
+                                                                : GuardLoops::None)
                      : std::make_unique<GlProgram>(glslPath(files.vert),
                                                    glslPath(files.frag));
     GlProgram &program = *f.program;
@@ -396,7 +440,8 @@ RasterFrame::RasterFrame(const GlContext &context, const Scene &scene,
                      " lights; GL programs get the first " + std::to_string(kMaxLights));
     f.gs = std::make_unique<GlScene>(scene, tables, o.textureFormat, warnings,
                                      o.decodeSrgbTextures);
-    f.fb = std::make_unique<Framebuffer>(f.k * f.w, f.k * f.h, 1);
+    f.fb = std::make_unique<Framebuffer>(f.k * f.w, f.k * f.h, 1,
+                                         program.fragmentLoopFlagLocation());
 }
 
 RasterFrame::~RasterFrame() = default;
@@ -408,8 +453,9 @@ void RasterFrame::draw() {
     Impl &f = *impl_;
     PLUMB_CHECK(f.fb != nullptr, "RasterFrame::draw after finish");
     f.fb->clear();
+    f.vertexFlags = {};
     drawScene(f.objects ? f.program.get() : nullptr, *f.gs, f.camera,
-              f.objects ? f.skybox.get() : f.program.get());
+              f.objects ? f.skybox.get() : f.program.get(), &f.vertexFlags);
 }
 
 std::vector<ExrLayer> RasterFrame::readBeauty() const {
@@ -417,6 +463,10 @@ std::vector<ExrLayer> RasterFrame::readBeauty() const {
     const RasterOptions &o = f.o;
     const int w = f.w, h = f.h, k = f.k;
     PLUMB_CHECK(f.fb != nullptr, "RasterFrame::readBeauty after finish");
+    // A frame the program did not finish is never judged (DESIGN.md "Verdicts fail
+    // closed"): the vertex stage first, since its cut can leave the fragments unflagged.
+    throwIfDidNotFinish(f.vertexFlags, f.program->vertexPath());
+    throwIfDidNotFinish(f.fb->readLoopFlags(), f.program->fragmentPath());
     std::vector<ExrLayer> layers;
     {
         const Framebuffer &fb = *f.fb;
@@ -573,7 +623,7 @@ RasterResult renderRaster(const GlContext &context, const Scene &scene,
             result.layers.push_back(std::move(layer));
         }
     }
-    checkGl("readback");
+    checkGlErrors("reading the layers back");
     result.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;

@@ -56,6 +56,9 @@ struct RasterOptions {
     int ssaa = 4;                    // k
     TextureFormat textureFormat = TextureFormat::Float;
     bool layers = true;  // run the AOV pass
+    // The loop guard on the user's program (raster/loop_guard.h); false compiles it as it
+    // is (tests hold the guard's images to the plain program's, bit for bit).
+    bool guardLoops = true;
 };
 
 struct RasterResult {
@@ -70,7 +73,8 @@ struct RasterResult {
 // the constructor does renderRaster's setup (programs, contract check, tables, scene upload,
 // the k W x k H framebuffer; same arguments, errors and warnings); draw() clears that
 // framebuffer and draws one frame into it; readBeauty() reads it back as renderRaster's
-// beauty layer (+ `clipped` for a display encoding); finish() does that once more, frees
+// beauty layer (+ `clipped` for a display encoding), or throws ProgramDidNotFinish when the
+// user's program did not finish the frame (loop_guard.h); finish() does that once more, frees
 // the framebuffer and returns a RasterResult with the beauty, program and explanation (no
 // draw() after it). `scene` and `camera` must outlive the object.
 class RasterFrame {
@@ -97,7 +101,8 @@ class RasterFrame {
 // then; it may return null. Warnings (more than 8 lights, missing tables, unknown
 // uniforms, native texture fall-backs) go to `warnings`. Throws InputError for an unknown
 // shader, a program that does not compile or link (naming its file and line), or a
-// contract type mismatch.
+// contract type mismatch; ProgramDidNotFinish when the user's program did not finish a
+// sample (loop_guard.h: the frame is never returned); DeviceError on a GL error.
 RasterResult renderRaster(const GlContext &context, const Scene &scene,
                           const Camera &camera,
                           const std::function<const IblTables *()> &tables,

@@ -167,7 +167,7 @@ ProgramInterface checkProgramInterface(GlProgram &program, const std::string &fr
     ProgramInterface pi;
     for (const auto &[contract, name] : bindings)
         if (!std::any_of(program.uniforms().begin(), program.uniforms().end(),
-                         [&](const ActiveUniform &u) { return u.name == name; }))
+                         [&bound = name](const ActiveUniform &u) { return u.name == bound; }))
             warnings.add(
                 "bindings: '" + contract + "' maps to '" + name +
                 "', which the program does not read (not declared, or optimised away)");

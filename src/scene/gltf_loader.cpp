@@ -28,6 +28,8 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/memory_budget.h"
 #include "image/color.h"
 #include "image/image_io.h"
 #include "scene/tangents.h"
@@ -53,18 +55,9 @@ std::string quoted(const std::string &s) {
     return "'" + s + "'";
 }
 
-// tinygltf's messages span lines; InputError is one line.
-std::string oneLine(const std::string &s) {
-    std::string out;
-    for (char c : s) {
-        if (c != '\n' && c != '\r') {
-            out += c;
-        } else if (!out.empty() && out.back() != ' ') {
-            out += "; ";
-        }
-    }
-    while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
-    return out;
+// tinygltf quotes whole data URIs in its messages (megabytes for an embedded buffer).
+std::string shortened(const std::string &s, size_t most = 300) {
+    return s.size() <= most ? s : s.substr(0, most) + "...";
 }
 
 // Percent-decoding of a relative URI reference (RFC 3986 section 2.1): glTF URIs are
@@ -92,6 +85,48 @@ bool keepEncodedImage(tinygltf::Image *image, const int, std::string *, std::str
         image->image.assign(bytes, bytes + size);
     image->as_is = true;
     return true;
+}
+
+// tinygltf's file callbacks, made safe: its own FileExists opens the file (fopen blocks
+// on a FIFO until a writer comes) and its ReadWholeFile reads whatever is there (/dev/zero
+// never ends). Only regular files are read (core/input_file.h), held to the memory budget.
+bool fileExists(const std::string &path, void *) {
+    std::error_code ec;
+    return fs::exists(path, ec);
+}
+
+std::string expandNothing(const std::string &path, void *) { return path; }
+
+// `files` (a std::vector<std::string>, the user data) records every file read.
+bool readRegularFile(std::vector<unsigned char> *out, std::string *err,
+                     const std::string &path, void *files) {
+    const std::string problem = regularFileProblem(path, "a file");
+    std::error_code ec;
+    const uint64_t size = problem.empty() ? fs::file_size(path, ec) : 0;
+    const std::string over = ec ? "" : overMemoryBudget(size);
+    if (!problem.empty() || !over.empty()) {
+        if (err) *err += problem.empty() ? "the file of " + formatBytes(size) + " " + over
+                                         : problem;
+        return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        if (err) *err += "cannot open";
+        return false;
+    }
+    out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (files) static_cast<std::vector<std::string> *>(files)->push_back(path);
+    return true;
+}
+
+bool writeNothing(std::string *err, const std::string &, const std::vector<unsigned char> &,
+                  void *) {
+    if (err) *err += "plumb never writes glTF files";
+    return false;
+}
+
+tinygltf::FsCallbacks regularFilesOnly(std::vector<std::string> *files) {
+    return {fileExists, expandNothing, readRegularFile, writeNothing, files};
 }
 
 const tinygltf::Value *member(const tinygltf::Value &v, const char *key) {
@@ -250,9 +285,11 @@ class GltfLoader {
     // ---- Parsing ----------------------------------------------------------------------
 
     void parse() {
+        checkRegularFile(file_, "a glTF file");
+        scene_.inputFiles.push_back(file_);
         std::error_code ec;
-        if (!fs::exists(file_, ec)) fail("file not found");
-        if (fs::is_directory(file_, ec)) fail("is a folder, not a glTF file");
+        const uint64_t size = fs::file_size(file_, ec);
+        if (!ec) checkMemoryBudget(file_, "the file of " + formatBytes(size), size);
         std::ifstream in(file_, std::ios::binary);
         if (!in) fail("cannot open");
         std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
@@ -284,6 +321,7 @@ class GltfLoader {
 
         tinygltf::TinyGLTF gltf;
         gltf.SetImageLoader(keepEncodedImage, nullptr);
+        gltf.SetFsCallbacks(regularFilesOnly(&scene_.inputFiles));
         std::string err, warnings;
         bool ok = false;
         try {
@@ -300,7 +338,7 @@ class GltfLoader {
         }
         if (!ok)
             fail("cannot parse glTF: " +
-                 (err.empty() ? std::string("unknown error") : oneLine(err)));
+                 (err.empty() ? std::string("unknown error") : shortened(oneLine(err))));
         std::istringstream lines(warnings);
         for (std::string line; std::getline(lines, line);)
             if (!line.empty()) warn("tinygltf: " + oneLine(line));
@@ -479,10 +517,12 @@ class GltfLoader {
                 raw = readImageFromMemory(p, bv->byteLength, d.name, &d.bits);
             } else if (!gi.uri.empty()) {
                 const fs::path path = baseDir_ / percentDecode(gi.uri);
-                std::error_code ec;
-                if (!fs::is_regular_file(path, ec))
+                const std::string problem = regularFileProblem(path.string(), "an image");
+                if (problem == "file not found")
                     fail(label + " " + quoted(gi.uri) + " not found (" + path.string() +
                          ")");
+                if (!problem.empty())
+                    fail(label + " " + quoted(gi.uri) + " (" + path.string() + ") " + problem);
                 d.name = path.string();
                 raw = readImage(d.name, &d.bits);
             } else if (!gi.image.empty()) {

@@ -2,10 +2,38 @@
 
 #include <cmath>
 
+#include "core/memory_budget.h"
+
 namespace plumb {
 
 namespace {
 constexpr float kPi = 3.14159265358979323846f;
+
+// Position, normal, tangent and uv per vertex; 3 indices per triangle (scene.h Mesh).
+constexpr uint64_t kVertexBytes = sizeof(glm::vec3) * 2 + sizeof(glm::vec4) + sizeof(glm::vec2);
+
+uint64_t meshBytes(uint64_t vertices, uint64_t triangles) {
+    return saturatingProduct({vertices, kVertexBytes}) +
+           saturatingProduct({triangles, 3 * sizeof(uint32_t)});
+}
+
+void reserve(Mesh &mesh, size_t vertices, size_t triangles) {
+    mesh.positions.reserve(vertices);
+    mesh.normals.reserve(vertices);
+    mesh.tangents.reserve(vertices);
+    mesh.uv0.reserve(vertices);
+    mesh.indices.reserve(3 * triangles);
+}
+
+uint64_t sphereVertices(int rings) { return uint64_t(rings + 1) * uint64_t(2 * rings + 1); }
+// Two per quad, except the one-triangle rows at the poles.
+uint64_t sphereTriangles(int rings) { return uint64_t(2 * rings) * uint64_t(2 * rings - 2); }
+}  // namespace
+
+uint64_t sphereBytes(int rings) { return meshBytes(sphereVertices(rings), sphereTriangles(rings)); }
+
+uint64_t planeBytes(int cells) {
+    return meshBytes(uint64_t(cells + 1) * uint64_t(cells + 1), 2 * uint64_t(cells) * cells);
 }
 
 // Tessellation: with 128 rings (256 segments) the chord of a ring spans pi/128, so a flat
@@ -16,6 +44,7 @@ Mesh makeSphere(float radius, int rings) {
     Mesh mesh;
     mesh.name = "sphere";
     const int segments = 2 * rings;
+    reserve(mesh, sphereVertices(rings), sphereTriangles(rings));
     for (int i = 0; i <= rings; ++i) {
         const float v = float(i) / float(rings);
         const float theta = v * kPi;  // from the north pole (+Y)
@@ -62,6 +91,7 @@ Mesh makePlane(glm::vec3 normal, glm::vec2 size, int cells, glm::vec2 uvScale) {
     const glm::vec3 n = glm::normalize(normal);
     glm::vec3 t, b;
     planeFrame(n, t, b);
+    reserve(mesh, size_t(cells + 1) * (cells + 1), 2 * size_t(cells) * cells);
     for (int i = 0; i <= cells; ++i) {
         const float v = float(i) / float(cells);
         for (int j = 0; j <= cells; ++j) {

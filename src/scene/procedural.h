@@ -3,6 +3,7 @@
 // smooth (see procedural.cpp for the figures).
 #pragma once
 
+#include <cstdint>
 #include <glm/glm.hpp>
 
 #include "scene/scene.h"
@@ -18,6 +19,11 @@ Mesh makeSphere(float radius, int rings = 128);
 // along its tangent and size.y along its bitangent, `cells` x `cells` quads, UVs [0, 1]
 // over the whole plane (uvScale repeats them).
 Mesh makePlane(glm::vec3 normal, glm::vec2 size, int cells = 16, glm::vec2 uvScale = {1, 1});
+
+// The bytes makeSphere(rings) and makePlane(cells) allocate (the mesh's arrays), what the
+// memory budget is held to (core/memory_budget.h) before one is made.
+uint64_t sphereBytes(int rings);
+uint64_t planeBytes(int cells);
 
 // The tangent frame used by makePlane for a plane of normal n: T = normalize(cross(Y, n))
 // (or +X when n is along Y), and the v direction -B = -cross(n, T), so that a plane

@@ -120,6 +120,9 @@ struct Bounds {
 
 struct Scene {
     std::string file;   // the scene file (or glTF) it was loaded from
+    // Every file read while loading (scene file, glTF and its buffers and images, textures,
+    // environment sources): what no output may overwrite (cli/command.h).
+    std::vector<std::string> inputFiles;
     std::vector<Mesh> meshes;
     std::vector<Material> materials;
     std::vector<Texture> textures;

@@ -9,11 +9,14 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/memory_budget.h"
 #include "env/env_loader.h"
 #include "image/image_io.h"
 #include "scene/camera.h"
 #include "scene/gltf_loader.h"
 #include "scene/procedural.h"
+#include "scene/strict_json.h"
 
 namespace plumb {
 
@@ -23,6 +26,7 @@ using json = nlohmann::json;
 namespace {
 
 constexpr float kPi = 3.14159265358979323846f;
+constexpr double kFloatMax = 3.4028234663852886e38;  // FLT_MAX
 
 // Reads one JSON object of the scene file, naming the key path in every error
 // ("objects[1].material.roughness"), and rejecting keys it was not asked about.
@@ -57,10 +61,12 @@ public:
         if (!has(key)) return def;
         const json &v = j_.at(key);
         if (!v.is_number()) failKey(key, "must be a number, got " + typeName(v));
-        float f = v.get<float>();
-        if (!std::isfinite(f) || f < lo || f > hi)
+        // Checked as a double: a double beyond the float range (1e39) would convert to
+        // Inf (undefined behaviour in C++), not to a value the range check sees.
+        const double d = v.get<double>();
+        if (!std::isfinite(d) || d < lo || d > hi || std::abs(d) > kFloatMax)
             failKey(key, "is " + v.dump() + ", allowed " + range(lo, hi));
-        return f;
+        return float(d);
     }
     int integer(const std::string &key, int def, int lo, int hi) {
         if (!has(key)) return def;
@@ -105,9 +111,10 @@ public:
         std::vector<float> out;
         for (const json &e : v) {
             if (!e.is_number()) failKey(key, "must hold numbers only, got " + v.dump());
-            float f = e.get<float>();
-            if (!std::isfinite(f)) failKey(key, "holds a non-finite number");
-            out.push_back(f);
+            const double d = e.get<double>();
+            if (!std::isfinite(d) || std::abs(d) > kFloatMax)
+                failKey(key, "holds " + e.dump() + ", beyond the float range (3.4e38)");
+            out.push_back(float(d));
         }
         return out;
     }
@@ -132,6 +139,9 @@ public:
                                                   : fs::path(file_).parent_path() / rel;
         std::error_code ec;
         if (!fs::exists(p, ec)) failKey(key, "names " + p.string() + ", which does not exist");
+        // Only regular files are read (core/input_file.h): a FIFO would block forever.
+        const std::string problem = regularFileProblem(p.string(), "a file");
+        if (!problem.empty()) failKey(key, "names " + p.string() + ", which " + problem);
         return p.lexically_normal().string();
     }
 
@@ -168,6 +178,29 @@ private:
     std::set<std::string> known_;
 };
 
+bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::mat3 &m) { return finite(m[0]) && finite(m[1]) && finite(m[2]); }
+bool finite(const glm::mat4 &m) {
+    for (int c = 0; c < 4; ++c)
+        for (int k = 0; k < 4; ++k)
+            if (!std::isfinite(m[c][k])) return false;
+    return true;
+}
+
+// World-space bounds of `mesh` under `model`.
+Bounds meshBounds(const Mesh &mesh, const glm::mat4 &model) {
+    Bounds b;
+    for (const glm::vec3 &p : mesh.positions) b.extend(glm::vec3(model * glm::vec4(p, 1.f)));
+    return b;
+}
+
+// `key` (rings, cells) would make a mesh of `bytes`: held to the memory budget.
+void checkMeshBudget(Reader &r, const std::string &key, int value, uint64_t bytes) {
+    const std::string over = overMemoryBudget(bytes);
+    if (!over.empty())
+        r.failKey(key, "is " + std::to_string(value) + ": the mesh " + over);
+}
+
 int addTexture(Scene &scene, Reader &r, const std::string &key, TextureEncoding encoding,
                Wrap wrap) {
     if (!r.has(key)) return -1;
@@ -179,6 +212,7 @@ int addTexture(Scene &scene, Reader &r, const std::string &key, TextureEncoding 
             scene.textures[i].wrapS == wrap)
             return int(i);
     int bits = 8;
+    scene.inputFiles.push_back(path);
     Image stored = readImage(path, &bits);
     if (encoding == TextureEncoding::Srgb && isFloatImageFile(path, bits)) {
         // A float file holds linear values already: decoding it as sRGB would be wrong.
@@ -204,6 +238,8 @@ Material readMaterial(Scene &scene, Reader &r, const std::string &defaultName) {
     m.specularFactor = r.number("specularFactor", 1.f, 0.f, 1.f);
     m.emissiveFactor = r.vec3("emissive", glm::vec3(0.f));
     m.emissiveStrength = r.number("emissiveStrength", 1.f, 0.f);
+    if (!finite(m.emissiveFactor * m.emissiveStrength))
+        r.failKey("emissiveStrength", "times 'emissive' is beyond the float range");
     m.normalScale = r.number("normalScale", 1.f);
     m.occlusionStrength = r.number("occlusionStrength", 1.f, 0.f, 1.f);
     m.doubleSided = r.boolean("doubleSided", false);
@@ -239,6 +275,7 @@ void readObject(Scene &scene, Reader &r, int index) {
     if (shape == "sphere") {
         float radius = r.number("radius", 1.f, 1e-9f);
         int rings = r.integer("rings", 128, 4, 4096);
+        checkMeshBudget(r, "rings", rings, sphereBytes(rings));
         mesh = makeSphere(radius, rings);
     } else {
         glm::vec3 normal = r.vec3("normal", glm::vec3(0.f, 1.f, 0.f));
@@ -246,6 +283,7 @@ void readObject(Scene &scene, Reader &r, int index) {
         glm::vec2 size = r.vec2("size", glm::vec2(1.f));
         if (size.x <= 0.f || size.y <= 0.f) r.failKey("size", "must be positive");
         int cells = r.integer("cells", 16, 1, 4096);
+        checkMeshBudget(r, "cells", cells, planeBytes(cells));
         glm::vec2 uvScale = r.vec2("uvScale", glm::vec2(1.f));
         mesh = makePlane(normal, size, cells, uvScale);
     }
@@ -264,6 +302,13 @@ void readObject(Scene &scene, Reader &r, int index) {
     inst.mesh = int(scene.meshes.size()) - 1;
     inst.model = glm::scale(glm::translate(glm::mat4(1.f), center), scale);
     inst.normalMatrix = glm::transpose(glm::inverse(glm::mat3(inst.model)));
+    // Finite inputs can still make non-finite geometry: a scale of 1e-39 has no float
+    // inverse, a radius of 1e38 times a scale of 10 overflows.
+    if (!finite(inst.model) || !finite(inst.normalMatrix))
+        r.fail("has a transform (center, scale) whose model or normal matrix is not finite");
+    const Bounds b = meshBounds(scene.meshes.back(), inst.model);
+    if (!finite(b.lo) || !finite(b.hi))
+        r.fail("reaches beyond the float range (radius, size and scale multiply)");
     inst.node = name;
     inst.objectId = int(scene.instances.size());
     scene.instances.push_back(inst);
@@ -275,6 +320,18 @@ void readEnvironment(Scene &scene, Reader &r) {
         r.fail("must have exactly one of \"cubemap\" (6 files), \"equirect\" (a file) or "
                "\"constant\" ([r, g, b])");
     const int resolution = r.integer("resolution", 0, 0, 16384);
+    if (resolution > 0) {
+        const std::string over = overMemoryBudget(cubemapBytes(resolution));
+        if (!over.empty())
+            r.failKey("resolution", "is " + std::to_string(resolution) +
+                                        ": the cube map (6 RGB float faces with mips) " + over);
+    }
+    // NaN, Inf and negative texels are an error unless the scene asks for them to be
+    // clamped (env_loader.h), so that a broken HDR is never smoothed over silently.
+    const bool clamp = r.boolean("clamp", false);
+    if (clamp && r.has("constant"))
+        r.failKey("clamp", "applies to image environments (cubemap, equirect), not to a "
+                           "constant");
     if (r.has("cubemap")) {
         const json &faces = r.raw("cubemap");
         if (!faces.is_array() || faces.size() != 6)
@@ -286,9 +343,10 @@ void readEnvironment(Scene &scene, Reader &r) {
                 r.failKey("cubemap", "entry " + std::to_string(i) + " must be a file name");
             files[i] = r.resolve("cubemap[" + std::to_string(i) + "]", faces[i].get<std::string>());
         }
-        scene.environment = loadCubemapEnvironment(files, resolution);
+        scene.environment = loadCubemapEnvironment(files, resolution, clamp, &scene.warnings);
     } else if (r.has("equirect")) {
-        scene.environment = loadEquirectEnvironment(r.file("equirect"), resolution);
+        scene.environment =
+            loadEquirectEnvironment(r.file("equirect"), resolution, clamp, &scene.warnings);
     } else {
         scene.environment = Environment();
         scene.environment.kind = Environment::Kind::Constant;
@@ -297,6 +355,7 @@ void readEnvironment(Scene &scene, Reader &r) {
             r.failKey("constant", "must not be negative");
     }
     scene.environment.intensity = r.number("intensity", 1.f, 0.f);
+    for (const std::string &f : scene.environment.sources) scene.inputFiles.push_back(f);
     r.finish();
 }
 
@@ -308,6 +367,8 @@ Light readLight(Scene &scene, Reader &r, int index) {
     l.name = r.string("name", "lights[" + std::to_string(index) + "]");
     l.color = r.vec3("color", glm::vec3(1.f));
     l.intensity = r.number("intensity", 1.f, 0.f);
+    if (!finite(l.color * l.intensity))
+        r.failKey("intensity", "times 'color' is beyond the float range");
     if (l.type != Light::Type::Directional) l.position = r.vec3("position", glm::vec3(0.f));
     if (l.type != Light::Type::Point) {
         if (!r.has("direction")) r.fail("needs \"direction\" (the way the light travels)");
@@ -343,10 +404,24 @@ void readCamera(Scene &scene, Reader &r, bool &fromGltf, int &gltfIndex) {
     if (glm::length(target - pos) < 1e-12f) r.failKey("target", "must differ from position");
     if (glm::length(glm::cross(target - pos, up)) < 1e-9f * glm::length(target - pos))
         r.failKey("up", "must not be parallel to the view direction");
+    if (!finite(target - pos))
+        r.failKey("target", "is too far from 'position' (their difference overflows a float)");
     c.cameraToWorld = glm::inverse(glm::lookAt(pos, target, up));
+    if (!finite(c.cameraToWorld))
+        r.fail("gives a camera matrix that is not finite (position, target and up)");
     c.yfov = r.number("yfovDeg", 40.f, 1e-3f, 179.f) * kPi / 180.f;
+    // 0 (the default) means derived from the scene bounds (CameraDesc); given, a plane
+    // must be in front of the camera and the far plane beyond the near one.
+    if (r.has("znear") && r.number("znear", 0.f) <= 0.f)
+        r.failKey("znear", "is " + r.raw("znear").dump() +
+                               "; the near plane must be in front of the camera (> 0)");
+    if (r.has("zfar") && r.number("zfar", 0.f) <= 0.f)
+        r.failKey("zfar", "is " + r.raw("zfar").dump() + "; the far plane must be > 0");
     c.znear = r.number("znear", 0.f, 0.f);
     c.zfar = r.number("zfar", 0.f, 0.f);
+    if (c.znear > 0.f && c.zfar > 0.f && c.znear >= c.zfar)
+        r.failKey("znear", "is " + r.raw("znear").dump() + ", not below 'zfar' (" +
+                               r.raw("zfar").dump() + "); the near plane must be nearer");
     r.finish();
 }
 
@@ -358,13 +433,24 @@ void applyMaterialOverride(Scene &scene, const Material &m) {
     }
 }
 
-}  // namespace
-
-Scene loadScene(const std::string &path) {
+// The scene file's text, read whole: a regular file (core/input_file.h) held to the memory
+// budget.
+std::string readText(const std::string &path) {
     std::error_code ec;
-    if (!fs::exists(path, ec)) throw InputError(path, "file not found");
-    if (fs::is_directory(path, ec)) throw InputError(path, "is a folder, not a scene file");
+    const uint64_t size = fs::file_size(path, ec);
+    if (!ec) checkMemoryBudget(path, "the scene file of " + formatBytes(size), size);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, "cannot open");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw InputError(path, "cannot read");
+    return text.str();
+}
+
+Scene loadSceneFile(const std::string &path) {
+    checkRegularFile(path, "a scene file");
     Scene scene;
+    scene.inputFiles.push_back(path);
     scene.file = path;
     std::string ext = fs::path(path).extension().string();
     for (char &ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
@@ -376,21 +462,9 @@ Scene loadScene(const std::string &path) {
         return scene;
     }
 
-    json j;
-    {
-        std::ifstream in(path);
-        if (!in) throw InputError(path, "cannot open");
-        try {
-            j = json::parse(in);
-        } catch (const json::parse_error &e) {
-            // nlohmann's message says "[json.exception.parse_error.101] parse error at line
-            // L, column C: ..."; keep the part after the bracket.
-            std::string msg = e.what();
-            size_t b = msg.find("] ");
-            throw InputError(path, "malformed JSON: " +
-                                       (b == std::string::npos ? msg : msg.substr(b + 2)));
-        }
-    }
+    // Duplicate keys and numbers beyond a double are errors here, not last-wins or a bare
+    // library message (strict_json.h).
+    const json j = parseStrictJson(path, readText(path));
     Reader r(path, j, "");
     r.string("description", "");
     if (r.has("gltf")) {
@@ -461,6 +535,23 @@ Scene loadScene(const std::string &path) {
     if (scene.instances.empty())
         scene.warnings.add(path + ": the scene has no geometry (only the environment shows)");
     return scene;
+}
+
+}  // namespace
+
+Scene loadScene(const std::string &path) {
+    // Allocation failures while loading name the scene, never a bare "std::bad_alloc"
+    // (images, environments and glTF files name themselves where they fail).
+    try {
+        return loadSceneFile(path);
+    } catch (const std::bad_alloc &) {
+        throw InputError(path, "out of memory while loading the scene (the memory budget "
+                               "per input is " + formatBytes(memoryBudget()) +
+                                   "; --memory-limit SIZE lowers it)");
+    } catch (const std::length_error &e) {
+        throw InputError(path, std::string("out of memory while loading the scene (") +
+                                   e.what() + ")");
+    }
 }
 
 }  // namespace plumb

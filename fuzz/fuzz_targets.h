@@ -1,0 +1,62 @@
+// The entry points the fuzz harnesses drive (docs/FUZZING.md), shared with the regression
+// test (tests/fuzz_regression_test.cpp) so that a minimised crash input replays through
+// exactly the calls that found it. No libFuzzer here: this file builds with gcc too.
+//
+// Each target writes the input to a file in a private work folder (plumb's loaders take
+// paths) and calls plumb's loader on it. An InputError is the expected outcome of bad
+// input and propagates to the caller; anything else escaping (another exception, a
+// PLUMB_CHECK abort, a sanitizer report) is a finding.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace plumb::fuzz {
+
+enum class Outcome {
+    Loaded,   // plumb accepted the input
+    Skipped,  // the harness declined it (see each target): not worth fuzzing, not a bug
+};
+
+// The private work folder (created on first use, removed at exit) holding copies of the
+// fixture files of fuzz/fixtures/ (tiny images, a glTF and its buffer), so that scene and
+// glTF inputs naming "tex.png", "env.hdr", "tri.gltf", ... reach the texture, environment
+// and glTF loaders.
+const std::string &workDir();
+
+// Writes `size` bytes to workDir()/name and returns the path.
+std::string writeInput(const std::string &name, const uint8_t *data, size_t size);
+
+// A scene file (.json) through loadScene (src/scene/scene_file.h). Skipped: inputs whose
+// JSON names a path with a '/' (they could reach /dev or /proc) or asks for meshes or
+// cube maps larger than 256 (rings, cells, resolution: valid, but slow to build).
+Outcome sceneFile(const uint8_t *data, size_t size);
+
+// A glTF through loadScene, as `plumb render model.gltf` does: input.glb when the bytes
+// start with the GLB magic "glTF", else input.gltf. Skipped: inputs naming /dev, /proc
+// or /sys.
+Outcome gltf(const uint8_t *data, size_t size);
+
+// An image file as plumb reads textures and environments: readImage (from a file whose
+// extension follows the bytes' magic: .png .jpg .hdr .exr, else .png) and
+// readImageFromMemory (as for a .glb's embedded image), each made into a Texture
+// (makeTexture); a 2:1 .hdr/.exr is loaded as an equirect environment and a square image
+// as a cube map of six copies, both at small resolutions.
+Outcome image(const uint8_t *data, size_t size);
+
+// A bindings file through readBindings (src/raster/shader_contract.h).
+Outcome bindings(const uint8_t *data, size_t size);
+
+// An EXR through readExrLayers (src/image/image_io.h), as `plumb compare` reads renders;
+// the layers must agree with what readExrLayers promises (channel counts, one size).
+Outcome exr(const uint8_t *data, size_t size);
+
+struct Target {
+    const char *name;  // the folder name under fuzz/corpus/ and tests/data/fuzz/
+    Outcome (*run)(const uint8_t *data, size_t size);
+};
+const std::vector<Target> &targets();
+
+}  // namespace plumb::fuzz
