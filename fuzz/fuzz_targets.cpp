@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -157,11 +156,6 @@ Outcome image(const uint8_t *data, size_t size) {
     makeTexture(path, stored, bits, isFloat ? TextureEncoding::Linear : TextureEncoding::Srgb);
     if (isFloat && stored.width == 2 * stored.height && stored.width <= 4096)
         loadEquirectEnvironment(path, 8);
-    if (stored.width == stored.height && stored.width <= 512) {
-        std::array<std::string, 6> faces;
-        faces.fill(path);
-        loadCubemapEnvironment(faces, 4);
-    }
     return Outcome::Loaded;
 }
 

@@ -42,8 +42,10 @@ Outcome gltf(const uint8_t *data, size_t size);
 // An image file as plumb reads textures and environments: readImage (from a file whose
 // extension follows the bytes' magic: .png .jpg .hdr .exr, else .png) and
 // readImageFromMemory (as for a .glb's embedded image), each made into a Texture
-// (makeTexture); a 2:1 .hdr/.exr is loaded as an equirect environment and a square image
-// as a cube map of six copies, both at small resolutions.
+// (makeTexture); a 2:1 .hdr/.exr is also loaded as an equirect environment (face size 8).
+// Cube faces are reached from scene files (sceneFile, "cubemap"): six reads per input
+// would make this target six times slower (each OIIO read to float costs a 64 MiB
+// scratch buffer, docs/FUZZING.md).
 Outcome image(const uint8_t *data, size_t size);
 
 // A bindings file through readBindings (src/raster/shader_contract.h).

@@ -117,7 +117,8 @@ def glb(gltf_json, bin_chunk):
     j += b" " * (-len(j) % 4)
     bin_chunk += b"\0" * (-len(bin_chunk) % 4)
     body = struct.pack("<I", len(j)) + b"JSON" + j
-    body += struct.pack("<I", len(bin_chunk)) + b"BIN\0" + bin_chunk
+    if bin_chunk:
+        body += struct.pack("<I", len(bin_chunk)) + b"BIN\0" + bin_chunk
     return b"glTF" + struct.pack("<II", 2, 12 + len(body)) + body
 
 
@@ -210,7 +211,11 @@ def gltf_seeds():
         seed("gltf", "TwoSidedPlane.gltf", dumps(g))
     p = os.path.join(ROOT, "scenes/diagnose/mirrored_floor.gltf")
     if os.path.exists(p):
-        shutil.copy(p, os.path.join(CORPUS, "gltf", "mirrored_floor.gltf"))
+        g = json.load(open(p))
+        for im in g.get("images", []):
+            if "uri" in im and not im["uri"].startswith("data:"):
+                im["uri"] = "tex.png"
+        seed("gltf", "mirrored_floor.gltf", dumps(g))
 
 
 # ---- Images -------------------------------------------------------------------------------

@@ -1,5 +1,7 @@
 // The command line as a user meets it: bad input gives exit code 2 and one line naming the
 // file and the problem, never a crash, never an output file; good input gives what it says.
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -272,6 +274,105 @@ TEST(Cli, CheckPassesTheReferenceAndFailsAPlantedBug) {
               " --frag " + bad);
     EXPECT_EQ(r.code, 1) << "a flipped green channel must fail the check (see " << dir
                          << "/check_bug/index.html); stderr: " << r.err;
+}
+
+// Starts `plumb ARGS` as a child, sends `sig` after `delay` seconds, returns its exit code.
+int interrupted(const std::vector<std::string> &args, int sig, double delay) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        std::vector<char *> argv = {const_cast<char *>(PLUMB_EXE)};
+        for (const std::string &a : args) argv.push_back(const_cast<char *>(a.c_str()));
+        argv.push_back(nullptr);
+        const int devnull = open("/dev/null", O_WRONLY);
+        dup2(devnull, 1);
+        dup2(devnull, 2);
+        execv(PLUMB_EXE, argv.data());
+        _exit(127);
+    }
+    usleep(useconds_t(delay * 1e6));
+    kill(pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Entries of `dir` whose name starts with `prefix` (the hidden staging siblings).
+std::vector<std::string> entriesStartingWith(const std::string &dir, const std::string &prefix) {
+    std::vector<std::string> out;
+    for (const auto &e : fs::directory_iterator(dir))
+        if (e.path().filename().string().rfind(prefix, 0) == 0)
+            out.push_back(e.path().filename().string());
+    return out;
+}
+
+// SIGINT and SIGTERM in the middle of the work: exit 130 / 143, no report folder, no
+// staging folder, no temporary file (docs/VERDICTS.md).
+TEST(Cli, InterruptLeavesNothingBehind) {
+    const std::string dir = test::outputDir("cli/interrupt");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string scene = std::string(PLUMB_SOURCE_DIR) + "/scenes/default/default.json";
+    // check spends seconds in the path tracer after writing raster.exr and reference.exr
+    // into its staging folder: the signal lands there.
+    for (int sig : {SIGINT, SIGTERM}) {
+        const std::string report = dir + "/report";
+        const int code = interrupted({"--quiet", "check", scene, "-o", report, "--width", "160",
+                                      "--height", "100", "--spp", "100000"},
+                                     sig, 4.0);
+        EXPECT_EQ(code, 128 + sig) << "signal " << sig;
+        EXPECT_FALSE(fs::exists(report)) << "a report folder after signal " << sig;
+        EXPECT_TRUE(entriesStartingWith(dir, ".report").empty())
+            << "a staging folder is left after signal " << sig;
+        const std::string exr = dir + "/render.exr";
+        const int rc = interrupted({"--quiet", "render", scene, "-o", exr, "--width", "160",
+                                    "--height", "100", "--spp", "100000"},
+                                   sig, 2.0);
+        EXPECT_EQ(rc, 128 + sig);
+        EXPECT_FALSE(fs::exists(exr));
+        EXPECT_TRUE(entriesStartingWith(dir, ".render").empty());
+    }
+}
+
+// A staging folder whose process is gone (SIGKILL) is removed by the next run writing the
+// same report; one of a live process is left alone.
+TEST(Cli, StaleStagingFolderIsRemovedByTheNextRun) {
+    const std::string dir = test::outputDir("cli/stale");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // A PID far above pid_max's default (2^22) belongs to no process.
+    const std::string stale = dir + "/.report.plumb-staging-99999999";
+    const std::string live = dir + "/.report.plumb-staging-1";  // init: alive
+    fs::create_directories(stale + "/partial");
+    fs::create_directories(live);
+    const std::string scene = std::string(PLUMB_SOURCE_DIR) + "/scenes/normal_map_plane.json";
+    const Result r = plumb("--quiet check " + scene + " -o " + dir +
+                           "/report --width 48 --height 32 --ssaa 2 --no-path");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_FALSE(fs::exists(stale)) << "the killed run's staging folder is still there";
+    EXPECT_TRUE(fs::exists(live)) << "a live process's staging folder was removed";
+    EXPECT_TRUE(fs::exists(dir + "/report/index.html"));
+    fs::remove_all(live);
+}
+
+// A report into a folder that already holds other files (here: the inputs) replaces its
+// own files and leaves the others.
+TEST(Cli, ReportIntoAnExistingFolderKeepsItsOtherFiles) {
+    const std::string dir = test::outputDir("cli/existing");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string scene = std::string(PLUMB_SOURCE_DIR) + "/scenes/normal_map_plane.json";
+    const std::string small = " --width 48 --height 32 --ssaa 2";
+    ASSERT_EQ(plumb("--quiet raster " + scene + " -o " + dir + "/t.exr" + small).code, 0);
+    ASSERT_EQ(plumb("--quiet render " + scene + " -o " + dir +
+                    "/r.exr --integrator raster-equivalent" + small)
+                  .code,
+              0);
+    std::ofstream(dir + "/notes.txt") << "mine";
+    const Result r = plumb("compare " + dir + "/t.exr " + dir + "/r.exr -o " + dir + " --quiet");
+    EXPECT_EQ(r.code, 0) << r.err;
+    for (const char *f : {"t.exr", "r.exr", "notes.txt", "index.html", "test.png"})
+        EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+    EXPECT_TRUE(entriesStartingWith(test::outputDir("cli"), ".existing").empty());
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -616,6 +618,161 @@ TEST(DiagnoseCli, ProgramThatDoesNotCompile) {
     EXPECT_NE(r.err.find("broken.frag"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(json));
     EXPECT_FALSE(fs::exists(dir + "/report")) << "no report folder on bad input";
+}
+
+}  // namespace
+}  // namespace plumb
+
+namespace plumb {
+namespace {
+
+// ---- fail-closed verdicts (docs/VERDICTS.md) ------------------------------------------
+
+namespace verdict {
+
+// The course normal-mapping level, edited by `edit` (sed-like: the first occurrence of
+// `from` replaced by `to`, which must be there), written to the test folder.
+std::string editedCopy(const std::string &rel, const std::string &from, const std::string &to,
+                       const std::string &name) {
+    std::string text = readText(source(rel));
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << rel << " no longer contains " << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    const std::string path = test::outputDir("diagnose-verdict") + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+}
+
+const char kOutput[] = "FragColor = vec4(pow(result, vec3(1.0 / 2.2)), 1.0);";
+
+CliRun diagnoseCourse(const std::string &vert, const std::string &frag, const std::string &tag) {
+    const std::string dir = test::outputDir("diagnose-verdict") + "/" + tag;
+    fs::remove_all(dir);
+    return plumbCli("diagnose " + source("scenes/normal_map_plane.json") + " --vert " + vert +
+                        " --frag " + frag + " --bindings " +
+                        source("examples/course/bindings.json") +
+                        " --output-encoding gamma2.2 --width 48 --quiet -o " + dir +
+                        " --json " + dir + "/d.json",
+                    tag);
+}
+
+nlohmann::json diagnosisJson(const std::string &tag) {
+    return nlohmann::json::parse(
+        readText(test::outputDir("diagnose-verdict") + "/" + tag + "/d.json"));
+}
+
+}  // namespace verdict
+
+// A fragment shader that writes NaN never "matches", whatever the error over the
+// pixels that can be measured (none).
+TEST(DiagnoseVerdict, NanProgramDoesNotMatch) {
+    const std::string frag = verdict::editedCopy(
+        "examples/course/normal_mapping.frag", verdict::kOutput,
+        "FragColor = vec4(pow(result, vec3(1.0 / 2.2)), 1.0) * (0.0 / 0.0);", "nan.frag");
+    const CliRun r =
+        verdict::diagnoseCourse(source("examples/course/normal_mapping.vert"), frag, "nan");
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    EXPECT_NE(r.out.find("Does not match: the program writes NaN"), std::string::npos) << r.out;
+    const nlohmann::json j = verdict::diagnosisJson("nan");
+    EXPECT_EQ(j["match"], false);
+    EXPECT_EQ(j["verdict"], "mismatch");
+    EXPECT_TRUE(j["findings"].empty() || j["findings"][0]["id"] == "unused-input")
+        << "no catalogue entry can produce NaN: " << j["findings"].dump();
+}
+
+// A vertex shader that puts everything off screen: coverage fails on every probe.
+TEST(DiagnoseVerdict, ProgramThatDrawsNothingDoesNotMatch) {
+    const std::string vert = verdict::editedCopy(
+        "examples/course/normal_mapping.vert",
+        "gl_Position = projection * view * vec4(vs_out.FragPos, 1.0);",
+        "gl_Position = vec4(5.0, 5.0, 0.0, 1.0);", "offscreen.vert");
+    const CliRun r = verdict::diagnoseCourse(
+        vert, source("examples/course/normal_mapping.frag"), "nothing");
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    EXPECT_NE(r.out.find("its coverage differs"), std::string::npos) << r.out;
+    EXPECT_EQ(verdict::diagnosisJson("nothing")["match"], false);
+}
+
+// A difference no catalogue entry explains is a failure (exit 1), said as such.
+TEST(DiagnoseVerdict, UnexplainedDifferenceExitsOne) {
+    const std::string frag =
+        verdict::editedCopy("examples/course/normal_mapping.frag", verdict::kOutput,
+                            "FragColor = vec4(0.3, 0.6, 0.2, 1.0);", "constant.frag");
+    const CliRun r =
+        verdict::diagnoseCourse(source("examples/course/normal_mapping.vert"), frag, "const");
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    EXPECT_NE(r.out.find("no entry of the catalogue explains it"), std::string::npos) << r.out;
+    EXPECT_EQ(verdict::diagnosisJson("const")["verdict"], "mismatch");
+}
+
+// A catalogue bug (the normal map's green flipped) plus a difference no entry explains (a
+// stripe pattern): the top finding leaves most of the error, so the headline says
+// "partial explanation", never "Most likely".
+TEST(DiagnoseVerdict, PartialExplanationIsSaidSo) {
+    std::string frag = verdict::editedCopy(
+        "examples/course/normal_mapping.frag",
+        "normal = normalize(texture(normalTexture, fs_in.TexCoords).rgb * 2.0 - 1.0);",
+        "normal = normalize(texture(normalTexture, fs_in.TexCoords).rgb * 2.0 - 1.0);\n"
+        "    normal.y = -normal.y;",
+        "partial_step.frag");
+    const std::string text = readText(frag);
+    std::ofstream(frag) << std::string(text).replace(
+        text.find(verdict::kOutput), std::strlen(verdict::kOutput),
+        "FragColor = vec4(pow(result * (1.0 + 0.6 * step(0.5, fract(gl_FragCoord.x / 4.0))),"
+        " vec3(1.0 / 2.2)), 1.0);");
+    const CliRun r =
+        verdict::diagnoseCourse(source("examples/course/normal_mapping.vert"), frag, "partial");
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    const nlohmann::json j = verdict::diagnosisJson("partial");
+    EXPECT_NE(j["verdict"], "explained") << r.out;
+    EXPECT_EQ(r.out.find("Most likely"), std::string::npos) << r.out;
+}
+
+// A finding's figures, the ranking and every other figure are the same with --no-cache, a
+// cold cache and a warm one (the cache stores half floats: it may rank, never report).
+TEST(DiagnoseVerdict, FiguresDoNotDependOnTheCache) {
+    const std::string dir = test::outputDir("diagnose-verdict/cache");
+    fs::remove_all(dir);
+    fs::create_directories(dir + "/cache");
+    // A cache folder of its own whose diagnose/ part starts empty; the IBL tables already
+    // built by other tests are copied in (the cold run would otherwise spend a minute on
+    // them), and the variable is restored afterwards.
+    const char *old = std::getenv("PLUMB_CACHE_DIR");
+    const std::string previous = old ? old : "";
+    std::error_code ec;
+    for (const auto &e : fs::directory_iterator(defaultIblCacheDir(), ec))
+        if (e.is_regular_file())
+            fs::copy_file(e.path(), dir + "/cache/" + e.path().filename().string(), ec);
+    setenv("PLUMB_CACHE_DIR", (dir + "/cache").c_str(), 1);
+    struct Restore {
+        std::string value;
+        bool had;
+        ~Restore() {
+            if (had) setenv("PLUMB_CACHE_DIR", value.c_str(), 1);
+            else unsetenv("PLUMB_CACHE_DIR");
+        }
+    } restore{previous, old != nullptr};
+    std::vector<nlohmann::json> runs;
+    for (const std::string mode : {"nocache", "cold", "warm"}) {
+        const std::string json = dir + "/" + mode + ".json";
+        const CliRun r = plumbCli(
+            "diagnose " + source("scenes/default/default.json") +
+                " --shader pbr-ibl --plant k-direct-under-ibl --width 48 --quiet -o " + dir +
+                "/" + mode + " --json " + json + (mode == "nocache" ? " --no-cache" : ""),
+            "cache-" + mode);
+        ASSERT_EQ(r.code, 1) << mode << ": " << r.out << r.err;
+        nlohmann::json j = nlohmann::json::parse(readText(json));
+        if (mode == "warm") {
+            EXPECT_GT(j["renders"]["cached"].get<int>(), 0) << "the warm run read the cache";
+        }
+        j.erase("renders");
+        j.erase("seconds");
+        runs.push_back(j);
+    }
+    ASSERT_FALSE(runs[0]["findings"].empty());
+    EXPECT_EQ(runs[0], runs[1]) << "--no-cache against a cold cache";
+    EXPECT_EQ(runs[1], runs[2]) << "cold against warm: " << runs[1]["findings"].dump() << " vs "
+                                << runs[2]["findings"].dump();
 }
 
 }  // namespace

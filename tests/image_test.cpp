@@ -6,9 +6,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/memory_budget.h"
 #include "image/color.h"
 #include "image/image_io.h"
 #include "image/preview.h"
@@ -311,6 +314,147 @@ TEST_F(Preview, WritesPng) {
     ASSERT_EQ(back.width, 3);
     EXPECT_NEAR(back.at(1, 0)[0], 0.7353569830524495, 0.5 / 255 + 1e-6);
     EXPECT_TRUE(tempFilesIn(dir).empty());
+}
+
+// ---- Inputs checked before work (DESIGN.md "Verdicts fail closed") --------------------
+
+// A PNG whose IHDR claims `w` x `h` RGBA pixels, with a few bytes of data (PNG, ISO/IEC
+// 15948 sections 5.3 and 11.2.2): the header alone is valid.
+std::string claimingPng(uint32_t w, uint32_t h) {
+    auto be32 = [](uint32_t v) {
+        return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+    };
+    auto chunk = [&](const std::string &type, const std::string &data) {
+        // CRC-32 (ISO 3309) of type and data, bitwise.
+        uint32_t crc = 0xFFFFFFFFu;
+        for (unsigned char c : type + data) {
+            crc ^= c;
+            for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+        }
+        return be32(uint32_t(data.size())) + type + data + be32(crc ^ 0xFFFFFFFFu);
+    };
+    const std::string ihdr = be32(w) + be32(h) + std::string{8, 6, 0, 0, 0};
+    return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) +
+           chunk("IDAT", std::string("\x78\x01\x03\x00\x00\x00\x00\x01", 8)) +
+           chunk("IEND", "");
+}
+
+std::string writeBytes(const std::string &path, const std::string &bytes) {
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+}
+
+// Restores the default budget when a test that set one ends.
+struct BudgetReset {
+    ~BudgetReset() { setMemoryBudget(0); }
+};
+
+TEST(MemoryBudget, ParsesSizes) {
+    EXPECT_EQ(parseByteSize("512M"), uint64_t(512) << 20);
+    EXPECT_EQ(parseByteSize("8G"), uint64_t(8) << 30);
+    EXPECT_EQ(parseByteSize("8GiB"), uint64_t(8) << 30);
+    EXPECT_EQ(parseByteSize("64kb"), uint64_t(64) << 10);
+    EXPECT_EQ(parseByteSize("1.5G"), uint64_t(3) << 29);
+    EXPECT_EQ(parseByteSize("1T"), uint64_t(1) << 40);
+    EXPECT_EQ(parseByteSize("1048576"), uint64_t(1) << 20);
+    for (const char *bad : {"", "G", "0", "0M", "-1G", "8Q", "1..5G", "8 G", "99999999999T"})
+        EXPECT_FALSE(parseByteSize(bad)) << "\"" << bad << "\" should not parse";
+}
+
+TEST(MemoryBudget, DefaultIsHalfThePhysicalMemory) {
+    const uint64_t phys = uint64_t(sysconf(_SC_PHYS_PAGES)) * uint64_t(sysconf(_SC_PAGESIZE));
+    EXPECT_EQ(memoryBudget(), phys / 2);
+    BudgetReset reset;
+    setMemoryBudget(uint64_t(1) << 20);
+    EXPECT_EQ(memoryBudget(), uint64_t(1) << 20);
+    EXPECT_EQ(overMemoryBudget(uint64_t(1) << 20), "");
+    EXPECT_NE(overMemoryBudget((uint64_t(1) << 20) + 1).find("over the memory budget of 1.0 MiB"),
+              std::string::npos);
+    EXPECT_EQ(saturatingProduct({uint64_t(1) << 40, uint64_t(1) << 40}), UINT64_MAX);
+    EXPECT_EQ(formatBytes(900), "900 bytes");
+    EXPECT_EQ(formatBytes(uint64_t(64) << 30), "64 GiB");
+}
+
+// A 100-byte PNG that claims 65535 x 65535 RGBA pixels: refused from its header, before
+// any decode (64 GiB), naming the file, its size and the budget.
+TEST(MemoryBudget, DecompressionBombIsRefusedFromTheHeader) {
+    const std::string dir = freshDir("image_bomb");
+    const std::string bomb = writeBytes(dir + "/bomb.png", claimingPng(65535, 65535));
+    EXPECT_LT(fs::file_size(bomb), 120u);
+    BudgetReset reset;
+    setMemoryBudget(uint64_t(8) << 30);
+    try {
+        readImage(bomb);
+        ADD_FAILURE() << "a 65535x65535 PNG was read";
+    } catch (const InputError &e) {
+        EXPECT_EQ(e.file(), bomb);
+        const std::string m = e.message();
+        EXPECT_NE(m.find("65535x65535 x 4 channels"), std::string::npos) << m;
+        EXPECT_NE(m.find("needs 64 GiB"), std::string::npos) << m;
+        EXPECT_NE(m.find("memory budget of 8.0 GiB"), std::string::npos) << m;
+    }
+    // The same bytes embedded (a .glb image) are held to the same budget.
+    const std::string bytes = claimingPng(65535, 65535);
+    EXPECT_THROW(readImageFromMemory(bytes.data(), bytes.size(), "model.glb#image 0"),
+                 InputError);
+    // A small image under a small budget: the budget is what decides.
+    const std::string small = dir + "/small.png";
+    writeImage8(small, Image(64, 64, 3, 0.5f));
+    EXPECT_NO_THROW(readImage(small));
+    setMemoryBudget(1024);
+    EXPECT_THROW(readImage(small), InputError);
+}
+
+TEST(InputFiles, OnlyRegularFilesAreRead) {
+    const std::string dir = freshDir("image_special");
+    const std::string fifo = dir + "/fifo.png", folder = dir + "/folder.png";
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
+    fs::create_directories(folder);
+    auto messageOf = [](const std::string &path) {
+        try {
+            readImage(path);
+        } catch (const InputError &e) {
+            EXPECT_EQ(e.file(), path);
+            return e.message();
+        }
+        ADD_FAILURE() << path << " was read";
+        return std::string();
+    };
+    // The FIFO is refused without being opened (opening it would block: no writer).
+    EXPECT_EQ(messageOf(fifo), "is not a regular file (a FIFO); only regular files are read");
+    EXPECT_EQ(messageOf("/dev/zero"),
+              "is not a regular file (a character device); only regular files are read");
+    EXPECT_EQ(messageOf(folder), "is a folder, not an image");
+    EXPECT_EQ(messageOf(dir + "/missing.png"), "file not found");
+    EXPECT_THROW(readExrLayers(fifo), InputError);
+    // A link to a regular file is a regular file.
+    const std::string real = dir + "/real.png", link = dir + "/link.png";
+    writeImage8(real, Image(2, 2, 3, 0.5f));
+    fs::create_symlink(real, link);
+    EXPECT_EQ(regularFileProblem(link, "an image"), "");
+    EXPECT_NO_THROW(readImage(link));
+}
+
+TEST(InputFiles, ExrLayersAreReadFromExrOnly) {
+    const std::string dir = freshDir("image_not_exr");
+    const std::string png = dir + "/test.png";
+    writeImage8(png, Image(4, 4, 3, 0.5f));
+    try {
+        readExrLayers(png);
+        ADD_FAILURE() << "a PNG was read as EXR layers";
+    } catch (const InputError &e) {
+        EXPECT_NE(e.message().find("not an OpenEXR image"), std::string::npos) << e.what();
+    }
+}
+
+TEST(InputFiles, OutputsAreNeverRenamedOverSpecialFiles) {
+    // writeAtomically renames over its target: over /dev/null that would replace the device.
+    EXPECT_THROW(checkWritable("/dev/null"), InputError);
+    const std::string dir = freshDir("image_out_special");
+    const std::string fifo = dir + "/out.exr";
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
+    EXPECT_THROW(writeImageFloat(fifo, Image(1, 1, 3)), InputError);
+    EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
 }
 
 }  // namespace

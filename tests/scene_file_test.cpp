@@ -1,8 +1,14 @@
 // The JSON scene file: what it builds, and the one-line errors it gives for bad input.
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
+#include "core/memory_budget.h"
+#include "image/image_io.h"
+#include "scene/procedural.h"
 #include "scene/scene_file.h"
 #include "test_util.h"
 
@@ -137,6 +143,146 @@ TEST(SceneFile, MissingSceneFile) {
     } catch (const InputError &e) {
         EXPECT_EQ(std::string(e.what()), "/nonexistent/scene.json: file not found");
     }
+}
+
+// ---- Bad input that must be a clear error (DESIGN.md "Verdicts fail closed") -----------
+
+TEST(SceneFile, StrictJsonNamesDuplicatesAndOverflows) {
+    struct Bad {
+        const char *name, *text, *mustMention;
+    };
+    const Bad cases[] = {
+        {"dup_top.json", R"({"image": {"width": 8}, "image": {"width": 9}})",
+         "duplicate key 'image'"},
+        {"dup_nested.json",
+         R"({"objects": [{"shape": "sphere"}, {"shape": "sphere", "material":
+             {"roughness": 0.2, "roughness": 0.9}}]})",
+         "duplicate key 'objects[1].material.roughness'"},
+        {"dup_light.json", R"({"lights": [{"type": "point", "type": "spot"}]})",
+         "duplicate key 'lights[0].type'"},
+        {"overflow.json", "{\"camera\": {\n  \"position\": [0, 0, 1e400]}}",
+         "number 1e400 at line 2, column 22 (at 'camera.position[2]') does not fit a double"},
+        {"overflow_neg.json", R"({"lights": [{"intensity": -1e999}]})",
+         "(at 'lights[0].intensity') does not fit a double"},
+        {"float_range.json", R"({"objects": [{"shape": "sphere", "radius": 1e39}]})",
+         "'objects[0].radius' is 1e+39"},
+        {"float_vec.json", R"({"lights": [{"position": [0, 4e38, 0]}]})",
+         "'lights[0].position' holds 4e+38, beyond the float range"},
+        {"syntax.json", "{\"objects\": [\n{\"shape\": \"sphere\",}]}",
+         "malformed JSON at line 2"},
+        {"bytes.json", "{\"description\": \"\xff\"}", "\\xff"},
+    };
+    for (const Bad &b : cases) {
+        std::string msg = loadError(b.name, b.text);
+        EXPECT_NE(msg.find(b.mustMention), std::string::npos)
+            << b.name << ": expected the error to mention \"" << b.mustMention << "\", got: " << msg;
+    }
+    // Equal keys in different objects are fine.
+    EXPECT_NO_THROW(loadScene(writeScene("no_dup.json", R"({"objects": [
+        {"shape": "sphere", "center": [0, 0, 0]}, {"shape": "sphere", "center": [3, 0, 0]}]})")));
+}
+
+TEST(SceneFile, CameraPlanesAndNonFiniteGeometry) {
+    struct Bad {
+        const char *name, *text, *mustMention;
+    };
+    const Bad cases[] = {
+        {"near_far.json", R"({"camera": {"znear": 10, "zfar": 1}})", "'camera.znear' is 10, not below 'zfar' (1)"},
+        {"near_eq.json", R"({"camera": {"znear": 2, "zfar": 2}})", "not below 'zfar'"},
+        {"near_zero.json", R"({"camera": {"znear": 0}})", "'camera.znear' is 0; the near plane"},
+        {"near_neg.json", R"({"camera": {"znear": -0.5}})", "must be in front of the camera"},
+        {"far_neg.json", R"({"camera": {"zfar": -1}})", "'camera.zfar' is -1"},
+        {"cam_far.json", R"({"camera": {"position": [3e38, 0, 0], "target": [-3e38, 0, 0]}})",
+         "'camera.target' is too far"},
+        {"cam_up.json",
+         R"({"camera": {"position": [0, 0, 3e38], "target": [0, 3e38, 0], "up": [3e38, 0, 0]}})",
+         "camera matrix that is not finite"},
+        {"light.json", R"({"lights": [{"color": [3e38, 1, 1], "intensity": 100}]})",
+         "'lights[0].intensity' times 'color' is beyond the float range"},
+        {"emissive.json",
+         R"({"objects": [{"shape": "sphere", "material": {"emissive": [1e30, 0, 0], "emissiveStrength": 1e30}}]})",
+         "'objects[0].material.emissiveStrength' times 'emissive'"},
+        {"scale.json", R"({"objects": [{"shape": "sphere", "scale": [1e-39, 1, 1]}]})",
+         "'objects[0]' has a transform"},
+        {"huge.json", R"({"objects": [{"shape": "plane", "size": [3e38, 1], "scale": [4, 1, 1]}]})",
+         "'objects[0]' reaches beyond the float range"},
+        {"clamp_const.json", R"({"environment": {"constant": [1, 1, 1], "clamp": true}})",
+         "'environment.clamp' applies to image environments"},
+    };
+    for (const Bad &b : cases) {
+        std::string msg = loadError(b.name, b.text);
+        EXPECT_NE(msg.find(b.mustMention), std::string::npos)
+            << b.name << ": expected the error to mention \"" << b.mustMention << "\", got: " << msg;
+    }
+    Scene s = loadScene(writeScene("planes.json", R"({"camera": {"znear": 0.5, "zfar": 50}})"));
+    EXPECT_EQ(s.camera.znear, 0.5f);
+    EXPECT_EQ(s.camera.zfar, 50.f);
+}
+
+TEST(SceneFile, SizesAreHeldToTheMemoryBudget) {
+    setMemoryBudget(uint64_t(64) << 20);
+    struct Bad {
+        const char *name, *text, *mustMention;
+    };
+    const Bad cases[] = {
+        {"rings.json", R"({"objects": [{"shape": "sphere", "rings": 4096}]})",
+         "'objects[0].rings' is 4096: the mesh needs 2.3 GiB, over the memory budget of 64 MiB"},
+        {"cells.json", R"({"objects": [{"shape": "plane", "cells": 4096}]})",
+         "'objects[0].cells' is 4096: the mesh needs"},
+        {"resolution.json", R"({"environment": {"constant": [1, 1, 1], "resolution": 16384}})",
+         "'environment.resolution' is 16384: the cube map (6 RGB float faces with mips) needs 24 GiB"},
+    };
+    for (const Bad &b : cases) {
+        std::string msg = loadError(b.name, b.text);
+        EXPECT_NE(msg.find(b.mustMention), std::string::npos)
+            << b.name << ": expected the error to mention \"" << b.mustMention << "\", got: " << msg;
+    }
+    EXPECT_NO_THROW(loadScene(writeScene("rings_ok.json",
+                                         R"({"objects": [{"shape": "sphere", "rings": 64}]})")));
+    setMemoryBudget(0);
+    // The estimate is what makeSphere allocates (its arrays are reserved to size).
+    const Mesh m = makeSphere(1.f, 32);
+    const uint64_t bytes = m.positions.capacity() * sizeof(glm::vec3) +
+                           m.normals.capacity() * sizeof(glm::vec3) +
+                           m.tangents.capacity() * sizeof(glm::vec4) +
+                           m.uv0.capacity() * sizeof(glm::vec2) +
+                           m.indices.capacity() * sizeof(uint32_t);
+    EXPECT_EQ(sphereBytes(32), bytes);
+}
+
+TEST(SceneFile, OnlyRegularFilesAreRead) {
+    const std::string dir = test::outputDir("scene_file");
+    const std::string fifo = dir + "/pipe.png";
+    std::filesystem::remove(fifo);
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
+    const std::string msg = loadError("fifo_tex.json",
+        R"({"objects": [{"shape": "plane", "material": {"baseColorTexture": "pipe.png"}}]})");
+    EXPECT_NE(msg.find("'objects[0].material.baseColorTexture' names " + fifo +
+                       ", which is not a regular file (a FIFO)"),
+              std::string::npos)
+        << msg;
+    const std::string dev = loadError("dev_tex.json",
+        R"({"objects": [{"shape": "plane", "material": {"baseColorTexture": "/dev/zero"}}]})");
+    EXPECT_NE(dev.find("(a character device)"), std::string::npos) << dev;
+    try {
+        loadScene(fifo);
+        ADD_FAILURE() << "a FIFO was loaded as a scene";
+    } catch (const InputError &e) {
+        EXPECT_EQ(e.message(), "is not a regular file (a FIFO); only regular files are read");
+    }
+}
+
+TEST(SceneFile, InputFilesListWhatWasRead) {
+    const std::string dir = test::outputDir("scene_file");
+    writeImageFloat(dir + "/inputs_env.exr", Image(8, 4, 3, 1.f));
+    writeImage8(dir + "/inputs_tex.png", Image(2, 2, 3, 0.5f));
+    const std::string path = writeScene("inputs.json", R"({
+      "objects": [{"shape": "plane", "material": {"baseColorTexture": "inputs_tex.png"}}],
+      "environment": {"equirect": "inputs_env.exr"}})");
+    const Scene s = loadScene(path);
+    for (const std::string &f : {path, dir + "/inputs_tex.png", dir + "/inputs_env.exr"})
+        EXPECT_NE(std::find(s.inputFiles.begin(), s.inputFiles.end(), f), s.inputFiles.end())
+            << f << " is not among the scene's input files";
 }
 
 }  // namespace

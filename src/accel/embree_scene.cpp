@@ -79,6 +79,13 @@ struct EmbreeErrorLog {
     }
 };
 
+// A geometry reference released when it goes out of scope (what it was attached to keeps
+// its own).
+void releaseGeometry(RTCGeometry g) {
+    rtcReleaseGeometry(g);
+}
+using GeometryRef = std::unique_ptr<RTCGeometryTy, void (*)(RTCGeometry)>;
+
 std::string embreeErrorText(RTCError code, const std::string &message) {
     std::string s = "Embree error " + std::to_string(int(code)) + " (" +
                     embreeErrorName(code) + ")";
@@ -186,10 +193,9 @@ EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
 
         const std::string which = "building mesh " + std::to_string(i + 1) + " of " + meshes;
         RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        check(which);
         // Released on every way out; the child scene holds its own reference.
-        const std::unique_ptr<RTCGeometryTy, void (*)(RTCGeometry)> held(
-            geom, [](RTCGeometry g) { rtcReleaseGeometry(g); });
+        const GeometryRef held(geom, releaseGeometry);
+        check(which);
         auto *v = static_cast<float *>(rtcSetNewGeometryBuffer(
             geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
             mesh.positions.size()));
@@ -225,13 +231,14 @@ EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const Instance &inst = scene.instances[i];
         RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_INSTANCE);
-        const std::string which = "building instance " + std::to_string(i + 1) + " of " + instances;
+        const GeometryRef held(geom, releaseGeometry);
+        const std::string which =
+            "building instance " + std::to_string(i + 1) + " of " + instances;
         check(which);
         rtcSetGeometryInstancedScene(geom, m.meshScenes[inst.mesh]);
         rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.model[0][0]);
         rtcCommitGeometry(geom);
         rtcAttachGeometryByID(m.top, geom, unsigned(i));
-        rtcReleaseGeometry(geom);
         check(which);
     }
     rtcCommitScene(m.top);
@@ -246,8 +253,7 @@ std::string embreeRefusedRequestMessage() {
     if (!m.device) return "no Embree device";
     rtcSetDeviceErrorFunction(m.device, &EmbreeErrorLog::record, &m.errors);
     RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    const std::unique_ptr<RTCGeometryTy, void (*)(RTCGeometry)> held(
-        geom, [](RTCGeometry g) { rtcReleaseGeometry(g); });
+    const GeometryRef held(geom, releaseGeometry);
     rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                             3 * sizeof(float), size_t(1) << 40);
     try {

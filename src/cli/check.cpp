@@ -9,7 +9,9 @@
 //   skybox -> the background (unlit on no geometry), pbr-direct -> pbr without IBL,
 //   pbr-ibl -> pbr with lights and IBL;
 //   a user program -> the inputs it reads (its active uniforms, through the bindings), with
-//   the model inferred from them unless --model names it (src/diagnose/program_reading.h).
+//   the model inferred from them unless --model names it (src/diagnose/program_reading.h);
+//   --plant ID [--variant V] -> the catalogue's mutation (src/cli/plant.cpp), checked as a
+//   user program (what tools/calibrate.py measures every mutation with).
 #include <cstdio>
 #include <filesystem>
 #include <vector>
@@ -28,7 +30,8 @@ namespace {
 
 struct CheckArgs {
     std::string scene, outDir, shader = "pbr-ibl", vert, frag, bindings, outputEncoding,
-                                textureDecode, textureFormat, profile, json, model;
+                                textureDecode, textureFormat, profile, json, model, plant,
+                                variant;
     std::vector<std::string> thresholds;
     int ssaa = 4, width = 0, height = 0, spp = 64;
     double tolerance = 0;  // 0: compare's default for the texture format
@@ -103,13 +106,45 @@ Command registerCheck(CLI::App &app) {
     sub->add_option("--tolerance", a->tolerance, "As plumb compare --tolerance")
         ->check(CLI::PositiveNumber);
     sub->add_option("--json", a->json, "Write every figure as JSON to this file");
+    sub->add_option("--plant", a->plant,
+                    "Check a reference program with this catalogue mistake planted, as a "
+                    "user's program (its model and inputs from what it reads; surface "
+                    "mistakes only; the planted shaders are kept in DIR/planted)");
+    sub->add_option("--variant", a->variant, "The planted mistake's variant (see --plant)");
+    // Hidden: the catalogue's mutations, one a line, for scripts (tools/calibrate.py).
+    sub->add_flag_callback(
+           "--list-mutations",
+           [] {
+               printMutations();
+               throw CLI::Success();
+           },
+           "Print every mutation --plant knows (id, variant, shader, scene, stage, "
+           "output encoding; tab-separated) and exit")
+        ->group("");
     return {sub, [a]() {
                 // The report appears whole or not at all (core/staged_folder.h): every
                 // step writes into the staging folder, committed after the verdict.
                 checkReportFolder(a->outDir);
                 if (!a->json.empty()) checkJsonPath(a->json, a->outDir);
+                // --plant: the mutated program, checked exactly as a user's program (its
+                // declared output encoding; model and inputs from what it reads).
+                PlantedMutation planted;
+                if (!a->plant.empty()) {
+                    if (!a->frag.empty() || !a->vert.empty())
+                        throw InputError(a->frag.empty() ? a->vert : a->frag,
+                                         "--plant plants into a reference program, "
+                                         "not into yours");
+                    planted = plantForCommand(a->plant, a->variant, true);
+                    a->vert = planted.program.vert;
+                    a->frag = planted.program.frag;
+                    if (a->outputEncoding.empty())
+                        a->outputEncoding = planted.program.outputEncoding;
+                } else if (!a->variant.empty()) {
+                    throw InputError(a->variant, "--variant needs --plant");
+                }
                 StagedFolder staged(a->outDir);
                 const std::string dir = staged.path();
+                if (!a->plant.empty()) copyPlanted(planted, dir);
                 const std::string reference = dir + "/reference.exr", raster = dir + "/raster.exr",
                                   path = dir + "/path.exr";
                 std::vector<std::string> common;

@@ -6,9 +6,11 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "core/staged_folder.h"
+#include "diagnose/mutations.h"
 #include "scene/scene.h"
 
 namespace plumb::cli {
@@ -44,6 +46,21 @@ Command registerFurnace(CLI::App &app);
 // typed: `plumb check` composes render, raster and compare this way, so that each keeps
 // one implementation. Returns its exit code.
 int runSubcommand(const std::vector<std::string> &args);
+
+// --plant ID [--variant V] (plumb diagnose, plumb check; src/cli/plant.cpp): the catalogue's
+// mutation planted into a temporary folder, removed with the last copy of `folder`. InputError
+// naming the id when there is no such mutation, or (`surfaceOnly`) when it is a precompute one.
+struct PlantedMutation {
+    Mutation mutation;
+    PlantedProgram program;
+    std::string dir;
+    std::shared_ptr<void> folder;
+};
+PlantedMutation plantForCommand(const std::string &id, const std::string &variant,
+                                bool surfaceOnly);
+void copyPlanted(const PlantedMutation &p, const std::string &dir);  // into dir/planted
+// One line per mutation: id, variant ("-"), shader, scene, stage, output encoding (tabs).
+void printMutations();
 
 // The command line as typed (for EXR metadata).
 std::string &invocation();

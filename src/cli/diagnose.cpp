@@ -4,9 +4,6 @@
 // are not bugs), 1 when one is, 2 on bad input. `--shader NAME [--plant ID]` diagnoses a
 // reference program, optionally with a catalogue mistake planted (src/diagnose/
 // mutations.h): a demonstration, and how the catalogue is tested.
-#include <unistd.h>
-
-#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,30 +30,6 @@ struct DiagnoseArgs {
     int ssaa = 1, width = 256, height = 0;
     double budget = 0;
     bool noCache = false, quiet = false;
-};
-
-// A fresh folder under the system's temporary folder, removed with its contents on
-// destruction.
-class TemporaryFolder {
-  public:
-    TemporaryFolder() {
-        namespace fs = std::filesystem;
-        std::error_code ec;
-        path_ = (fs::temp_directory_path(ec) /
-                 ("plumb-plant-" + std::to_string(getpid()) + "-" +
-                  std::to_string(reinterpret_cast<uintptr_t>(this))))
-                    .string();
-    }
-    ~TemporaryFolder() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    TemporaryFolder(const TemporaryFolder &) = delete;
-    TemporaryFolder &operator=(const TemporaryFolder &) = delete;
-    const std::string &path() const { return path_; }
-
-  private:
-    std::string path_;
 };
 
 }  // namespace
@@ -142,23 +115,16 @@ Command registerDiagnose(CLI::App &app) {
             o.raster.vertPath = a->vert;
             o.raster.fragPath = a->frag;
             o.raster.outputEncoding = parseOutputEncoding(a->outputEncoding);
-            // --plant: the planted program in a temporary folder, copied into the report
-            // at the end.
-            TemporaryFolder planted;
+            // --plant: the planted program in a temporary folder (src/cli/plant.cpp),
+            // copied into the report at the end.
+            PlantedMutation planted;
             if (!a->plant.empty()) {
                 if (!a->frag.empty())
                     throw InputError(a->frag,
                                      "--plant plants into a reference program, "
                                      "not into yours");
-                // The catalogue says which stage the id belongs to (lut-axes-swapped, in
-                // both, is planted in the surface program).
-                const MistakeInfo *info = findMistake(a->plant);
-                const bool precompute = info && info->stage == MistakeStage::Precompute;
-                const Mutation *m = findMutation(a->plant, precompute, a->variant);
-                if (!m)
-                    throw InputError(a->plant,
-                                     "no such mutation (catalogue id and variant)");
-                const PlantedProgram p = plantMutation(*m, planted.path());
+                planted = plantForCommand(a->plant, a->variant, false);
+                const PlantedProgram &p = planted.program;
                 o.raster.vertPath = p.vert;
                 o.raster.fragPath = p.frag;
                 o.raster.outputEncoding = parseOutputEncoding(p.outputEncoding);
@@ -191,25 +157,24 @@ Command registerDiagnose(CLI::App &app) {
             const Diagnosis d = diagnose(gl, probe, o, warnings);
             for (const std::string &w : warnings.list())
                 std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
-            writeDiagnosisReport(a->outDir, d, a->scene);
-            if (!a->plant.empty()) {
-                std::error_code ec;
-                fs::copy(
-                    planted.path(), fs::path(a->outDir) / "planted",
-                    fs::copy_options::recursive | fs::copy_options::overwrite_existing,
-                    ec);
-            }
+            // The report appears whole (core/staged_folder.h).
+            StagedFolder out(a->outDir);
+            writeDiagnosisReport(out.path(), d, a->scene);
+            if (!a->plant.empty()) copyPlanted(planted, out.path());
             if (!a->json.empty())
-                writeAtomically(a->json, [&](const std::string &tmp) {
+                writeAtomically(stagedPath(a->json, a->outDir, out), [&](const std::string &tmp) {
                     std::ofstream out(tmp);
                     out << diagnosisToJson(d).dump(2) << "\n";
                     if (!out) throw InputError(a->json, "cannot write");
                 });
+            out.commit();
             std::fputs(diagnosisSummary(d).c_str(), stdout);
             std::printf("Report: %s/index.html (%.1f s)\n", a->outDir.c_str(), d.seconds);
-            for (const Finding &f : d.findings)
-                if (f.id != "unused-input") return 1;
-            return d.inputFindings.empty() ? 0 : 1;
+            // Exit 0 only when the program matches on every probe and nothing else is
+            // wrong; an unexplained difference is a failure too (docs/VERDICTS.md).
+            bool bug = !d.match() || !d.inputFindings.empty();
+            for (const Finding &f : d.findings) bug = bug || f.id != "unused-input";
+            return bug ? 1 : 0;
         }};
 }
 

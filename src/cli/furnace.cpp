@@ -88,10 +88,12 @@ Command registerFurnace(CLI::App &app) {
                 o.quiet = quiet;
                 const furnace::FurnaceResult r = furnace::runFurnace(o);
 
-                furnace::writeFurnaceReport(a->outDir, r);
+                // The report appears whole (core/staged_folder.h).
+                StagedFolder out(a->outDir);
+                furnace::writeFurnaceReport(out.path(), r);
                 if (!a->json.empty()) {
                     const std::string text = furnace::furnaceJson(r);
-                    writeAtomically(a->json, [&](const std::string &tmp) {
+                    writeAtomically(stagedPath(a->json, a->outDir, out), [&](const std::string &tmp) {
                         std::FILE *f = std::fopen(tmp.c_str(), "wb");
                         if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size()) {
                             if (f) std::fclose(f);
@@ -100,6 +102,7 @@ Command registerFurnace(CLI::App &app) {
                         std::fclose(f);
                     });
                 }
+                out.commit();
                 for (const std::string &w : r.warnings)
                     std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
                 for (const furnace::MaterialRun &run : r.materials)

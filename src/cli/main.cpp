@@ -79,6 +79,12 @@ int main(int argc, char **argv) {
     } catch (const plumb::InputError &e) {
         std::fprintf(stderr, "plumb: error: %s\n", e.what());
         return 2;
+    } catch (const plumb::ProgramDidNotFinish &e) {  // judged: it does not hold
+        std::fprintf(stderr, "plumb: error: %s\n", e.what());
+        return 1;
+    } catch (const plumb::DeviceError &e) {  // could not judge
+        std::fprintf(stderr, "plumb: error: %s\n", e.what());
+        return 2;
     } catch (const std::bad_alloc &) {
         // The loaders say what they were loading (InputError); this is the last net.
         std::fprintf(stderr, "plumb: error: out of memory (try a smaller image, "

@@ -105,7 +105,8 @@ Command registerRaster(CLI::App &app) {
             inputs.erase(std::remove(inputs.begin(), inputs.end(), std::string()), inputs.end());
             checkOutputs({a->output}, {a->writePrecompute}, inputs);
             // Only regular files are read (core/input_file.h): CLI::ExistingFile lets a
-            // FIFO through, and reading one would block forever.
+            // FIFO through, and reading one would block forever. (inputs[0], the scene, is
+            // checked by loadScene.)
             for (size_t i = 1; i < inputs.size(); ++i) checkRegularFile(inputs[i], "a file");
             const bool quiet = a->quiet || globalOptions().quiet;
             Scene scene = loadSceneWithOverrides(a->scene, a->profile, a->width, a->height);

@@ -16,9 +16,15 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The calibrated defaults (docs/CALIBRATION.md has the table they come from).
 constexpr double kFloatTolerance = 0.02, kNativeTolerance = 0.08;
-const std::string kCoverageShare = "0.002";
-const std::string kFloatFailedShare = "0.001", kNativeFailedShare = "0.01";
-const std::string kFloatRell1 = "0.002", kNativeRell1 = "0.01";
+constexpr double kCoverageShare = 0.002;
+constexpr double kFloatFailedShare = 0.001, kNativeFailedShare = 0.01;
+constexpr double kFloatRell1 = 0.002, kNativeRell1 = 0.01;
+
+std::string thresholdSpec(const char *spec, double v) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s=%.6g", spec, v);
+    return buf;
+}
 
 // The beauty layer's R G B as a 3-channel image; throws naming `path` when absent.
 Image beautyRgb(const std::vector<ExrLayer> &layers, const std::string &path) {
@@ -95,19 +101,17 @@ CompareDefaults compareDefaults(const std::string &textureFormat) {
     // llvmpipe, and every mutation of the catalogue (tools/calibrate.py,
     // docs/CALIBRATION.md): each bound is the worst correct program's figure with its
     // margin. `object:*` holds every object to the same bound as the whole interior.
-    if (textureFormat == "native")
-        return {kNativeTolerance,
-                {"all.nonFinite=0", "all.coverage=" + kCoverageShare,
-                 "object:*.coverage=" + kCoverageShare,
-                 "interior.failed=" + kNativeFailedShare,
-                 "object:*.failed=" + kNativeFailedShare, "interior.rell1=" + kNativeRell1,
-                 "object:*.rell1=" + kNativeRell1}};
-    return {kFloatTolerance,
-            {"all.nonFinite=0", "all.coverage=" + kCoverageShare,
-             "object:*.coverage=" + kCoverageShare, "interior.failed=" + kFloatFailedShare,
-             "object:*.failed=" + kFloatFailedShare, "interior.rell1=" + kFloatRell1,
-             "object:*.rell1=" + kFloatRell1}};
+    const bool native = textureFormat == "native";
+    const double failed = native ? kNativeFailedShare : kFloatFailedShare,
+                 rell1 = native ? kNativeRell1 : kFloatRell1;
+    return {native ? kNativeTolerance : kFloatTolerance,
+            {"all.nonFinite=0", thresholdSpec("all.coverage", kCoverageShare),
+             thresholdSpec("object:*.coverage", kCoverageShare), thresholdSpec("interior.failed", failed),
+             thresholdSpec("object:*.failed", failed), thresholdSpec("interior.rell1", rell1),
+             thresholdSpec("object:*.rell1", rell1)}};
 }
+
+double defaultCoverageShare() { return kCoverageShare; }
 
 std::vector<std::string> defaultThresholds() { return compareDefaults("float").thresholds; }
 

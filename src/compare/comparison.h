@@ -87,6 +87,9 @@ struct CompareDefaults {
 };
 // "native" (8-bit textures filtered by GL) or anything else (float textures).
 CompareDefaults compareDefaults(const std::string &textureFormat);
+// The share of pixels whose coverage may differ by default (GL's rasterization rules
+// against ray hits at silhouettes), whatever the texture format.
+double defaultCoverageShare();
 // The float-texture defaults (README.md).
 std::vector<std::string> defaultThresholds();
 // Metric names a threshold may use.

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "accel/embree_scene.h"
+#include "compare/comparison.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/warnings.h"
@@ -189,7 +190,7 @@ std::string renderKey(const Mistakes &m) {
 // ----------------------------------------------------------------------
 
 // The pixels the error measure reads: geometry in both images, finite, not clipped.
-struct Mask {
+struct ProbeMask {
     std::vector<uint8_t> on;
     size_t count = 0;
 };
@@ -208,7 +209,7 @@ glm::vec3 outputView(glm::vec3 c, const Mistakes &m, float cap) {
 }
 
 // Relative L1 error of `test` against outputView(`hyp`) over the mask (RGB).
-double relativeError(const Image &test, const Image &hyp, const Mask &mask,
+double relativeError(const Image &test, const Image &hyp, const ProbeMask &mask,
                      const Mistakes &m = {},
                      float cap = std::numeric_limits<float>::infinity()) {
     double num = 0, den = 0;
@@ -259,7 +260,7 @@ struct ProbeState {
     IblTables tables;
     bool hasTables = false;
     Image test;  // RGB, the program's
-    Mask mask;
+    ProbeMask mask;
     Image reference;                      // RGB, the reference with no switch
     std::vector<ShadingPoint> refPoints;  // per sub-sample, lazily built
     struct Render {
@@ -267,6 +268,9 @@ struct ProbeState {
         bool exact = false;  // shaded in this run (not from the half-precision cache)
     };
     std::map<std::string, Render> renders;  // by renderKey
+    // Fail closed (docs/VERDICTS.md): pixels the program gets wrong outright, outside the
+    // measured mask, so no hypothesis can explain them away.
+    ProbeFailure failure;
 };
 
 class Engine {
@@ -374,7 +378,8 @@ void Engine::prepare() {
             "plumb-diagnose v" + std::to_string(kDiagnoseCacheVersion) +
             " ibl=" + std::to_string(kIblTablesVersion) + " lut-k-direct " +
             profileName(scene_.profile) + " " + std::to_string(n);
-        if (auto rgb = cache_.load(key, n, n)) {
+        // Stored exactly: the table enters the findings' figures.
+        if (auto rgb = cache_.load(key, n, n, HypothesisCache::Stored::Exact)) {
             lutKDirect_ = Image(n, n, 2);
             for (size_t i = 0; i < size_t(n) * n; ++i) {
                 lutKDirect_.pixels[i * 2] = rgb->pixels[i * 3];
@@ -387,7 +392,7 @@ void Engine::prepare() {
                 out.pixels[i * 3] = lutKDirect_.pixels[i * 2];
                 out.pixels[i * 3 + 1] = lutKDirect_.pixels[i * 2 + 1];
             }
-            cache_.store(key, out);
+            cache_.store(key, out, HypothesisCache::Stored::Exact);
         }
     }
 }
@@ -418,12 +423,20 @@ void Engine::prepareProbe(ProbeState &ps) {
             const size_t i = size_t(y) * w_ + x;
             const float *p = beauty.at(x, y);
             for (int c = 0; c < 3; ++c) ps.test.pixels[i * 3 + c] = p[c];
-            bool geometry = p[3] >= 0.999f;
-            for (int s2 = 0; s2 < k_ * k_ && geometry; ++s2)
-                geometry = subs_[i * k_ * k_ + s2].surface;
+            int surfaces = 0;
+            for (int s2 = 0; s2 < k_ * k_; ++s2) surfaces += subs_[i * k_ * k_ + s2].surface;
+            const bool geometry = p[3] >= 0.999f && surfaces == k_ * k_;
             const bool finite = std::isfinite(p[0] + p[1] + p[2]);
+            const bool negative =
+                finite && std::min({p[0], p[1], p[2]}) < -float(kNegativeTolerance);
             const bool clip = clipped && clipped->at(x, y)[0] > 0.f;
-            if (geometry && finite && !clip) {
+            // Outright failures, as plumb compare counts them (regions.h): the covered
+            // sub-sample counts differ, or the program wrote NaN, Inf or a negative value
+            // where the reference has a surface.
+            ps.failure.referencePixels += surfaces > 0;
+            if (std::lround(double(p[3]) * k_ * k_) != surfaces) ++ps.failure.coverage;
+            else if (surfaces > 0 && (!finite || negative)) ++ps.failure.nonFinite;
+            if (geometry && finite && !negative && !clip) {
                 ps.mask.on[i] = 1;
                 ++ps.mask.count;
             }
@@ -913,9 +926,17 @@ void Engine::addImages(Diagnosis &d, const Mistakes &best) {
     }
 }
 
+// How many singles and pairs the ranking shows (each re-scored exactly).
+constexpr size_t kRankingShown = 8, kPairsShown = 3;
+
 Finding makeFinding(const Hypothesis &h, const HypothesisScore &s, double before,
-                    const std::string &evidence) {
+                    const std::string &evidence, const HypothesisScore &baseline,
+                    const std::vector<ProbeState> &probes) {
     Finding f;
+    // A probe counts as made worse past float noise: 1% of its error and 1e-5 absolute.
+    for (size_t i = 0; i < s.perProbe.size() && i < baseline.perProbe.size(); ++i)
+        if (s.perProbe[i] > baseline.perProbe[i] * 1.01 + 1e-5)
+            f.worsens.push_back(probes[i].probe.name);
     f.id = h.id;
     f.detail = h.detail;
     f.errorBefore = before;
@@ -949,10 +970,23 @@ Diagnosis Engine::run() {
     baseline_ = score(Hypothesis{"reference", "", {}, false});
     d.errorBefore = baseline_.error;
     d.errorWorst = baseline_.worst;
+    d.coverageShare = defaultCoverageShare();
+    for (const ProbeState &ps : probes_) {
+        if (ps.failure.referencePixels == 0)
+            throw InputError(ps.probe.name, "cannot judge: the reference sees no surface "
+                                            "on this probe (is the camera on the scene?)");
+        if (ps.failure.nonFinite || ps.failure.coverage) {
+            ProbeFailure f = ps.failure;
+            f.probe = ps.probe.name;
+            d.failures.push_back(f);
+        }
+    }
     std::vector<Finding> missing = missingEmission();
 
     std::vector<std::pair<Hypothesis, HypothesisScore>> scored;
-    if (!d.match()) {
+    // Hypotheses explain a measured error; pixels that fail outright (NaN, coverage) are
+    // reported as such and no switch of the reference can produce them.
+    if (d.errorWorst > d.budget) {
         for (const Hypothesis &h : singles) {
             scored.push_back({h, score(h)});
             progress.advance(1);
@@ -1030,6 +1064,37 @@ Diagnosis Engine::run() {
             seen.push_back(hs.first.id);
             candidates.push_back(hs);
         }
+        // The cache ranks; what is reported is shaded afresh (a cached half float must
+        // never change a figure, docs/VERDICTS.md): the hypotheses the ranking and the
+        // findings can show are re-scored exactly and re-sorted.
+        // Every entry the cached order could have put among the first n (within the half
+        // floats' precision of the n-th) is re-scored; entries that change nothing are
+        // left out; ties are broken by id, so the list does not depend on the cache.
+        auto exactly = [&](auto &list, size_t n, auto hypothesisOf) {
+            if (list.empty()) return;
+            const double cut = list[std::min(n, list.size()) - 1].second.error * 1.01 + 1e-4;
+            size_t m = 0;
+            while (m < list.size() && (m < n || list[m].second.error <= cut)) ++m;
+            list.resize(m);
+            for (auto &entry : list) {
+                const std::string id = entry.second.id, detail = entry.second.detail;
+                entry.second = scoreExact(hypothesisOf(entry));
+                entry.second.id = id;
+                entry.second.detail = detail;
+            }
+            list.erase(std::remove_if(list.begin(), list.end(),
+                                      [&](const auto &e) {
+                                          return std::abs(e.second.error - d.errorBefore) <=
+                                                 1e-6 * d.errorBefore;
+                                      }),
+                       list.end());
+            std::stable_sort(list.begin(), list.end(), [](const auto &a, const auto &b) {
+                if (a.second.error != b.second.error) return a.second.error < b.second.error;
+                if (a.second.id != b.second.id) return a.second.id < b.second.id;
+                return a.second.detail < b.second.detail;
+            });
+        };
+        exactly(candidates, kRankingShown, [](const auto &c) { return c.first; });
 
         // Pairs among the five best singles, when the best single leaves a real error.
         std::vector<std::pair<std::pair<Hypothesis, Hypothesis>, HypothesisScore>> pairs;
@@ -1046,12 +1111,17 @@ Diagnosis Engine::run() {
                              [](const auto &x, const auto &y) {
                                  return x.second.error < y.second.error;
                              });
+            exactly(pairs, kPairsShown, [](const auto &p) {
+                const Hypothesis &a = p.first.first, &b = p.first.second;
+                return Hypothesis{a.id + " + " + b.id, "", merged(a.m, b.m),
+                                  a.rerender || b.rerender};
+            });
         }
         progress.advance(10);
 
-        for (size_t i = 0; i < std::min<size_t>(8, candidates.size()); ++i)
+        for (size_t i = 0; i < std::min(kRankingShown, candidates.size()); ++i)
             d.ranking.push_back(candidates[i].second);
-        for (size_t i = 0; i < std::min<size_t>(3, pairs.size()); ++i) {
+        for (size_t i = 0; i < std::min(kPairsShown, pairs.size()); ++i) {
             HypothesisScore s = pairs[i].second;
             s.id = pairs[i].first.first.id + " + " + pairs[i].first.second.id;
             d.ranking.push_back(s);
@@ -1075,7 +1145,8 @@ Diagnosis Engine::run() {
                 const Hypothesis &other =
                     h == &p.first.first ? p.first.second : p.first.first;
                 Finding f = makeFinding(*h, exact, d.errorBefore,
-                                        evidence(*h, exact) + " " + where);
+                                        evidence(*h, exact) + " " + where, baseline_,
+                                        probes_);
                 f.detail += std::string(f.detail.empty() ? "" : "; ") + "together with " +
                             other.id + " (neither alone explains the image)";
                 d.findings.push_back(f);
@@ -1094,7 +1165,8 @@ Diagnosis Engine::run() {
                 const std::string where = whereErrorLives(Mistakes{});
                 if (!where.empty()) ev += " " + where;
             }
-            d.findings.push_back(makeFinding(c.first, exact, d.errorBefore, ev));
+            d.findings.push_back(
+                makeFinding(c.first, exact, d.errorBefore, ev, baseline_, probes_));
             reported.push_back(c.first.id);
         }
         if (!d.findings.empty()) {
@@ -1132,6 +1204,13 @@ Diagnosis Engine::run() {
 }
 
 }  // namespace
+
+bool Diagnosis::failsOutright() const {
+    for (const ProbeFailure &f : failures)
+        if (f.nonFinite > 0 || double(f.coverage) > coverageShare * double(f.referencePixels))
+            return true;
+    return false;
+}
 
 double defaultBudget(TextureFormat format) {
     return format == TextureFormat::Native ? 1e-2 : 5e-3;

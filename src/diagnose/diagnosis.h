@@ -69,6 +69,15 @@ struct ProbeImages {
     bool summaryOnly = false;  // the stereo normals: decoded images only, no errors
 };
 
+// Pixels of one probe that fail outright (docs/VERDICTS.md): no error measure is taken
+// over them, and none may be left for the program to match.
+struct ProbeFailure {
+    std::string probe;
+    size_t referencePixels = 0;  // pixels where the reference sees a surface
+    size_t nonFinite = 0;        // the program wrote NaN, Inf or negative there
+    size_t coverage = 0;         // covered sub-sample counts differ
+};
+
 struct HypothesisScore {
     std::string id, detail;
     double error = 0;  // weighted mean over probes (the ranking's measure)
@@ -90,9 +99,17 @@ struct Diagnosis {
     int hypotheses = 0;  // hypotheses scored (singles, fits, pairs)
     int cachedRenders = 0, computedRenders = 0;
     double seconds = 0;
+    // Per probe with outright failures (empty when there are none).
+    std::vector<ProbeFailure> failures;
+    // The share of a probe's surface pixels whose coverage may differ (GL's rasterization
+    // rules against ray hits at silhouettes): plumb compare's calibrated default.
+    double coverageShare = 0;
+    // Pixels that fail outright past what a correct program leaves: NaN, Inf or negative
+    // values anywhere, coverage past coverageShare on some probe.
+    bool failsOutright() const;
     // The program matches when every probe is within the budget (a bug that one probe
-    // shows is a bug, however small the mean).
-    bool match() const { return errorWorst <= budget; }
+    // shows is a bug, however small the mean) and no pixel fails outright.
+    bool match() const { return errorWorst <= budget && !failsOutright(); }
 };
 
 // Runs the diagnosis of the program of `o` on `scene`. Throws InputError for programs

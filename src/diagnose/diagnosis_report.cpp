@@ -47,6 +47,7 @@ nlohmann::json findingJson(const Finding &f) {
             {"stage", f.stage},
             {"errorBefore", f.errorBefore},
             {"errorAfter", f.errorAfter},
+            {"worsens", f.worsens},
             {"evidence", f.evidence}};
 }
 
@@ -89,6 +90,15 @@ Image errorMap(const Image &test, const Image &ref, double &scale) {
 nlohmann::json diagnosisToJson(const Diagnosis &d) {
     nlohmann::json j;
     j["match"] = d.match();
+    j["verdict"] = headlineName(headline(d));
+    j["failsOutright"] = d.failsOutright();
+    j["failures"] = nlohmann::json::array();
+    for (const ProbeFailure &f : d.failures)
+        j["failures"].push_back({{"probe", f.probe},
+                                 {"referencePixels", f.referencePixels},
+                                 {"nonFinite", f.nonFinite},
+                                 {"coverage", f.coverage}});
+    j["coverageShare"] = d.coverageShare;
     j["errorBefore"] = d.errorBefore;
     j["errorWorst"] = d.errorWorst;
     j["budget"] = d.budget;
@@ -119,6 +129,39 @@ nlohmann::json diagnosisToJson(const Diagnosis &d) {
     return j;
 }
 
+namespace {
+
+// "Most likely" only for a finding that explains most of the error and makes no probe
+// worse; otherwise it is a partial explanation and the share it leaves is the headline.
+bool isPartial(const Finding &f) {
+    return f.stage != "precomputation" &&
+           (f.errorAfter > 0.5 * f.errorBefore || !f.worsens.empty());
+}
+
+}  // namespace
+
+Headline headline(const Diagnosis &d) {
+    const Finding *top = nullptr;
+    for (const Finding &f : d.findings)
+        if (isBug(f)) {
+            top = &f;
+            break;
+        }
+    if (d.match() && !top) return Headline::Match;
+    if (!top) return Headline::Mismatch;
+    return isPartial(*top) ? Headline::Partial : Headline::Explained;
+}
+
+const char *headlineName(Headline h) {
+    switch (h) {
+    case Headline::Match: return "match";
+    case Headline::Mismatch: return "mismatch";
+    case Headline::Partial: return "partial";
+    case Headline::Explained: return "explained";
+    }
+    return "?";
+}
+
 std::string diagnosisSummary(const Diagnosis &d) {
     std::ostringstream s;
     for (const Finding &f : d.inputFindings)
@@ -126,21 +169,69 @@ std::string diagnosisSummary(const Diagnosis &d) {
     std::vector<const Finding *> bugs;
     for (const Finding &f : d.findings)
         if (isBug(f)) bugs.push_back(&f);
+    if (d.failsOutright()) {
+        // Fail closed (docs/VERDICTS.md): pixels no measure can judge come first.
+        s << "Does not match:";
+        // One clause per kind of failure: the worst probe, and how many others share it.
+        auto clause = [&](auto count, const char *what) {
+            const ProbeFailure *worst = nullptr;
+            int probes = 0;
+            for (const ProbeFailure &f : d.failures)
+                if (count(f) > 0) {
+                    ++probes;
+                    if (!worst || count(f) > count(*worst)) worst = &f;
+                }
+            if (!worst) return;
+            s << " " << what << " on " << count(*worst) << " of " << worst->referencePixels
+              << " pixels of probe `" << worst->probe << "`";
+            if (probes > 1) s << " (and on " << probes - 1 << " other probes)";
+            s << ";";
+        };
+        clause([](const ProbeFailure &f) { return f.nonFinite; },
+               "the program writes NaN, Inf or negative values");
+        clause(
+            [&](const ProbeFailure &f) {
+                return double(f.coverage) > d.coverageShare * double(f.referencePixels)
+                           ? f.coverage
+                           : size_t(0);
+            },
+            "its coverage differs from the reference's (it draws nothing, too little, or "
+            "in the wrong place)");
+        s.seekp(-1, std::ios_base::cur);
+        s << ".\n";
+    }
     if (d.match() && bugs.empty()) {
         s << "No bug found: the program matches the reference (" << d.model << ") to "
           << pct(d.errorWorst) << " on every probe (budget " << pct(d.budget) << ").\n";
     } else if (bugs.empty()) {
-        s << "The program differs from the reference by " << pct(d.errorBefore)
-          << " and no entry of the catalogue explains it (see the ranking in the "
-             "report).\n";
+        if (!d.failsOutright() || d.errorWorst > d.budget)
+            s << "Does not match: the program differs from the reference by "
+              << pct(d.errorBefore) << " (worst probe " << pct(d.errorWorst) << ", budget "
+              << pct(d.budget)
+              << ") and no entry of the catalogue explains it (see the ranking in the "
+                 "report).\n";
     } else {
         const Finding &f = *bugs[0];
         const MistakeInfo *info = findMistake(f.id, f.stage == "precomputation");
-        s << "Most likely: " << f.id;
+        const bool partial = isPartial(f);
+        s << (partial ? "Partial explanation: " : "Most likely: ") << f.id;
         if (info) s << " (" << info->wrong << ")";
         if (!f.detail.empty()) s << " [" << f.detail << "]";
-        s << ". With this change the reference matches your image to "
-          << pct(f.errorAfter) << " (error " << pct(f.errorBefore) << " before).\n";
+        if (partial) {
+            s << " explains " << pct(1.0 - f.errorAfter / std::max(f.errorBefore, 1e-30))
+              << " of the error; " << pct(f.errorAfter) << " is left (error "
+              << pct(f.errorBefore) << " before)";
+            if (!f.worsens.empty()) {
+                s << "; it makes probe";
+                for (size_t i = 0; i < f.worsens.size(); ++i)
+                    s << (i ? ", " : " ") << "`" << f.worsens[i] << "`";
+                s << " worse";
+            }
+            s << ".\n";
+        } else {
+            s << ". With this change the reference matches your image to "
+              << pct(f.errorAfter) << " (error " << pct(f.errorBefore) << " before).\n";
+        }
         for (size_t i = 1; i < bugs.size(); ++i)
             s << "Also possible: " << bugs[i]->id
               << (bugs[i]->detail.empty() ? "" : " [" + bugs[i]->detail + "]") << ", "

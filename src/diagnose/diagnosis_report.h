@@ -10,9 +10,19 @@
 
 namespace plumb {
 
-// {"match": bool, "errorBefore": e (mean over probes), "errorWorst": e (worst probe),
+// What the headline says (docs/VERDICTS.md): the program matches; it does not and no
+// entry explains it; an entry explains part of it (most of the error is left, or a probe
+// gets worse); an entry explains it.
+enum class Headline { Match, Mismatch, Partial, Explained };
+Headline headline(const Diagnosis &d);
+const char *headlineName(Headline h);  // "match", "mismatch", "partial", "explained"
+
+// {"match": bool, "verdict": headlineName, "failsOutright": bool, "failures": [{"probe",
+//  "referencePixels", "nonFinite", "coverage"}], "coverageShare",
+//  "errorBefore": e (mean over probes), "errorWorst": e (worst probe),
 //  "budget": b, "program": ..., "model": ..., "reads": ...,
-//  "findings": [{"id", "detail", "stage", "errorBefore", "errorAfter", "evidence"}, ...],
+//  "findings": [{"id", "detail", "stage", "errorBefore", "errorAfter", "worsens",
+//  "evidence"}, ...],
 //  "inputs": [...stage-1 findings...], "ranking": [{"id", "detail", "error",
 //  "perProbe": {probe: e}}], "probes": [{"name", "description", "errorBefore",
 //  "errorAfter"}], "hypotheses", "renders": {"cached", "computed"}, "seconds"}

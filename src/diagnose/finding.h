@@ -14,6 +14,9 @@ struct Finding {
     double errorAfter = 0;    // ... against the reference with this mistake switched on
     std::string evidence;     // plain words: where the error lives and what supports the finding
     std::string stage;        // mistakeStageName()
+    // The probes this finding makes worse than the reference without it ("" when none):
+    // such a finding is at best a partial explanation.
+    std::vector<std::string> worsens;
 };
 
 }  // namespace plumb

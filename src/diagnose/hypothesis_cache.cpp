@@ -146,21 +146,35 @@ HypothesisCache::HypothesisCache(bool enabled, const std::string &dir)
         enabled_ = false;
 }
 
+namespace {
+// The storage is part of the key: a table stored exactly never reads a half file.
+std::string storedKey(const std::string &key, HypothesisCache::Stored stored) {
+    return stored == HypothesisCache::Stored::Exact ? key + " float32" : key;
+}
+}  // namespace
+
 std::string HypothesisCache::path(const std::string &key) const {
     Fnv f;
     f.bytes(key.data(), key.size());
     return (fs::path(dir_) / (hex(f.h) + ".bin")).string();
 }
 
-std::optional<Image> HypothesisCache::load(const std::string &key, int width,
-                                           int height) const {
+std::optional<Image> HypothesisCache::load(const std::string &key, int width, int height,
+                                           Stored stored) const {
     if (!enabled_) return std::nullopt;
-    std::ifstream in(path(key), std::ios::binary);
+    const std::string k = storedKey(key, stored);
+    std::ifstream in(path(k), std::ios::binary);
     if (!in) return std::nullopt;
     std::string header;
     std::getline(in, header);
-    if (header != key) return std::nullopt;
+    if (header != k) return std::nullopt;
     Image img(width, height, 3);
+    if (stored == Stored::Exact) {
+        in.read(reinterpret_cast<char *>(img.pixels.data()),
+                std::streamsize(img.pixels.size() * sizeof(float)));
+        if (!in) return std::nullopt;
+        return img;
+    }
     std::vector<Imath::half> h(img.pixels.size());
     in.read(reinterpret_cast<char *>(h.data()),
             std::streamsize(h.size() * sizeof(Imath::half)));
@@ -169,19 +183,25 @@ std::optional<Image> HypothesisCache::load(const std::string &key, int width,
     return img;
 }
 
-void HypothesisCache::store(const std::string &key, const Image &rgb) const {
+void HypothesisCache::store(const std::string &key, const Image &rgb, Stored stored) const {
     if (!enabled_) return;
-    const std::string p = path(key);
+    const std::string k = storedKey(key, stored);
+    const std::string p = path(k);
     const std::string tmp = p + ".tmp" + std::to_string(::getpid());
     {
         std::ofstream out(tmp, std::ios::binary);
         if (!out) return;
-        out << key << '\n';
-        std::vector<Imath::half> h(rgb.pixels.size());
-        for (size_t i = 0; i < h.size(); ++i)
-            h[i] = Imath::half(encodeStored(rgb.pixels[i]));
-        out.write(reinterpret_cast<const char *>(h.data()),
-                  std::streamsize(h.size() * sizeof(Imath::half)));
+        out << k << '\n';
+        if (stored == Stored::Exact) {
+            out.write(reinterpret_cast<const char *>(rgb.pixels.data()),
+                      std::streamsize(rgb.pixels.size() * sizeof(float)));
+        } else {
+            std::vector<Imath::half> h(rgb.pixels.size());
+            for (size_t i = 0; i < h.size(); ++i)
+                h[i] = Imath::half(encodeStored(rgb.pixels[i]));
+            out.write(reinterpret_cast<const char *>(h.data()),
+                      std::streamsize(h.size() * sizeof(Imath::half)));
+        }
         if (!out) {
             out.close();
             std::error_code ec;

@@ -24,8 +24,14 @@ class HypothesisCache {
     // dir "" = defaultIblCacheDir()/diagnose ($PLUMB_CACHE_DIR, else $XDG_CACHE_HOME/plumb,
     // else ~/.cache/plumb); disabled caches load nothing and store nothing.
     HypothesisCache(bool enabled, const std::string &dir);
-    std::optional<Image> load(const std::string &key, int width, int height) const;
-    void store(const std::string &key, const Image &rgb) const;  // failures are silent
+    // Half: renders that only rank hypotheses (the figures reported are re-shaded).
+    // Exact: float32, for data that enters a reported figure (a table a hypothesis reads):
+    // a cached value must never change a figure (docs/VERDICTS.md).
+    enum class Stored { Half, Exact };
+    std::optional<Image> load(const std::string &key, int width, int height,
+                              Stored stored = Stored::Half) const;
+    // Failures are silent.
+    void store(const std::string &key, const Image &rgb, Stored stored = Stored::Half) const;
 
   private:
     std::string path(const std::string &key) const;

@@ -49,6 +49,7 @@ glm::vec4 sampleBilinear(const Texture &texture, glm::vec2 uv) {
 
 }  // namespace plumb
 
+#include "core/memory_budget.h"
 #include "image/color.h"
 
 namespace plumb {
@@ -71,14 +72,25 @@ Image expandToRgba(const Image &src) {
 
 Texture makeTexture(const std::string &name, const Image &stored, int bitsPerChannel,
                     TextureEncoding encoding) {
-    const Image rgba = expandToRgba(stored);
+    // The RGBA float copies (the stored texels, and their sRGB decode for colour) on top of
+    // the decode itself, held to the memory budget like the decode (core/memory_budget.h).
+    const uint64_t copies = encoding == TextureEncoding::Srgb ? 2 : 1;
+    checkMemoryBudget(name,
+                      "texture " + std::to_string(stored.width) + "x" +
+                          std::to_string(stored.height) + " as RGBA float (" +
+                          std::to_string(copies) + (copies == 1 ? " copy" : " copies") +
+                          " beside the decode)",
+                      saturatingProduct({uint64_t(stored.width), uint64_t(stored.height),
+                                         4 * sizeof(float), copies}) +
+                          stored.pixels.size() * sizeof(float));
+    Image rgba = expandToRgba(stored);
     Texture t;
     t.name = name;
     t.encoding = encoding;
     t.bitsPerChannel = bitsPerChannel;
-    t.stored = std::make_shared<const Image>(rgba);
+    t.stored = std::make_shared<const Image>(std::move(rgba));
     t.image = encoding == TextureEncoding::Srgb
-                  ? std::make_shared<const Image>(decodeSrgb(rgba))
+                  ? std::make_shared<const Image>(decodeSrgb(*t.stored))
                   : t.stored;
     return t;
 }

@@ -234,11 +234,12 @@ CompiledStage compile(GLenum stage, const std::string &path,
                       bool guard) {
     const GlslSource src = preprocessGlsl(path, defines);
     if (text) *text = src.text;
+    // One line (the CLI's errors are), every message of the log on it.
     auto userError = [&](const std::string &log) {
-        std::string message = std::string(stageName(stage)) + " shader does not compile:\n" +
-                              mapGlslLog(log, src.files);
+        std::string message = std::string(stageName(stage)) + " shader does not compile: " +
+                              oneLine(mapGlslLog(log, src.files));
         if (!startsWithVersion(src.text))
-            message += "\nthe first line must be `#version 330 core` or later";
+            message += "; the first line must be `#version 330 core` or later";
         return InputError(path, message);
     };
     auto compilesWithoutGuard = [&]() {
@@ -309,6 +310,31 @@ int userOutputCount(GLuint program) {
     return user;
 }
 
+// Whether the text names `for`, `while` or `do` (comments aside).
+bool mentionsLoopKeyword(const std::string &text) {
+    for (const GlslToken &t : tokenizeGlsl(text)) {
+        if (t.kind != GlslToken::Kind::Identifier) continue;
+        const std::string s = tokenText(text, t);
+        if (s == "for" || s == "while" || s == "do") return true;
+    }
+    return false;
+}
+
+// Whether the text declares an `out` variable outside functions (a parameter's `out` is
+// inside parentheses, a local cannot be one).
+bool declaresGlobalOutput(const std::string &text) {
+    int depth = 0;
+    for (const GlslToken &t : tokenizeGlsl(text)) {
+        const std::string s = tokenText(text, t);
+        if (t.kind == GlslToken::Kind::Punct) {
+            depth += s == "(" || s == "{" ? 1 : s == ")" || s == "}" ? -1 : 0;
+        } else if (t.kind == GlslToken::Kind::Identifier && depth == 0 && s == "out") {
+            return true;
+        }
+    }
+    return false;
+}
+
 }  // namespace
 
 GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
@@ -369,11 +395,15 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
                                      oneLine(log));
         }
         throw InputError(fragPath, "the program (" + vertPath + " + " + fragPath +
-                                       ") does not link:\n" + log);
+                                       ") does not link: " + oneLine(log));
     }
     // Without an active output the framebuffer gets whatever memory held (measured on
-    // llvmpipe): a bad program, not an image.
-    if (userOutputCount(id_) == 0) {
+    // llvmpipe): a bad program, not an image. Unguarded, an endless loop before the write
+    // also leaves the output inactive (the compiler drops what follows it): that program
+    // is the guard's to name, so there only a program that declares none is refused.
+    const bool couldBeEndless =
+        fs_.loops == 0 && guard == GuardLoops::None && mentionsLoopKeyword(fragText_);
+    if (userOutputCount(id_) == 0 && (!couldBeEndless || !declaresGlobalOutput(fragText_))) {
         glDeleteProgram(id_);
         id_ = 0;
         throw InputError(fragPath,

@@ -101,6 +101,7 @@ Image renderTexel(const Pass &pass, GLuint fbo, GLenum target, GLuint texture, i
         buffers[size_t(flagLocation)] = GL_COLOR_ATTACHMENT1;
         glDrawBuffers(GLsizei(buffers.size()), buffers.data());
         const float zero[4] = {0.f, 0.f, 0.f, 0.f};
+        glColorMaski(GLuint(flagLocation), GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
         glClearBufferfv(GL_COLOR, flagLocation, zero);
         FragmentLoopFlags::enableBlending(flagLocation);
     }

@@ -19,8 +19,9 @@ using Kind = GlslToken::Kind;
 
 struct LineMap {
     struct Mark {
-        int physical;  // the directive's physical line
-        int line, string;
+        int physical;  // the directive's (last) physical line
+        int line;
+        int string;  // -1: `#line L` alone keeps the source string
     };
     std::vector<Mark> marks;  // in text order
     // The logical (line, source string) of physical line p (0-based).
@@ -29,7 +30,7 @@ struct LineMap {
         for (const Mark &m : marks) {
             if (m.physical >= p) break;
             line = m.line + (p - m.physical - 1);
-            string = m.string;
+            if (m.string >= 0) string = m.string;
         }
         return {line, string};
     }
@@ -41,9 +42,10 @@ LineMap lineMap(const std::string &text, const std::vector<GlslToken> &tokens) {
         if (t.kind != Kind::Directive) continue;
         const GlslDirective d = parseDirective(text, t);
         if (d.name != "line") continue;
-        char *end = nullptr;
+        char *end = nullptr, *end2 = nullptr;
         const long line = std::strtol(d.rest.c_str(), &end, 10);
-        const long string = std::strtol(end, nullptr, 10);
+        long string = std::strtol(end, &end2, 10);
+        if (end2 == end) string = -1;
         // The line after the directive's last physical line is `line`.
         int last = t.line;
         for (size_t p = t.begin; p < t.end; ++p) last += text[p] == '\n';
@@ -69,7 +71,9 @@ int lineOf(const std::string &text, size_t offset) {
     throw LoopGuardError(file, line, f.why);
 }
 
-// ---- Edits: insertions and replacements at byte offsets, none with a newline ----------
+// ---- Edits: insertions and replacements at byte offsets -------------------------------
+// None adds a line, but for the declarations before a conditional block (followed by a
+// #line that restores the numbering).
 
 struct Edit {
     size_t begin, end;  // replaced span ([begin, begin) for an insertion)
@@ -705,13 +709,18 @@ GuardedGlsl guardLoops(const std::string &original, ShaderStage stage,
         parser.parse();
     } catch (Failure &f) {
         // The parser reads every branch of a conditional: one that splits a block shows up
-        // as a block that does not end, or a stray brace.
+        // as a block that does not end, or a stray brace, later on. Name the first
+        // conditional in a function instead.
+        const size_t first = parser.firstFunction();
+        const size_t functionStart =
+            first == std::string::npos ? 0 : parser.codeToken(first).begin;
         for (const GlslToken &t : tokens)
-            if (t.kind == Kind::Directive) {
+            if (t.kind == Kind::Directive && t.begin >= functionStart) {
                 const std::string name = parseDirective(text, t).name;
                 if (name == "if" || name == "ifdef" || name == "ifndef") {
-                    f.why += " (plumb reads every branch of #if/#ifdef/#else: each must "
-                             "hold whole statements)";
+                    f = {t.begin, "#" + name + " in a function whose statements plumb "
+                                  "cannot follow (" + f.why + "; plumb reads every branch "
+                                  "of #if/#else: each must hold whole statements)"};
                     break;
                 }
             }

@@ -108,12 +108,7 @@ class Framebuffer {
         glViewport(0, 0, w_, h_);
         const float zero[4] = {0.f, 0.f, 0.f, 0.f};
         for (int i = 0; i < colors_; ++i) glClearBufferfv(GL_COLOR, i, zero);
-        if (flags_) {
-            // drawScene masks the flags after the guarded program's draws (clears obey
-            // the mask, GL 4.6 section 17.4.3).
-            glColorMaski(GLuint(flagLocation_), GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-            glClearBufferfv(GL_COLOR, flagLocation_, zero);
-        }
+        if (flags_) glClearBufferfv(GL_COLOR, flagLocation_, zero);
         const float one = 1.f;
         glClearBufferfv(GL_DEPTH, 0, &one);
     }
@@ -314,14 +309,14 @@ void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
             capture->end();
             *vertexFlags = capture->read();
         }
-        if (flagLocation >= 0) {
-            // A program that does not write the flag output (the skybox, next) leaves its
-            // draw buffer undefined (GL 4.6 section 17.4.1): no other draw may touch it.
-            FragmentLoopFlags::disableBlending(flagLocation);
-            glColorMaski(GLuint(flagLocation), GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-        }
+        if (flagLocation >= 0) FragmentLoopFlags::disableBlending(flagLocation);
         checkGlErrors("drawing with " + p->name());
     }
+    // A program that does not write the flag output (the skybox, next) leaves its draw
+    // buffer undefined (GL 4.6 section 17.4.1): it must not touch the flags.
+    const int maskedFlags = p ? p->fragmentLoopFlagLocation() : -1;
+    if (maskedFlags >= 0)
+        glColorMaski(GLuint(maskedFlags), GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     if (skybox) {
         // Behind everything: the skybox writes depth = far (gl_Position = clip.xyww),
         // passes where nothing was drawn (LEQUAL against the cleared 1) and never writes
@@ -337,6 +332,8 @@ void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
         glDepthFunc(GL_LESS);
         checkGlErrors("drawing the skybox");
     }
+    if (maskedFlags >= 0)
+        glColorMaski(GLuint(maskedFlags), GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 }
 
 }  // namespace

@@ -78,7 +78,8 @@ std::map<std::string, std::string> readBindings(const std::string &path) {
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error &e) {
+    } catch (const nlohmann::json::exception &e) {
+        // parse_error, and out_of_range for a number beyond a double ("1e400").
         std::string msg = e.what();
         const size_t b = msg.find("] ");
         throw InputError(path, "malformed JSON: " +

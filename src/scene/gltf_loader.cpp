@@ -532,6 +532,16 @@ class GltfLoader {
             } else {
                 fail(label + " has no data");
             }
+            // The RGBA float copy, and its sRGB decode when a colour slot uses it, beside
+            // the decode: held to the memory budget with it (core/memory_budget.h).
+            checkMemoryBudget(d.name,
+                              "image " + std::to_string(raw.width) + "x" +
+                                  std::to_string(raw.height) +
+                                  " as RGBA float (stored and sRGB-decoded copies beside the "
+                                  "decode)",
+                              saturatingProduct({uint64_t(raw.width), uint64_t(raw.height),
+                                                 4 * sizeof(float), 2}) +
+                                  raw.pixels.size() * sizeof(float));
         } catch (const InputError &e) {
             if (e.file() == file_) throw;
             // The image's own error in the glTF's context; an embedded image's name

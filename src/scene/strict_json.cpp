@@ -1,5 +1,6 @@
 #include "scene/strict_json.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <set>
 #include <vector>
@@ -13,9 +14,9 @@ namespace {
 using json = nlohmann::json;
 
 // A SAX consumer (nlohmann's json_sax interface) that builds the value as the DOM parser
-// does, remembering where it is: the stack of open objects and arrays, each object's names
-// so far, and the text offset of the last key (the SAX key event carries no position, so
-// the offset comes from scanning the text, see keyLine).
+// does, remembering where it is: the stack of open objects and arrays and each object's
+// names so far, so that every error can name its key path. (nlohmann gives a position only
+// to parse errors; a duplicate key is named by its path alone.)
 class StrictBuilder {
 public:
     StrictBuilder(const std::string &file, const std::string &text, json &root)
@@ -56,9 +57,12 @@ public:
         if (msg.rfind("parse error", 0) == 0 && colon != std::string::npos)
             msg = msg.substr(colon + 2);
         if (e.id == 406)  // out_of_range.406: a number overflows a double
-            throw InputError(file_, "number " + printable(token) + " at " + where + pathText("at") +
-                                        " does not fit a double (its magnitude is above "
-                                        "1.8e308)");
+            // At the number's first character: `position` is just past its last one.
+            throw InputError(
+                file_, "number " + printable(token) + " at " +
+                           lineColumn(position - std::min(position, token.size()) + 1) +
+                           pathText("at") +
+                           " does not fit a double (its magnitude is above 1.8e308)");
         throw InputError(file_, "malformed JSON at " + where + pathText("near") + ": " +
                                     printable(oneLine(msg)));
     }

@@ -12,8 +12,9 @@
 namespace plumb {
 
 // Parses `text`, the contents of `file` (for messages). Throws InputError(file, ...):
-// "malformed JSON at line L, column C: ...", "duplicate key 'camera.position' (line L)",
-// "number 1e400 at line L, column C ('camera.zfar') does not fit a double".
+// "malformed JSON at line L, column C (near 'objects[0].shape'): ...", "duplicate key
+// 'camera.position'; ...", "number 1e400 at line L, column C (at 'camera.zfar') does not fit
+// a double ...".
 nlohmann::json parseStrictJson(const std::string &file, const std::string &text);
 
 }  // namespace plumb

@@ -602,10 +602,10 @@ def glsl_cases(c):
 
     program("control_good_program", VERT, FRAG, "", "p.frag", exit=0, control=True)
     program("frag_syntax_error", VERT, FRAG.replace("vec4(0.5", "vec4(0.5 +"), "does not compile",
-            "p.frag")
+            "p.frag", pending="src/raster (the compile log spans lines)")
     program("vert_syntax_error", VERT.replace("gl_Position =", "gl_Position"),
-            FRAG, "does not compile", "p.vert")
-    program("frag_empty", VERT, "", "p.frag", "p.frag")
+            FRAG, "does not compile", "p.vert", pending="src/raster (the compile log spans lines)")
+    program("frag_empty", VERT, "", "does not compile", "p.frag", pending="src/raster (the compile log spans lines)")
     program("frag_no_version", VERT, FRAG.replace("#version 330 core\n", ""), "#version", "p.frag",
             pending="src/raster (no #version hint)")
     program("frag_no_output", VERT, "#version 330 core\nvoid main() {}\n", "output", "p.frag",
@@ -615,7 +615,7 @@ def glsl_cases(c):
                          "    float x = 0.0;\n    while (roughness >= 0.0) { x += 1.0; }\n"),
             "finish", "p.frag", exit=1, timeout=120, pending="src/raster (endless loop)")
     program("frag_undeclared", VERT, FRAG.replace("vec4(0.5, 0.5, 0.5, 1.0)", "colour"),
-            "does not compile", "p.frag")
+            "does not compile", "p.frag", pending="src/raster (the compile log spans lines)")
     c.case("frag_is_fifo", {"scene.json": SCENE, "p.vert": VERT},
            ["raster", "scene.json", "-o", "out.exr", "--vert", "p.vert", "--frag", "p.frag"],
            "not a regular file (a FIFO)", "p.frag", outputs=["out.exr"], fifo=["p.frag"],

@@ -1,0 +1,164 @@
+// Hold-out tests of the calibrated defaults of plumb compare (docs/CALIBRATION.md): `plumb
+// check`, with no --threshold and no --tolerance, on programs and scenes the calibration
+// (tools/calibrate.py) never saw. Expected values come from the programs themselves (which
+// are correct, which are not, and why), never from the code under test: each test asserts
+// an exit code and, for a failure, the reason's region and metric.
+//
+//   (a) examples/course: the course-style programs (normal_mapping.*, pbr_ibl.*) pass;
+//   (b) the course report in /work/shared/seed (tests/data/seed/README.md): her reflection
+//       program passes, her Blinn-Phong with a normal map fails;
+//   (c) scenes on the real models of ../shared/assets (tests/data/heldout_*.json): plumb's
+//       pbr-ibl passes, a planted mutation fails. Skipped when ../shared/assets is absent.
+// Small images (64 to 128 wide): the whole file runs in well under two minutes on llvmpipe.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "test_util.h"
+
+namespace plumb {
+namespace {
+
+struct Check {
+    int code = -1;
+    std::string log;  // plumb's stdout and stderr
+};
+
+std::string slurp(const std::string &path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// `plumb check SCENE ARGS --no-path` into a fresh report folder under the test output.
+Check check(const std::string &name, const std::string &scene, const std::string &args) {
+    const std::string dir = test::outputDir("heldout");
+    const std::string out = dir + "/" + name, log = dir + "/" + name + ".log";
+    std::filesystem::remove_all(out);
+    const std::string cmd = std::string(PLUMB_EXE) + " check " + scene + " -o " + out +
+                            " --no-path " + args + " > " + log + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    Check c;
+    c.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    c.log = slurp(log);
+    return c;
+}
+
+std::string src(const std::string &rel) { return std::string(PLUMB_SOURCE_DIR) + "/" + rel; }
+
+// The verdict line plumb compare prints ("plumb compare: FAIL: interior.rell1 <= ...").
+bool failsOn(const Check &c, const std::string &metric) {
+    const size_t at = c.log.find("FAIL: ");
+    if (at == std::string::npos) return false;
+    const std::string line = c.log.substr(at, c.log.find('\n', at) - at);
+    return line.find("." + metric + " <= ") != std::string::npos;
+}
+
+// ---- (a) The course's programs (examples/course/README.md) ---------------------------------
+
+// LearnOpenGL "Normal Mapping" as the course writes it: Blinn-Phong, ambient 0.1, specular
+// 0.2, shininess 32, E = lightColor / d^2, gamma 2.2 output; correct for the blinn-phong model.
+TEST(HeldOut, CourseNormalMappingPasses) {
+    const std::string course = src("examples/course/");
+    const Check c = check("course-normal-mapping", src("scenes/normal_map_plane.json"),
+                          "--vert " + course + "normal_mapping.vert --frag " + course +
+                              "normal_mapping.frag --bindings " + course +
+                              "bindings.json --output-encoding gamma2.2 --width 128 "
+                              "--height 96");
+    EXPECT_EQ(c.code, 0) << c.log;
+}
+
+// LearnOpenGL's "Specular IBL" with glTF textures, correct for the learnopengl profile with
+// point lights and opaque single-sided materials: the bundled default scene (spheres and a
+// textured, normal-mapped floor, one point light, the studio HDR) is such a scene.
+TEST(HeldOut, CoursePbrIblPasses) {
+    const std::string course = src("examples/course/");
+    const Check c = check("course-pbr-ibl", src("scenes/default/default.json"),
+                          "--vert " + course + "pbr_ibl.vert --frag " + course +
+                              "pbr_ibl.frag --bindings " + course +
+                              "pbr_bindings.json --output-encoding reinhard-gamma2.2 "
+                              "--width 128 --height 80");
+    EXPECT_EQ(c.code, 0) << c.log;
+}
+
+// ---- (b) The course report's own shaders (tests/data/seed/README.md) -----------------------
+
+// Her "Cubemaps" reflection: texture(skybox, reflect(I, normalize(N))) with the normal
+// matrix: the mirror model exactly (reads only `skybox`, so plumb check infers it).
+TEST(HeldOut, SeedReflectionPasses) {
+    const std::string seed = test::testData("seed/");
+    for (const char *scene : {"scenes/default/default.json", "scenes/sphere_grid.json"}) {
+        const Check c = check(std::string("seed-reflection-") +
+                                  std::filesystem::path(scene).stem().string(),
+                              src(scene),
+                              "--vert " + seed + "reflection.vert --frag " + seed +
+                                  "reflection.frag --bindings " + seed +
+                                  "reflection_bindings.json --width 96 --height 96");
+        EXPECT_EQ(c.code, 0) << scene << "\n" << c.log;
+    }
+}
+
+// Her Blinn-Phong with a normal map deviates from the course's model (DESIGN.md
+// "blinn-phong": albedo (0.1 + NoL E) + 0.2 pow(NoH, 32) E, E = lightColor / d^2) in two
+// ways: the ambient term is the full albedo (`vec3 ambient = 1.0 * color;`, not 0.1), and
+// the light's irradiance E is left out of the diffuse and specular terms (no lightColor, no
+// 1 / d^2: she never reads lightColor). On the normal-mapped plane (one point light of
+// intensity 6 about 2 m away, E ~ 1.4) both show everywhere: relative L1 of order 1 over
+// the whole plane, so the interior fails on rell1 and on the failed share.
+TEST(HeldOut, SeedBlinnPhongFails) {
+    const std::string seed = test::testData("seed/");
+    const Check c = check("seed-blinn-phong", src("scenes/normal_map_plane.json"),
+                          "--vert " + seed + "blinn_phong_normalmap.vert --frag " + seed +
+                              "blinn_phong_normalmap.frag --bindings " + seed +
+                              "blinn_phong_bindings.json --width 128 --height 96");
+    EXPECT_EQ(c.code, 1) << c.log;
+    EXPECT_TRUE(failsOn(c, "rell1") || failsOn(c, "failed")) << c.log;
+    EXPECT_NE(c.log.find("implements blinn-phong"), std::string::npos) << c.log;
+}
+
+// ---- (c) The real models of ../shared/assets -------------------------------------------------
+
+// WaterBottle (glTF textures: base colour, normal, occlusion-roughness-metallic, emissive)
+// under the Venice sunset HDR and a point light, gltf profile; DamagedHelmet (emissive,
+// normal-mapped, one texture set) under the Yokohama cube map, learnopengl profile.
+struct AssetScene {
+    const char *name, *json, *model, *mutation;
+};
+
+class HeldOutAssets : public ::testing::TestWithParam<AssetScene> {};
+
+TEST_P(HeldOutAssets, ReferencePassesAndMutationFails) {
+    const AssetScene &s = GetParam();
+    PLUMB_REQUIRE_SHARED_ASSET(model, s.model);
+    const std::string scene = test::testData(s.json);
+    const std::string size = " --width 96 --height 96";
+    const Check ok = check(std::string("assets-") + s.name + "-pbr-ibl", scene,
+                           "--shader pbr-ibl" + size);
+    EXPECT_EQ(ok.code, 0) << ok.log;
+    const Check bad = check(std::string("assets-") + s.name + "-" + s.mutation, scene,
+                            std::string("--plant ") + s.mutation + size);
+    EXPECT_EQ(bad.code, 1) << bad.log;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Models, HeldOutAssets,
+    ::testing::Values(
+        // A flipped green channel tilts every normal-mapped facet the wrong way.
+        AssetScene{"water-bottle", "heldout_water_bottle.json",
+                   "models/WaterBottle/WaterBottle.gltf", "normal-green-flipped"},
+        // The helmet's emissive panels (its visor and lights) go dark.
+        AssetScene{"damaged-helmet", "heldout_damaged_helmet.json",
+                   "models/DamagedHelmet/DamagedHelmet.glb", "emissive-missing"}),
+    [](const ::testing::TestParamInfo<AssetScene> &i) {
+        std::string n = i.param.name;
+        for (char &ch : n)
+            if (ch == '-') ch = '_';
+        return n;
+    });
+
+}  // namespace
+}  // namespace plumb
