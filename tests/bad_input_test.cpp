@@ -12,8 +12,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -28,6 +30,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
+
+// What the child writes when plumb itself could not be started.
+constexpr const char *kExecFailed = "bad_input_test: cannot run plumb: ";
 
 struct Run {
     int code = -1;      // exit code, 128 + signal, or -1 when it hung
@@ -60,6 +65,8 @@ Run runPlumb(const std::vector<std::string> &args, const std::string &cwd,
         for (std::string &a : copy) argv.push_back(a.data());
         argv.push_back(nullptr);
         execv(exe.c_str(), argv.data());
+        const std::string why = std::string(kExecFailed) + std::strerror(errno) + "\n";
+        if (write(2, why.data(), why.size()) < 0) _exit(127);
         _exit(127);
     }
     Run r;
@@ -139,7 +146,13 @@ void runCategory(const std::string &category) {
                                  (pending.empty() ? "" : " [pending: " + pending + "]");
 
         const std::set<std::string> before = entries(dir);
-        const Run r = runPlumb(args, dir, errFile, c["timeout"].get<double>());
+        Run r = runPlumb(args, dir, errFile, c["timeout"].get<double>());
+        // The binary missing for a moment (another build relinking it) is no verdict on
+        // plumb: wait and run the case again.
+        for (int retry = 0; retry < 10 && r.err.rfind(kExecFailed, 0) == 0; ++retry) {
+            std::this_thread::sleep_for(std::chrono::seconds(3));
+            r = runPlumb(args, dir, errFile, c["timeout"].get<double>());
+        }
         // GL cases need a context; without one (a machine with no EGL) they cannot run.
         if (control && r.code == 2 && r.err.find("EGL") != std::string::npos)
             GTEST_SKIP() << category << ": no GL context here: " << r.err;

@@ -375,5 +375,39 @@ TEST(Cli, ReportIntoAnExistingFolderKeepsItsOtherFiles) {
     EXPECT_TRUE(entriesStartingWith(test::outputDir("cli"), ".existing").empty());
 }
 
+// A fragment shader that writes NaN, and one whose vertex shader draws nothing, fail the
+// check (exit 1) with the reason on one line; the report is written whole.
+TEST(Cli, CheckFailsNanAndEmptyPrograms) {
+    const std::string dir = test::outputDir("cli");
+    const std::string src = PLUMB_SOURCE_DIR;
+    const std::string course = src + "/examples/course/";
+    auto edited = [&](const std::string &file, const std::string &from, const std::string &to,
+                      const std::string &name) {
+        std::ifstream in(course + file);
+        std::string text((std::istreambuf_iterator<char>(in)), {});
+        EXPECT_NE(text.find(from), std::string::npos) << file << " changed: update this test";
+        if (text.find(from) != std::string::npos) text.replace(text.find(from), from.size(), to);
+        return write(name, text);
+    };
+    const std::string nanFrag =
+        edited("normal_mapping.frag", "FragColor = vec4(pow(result, vec3(1.0 / 2.2)), 1.0);",
+               "FragColor = vec4(result, 1.0) * (0.0 / 0.0);", "nan.frag");
+    const std::string offscreen =
+        edited("normal_mapping.vert", "gl_Position = projection * view * vec4(vs_out.FragPos, 1.0);",
+               "gl_Position = vec4(5.0, 5.0, 0.0, 1.0);", "offscreen.vert");
+    const std::string scene = src + "/scenes/normal_map_plane.json";
+    const std::string common = " --width 48 --height 32 --ssaa 2 --no-path --bindings " + course +
+                               "bindings.json --output-encoding gamma2.2";
+    Result r = plumb("--quiet check " + scene + " -o " + dir + "/check_nan" + common +
+                     " --vert " + course + "normal_mapping.vert --frag " + nanFrag);
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("all.nonFinite"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::exists(dir + "/check_nan/index.html"));
+    r = plumb("--quiet check " + scene + " -o " + dir + "/check_empty" + common + " --vert " +
+              offscreen + " --frag " + course + "normal_mapping.frag");
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("all.coverage"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace plumb

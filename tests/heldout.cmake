@@ -12,7 +12,7 @@ target_compile_definitions(heldout_test PRIVATE
   PLUMB_TEST_OUTPUT_DIR="${PLUMB_TEST_OUTPUT_DIR}"
   PLUMB_EXE="$<TARGET_FILE:plumb>")
 add_dependencies(heldout_test plumb)
-foreach(group "HeldOut.Course*" "HeldOut.Seed*" "Models/HeldOutAssets.*")
+foreach(group "CheckPlant.*" "HeldOut.Course*" "HeldOut.Seed*" "Models/HeldOutAssets.*")
   string(REGEX REPLACE "[^A-Za-z]" "" name "${group}")
   add_test(NAME heldout.${name} COMMAND heldout_test --gtest_filter=${group})
   set_tests_properties(heldout.${name} PROPERTIES LABELS "gl;slow"

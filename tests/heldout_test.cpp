@@ -9,6 +9,7 @@
 //       program passes, her Blinn-Phong with a normal map fails;
 //   (c) scenes on the real models of ../shared/assets (tests/data/heldout_*.json): plumb's
 //       pbr-ibl passes, a planted mutation fails. Skipped when ../shared/assets is absent.
+// And plumb check --plant / --list-mutations, which the calibration runs on (CheckPlant.*).
 // Small images (64 to 128 wide): the whole file runs in well under two minutes on llvmpipe.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -56,6 +57,37 @@ bool failsOn(const Check &c, const std::string &metric) {
     if (at == std::string::npos) return false;
     const std::string line = c.log.substr(at, c.log.find('\n', at) - at);
     return line.find("." + metric + " <= ") != std::string::npos;
+}
+
+// ---- plumb check --plant, as the calibration uses it ----------------------------------------
+
+// A precomputation mistake is not a surface program: check refuses it, saying so (exit 2,
+// no report folder).
+TEST(CheckPlant, RefusesPrecomputeMutations) {
+    const Check c = check("plant-precompute", src("scenes/diagnose/materials.json"),
+                          "--plant lut-uses-k-direct --width 32");
+    EXPECT_EQ(c.code, 2) << c.log;
+    EXPECT_NE(c.log.find("precomputation shader"), std::string::npos) << c.log;
+    EXPECT_NE(c.log.find("plumb diagnose --plant lut-uses-k-direct"), std::string::npos)
+        << c.log;
+    EXPECT_FALSE(std::filesystem::exists(test::outputDir("heldout") + "/plant-precompute"));
+}
+
+// --list-mutations: one tab-separated line per mutation (id, variant, shader, scene, stage,
+// output encoding); lut-axes-swapped is there twice, once per stage.
+TEST(CheckPlant, ListsMutations) {
+    const std::string out = test::outputDir("heldout") + "/list-mutations.txt";
+    const int status =
+        std::system((std::string(PLUMB_EXE) + " check --list-mutations > " + out).c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    const std::string text = slurp(out);
+    EXPECT_NE(text.find("lut-axes-swapped\t-\tpbr-ibl\tscenes/diagnose/materials.json\tsurface"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("lut-axes-swapped\t-\tprecompute_brdf_lut\t"), std::string::npos)
+        << text;
+    EXPECT_NE(text.find("texture-units-swapped\tNormalAsBaseColor\t"), std::string::npos)
+        << text;
 }
 
 // ---- (a) The course's programs (examples/course/README.md) ---------------------------------
@@ -150,9 +182,12 @@ INSTANTIATE_TEST_SUITE_P(
         // A flipped green channel tilts every normal-mapped facet the wrong way.
         AssetScene{"water-bottle", "heldout_water_bottle.json",
                    "models/WaterBottle/WaterBottle.gltf", "normal-green-flipped"},
-        // The helmet's emissive panels (its visor and lights) go dark.
+        // F0 = 0.04 on the helmet's metal: its reflections lose their colour and most of
+        // their strength. (Not emissive-missing: a program that drops the emission no longer
+        // reads it, and plumb check holds a program to what it reads; plumb diagnose names
+        // it as an unused input.)
         AssetScene{"damaged-helmet", "heldout_damaged_helmet.json",
-                   "models/DamagedHelmet/DamagedHelmet.glb", "emissive-missing"}),
+                   "models/DamagedHelmet/DamagedHelmet.glb", "f0-not-mixed-by-metallic"}),
     [](const ::testing::TestParamInfo<AssetScene> &i) {
         std::string n = i.param.name;
         for (char &ch : n)

@@ -47,27 +47,25 @@ SCENES = [
 PROFILES = ["learnopengl", "gltf"]
 FORMATS = ["float", "native"]
 # Candidate per-pixel tolerances (pixelError = max over RGB of |t - r| / (r + 0.01)).
-TOLERANCES = [0.005, 0.01, 0.02, 0.05, 0.1, 0.2]
+TOLERANCES = [0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3]
 # A mutation is visible when its raster image differs from the correct one's by more than this
 # relative L1 over all pixels.
 VISIBLE = 0.005
 # The margin over the worst correct program's figure.
 MARGIN = 3.0
-# What a GPU adds to llvmpipe's figures, not measured here (no GPU in the calibration run): the
-# floors below are estimates, per texture format, argued in docs/CALIBRATION.md ("Floors").
-#   tolerance: NVIDIA and AMD filter with 8-bit sub-texel weights (llvmpipe's float path
-#     filters in fp32): an error up to |texel step| / 512 per lookup, some percent of a pixel
-#     where an HDR environment has a sharp light edge; llvmpipe's native (8-bit) path, which
-#     filters with 8-bit weights, shows p99.9 up to about 1% on the bundled scenes;
-#   failed: isolated pixels past the tolerance (those light edges), a few per thousand;
-#   rell1: the same weights averaged over a region: llvmpipe's native path shows about 1e-3;
-#   coverage: edge samples within a sub-pixel snapping step (GL leaves the sub-pixel precision
-#     to the implementation, 8 bits on llvmpipe and NVIDIA's, not necessarily the same rounding):
-#     about 2-3% of the silhouette pixels, the silhouettes being up to ~5% of `all` at 256 wide.
-GPU_FLOORS = {
-    "float": {"tolerance": 0.02, "failed": 0.002, "rell1": 0.001, "coverage": 0.002},
-    "native": {"tolerance": 0.05, "failed": 0.005, "rell1": 0.003, "coverage": 0.002},
-}
+# What a GPU adds to llvmpipe's figures is not measured here (no GPU took part). The estimate
+# (docs/CALIBRATION.md, "What a GPU adds"): GPUs filter every texture, float or 8-bit, with
+# 8-bit sub-texel weights (CUDA C Programming Guide, "Texture Fetching": 9-bit fixed point, 8
+# bits of fraction); llvmpipe does so only on its native (8-bit) path and filters float textures
+# in fp32, which is why its float figures are near 1e-5. So a GPU's float path is taken to be as
+# noisy as llvmpipe's native path: the native cases' worst figures are the GPU estimate, a floor
+# of both formats' values (without margin: the native path also carries llvmpipe's own 8-bit
+# sRGB decode, which GPUs do at higher precision).
+# No share is judged finer than this: a couple of pixels of the smallest objects at 256 wide.
+MIN_FAILED = 0.002
+# The coverage share's floor: llvmpipe against Embree disagrees on about 0.3% of the silhouette
+# pixels (edge sub-samples within a sub-pixel snapping step); a GPU snaps with its own rounding.
+MIN_COVERAGE = 0.002
 
 
 def nice_ceil(x):
@@ -100,8 +98,8 @@ class Runner:
         self.plumb, self.root, self.quiet = plumb, root, quiet
         self.log = []
 
-    def run(self, args, timeout=900):
-        cmd = [self.plumb, "-q"] + args
+    def run(self, args, timeout=900, quiet=True):
+        cmd = [self.plumb] + (["-q"] if quiet else []) + args
         t0 = time.time()
         p = subprocess.run(cmd, cwd=self.root, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            text=True, timeout=timeout)
@@ -197,7 +195,7 @@ def failed_at(case, t, runner, work, reuse):
     return {name: num(j["regions"][name]["failed"]) for name in judged_regions(j)}, True
 
 
-def run_check(runner, work, key, args, reuse):
+def run_check(runner, work, key, args, reuse, quiet=True):
     d = os.path.join(work, key)
     jpath = d + ".json"
     meta = d + ".run.json"
@@ -214,9 +212,9 @@ def run_check(runner, work, key, args, reuse):
     if os.path.exists(jpath):
         os.remove(jpath)
     os.makedirs(os.path.dirname(d), exist_ok=True)
-    code, _, err, dt = runner.run(["check"] + args + ["-o", d, "--json", jpath])
+    code, _, err, dt = runner.run(["check"] + args + ["-o", d, "--json", jpath], quiet=quiet)
     with open(meta, "w") as f:
-        json.dump({"code": code, "seconds": dt, "stderr": err[-4000:], "args": args}, f)
+        json.dump({"code": code, "seconds": dt, "stderr": err[-20000:], "args": args}, f)
     if code not in (0, 1):
         return {"dir": d, "code": code, "seconds": dt, "stderr": err, "figures": None,
                 "json": None}
@@ -231,51 +229,81 @@ def worst(values):
     return max(vals) if vals else 0.0
 
 
-def choose(cases, fmt_name):
-    """The defaults of one texture format from its correct cases (the included ones):
-      tolerance T: the smallest candidate >= MARGIN x the worst p99.9 of the pixel error over
-        interior and every object, and >= the GPU floor;
-      failed F: nice_ceil(max(MARGIN x the worst failed share at T, floor));
-      rell1 R: nice_ceil(max(MARGIN x the worst rell1 over interior and every object, floor));
-      coverage C: nice_ceil(max(MARGIN x the worst coverage share of all and every object,
-        floor)).
-    Returns the values and what bound each (the worst case and figure)."""
-    floors = GPU_FLOORS[fmt_name]
+def worst_figures(cases, fmt_name):
+    """The worst figures of a format's included correct cases over interior and every object
+    (coverage: `all` and every object), each with where it was seen."""
     rows = [c for c in cases if c["format"] == fmt_name and c["included"]]
 
-    def worst_of(getter):
+    def worst_of(getter, with_all=False):
         best = (0.0, None)
         for c in rows:
-            for name, r in c["figures"]["regions"].items():
-                v = getter(c, name, r)
+            regions = list(c["figures"]["regions"].items())
+            if with_all:
+                regions = [("all", c["figures"]["all"])] + [x for x in regions
+                                                           if x[0] != "interior"]
+            for name, r in regions:
+                v = getter(c, name, r) if r else None
                 if v is not None and not math.isnan(v) and v > best[0]:
-                    best = (v, "%s %s %s %s" % (c["shader"], c["scene"], c["profile"], name))
+                    best = (v, "%s %s %s %s" % (c["shader"], short(c["scene"]), c["profile"],
+                                                name))
         return best
 
-    p999, p999_at = worst_of(lambda c, n, r: r["p999"])
-    t_need = max(MARGIN * p999, floors["tolerance"])
-    T = next((t for t in TOLERANCES if t >= t_need * (1 - 1e-12)), TOLERANCES[-1])
-    fT, fT_at = worst_of(lambda c, n, r: c["failedAt"][str(T)].get(n))
-    F = nice_ceil(max(MARGIN * fT, floors["failed"]))
-    rl, rl_at = worst_of(lambda c, n, r: r["rell1"])
-    R = nice_ceil(max(MARGIN * rl, floors["rell1"]))
-    cov, cov_at = (0.0, None)
-    for c in rows:
-        for name, r in [("all", c["figures"]["all"])] + list(c["figures"]["regions"].items()):
-            if name == "interior" or not r or r["coverage"] is None:
-                continue
-            if r["coverage"] > cov:
-                cov, cov_at = r["coverage"], "%s %s %s %s" % (c["shader"], c["scene"],
-                                                             c["profile"], name)
-    C = nice_ceil(max(MARGIN * cov, floors["coverage"]))
-    nf = worst(c["figures"]["all"]["nonFinite"] for c in rows)
-    return {
-        "tolerance": T, "failed": F, "rell1": R, "coverage": C,
-        "worst": {"p999": (p999, p999_at), "failed": (fT, fT_at), "rell1": (rl, rl_at),
-                  "coverage": (cov, cov_at), "nonFinite": nf},
-        "floors": floors,
-        "cases": len(rows),
-    }
+    w = {"cases": len(rows),
+         "p99": worst_of(lambda c, n, r: r["p99"]),
+         "p999": worst_of(lambda c, n, r: r["p999"]),
+         "rell1": worst_of(lambda c, n, r: r["rell1"]),
+         "coverage": worst_of(lambda c, n, r: r["coverage"], with_all=True),
+         "nonFinite": worst(c["figures"]["all"]["nonFinite"] for c in rows),
+         "failedAt": {}}
+    for t in TOLERANCES:
+        w["failedAt"][str(t)] = worst_of(lambda c, n, r: c["failedAt"][str(t)].get(n))
+    return w
+
+
+def choose(cases):
+    """The defaults of both texture formats. Per format, from its own worst correct figures
+    (margin MARGIN) and the GPU estimate (the native format's worst figures, see above):
+      tolerance T = the smallest candidate >= max(MARGIN x worst p99 of e, GPU p99);
+      failed F = nice_ceil(max(MARGIN x worst failed share at T, GPU failed share at T,
+                               MIN_FAILED));
+      rell1 R = nice_ceil(max(MARGIN x worst rell1, GPU rell1));
+      coverage C = nice_ceil(max(MARGIN x worst coverage share of either format,
+                                 MIN_COVERAGE)), one value for both.
+    Each value says which term set it."""
+    worsts = {f: worst_figures(cases, f) for f in FORMATS}
+    gpu = worsts["native"]
+    cov = max(worsts[f]["coverage"][0] for f in FORMATS)
+    cov_at = max((worsts[f]["coverage"] for f in FORMATS), key=lambda x: x[0])[1]
+    chosen = {}
+    for f in FORMATS:
+        w = worsts[f]
+
+        def pick(own, est, minimum=0.0):
+            terms = [(MARGIN * own, "%gx the worst" % MARGIN), (est, "GPU estimate"),
+                     (minimum, "minimum")]
+            v, why = max(terms, key=lambda x: x[0])
+            return v, why
+
+        need, t_why = pick(w["p99"][0], gpu["p99"][0])
+        T = next((t for t in TOLERANCES if t >= need * (1 - 1e-12)), None)
+        if T is None:
+            T, t_why = TOLERANCES[-1], t_why + " (past the grid: its largest)"
+        fv, f_why = pick(w["failedAt"][str(T)][0], gpu["failedAt"][str(T)][0], MIN_FAILED)
+        rv, r_why = pick(w["rell1"][0], gpu["rell1"][0])
+        cv, c_why = max((MARGIN * cov, "%gx the worst" % MARGIN), (MIN_COVERAGE, "minimum"),
+                        key=lambda x: x[0])
+        chosen[f] = {
+            "tolerance": T, "failed": nice_ceil(fv), "rell1": nice_ceil(rv),
+            "coverage": nice_ceil(cv),
+            "why": {"tolerance": t_why, "failed": f_why, "rell1": r_why, "coverage": c_why},
+            "worst": {"p99": w["p99"], "p999": w["p999"], "failed": w["failedAt"][str(T)],
+                      "rell1": w["rell1"], "coverage": (cov, cov_at),
+                      "nonFinite": w["nonFinite"]},
+            "gpu": {"p99": gpu["p99"][0], "failed": gpu["failedAt"][str(T)][0],
+                    "rell1": gpu["rell1"][0]},
+            "cases": w["cases"],
+        }
+    return chosen
 
 
 def verdict_at(c, ch):
@@ -407,10 +435,7 @@ def main():
     progress("tolerance grid: %d compare re-runs" % reruns)
 
     # ---- 3. The defaults ----------------------------------------------------------------------
-    chosen = {f: choose(cases, f) for f in FORMATS}
-    cov = max(chosen[f]["coverage"] for f in FORMATS)
-    for f in FORMATS:
-        chosen[f]["coverage"] = cov  # one kCoverageShare for both formats
+    chosen = choose(cases)
     for c in cases:
         c["atChosen"] = verdict_at(c, chosen[c["format"]]) if c["included"] else "left out"
 
@@ -449,7 +474,9 @@ def main():
             case = {"kind": "mutation", "id": m["id"], "variant": m["variant"],
                     "shader": m["shader"], "scene": m["scene"], "format": fmt_name,
                     "encoding": m["encoding"], "key": key, "width": w, "height": h}
-            mjobs.append((case, pool.submit(run_check, runner, work, key, cargs, args.reuse)))
+            # Not quiet: plumb check then says which inputs the reference left out.
+            mjobs.append((case, pool.submit(run_check, runner, work, key, cargs, args.reuse,
+                                            False)))
     mcases = []
     for i, (case, fut) in enumerate(mjobs):
         case.update(fut.result())
@@ -509,13 +536,12 @@ def main():
 
 def constants_block(chosen):
     f, n = chosen["float"], chosen["native"]
-    cov = max(f["coverage"], n["coverage"])
     return ("constexpr double kFloatTolerance = %g, kNativeTolerance = %g;\n"
-            "const std::string kCoverageShare = \"%g\";\n"
-            "const std::string kFloatFailedShare = \"%g\", kNativeFailedShare = \"%g\";\n"
-            "const std::string kFloatRell1 = \"%g\", kNativeRell1 = \"%g\";"
-            % (f["tolerance"], n["tolerance"], cov, f["failed"], n["failed"], f["rell1"],
-               n["rell1"]))
+            "constexpr double kCoverageShare = %g;\n"
+            "constexpr double kFloatFailedShare = %g, kNativeFailedShare = %g;\n"
+            "constexpr double kFloatRell1 = %g, kNativeRell1 = %g;"
+            % (f["tolerance"], n["tolerance"], f["coverage"], f["failed"], n["failed"],
+               f["rell1"], n["rell1"]))
 
 
 def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_precompute,
@@ -553,16 +579,18 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
       "failed, / region pixels) at T in %s: `plumb compare DIR/raster.exr DIR/reference.exr "
       "--tolerance T` on the EXRs check kept, run only where some judged pixel has e > T "
       "(elsewhere the share is the run's, exactly)." % ", ".join("%g" % t for t in TOLERANCES))
-    A("3. **Choice, per texture format** (the correct programs' worst figure over every "
-      "included case, interior and every object; margin %gx; floors for what a GPU adds, "
-      "below):" % MARGIN)
-    A("   - tolerance T = the smallest candidate >= max(%gx the worst p99.9 of e, floor);"
-      % MARGIN)
-    A("   - failed share F = max(%gx the worst failed share at T, floor), rounded up to 1, "
-      "1.5, 2, 3, 5 or 7 x 10^k;" % MARGIN)
-    A("   - rell1 bound R = max(%gx the worst rell1, floor), rounded up likewise;" % MARGIN)
-    A("   - coverage share C = max(%gx the worst coverage share of `all` and every object, "
-      "floor), rounded up likewise (one constant for both formats: the larger);" % MARGIN)
+    A("3. **Choice, per texture format**, from its worst correct figure over every included "
+      "case, interior and every object (margin %gx), and the GPU estimate (below: the native "
+      "cases' worst figure, for both formats), each rounded up to 1, 1.5, 2, 3, 5 or 7 x "
+      "10^k:" % MARGIN)
+    A("   - tolerance T = the smallest candidate >= max(%gx the worst p99 of e, GPU p99): the "
+      "bulk of a correct image's pixels stays well inside T, and the few beyond it are the "
+      "failed share's to allow;" % MARGIN)
+    A("   - failed share F = max(%gx the worst failed share at T, the GPU's at T, %g);"
+      % (MARGIN, MIN_FAILED))
+    A("   - rell1 bound R = max(%gx the worst rell1, GPU rell1);" % MARGIN)
+    A("   - coverage share C = max(%gx the worst coverage share of `all` and every object, of "
+      "either format, %g), one value for both formats;" % (MARGIN, MIN_COVERAGE))
     A("   - nonFinite: 0 (a NaN, Inf or negative pixel is a bug, never noise).")
     A("4. **Mutations.** Every surface mutation of the catalogue (`plumb check "
       "--list-mutations`: id, variant, shader, scene, stage, output encoding) on its own scene "
@@ -575,31 +603,29 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
       "`plumb check --plant` refuses them (plumb diagnose and the table checks of plumb raster "
       "--gpu-precompute judge them)." % (VISIBLE * 100, ", ".join(skipped_precompute)))
     A("")
-    A("## Floors (what a GPU adds)")
+    A("## What a GPU adds")
     A("")
-    A("No GPU took part in this run, so the floors are estimates, not measurements; every "
-      "chosen value is at least its floor:")
+    A("No GPU took part in this run: the GPU terms are an estimate, not a measurement. GPUs "
+      "(NVIDIA's documented in the CUDA C Programming Guide, \"Texture Fetching\": weights in "
+      "9-bit fixed point with 8 bits of fraction) filter every texture, float or 8-bit, with "
+      "8-bit sub-texel weights: an error up to |texel step| / 512 per lookup, which a normal "
+      "map turns into a tilted normal and a sharp lobe or a bright environment into a large "
+      "pixel error. llvmpipe filters float textures in fp32 (hence float figures near 1e-5) "
+      "and only its native path (8-bit textures) with 8-bit weights. So a GPU's float path is "
+      "taken to be as noisy as llvmpipe's native path: the native cases' worst figures (p99 "
+      "%s, rell1 %s) are a floor of both formats' values. They over-estimate in one way (they "
+      "carry llvmpipe's own 8-bit sRGB decode, which GPUs do more finely) and under-estimate "
+      "in another (a GPU filters the environment and the split-sum tables with 8-bit weights "
+      "too; llvmpipe filters them in fp32 in both modes), which is why the native values keep "
+      "a %gx margin over their own figures." % (
+          fmt(chosen["float"]["gpu"]["p99"]), fmt(chosen["float"]["gpu"]["rell1"]), MARGIN))
     A("")
-    A("| format | tolerance | failed share | rell1 | coverage share |")
-    A("| --- | --- | --- | --- | --- |")
-    for f in FORMATS:
-        fl = GPU_FLOORS[f]
-        A("| %s | %g | %g | %g | %g |" % (f, fl["tolerance"], fl["failed"], fl["rell1"],
-                                          fl["coverage"]))
-    A("")
-    A("- *tolerance, failed, rell1*: llvmpipe filters float textures with fp32 weights, so "
-      "its float figures are near 1e-5; GPUs (NVIDIA's, AMD's) filter every format with 8-bit "
-      "sub-texel weights, an error up to |texel step| / 512 per lookup, which reaches some "
-      "percent of a pixel where an HDR environment or a normal map has a sharp step, on a few "
-      "pixels in a thousand. llvmpipe's native path filters 8-bit textures with 8-bit weights "
-      "too, and its figures are the nearest measured proxy (see the native rows); the float "
-      "floors are set at them, the native floors above them.")
-    A("- *coverage*: GL leaves the sub-pixel precision of rasterization to the implementation: "
-      "a sub-sample within one snapping step (1/256 of a sub-sample) of an edge may be covered "
-      "on one and not the other, about 2-3%% of the silhouette pixels; silhouettes are up to "
-      "%s of `all` here." % fmt_share(max((c["figures"]["silhouette"]["pixels"] /
-                                            c["figures"]["all"]["pixels"])
-                                           for c in cases if c["included"])))
+    A("Coverage: GL leaves the sub-pixel precision of rasterization to the implementation. "
+      "llvmpipe against Embree's ray casts at the same sub-sample positions disagrees on a "
+      "few edge sub-samples (the coverage shares below); a GPU snaps with its own rounding. "
+      "The share is held at least at %g of the region's pixels (silhouettes are up to %s of "
+      "`all` at this size)." % (MIN_COVERAGE, fmt_share(max((c["figures"]["silhouette"]["pixels"] / c["figures"]["all"]["pixels"])
+                     for c in cases if c["included"]))))
     A("")
     A("## Chosen values")
     A("")
@@ -608,9 +634,7 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
     for f in FORMATS:
         ch = chosen[f]
         A("| %s | %d | %g | %g | %g | %g | 0 |" % (f, ch["cases"], ch["tolerance"],
-                                                  ch["failed"], ch["rell1"],
-                                                  max(chosen["float"]["coverage"],
-                                                      chosen["native"]["coverage"])))
+                                                  ch["failed"], ch["rell1"], ch["coverage"]))
     A("")
     inc = [c for c in cases if c["included"]]
     notpass = [c for c in inc if c["atChosen"] != "pass"]
@@ -620,22 +644,28 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
         A("- %s %s %s %s: %s" % (c["shader"], c["scene"], c["profile"], c["format"],
                                  c["atChosen"]))
     A("")
-    A("Margins: the worst correct figure each value is held against, and where it was seen.")
+    A("Margins: the worst correct figure of the format, where it was seen, the GPU estimate, "
+      "the chosen value, which term set it, and the margin over the worst correct figure.")
     A("")
-    A("| format | figure | worst correct | seen on | chosen | margin |")
-    A("| --- | --- | --- | --- | --- | --- |")
+    A("| format | figure | worst correct | seen on | GPU estimate | chosen | set by | margin |")
+    A("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for f in FORMATS:
         ch = chosen[f]
         wst = ch["worst"]
-        for label, key, val in [("p99.9 of e (-> tolerance)", "p999", ch["tolerance"]),
-                                ("failed share at T", "failed", ch["failed"]),
-                                ("rell1", "rell1", ch["rell1"]),
-                                ("coverage share", "coverage", ch["coverage"])]:
+        for label, key, val, gpu in [
+                ("p99 of e (-> tolerance)", "p99", ch["tolerance"], ch["gpu"]["p99"]),
+                ("failed share at T", "failed", ch["failed"], ch["gpu"]["failed"]),
+                ("rell1", "rell1", ch["rell1"], ch["gpu"]["rell1"]),
+                ("coverage share", "coverage", ch["coverage"], None)]:
             v, at = wst[key]
-            A("| %s | %s | %s | %s | %g | %s |" % (
-                f, label, fmt(v), at or "-", val,
+            A("| %s | %s | %s | %s | %s | %g | %s | %s |" % (
+                f, label, fmt(v), at or "-", fmt(gpu), val,
+                ch["why"]["tolerance" if key == "p99" else key],
                 ("%.0fx" % (val / v)) if v else "no correct case has any"))
-        A("| %s | nonFinite pixels | %d | | 0 | |" % (f, wst["nonFinite"]))
+        v, at = wst["p999"]
+        A("| %s | (p99.9 of e) | %s | %s | | | | %.1fx under T |" % (
+            f, fmt(v), at or "-", ch["tolerance"] / v if v else 0))
+        A("| %s | nonFinite pixels | %d | | | 0 | | |" % (f, wst["nonFinite"]))
     A("")
     A("Constants (src/compare/comparison.cpp, compareDefaults):")
     A("")
@@ -661,9 +691,9 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
     A("")
     if vis_pass:
         for m in vis_pass:
-            A("- %s (%s): visibility %s; %s" % (mut_name(m), m["format"],
-                                                fmt_share(m["visibility"]),
-                                                mut_summary(m)))
+            A("- %s (%s): visibility %s; %s. %s" % (mut_name(m), m["format"],
+                                                    fmt_share(m["visibility"]),
+                                                    mut_summary(m), reads_line(m)))
     else:
         A("- none.")
     A("")
@@ -783,6 +813,15 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
               fmt(it.get("failed")), with_id(orl, orl_id), with_id(ofl, ofl_id),
               fmt(fg["all"]["coverage"]), fg["all"]["nonFinite"], reason))
     A("")
+    A("## Hold-out")
+    A("")
+    A("`tests/heldout_test.cpp` (ctest labels `gl`, `slow`) checks the defaults, with no "
+      "`--threshold` or `--tolerance`, on what this calibration never saw: the course programs "
+      "of `examples/course` (must pass), a course report's own shaders (`tests/data/seed/`: "
+      "her reflection must pass, her Blinn-Phong, which deviates from the course's model, must "
+      "fail) and scenes on the real models of `../shared/assets` (plumb's pbr-ibl must pass, a "
+      "planted mutation must fail).")
+    A("")
     A("## Run time")
     A("")
     total = sum(x[2] for x in runner.log)
@@ -824,6 +863,14 @@ def fmt_share(v):
 
 def mut_name(m):
     return "`%s`%s" % (m["id"], " (%s)" % m["variant"] if m["variant"] else "")
+
+
+def reads_line(m):
+    """plumb check's line on what the planted program reads and the reference left out."""
+    for line in (m.get("stderr") or "").splitlines():
+        if line.startswith("plumb check: your program implements"):
+            return "plumb check: \"%s\"" % line[len("plumb check: "):].strip()
+    return ""
 
 
 def mut_summary(m):

@@ -85,7 +85,7 @@ Command registerCompare(CLI::App &app) {
                     compareFiles(a->test, a->reference, thresholds, a->tolerance);
                 // Fail closed: a comparison that cannot be judged writes nothing.
                 if (c.verdict == Verdict::CannotJudge)
-                    throw InputError(a->test, c.summary());
+                    throw InputError(c.testPath, c.summary());
                 StagedFolder out(a->outDir);
                 writeReport(out.path(), c);
                 if (!a->json.empty()) {

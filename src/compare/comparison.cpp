@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/staged_folder.h"
 
 namespace plumb {
 
@@ -337,8 +338,9 @@ void judge(Comparison &c, const std::vector<Threshold> &thresholds, const Region
 Comparison compareFiles(const std::string &testPath, const std::string &referencePath,
                         const std::vector<Threshold> &thresholdsGiven, double tolerance) {
     Comparison c;
-    c.testPath = testPath;
-    c.referencePath = referencePath;
+    // Named as a reader will find them (plumb check stages its EXRs with the report).
+    c.testPath = finalPath(testPath);
+    c.referencePath = finalPath(referencePath);
     const auto testLayers = readExrLayers(testPath, &c.testMeta);
     const auto refLayers = readExrLayers(referencePath, &c.referenceMeta);
     c.test = beautyRgb(testLayers, testPath);

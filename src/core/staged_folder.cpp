@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <vector>
 
 #include "core/error.h"
@@ -30,6 +32,16 @@ fs::path target(const std::string &dir) {
 // The sibling ".NAME<tag>PID" of `t`.
 fs::path sibling(const fs::path &t, const char *tag, long pid) {
     return t.parent_path() / ("." + t.filename().string() + tag + std::to_string(pid));
+}
+
+// Staging folder -> final folder, for finalPath().
+std::mutex &stagedMutex() {
+    static std::mutex m;
+    return m;
+}
+std::map<std::string, std::string> &staged() {
+    static std::map<std::string, std::string> m;
+    return m;
 }
 
 bool processAlive(long pid) { return pid > 0 && (kill(pid_t(pid), 0) == 0 || errno == EPERM); }
@@ -80,9 +92,26 @@ StagedFolder::StagedFolder(const std::string &dir) : dir_(dir) {
                                                            staging.string()));
     }
     path_ = staging.string();
+    std::lock_guard<std::mutex> lock(stagedMutex());
+    staged()[path_] = t.string();
+}
+
+std::string finalPath(const std::string &path) {
+    std::error_code ec;
+    const std::string p = fs::absolute(path, ec).lexically_normal().string();
+    std::lock_guard<std::mutex> lock(stagedMutex());
+    for (const auto &[from, to] : staged())
+        if (p.size() > from.size() && p.compare(0, from.size(), from) == 0 &&
+            p[from.size()] == '/')
+            return to + p.substr(from.size());
+    return path;
 }
 
 StagedFolder::~StagedFolder() {
+    if (!inPlace_) {
+        std::lock_guard<std::mutex> lock(stagedMutex());
+        staged().erase(path_);
+    }
     if (inPlace_ || committed_) return;
     std::error_code ec;
     fs::remove_all(path_, ec);

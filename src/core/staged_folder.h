@@ -33,6 +33,11 @@ private:
     bool inPlace_ = false, committed_ = false;
 };
 
+// `path` as it will be named once its staged folder is committed: a path inside a folder
+// being staged by this process gets the folder's final name (a report names its inputs by
+// the paths a reader will find them at); any other path is returned as it is.
+std::string finalPath(const std::string &path);
+
 // Removes staging siblings of `dir` whose process is gone (see above).
 void removeStaleStaging(const std::string &dir);
 

@@ -268,7 +268,8 @@ std::vector<ExrLayer> readExrLayers(const std::string &path,
                           " channels, decoded and split into layers,",
                       saturatingProduct({uint64_t(std::max(spec.width, 0)),
                                          uint64_t(std::max(spec.height, 0)),
-                                         uint64_t(std::max(spec.nchannels, 0)), 2 * sizeof(float)}));
+                                         uint64_t(std::max(spec.nchannels, 0)),
+                                         2 * sizeof(float)}));
     Image all = readFrom(*in, path, nullptr);
     try {
         return splitLayers(all, spec, metadata);

@@ -393,6 +393,12 @@ class GltfLoader {
             fail(what + ": bufferView " + std::to_string(view) + " has byteStride " +
                  std::to_string(*stride) + ", less than the element size " +
                  std::to_string(elementSize));
+        // Checked even when nothing is read (count 0): the pointer returned below is
+        // formed either way, and forming it past the view's end is undefined behaviour.
+        if (byteOffset > bv.byteLength)
+            fail(what + ": byteOffset " + std::to_string(byteOffset) +
+                 " exceeds bufferView " + std::to_string(view) + " (" +
+                 std::to_string(bv.byteLength) + " bytes)");
         if (count > 0) {
             // count <= byteLength and stride <= byteLength keep the product in range.
             const bool fits =

@@ -220,7 +220,17 @@ int addTexture(Scene &scene, Reader &r, const std::string &key, TextureEncoding 
                            "linear colour (not sRGB-decoded)");
         encoding = TextureEncoding::Linear;
     }
-    Texture t = makeTexture(path, stored, bits, encoding);
+    Texture t;
+    try {
+        t = makeTexture(path, stored, bits, encoding);
+    } catch (const std::bad_alloc &) {
+        throw InputError(path, "out of memory while loading (texture " +
+                                   std::to_string(stored.width) + "x" +
+                                   std::to_string(stored.height) + " as RGBA float, " +
+                                   formatBytes(saturatingProduct({uint64_t(stored.width),
+                                                                  uint64_t(stored.height), 16})) +
+                                   " a copy)");
+    }
     t.wrapS = t.wrapT = wrap;
     scene.textures.push_back(std::move(t));
     return int(scene.textures.size()) - 1;

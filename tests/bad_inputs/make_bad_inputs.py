@@ -120,7 +120,9 @@ def exr(width, height, channels, data_window=None, cut=None):
         return name.encode() + b"\0" + kind.encode() + b"\0" + struct.pack("<i", len(value)) + value
 
     names = sorted(channels)  # channels are stored in alphabetical order
-    chlist = b"".join(n.encode() + b"\0" + struct.pack("<iB3xii", 2, 0, 1, 1) for n in names) + b"\0"
+    # Per channel: name, pixel type 2 (FLOAT), pLinear, 3 reserved bytes, x and y sampling.
+    chlist = b"".join(n.encode() + b"\0" + struct.pack("<iB3xii", 2, 0, 1, 1) for n in names)
+    chlist += b"\0"
     w, h = data_window or (width, height)
     box = struct.pack("<iiii", 0, 0, w - 1, h - 1)
     header = (struct.pack("<ii", 20000630, 2) +
@@ -450,9 +452,11 @@ def gltf_cases(c):
          extra={"tex.png": png(16, 16)[:60]})
     gltf("embedded_png_bomb", with_texture(good, {"uri": data_uri(
         png(1, 1, ihdr_size=(65535, 65535)), "image/png")}), "65535x65535", args_prefix=LIMIT)
-    gltf("embedded_not_an_image", with_texture(good, {"uri": data_uri(b"not an image", "image/png")}),
+    gltf("embedded_not_an_image",
+         with_texture(good, {"uri": data_uri(b"not an image", "image/png")}),
          "image 0")
-    gltf("required_extension", modified(lambda d: d.update(extensionsRequired=["KHR_draco_mesh_compression"])),
+    gltf("required_extension",
+         modified(lambda d: d.update(extensionsRequired=["KHR_draco_mesh_compression"])),
          "requires extension KHR_draco_mesh_compression")
     gltf("empty_gltf", "", "empty file")
     c.case("gltf_is_fifo", {}, info("model.gltf"), "not a regular file (a FIFO)", "model.gltf",
@@ -463,7 +467,8 @@ def gltf_cases(c):
     glb_case("glb_version_1", glb(doc, buf)[:4] + struct.pack("<I", 1) + glb(doc, buf)[8:],
              "only 2 is supported")
     glb_case("glb_bad_chunk_length",
-             glb(doc, buf)[:12] + struct.pack("<I", 99999) + glb(doc, buf)[16:], "cannot parse glTF")
+             glb(doc, buf)[:12] + struct.pack("<I", 99999) + glb(doc, buf)[16:],
+             "cannot parse glTF")
     glb_case("glb_missing_bin", glb(doc), "GLB with empty BIN chunk")
 
 
@@ -512,7 +517,8 @@ def image_cases(c):
         "image 60000x60000 x 3 channels", args_prefix=LIMIT)
     tex("exr_truncated", "tex.exr", exr_rgb(16, 16)[:300], "Unexpected end of file")
     tex("exr_header_only", "tex.exr", exr_rgb(16, 16)[:40], "cannot read image")
-    tex("exr_bomb", "tex.exr", exr(1, 1, {"R": [0], "G": [0], "B": [0]}, data_window=(100000, 100000)),
+    tex("exr_bomb", "tex.exr",
+        exr(1, 1, {"R": [0], "G": [0], "B": [0]}, data_window=(100000, 100000)),
         "image 100000x100000 x 3 channels", args_prefix=LIMIT)
     tex("texture_missing", "tex.png", None, "does not exist")
     tex("texture_is_folder", "tex.png", None, "which is a folder", folders=["tex.png"])
@@ -602,20 +608,18 @@ def glsl_cases(c):
 
     program("control_good_program", VERT, FRAG, "", "p.frag", exit=0, control=True)
     program("frag_syntax_error", VERT, FRAG.replace("vec4(0.5", "vec4(0.5 +"), "does not compile",
-            "p.frag", pending="src/raster (the compile log spans lines)")
+            "p.frag")
     program("vert_syntax_error", VERT.replace("gl_Position =", "gl_Position"),
-            FRAG, "does not compile", "p.vert", pending="src/raster (the compile log spans lines)")
-    program("frag_empty", VERT, "", "does not compile", "p.frag", pending="src/raster (the compile log spans lines)")
-    program("frag_no_version", VERT, FRAG.replace("#version 330 core\n", ""), "#version", "p.frag",
-            pending="src/raster (no #version hint)")
-    program("frag_no_output", VERT, "#version 330 core\nvoid main() {}\n", "output", "p.frag",
-            pending="src/raster (missing output variable)")
+            FRAG, "does not compile", "p.vert")
+    program("frag_empty", VERT, "", "does not compile", "p.frag")
+    program("frag_no_version", VERT, FRAG.replace("#version 330 core\n", ""), "#version", "p.frag")
+    program("frag_no_output", VERT, "#version 330 core\nvoid main() {}\n", "output", "p.frag")
     program("frag_endless_loop", VERT,
             FRAG.replace("void main() {", "uniform float roughness;\nvoid main() {\n"
                          "    float x = 0.0;\n    while (roughness >= 0.0) { x += 1.0; }\n"),
-            "finish", "p.frag", exit=1, timeout=120, pending="src/raster (endless loop)")
+            "finish", "p.frag", exit=1, timeout=120)
     program("frag_undeclared", VERT, FRAG.replace("vec4(0.5, 0.5, 0.5, 1.0)", "colour"),
-            "does not compile", "p.frag", pending="src/raster (the compile log spans lines)")
+            "does not compile", "p.frag")
     c.case("frag_is_fifo", {"scene.json": SCENE, "p.vert": VERT},
            ["raster", "scene.json", "-o", "out.exr", "--vert", "p.vert", "--frag", "p.frag"],
            "not a regular file (a FIFO)", "p.frag", outputs=["out.exr"], fifo=["p.frag"],
@@ -632,14 +636,14 @@ def bindings_cases(c):
     bindings("control_good_bindings", '{"cameraPosition": "viewPos"}', "", exit=0, control=True)
     bindings("malformed", '{"cameraPosition": "viewPos",', "malformed JSON")
     bindings("not_an_object", '["cameraPosition"]', "must be an object")
-    bindings("unknown_name", '{"cameraPos": "viewPos"}', "'cameraPos' is not a name of the shader contract")
+    bindings("unknown_name", '{"cameraPos": "viewPos"}',
+             "'cameraPos' is not a name of the shader contract")
     bindings("wrong_type_number", '{"cameraPosition": 3}', "must map to the program's uniform name")
     bindings("wrong_type_object", '{"cameraPosition": {"name": "viewPos"}}',
              "must map to the program's uniform name")
     bindings("duplicate_key", '{"cameraPosition": "a", "cameraPosition": "b"}', "duplicate key",
              pending="src/raster (bindings JSON keeps the last duplicate)")
-    bindings("number_overflow", '{"cameraPosition": 1e400}', "1e400",
-             pending="src/raster (bindings JSON overflow is a bare library message)")
+    bindings("number_overflow", '{"cameraPosition": 1e400}', "1e400")
     bindings("empty_file", "", "malformed JSON")
     c.case("bindings_is_fifo", {"scene.json": SCENE, "p.vert": VERT, "p.frag": FRAG},
            ["raster", "scene.json", "-o", "out.exr", "--vert", "p.vert", "--frag", "p.frag",
@@ -693,7 +697,8 @@ def output_cases(c):
     render("missing_folder", ["-o", "nope/out.exr"], "folder nope does not exist", "nope/out.exr",
            outputs=["nope"])
     render("output_is_folder", ["-o", "out.exr"], "is a folder", "out.exr", folders=["out.exr"])
-    render("output_under_file", ["-o", "scene.json/out.exr"], "does not exist", "scene.json/out.exr")
+    render("output_under_file", ["-o", "scene.json/out.exr"], "does not exist",
+           "scene.json/out.exr")
     render("output_is_scene", ["-o", "scene.json"], "is also an input", "scene.json")
     render("output_is_texture", ["-o", "tex.exr"], "is also an input", "tex.exr",
            files={"scene.json": textured("tex.exr"), "tex.exr": exr_rgb(4, 4)})
@@ -717,7 +722,8 @@ def output_cases(c):
            files={"scene.json": textured("irradiance.exr"), "irradiance.exr": exr_rgb(4, 4)})
     c.cases[-1]["names"] = "irradiance.exr"
     render("output_dev_null", ["-o", "/dev/null"], "not a regular file", "/dev/null")
-    c.case("raster_output_is_scene", {"scene.json": SCENE}, ["raster", "scene.json", "-o", "scene.json"],
+    c.case("raster_output_is_scene", {"scene.json": SCENE},
+           ["raster", "scene.json", "-o", "scene.json"],
            "is also an input", "scene.json")
     c.case("raster_output_is_frag", {"scene.json": SCENE, "p.vert": VERT, "p.frag": FRAG},
            ["raster", "scene.json", "-o", "p.frag", "--vert", "p.vert", "--frag", "p.frag"],
