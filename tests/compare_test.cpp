@@ -770,10 +770,12 @@ TEST(CompareVerdict, ErrorOnOneSmallObjectFails) {
     EXPECT_EQ(r.code, 0) << "the interior alone does not see it: " << r.err;
     r = compareRun(test, ref, dir);
     EXPECT_EQ(r.code, 1) << "the defaults judge every object: " << r.err;
-    const nlohmann::json j = readJson(dir + "/figures.json");
+    nlohmann::json j = readJson(dir + "/figures.json");
     EXPECT_EQ(j["regions"]["object:1"]["pixels"], 12);
     EXPECT_NEAR(j["regions"]["object:1"]["rell1"].get<double>(), 0.03, 1e-4);
-    EXPECT_EQ(j["regions"]["object:1"]["failedPixels"], 12) << "3% > the 2% tolerance";
+    r = compareRun(test, ref, dir, "--tolerance 0.02");
+    j = readJson(dir + "/figures.json");
+    EXPECT_EQ(j["regions"]["object:1"]["failedPixels"], 12) << "3% > a 2% tolerance";
 }
 
 TEST(CompareVerdict, NonFiniteReferenceCannotBeJudged) {
@@ -809,7 +811,7 @@ TEST(CompareVerdict, FiguresByHand) {
     writeExr(dir + "/v_hand_ref.exr", {rb});
     writeExr(dir + "/v_hand_test.exr", {tb});
     const Comparison c = compareFiles(dir + "/v_hand_test.exr", dir + "/v_hand_ref.exr",
-                                      {parseThreshold("all.failed=0.5")});
+                                      {parseThreshold("all.failed=0.5")}, 0.02);
     const RegionFigures &all = c.figures.front();
     ASSERT_EQ(all.name, "all");
     EXPECT_EQ(all.failedPixels, 1u);

@@ -155,11 +155,15 @@ TEST(HeldOut, SeedBlinnPhongFails) {
 // ---- (c) The real models of ../shared/assets -------------------------------------------------
 
 // WaterBottle (glTF textures: base colour, normal, occlusion-roughness-metallic, emissive)
-// under the Venice sunset HDR and a point light, gltf profile; DamagedHelmet (emissive,
-// normal-mapped, one texture set) under the Yokohama cube map, learnopengl profile.
+// under the Venice sunset HDR and a point light, gltf profile; NormalTangentMirrorTest
+// (supplied tangents, mirrored UVs: half its panels have w = -1, double-sided) under the
+// Yokohama cube map and a point light, learnopengl profile. (DamagedHelmet is as good a
+// model, but its five 2048^2 textures take 12 s to load on this machine, twice a check.)
 struct AssetScene {
     const char *name, *json, *model, *mutation;
 };
+
+void PrintTo(const AssetScene &s, std::ostream *os) { *os << s.name; }
 
 class HeldOutAssets : public ::testing::TestWithParam<AssetScene> {};
 
@@ -182,12 +186,13 @@ INSTANTIATE_TEST_SUITE_P(
         // A flipped green channel tilts every normal-mapped facet the wrong way.
         AssetScene{"water-bottle", "heldout_water_bottle.json",
                    "models/WaterBottle/WaterBottle.gltf", "normal-green-flipped"},
-        // F0 = 0.04 on the helmet's metal: its reflections lose their colour and most of
-        // their strength. (Not emissive-missing: a program that drops the emission no longer
-        // reads it, and plumb check holds a program to what it reads; plumb diagnose names
-        // it as an unused input.)
-        AssetScene{"damaged-helmet", "heldout_damaged_helmet.json",
-                   "models/DamagedHelmet/DamagedHelmet.glb", "f0-not-mixed-by-metallic"}),
+        // B = cross(N, T) without w: the mirrored panels' bumps light from the wrong side
+        // (upstream's screenshot/supplied-tangents-ignored.png). (Not emissive-missing on any
+        // model: a program that drops the emission no longer reads it, and plumb check holds a
+        // program to what it reads; plumb diagnose names it as an unused input.)
+        AssetScene{"normal-tangent-mirror", "heldout_normal_tangent_mirror.json",
+                   "models/NormalTangentMirrorTest/NormalTangentMirrorTest.glb",
+                   "tangent-handedness-ignored"}),
     [](const ::testing::TestParamInfo<AssetScene> &i) {
         std::string n = i.param.name;
         for (char &ch : n)

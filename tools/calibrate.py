@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Calibrates plumb compare's default thresholds (DESIGN.md "Verdicts fail closed").
 
-Run outside CI (about 20-30 minutes on 2 shared cores at the default size):
+Run outside CI (about 25 minutes on 2 shared, busy cores at the default size, 192 wide):
 
     tools/calibrate.py [--size W|WxH] [--out docs/CALIBRATION.md] [--build build/release]
                        [--work DIR] [--jobs N] [--reuse]
@@ -349,8 +349,8 @@ def worst_object(regions, key):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--size", default="256",
-                    help="W (height from each scene's aspect) or WxH; default 256")
+    ap.add_argument("--size", default="192",
+                    help="W (height from each scene's aspect) or WxH; default 192")
     ap.add_argument("--out", default="docs/CALIBRATION.md")
     ap.add_argument("--build", default="build/release")
     ap.add_argument("--work", default=None, help="working folder (default BUILD/calibrate)")
@@ -736,7 +736,8 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
     A("Figures of `interior` and of the worst object (its id in brackets); e = the per-pixel "
       "error; cov = coverage share (all / worst object); verdict = under the chosen values of "
       "its format, exactly, from these figures. `failed @T` columns: the worst failed share "
-      "over interior and every object at that tolerance.")
+      "over interior and every object at that tolerance. Every object's figures are in "
+      "BUILD/calibrate/calibration.json, which the tool writes beside its working files.")
     A("")
     head = ("| format | profile | shader | scene | size | verdict | interior px | rell1 | relmse | "
             "e p50 | e p99 | e p99.9 | e max | obj rell1 | obj e p99.9 | cov all | cov obj | "

@@ -16,10 +16,10 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The calibrated defaults (docs/CALIBRATION.md has the table they come from).
-constexpr double kFloatTolerance = 0.02, kNativeTolerance = 0.08;
+constexpr double kFloatTolerance = 0.05, kNativeTolerance = 0.15;
 constexpr double kCoverageShare = 0.002;
-constexpr double kFloatFailedShare = 0.001, kNativeFailedShare = 0.01;
-constexpr double kFloatRell1 = 0.002, kNativeRell1 = 0.01;
+constexpr double kFloatFailedShare = 0.005, kNativeFailedShare = 0.002;
+constexpr double kFloatRell1 = 0.005, kNativeRell1 = 0.015;
 
 std::string thresholdSpec(const char *spec, double v) {
     char buf[96];

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "scene/strict_json.h"
 #include "core/warnings.h"
 
 namespace plumb {
@@ -75,16 +76,10 @@ const ContractUniform *findContractUniform(const std::string &name) {
 std::map<std::string, std::string> readBindings(const std::string &path) {
     std::ifstream in(path);
     if (!in) throw InputError(path, "cannot read the bindings file");
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception &e) {
-        // parse_error, and out_of_range for a number beyond a double ("1e400").
-        std::string msg = e.what();
-        const size_t b = msg.find("] ");
-        throw InputError(path, "malformed JSON: " +
-                                   (b == std::string::npos ? msg : msg.substr(b + 2)));
-    }
+    std::stringstream text;
+    text << in.rdbuf();
+    // Strict: a repeated name is an error, not the last one silently kept.
+    const nlohmann::json j = parseStrictJson(path, text.str());
     if (!j.is_object())
         throw InputError(path,
                          "must be an object mapping contract names to the program's, "
