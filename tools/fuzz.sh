@@ -93,7 +93,10 @@ echo "executions: ${execs:-?}"
 echo "coverage:   cov ${cov:-?}  ft ${ft:-?}"
 echo "corpus:     $files inputs, $bytes bytes in $work (seeds: $seeds)"
 echo "cpu time:   ${cpu:-?} s"
-crashes=$(find "$artifacts" -type f -newer "$marker" | sort)
+# crash-, oom-, timeout- and leak- files are findings; slow-unit- files (an input over 10 s)
+# are listed, not counted.
+crashes=$(find "$artifacts" -type f -newer "$marker" ! -name 'slow-unit-*' ! -name '*.min' | sort)
+slow=$(find "$artifacts" -type f -newer "$marker" -name 'slow-unit-*' | sort)
 rm -f "$marker"
 if [[ -n "$crashes" ]]; then
     echo "crashes:    $(wc -l <<<"$crashes")"
@@ -106,4 +109,5 @@ if [[ -n "$crashes" ]]; then
 else
     echo "crashes:    0"
 fi
+[[ -n "$slow" ]] && echo "slow units: $(wc -l <<<"$slow") (over 10 s each; not counted as crashes)"
 exit $status

@@ -70,7 +70,7 @@ Command registerCompare(CLI::App &app) {
         "format (README)");
     sub->add_option("--tolerance", a->tolerance,
                     "Per-pixel relative error past which a pixel fails (the `failed` "
-                    "figures); default 0.02 for float textures, 0.08 for native 8-bit")
+                    "figures); default: the calibrated value for the test's texture format (README)")
         ->check(CLI::PositiveNumber);
     sub->add_flag("--quiet", a->quiet, "No table on the terminal");
     return {sub, [a]() {
