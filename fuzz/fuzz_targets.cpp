@@ -7,6 +7,8 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -16,6 +18,7 @@
 #include "image/image_io.h"
 #include "image/texture.h"
 #include "raster/shader_contract.h"
+#include "scene/scene.h"
 #include "scene/scene_file.h"
 
 namespace plumb::fuzz {
@@ -78,6 +81,38 @@ bool declineScene(const nlohmann::json &j) {
     return false;
 }
 
+// OpenEXR 3.1 (Debian 12) allocates and clears an attribute's declared size before it
+// finds the file too short: a 1.6 KB EXR declaring a 2 GiB string makes each read allocate
+// 2 GiB and take seconds, then fail with "Unexpected end of file" (upstream, not plumb's
+// code: docs/FUZZING.md). Such inputs are declined, so that the fuzzer's time goes to
+// plumb. True when `d` is an EXR whose header (any part's) declares an attribute larger
+// than the bytes left.
+bool exrDeclaresOversizedAttribute(const uint8_t *d, size_t n) {
+    if (n < 8 || !std::equal(d, d + 4, "\x76\x2f\x31\x01")) return false;
+    const bool multipart = (d[5] & 0x10) != 0;  // version field bit 12
+    size_t at = 8;
+    auto skipString = [&]() {  // past a NUL-terminated string; false when truncated
+        const uint8_t *end = std::find(d + at, d + n, uint8_t(0));
+        if (end == d + n) return false;
+        at = size_t(end - d) + 1;
+        return true;
+    };
+    while (at < n) {
+        if (d[at] == 0) {  // the end of one header
+            ++at;
+            if (!multipart || at >= n || d[at] == 0) return false;
+            continue;
+        }
+        if (!skipString() || !skipString() || n - at < 4) return false;  // name, type
+        int32_t size;
+        std::memcpy(&size, d + at, 4);
+        at += 4;
+        if (size < 0 || size_t(size) > n - at) return true;
+        at += size_t(size);
+    }
+    return false;
+}
+
 std::string magicExtension(const uint8_t *d, size_t n) {
     auto starts = [&](const char *m, size_t len) { return n >= len && std::equal(m, m + len, d); };
     if (starts("\x89PNG", 4)) return ".png";
@@ -90,6 +125,88 @@ std::string magicExtension(const uint8_t *d, size_t n) {
 // An InputError must say what is wrong.
 void checkMessage(const InputError &e) {
     if (e.message().empty()) harnessBug("InputError with an empty message");
+}
+
+bool finite(float x) { return std::isfinite(x); }
+template <int N>
+bool finite(const glm::vec<N, float> &v) {
+    for (int i = 0; i < N; ++i)
+        if (!std::isfinite(v[i])) return false;
+    return true;
+}
+template <int C, int R>
+bool finite(const glm::mat<C, R, float> &m) {
+    for (int c = 0; c < C; ++c)
+        if (!finite(m[c])) return false;
+    return true;
+}
+
+// What the renderers take for granted of a loaded scene (scene/scene.h): a loader that
+// accepts an input and breaks one of these is a finding, since the crash (an index out of
+// range, a NaN in a BVH, a PLUMB_CHECK in tangents.cpp) would come later, in a renderer.
+void checkScene(const Scene &scene) {
+    auto bad = [](const std::string &what) { harnessBug("loaded scene breaks: " + what); };
+    auto validTexture = [&](const TextureRef &t) {
+        return t.texture == -1 || (t.texture >= 0 && size_t(t.texture) < scene.textures.size());
+    };
+    for (size_t i = 0; i < scene.meshes.size(); ++i) {
+        const Mesh &m = scene.meshes[i];
+        const std::string name = "mesh " + std::to_string(i) + " '" + m.name + "': ";
+        const size_t n = m.positions.size();
+        if (m.normals.size() != n || m.tangents.size() != n || m.uv0.size() != n)
+            bad(name + "attribute arrays of different lengths");
+        if (m.indices.size() % 3 != 0) bad(name + "indices not in triples");
+        for (uint32_t k : m.indices)
+            if (k >= n) bad(name + "index out of range");
+        if (m.material < 0 || size_t(m.material) >= scene.materials.size())
+            bad(name + "material out of range");
+        for (size_t v = 0; v < n; ++v) {
+            if (!finite(m.positions[v])) bad(name + "non-finite position");
+            if (!finite(m.normals[v])) bad(name + "non-finite normal");
+            if (!finite(m.tangents[v])) bad(name + "non-finite tangent");
+            if (m.tangents[v].w != 1.f && m.tangents[v].w != -1.f)
+                bad(name + "tangent w not +-1");
+            if (!finite(m.uv0[v])) bad(name + "non-finite uv");
+        }
+    }
+    for (const Material &m : scene.materials) {
+        if (!validTexture(m.baseColorTexture) || !validTexture(m.metallicRoughnessTexture) ||
+            !validTexture(m.normalTexture) || !validTexture(m.occlusionTexture) ||
+            !validTexture(m.emissiveTexture))
+            bad("material '" + m.name + "': texture out of range");
+        if (!finite(m.baseColorFactor) || !finite(m.emissiveFactor) ||
+            !finite(m.metallicFactor) || !finite(m.roughnessFactor) ||
+            !finite(m.normalScale) || !finite(m.occlusionStrength) ||
+            !finite(m.emissiveStrength) || !finite(m.specularFactor) || !finite(m.alphaCutoff))
+            bad("material '" + m.name + "': non-finite factor");
+    }
+    for (const Texture &t : scene.textures) {
+        if (!t.image || !t.stored) bad("texture '" + t.name + "' without an image");
+        for (const Image *im : {t.image.get(), t.stored.get()})
+            if (im->width <= 0 || im->height <= 0 || im->channels != 4 ||
+                im->pixels.size() != size_t(im->width) * im->height * 4)
+                bad("texture '" + t.name + "': not a non-empty RGBA image");
+    }
+    for (const Instance &inst : scene.instances) {
+        if (inst.mesh < 0 || size_t(inst.mesh) >= scene.meshes.size())
+            bad("instance '" + inst.node + "': mesh out of range");
+        if (!finite(inst.model) || !finite(inst.normalMatrix))
+            bad("instance '" + inst.node + "': non-finite matrix");
+    }
+    for (const Light &l : scene.lights)
+        if (!finite(l.color) || !finite(l.intensity) || !finite(l.position) ||
+            !finite(l.direction) || !finite(l.innerConeAngle) || !finite(l.outerConeAngle))
+            bad("light '" + l.name + "': non-finite value");
+    const Environment &env = scene.environment;
+    if (env.kind != Environment::Kind::Constant && (!env.cubemap || env.cubemap->size() <= 0))
+        bad("an environment without a cube map");
+    if (!finite(env.intensity) || !finite(env.constant)) bad("non-finite environment");
+    std::vector<CameraDesc> cameras = scene.gltfCameras;
+    cameras.push_back(scene.camera);
+    for (const CameraDesc &c : cameras)
+        if (!finite(c.cameraToWorld) || !finite(c.yfov) || !(c.yfov > 0.f))
+            bad("camera '" + c.source + "': non-finite pose or field of view");
+    if (scene.width <= 0 || scene.height <= 0) bad("an empty image size");
 }
 
 }  // namespace
@@ -124,7 +241,7 @@ Outcome sceneFile(const uint8_t *data, size_t size) {
     const nlohmann::json j = nlohmann::json::parse(data, data + size, nullptr, false);
     if (!j.is_discarded() && declineScene(j)) return Outcome::Skipped;
     const std::string path = writeInput("scene.json", data, size);
-    loadScene(path);
+    checkScene(loadScene(path));
     return Outcome::Loaded;
 }
 
@@ -132,11 +249,12 @@ Outcome gltf(const uint8_t *data, size_t size) {
     if (namesSystemPath(data, size)) return Outcome::Skipped;
     const bool glb = size >= 4 && std::equal(data, data + 4, "glTF");
     const std::string path = writeInput(glb ? "input.glb" : "input.gltf", data, size);
-    loadScene(path);
+    checkScene(loadScene(path));
     return Outcome::Loaded;
 }
 
 Outcome image(const uint8_t *data, size_t size) {
+    if (exrDeclaresOversizedAttribute(data, size)) return Outcome::Skipped;
     const std::string ext = magicExtension(data, size);
     // An embedded image (.glb bufferView or data URI), named as the glTF loader names it.
     // It probes fewer formats than a file does, so failing here alone is no finding.
@@ -165,6 +283,7 @@ Outcome bindings(const uint8_t *data, size_t size) {
 }
 
 Outcome exr(const uint8_t *data, size_t size) {
+    if (exrDeclaresOversizedAttribute(data, size)) return Outcome::Skipped;
     const std::string path = writeInput("input.exr", data, size);
     std::map<std::string, std::string> meta;
     const std::vector<ExrLayer> layers = readExrLayers(path, &meta);

@@ -29,6 +29,10 @@ const std::string &workDir();
 // Writes `size` bytes to workDir()/name and returns the path.
 std::string writeInput(const std::string &name, const uint8_t *data, size_t size);
 
+// sceneFile and gltf also check the scene they load against what the renderers take for
+// granted (attribute arrays per vertex, indices and material/texture references in range,
+// finite geometry, lights, camera): breaking one is a finding, as a crash would be.
+//
 // A scene file (.json) through loadScene (src/scene/scene_file.h). Skipped: inputs whose
 // JSON names a path with a '/' (they could reach /dev or /proc) or asks for meshes or
 // cube maps larger than 256 (rings, cells, resolution: valid, but slow to build).
@@ -45,7 +49,8 @@ Outcome gltf(const uint8_t *data, size_t size);
 // (makeTexture); a 2:1 .hdr/.exr is also loaded as an equirect environment (face size 8).
 // Cube faces are reached from scene files (sceneFile, "cubemap"): six reads per input
 // would make this target six times slower (each OIIO read to float costs a 64 MiB
-// scratch buffer, docs/FUZZING.md).
+// scratch buffer, docs/FUZZING.md). Skipped: EXRs declaring an attribute larger than the
+// file (OpenEXR 3.1 allocates it first: seconds and gigabytes per read, upstream).
 Outcome image(const uint8_t *data, size_t size);
 
 // A bindings file through readBindings (src/raster/shader_contract.h).
@@ -53,6 +58,7 @@ Outcome bindings(const uint8_t *data, size_t size);
 
 // An EXR through readExrLayers (src/image/image_io.h), as `plumb compare` reads renders;
 // the layers must agree with what readExrLayers promises (channel counts, one size).
+// Skipped: as for image, EXRs declaring an attribute larger than the file.
 Outcome exr(const uint8_t *data, size_t size);
 
 struct Target {

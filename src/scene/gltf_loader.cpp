@@ -645,8 +645,14 @@ class GltfLoader {
         pair("scale", t.scale);
         if (const tinygltf::Value *x = member(v, "rotation"))
             t.rotation = number(x, "rotation");
-        if (const tinygltf::Value *x = member(v, "texCoord"))
-            *texCoord = int(number(x, "texCoord"));
+        if (const tinygltf::Value *x = member(v, "texCoord")) {
+            // A set index; checked before the conversion (1e300 has no int: undefined).
+            const double set = number(x, "texCoord");
+            if (!(set >= 0 && set <= std::numeric_limits<int>::max()) ||
+                set != std::floor(set))
+                fail(what + ": KHR_texture_transform texCoord must be a whole number >= 0");
+            *texCoord = int(set);
+        }
         return t;
     }
 
@@ -906,7 +912,14 @@ class GltfLoader {
                      std::to_string(model_.materials.size()) + ")");
             m.material = materialOffset_ + prim.material;
             if (const auto &t = uvTransforms_[size_t(prim.material)]; t && m.hasUVs)
-                for (glm::vec2 &uv : m.uv0) uv = t->apply(uv);
+                for (glm::vec2 &uv : m.uv0) {
+                    uv = t->apply(uv);
+                    // Finite factors can still overflow float (a scale of 1e300).
+                    if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
+                        fail(label + ": TEXCOORD_0 under material " +
+                             std::to_string(prim.material) +
+                             "'s KHR_texture_transform is not a finite number");
+                }
         } else {
             m.material = defaultMaterial();
         }
@@ -1095,6 +1108,11 @@ class GltfLoader {
         const std::string nodeName =
             n.name.empty() ? "node " + std::to_string(index) : n.name;
         const glm::mat4 model(world);
+        // A finite double matrix can overflow float (a translation of 1e39): such a node
+        // would put a mesh or a camera at infinity.
+        bool finiteInFloat = true;
+        for (int c = 0; c < 4; ++c)
+            for (int k = 0; k < 4; ++k) finiteInFloat = finiteInFloat && std::isfinite(model[c][k]);
         if (n.skin >= 0)
             warn("skins are not supported (meshes are drawn in their bind pose)");
 
@@ -1105,7 +1123,7 @@ class GltfLoader {
                      std::to_string(model_.meshes.size()) + ")");
             const glm::mat3 m3(model);
             const float det = glm::determinant(m3);
-            if (!std::isfinite(det) || std::abs(det) < 1e-30f) {
+            if (!finiteInFloat || !std::isfinite(det) || std::abs(det) < 1e-30f) {
                 warn("node " + quoted(nodeName) +
                      " has a singular transform (its mesh is skipped)");
             } else {
@@ -1133,9 +1151,14 @@ class GltfLoader {
             const tinygltf::Camera &c = model_.cameras[size_t(n.camera)];
             if (c.type == "perspective") {
                 const auto &p = c.perspective;
-                if (!(p.yfov > 0) || !std::isfinite(p.yfov))
+                // Below pi: a larger double (1e300) would also overflow the float yfov.
+                if (!(p.yfov > 0) || !(p.yfov < 3.14159265358979323846))
                     fail("camera " + std::to_string(n.camera) +
-                         ": yfov must be a positive number");
+                         ": yfov must be a positive number below pi (radians)");
+                if (!finiteInFloat)
+                    fail("node " + std::to_string(index) + ": camera " +
+                         std::to_string(n.camera) +
+                         ": the node's world transform is not finite in float");
                 CameraDesc d;
                 d.cameraToWorld = model;
                 d.yfov = float(p.yfov);

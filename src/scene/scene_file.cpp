@@ -457,6 +457,18 @@ std::string readText(const std::string &path) {
     return text.str();
 }
 
+// The default camera, framed on the scene's bounds. Bounds too large for float arithmetic
+// (an extent over about 1e19 overflows the radius) are an InputError, not a camera at
+// infinity.
+CameraDesc framedCamera(const Scene &scene, const std::string &path) {
+    CameraDesc c = frameBounds(scene.worldBounds(), scene.camera.yfov, scene.width,
+                               scene.height);
+    if (!finite(c.cameraToWorld))
+        throw InputError(path, "the scene is too large to frame a camera on (its bounds "
+                               "overflow float arithmetic); give a \"camera\" in a scene file");
+    return c;
+}
+
 Scene loadSceneFile(const std::string &path) {
     checkRegularFile(path, "a scene file");
     Scene scene;
@@ -467,8 +479,7 @@ Scene loadSceneFile(const std::string &path) {
     if (ext == ".gltf" || ext == ".glb") {
         // A glTF given directly is a scene with every setting at its default.
         loadGltf(path, scene);
-        scene.camera = frameBounds(scene.worldBounds(), scene.camera.yfov, scene.width,
-                                   scene.height);
+        scene.camera = framedCamera(scene, path);
         return scene;
     }
 
@@ -531,8 +542,7 @@ Scene loadSceneFile(const std::string &path) {
         Reader cr(path, r.raw("camera"), "camera");
         readCamera(scene, cr, fromGltf, gltfIndex);
     } else {
-        scene.camera = frameBounds(scene.worldBounds(), scene.camera.yfov, scene.width,
-                                   scene.height);
+        scene.camera = framedCamera(scene, path);
     }
     if (fromGltf) {
         if (gltfIndex >= int(scene.gltfCameras.size()))
