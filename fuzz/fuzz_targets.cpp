@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 namespace {
 
 [[noreturn]] void harnessBug(const std::string &what) {
-    std::fprintf(stderr, "plumb fuzz: %s\n", what.c_str());
+    message(what);
     std::abort();
 }
 
@@ -210,6 +210,18 @@ void checkScene(const Scene &scene) {
 }
 
 }  // namespace
+
+int &messageFd() {
+    static int fd = 2;
+    return fd;
+}
+
+void message(const std::string &what) {
+    const std::string line = "plumb fuzz: " + what + "\n";
+    if (write(messageFd(), line.data(), line.size()) < 0) {
+        // Nowhere left to say it.
+    }
+}
 
 const std::string &workDir() {
     std::string &dir = workDirStorage();

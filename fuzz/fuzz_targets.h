@@ -26,6 +26,12 @@ enum class Outcome {
 // and glTF loaders.
 const std::string &workDir();
 
+// The descriptor harness messages go to (2, stderr, unless the harness moves it: plumb
+// points descriptor 2 at /dev/null while it decodes images, src/image/quiet_stderr.h).
+int &messageFd();
+// "plumb fuzz: <what>" on messageFd().
+void message(const std::string &what);
+
 // Writes `size` bytes to workDir()/name and returns the path.
 std::string writeInput(const std::string &name, const uint8_t *data, size_t size);
 

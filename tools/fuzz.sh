@@ -60,8 +60,10 @@ work="$build/corpus/$target"
 artifacts="$build/artifacts/$target"
 mkdir -p "$work" "$artifacts" "$build/logs"
 log="$build/logs/$target-$(date +%Y%m%d-%H%M%S).log"
+# -close_fd_mask=2: libFuzzer and the sanitizers report on a copy of stderr, since plumb
+# points descriptor 2 at /dev/null while it decodes images (src/image/quiet_stderr.h).
 flags=(-max_total_time="$seconds" -rss_limit_mb=3072 -malloc_limit_mb=2048 -timeout=20
-       -print_final_stats=1 -artifact_prefix="$artifacts/")
+       -close_fd_mask=2 -print_final_stats=1 -artifact_prefix="$artifacts/")
 [[ -f "$root/fuzz/dict/$target.dict" ]] && flags+=(-dict="$root/fuzz/dict/$target.dict")
 if [[ -n "${FUZZ_KEEP_GOING:-}" ]]; then
     flags+=(-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1)
@@ -102,8 +104,8 @@ if [[ -n "$crashes" ]]; then
     echo "crashes:    $(wc -l <<<"$crashes")"
     while read -r c; do
         echo "  $c"
-        echo "    replay:   $bin $c"
-        echo "    minimise: $bin -minimize_crash=1 -runs=20000 -exact_artifact_path=$c.min $c"
+        echo "    replay:   $bin -close_fd_mask=2 $c"
+        echo "    minimise: $bin -close_fd_mask=2 -minimize_crash=1 -runs=20000 -exact_artifact_path=$c.min $c"
     done <<<"$crashes"
     grep -m3 -E 'ERROR: |runtime error|FINDING|PLUMB_CHECK|CHECK failed' "$log" | sed 's/^/    /' || true
 else

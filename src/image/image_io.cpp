@@ -47,6 +47,13 @@ Image readFrom(OIIO::ImageInput &in, const std::string &name, int *bitsPerChanne
                              std::to_string(spec.height) + " x " +
                              std::to_string(spec.nchannels) + " channels, decoded as float,";
     checkMemoryBudget(name, what, bytes);
+    // OpenImageIO 2.4's read_image converts through a buffer of at least 256 native
+    // scanlines whatever the height (ImageInput::read_scanlines, "read_chunk"): a
+    // 16777216 x 1 float EXR has it allocate 16 GiB. Held to the budget with the decode.
+    const uint64_t scratch =
+        saturatingProduct({256, uint64_t(spec.width), uint64_t(spec.pixel_bytes(true))});
+    checkMemoryBudget(name, what + " through OpenImageIO's read buffer of 256 scanlines,",
+                      bytes > UINT64_MAX - scratch ? UINT64_MAX : bytes + scratch);
     Image img;
     try {
         img = Image(spec.width, spec.height, spec.nchannels);
