@@ -27,11 +27,7 @@ void harnessInit() {
         std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
     OIIO::attribute("threads", 1);
     OIIO::attribute("exr_threads", 1);
-    // plumb's per-input memory budget (core/memory_budget.h; `--memory-limit`) well under
-    // libFuzzer's -malloc_limit_mb (tools/fuzz.sh: 2048): an input that plumb accepts as
-    // within budget must not be an out-of-memory report, and one it should have refused
-    // then is (a budget check missing or wrong).
-    setMemoryBudget(uint64_t(512) << 20);
+    setMemoryBudget(kMemoryBudget);
     workDir();
 }
 

@@ -15,6 +15,12 @@
 
 namespace plumb::fuzz {
 
+// plumb's per-input memory budget while fuzzing (core/memory_budget.h, the CLI's
+// `--memory-limit`), set by the harness and by the regression test: well under libFuzzer's
+// -malloc_limit_mb (tools/fuzz.sh: 2048), so that an input plumb accepts as within budget
+// cannot be an out-of-memory report, and one it should have refused is.
+constexpr uint64_t kMemoryBudget = uint64_t(512) << 20;
+
 enum class Outcome {
     Loaded,   // plumb accepted the input
     Skipped,  // the harness declined it (see each target): not worth fuzzing, not a bug

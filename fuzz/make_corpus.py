@@ -24,7 +24,12 @@ ASSETS = os.path.join(os.path.dirname(ROOT), "shared", "assets")
 
 
 def oiio(*args):
-    subprocess.run(["oiiotool", *args], check=True)
+    """oiiotool, with the attributes that change from run to run (the date, the command
+    line with its absolute paths) left out, so that regenerating changes nothing."""
+    args = list(args)
+    at = args.index("-o")
+    args[at:at] = ["--attrib", "DateTime", "2000:01:01 00:00:00"]
+    subprocess.run(["oiiotool", "--nosoftwareattrib", *args], check=True)
 
 
 def write(path, data):
@@ -145,6 +150,13 @@ def gltf_seeds():
         g["images"] = [{"bufferView": len(g["bufferViews"]) - 1, "mimeType": "image/png"}]
     tri_glb = glb(triangle_gltf(None, len(glb_bin), extra=image_view), glb_bin)
     write(os.path.join(FIXTURES, "tri.glb"), tri_glb)
+
+    # A node beyond the float range (translation 1e39, finite as a double), for scene
+    # files that name it with a camera of their own.
+    def far(g):
+        g["nodes"][3]["translation"] = [1e39, 0, 0]
+    write(os.path.join(FIXTURES, "far.gltf"),
+          dumps(triangle_gltf(data_uri(buf), len(buf), extra=far)))
 
     seed("gltf", "tri_external.gltf", dumps(triangle_gltf("tri.bin", len(buf))))
     seed("gltf", "tri.glb", tri_glb)
@@ -382,7 +394,7 @@ def dictionaries():
         scene.add(m.group(1))
     scene |= {"sphere", "plane", "point", "directional", "spot", "OPAQUE", "MASK", "BLEND",
               "repeat", "clamp", "mirror", "learnopengl", "gltf", "tex.png", "tex.jpg",
-              "env.hdr", "env.exr", "face.exr", "tri.gltf", "tri.glb", "scene.json"}
+              "env.hdr", "env.exr", "face.exr", "tri.gltf", "tri.glb", "far.gltf", "scene.json"}
     gltf = {"asset", "version", "2.0", "scene", "scenes", "nodes", "children", "mesh", "meshes",
             "primitives", "attributes", "POSITION", "NORMAL", "TANGENT", "TEXCOORD_0",
             "TEXCOORD_1", "COLOR_0", "indices", "material", "materials", "mode", "targets",

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/memory_budget.h"
 #include "fuzz_targets.h"
 #include "test_util.h"
 
@@ -35,8 +36,13 @@ std::vector<fs::path> filesIn(const fs::path &dir) {
     return files;
 }
 
-// Runs every file of `dir` through `target`; returns how many it ran.
+// Runs every file of `dir` through `target`, under the harness's memory budget; returns
+// how many it ran.
 size_t replay(const fuzz::Target &target, const fs::path &dir) {
+    struct Budget {
+        Budget() { setMemoryBudget(fuzz::kMemoryBudget); }
+        ~Budget() { setMemoryBudget(0); }
+    } budget;
     size_t n = 0;
     for (const fs::path &file : filesIn(dir)) {
         SCOPED_TRACE(file.string());
