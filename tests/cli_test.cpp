@@ -409,5 +409,56 @@ TEST(Cli, CheckFailsNanAndEmptyPrograms) {
     EXPECT_NE(r.err.find("all.coverage"), std::string::npos) << r.err;
 }
 
+// The skybox program draws the environment alone: plumb check renders its reference with
+// `--no-objects` and, the reference showing no geometry, judges every pixel. A correct
+// skybox passes; a skybox 3% too bright (an environment intensity the program ignores) and
+// a program that draws the objects over it fail.
+TEST(Cli, CheckJudgesTheSkyboxOnEveryPixel) {
+    const std::string dir = test::outputDir("cli");
+    const std::string src = PLUMB_SOURCE_DIR;
+    const std::string scene = src + "/scenes/normal_map_plane.json";
+    const std::string small = " --width 64 --height 48 --ssaa 2";
+    Result r = plumb("--quiet check " + scene + " --shader skybox --no-path -o " + dir +
+                     "/check_skybox" + small + " --json " + dir + "/check_skybox.json");
+    ASSERT_EQ(r.code, 0) << "the reference skybox should pass (see " << dir
+                         << "/check_skybox/index.html): " << r.err;
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(dir + "/check_skybox.json"));
+    EXPECT_TRUE(j["environmentOnly"].get<bool>());
+    ASSERT_TRUE(j["regions"].contains("all"));
+    EXPECT_EQ(j["regions"]["all"]["pixels"].get<int>(), 64 * 48)
+        << "every pixel is judged for a skybox";
+    bool judgesAll = false;
+    for (const auto &t : j["thresholds"])
+        judgesAll |= t.dump().find("all.rell1") != std::string::npos;
+    EXPECT_TRUE(judgesAll) << "expected a default all.rell1 bound, got " << j["thresholds"].dump();
+
+    // The same view with the environment 3% brighter, as the reference of the skybox image.
+    nlohmann::json brighter = nlohmann::json::parse(std::ifstream(scene));
+    brighter["environment"]["equirect"] = src + "/scenes/default/studio_small_03_1k.hdr";
+    brighter["environment"]["intensity"] = 1.03;
+    for (auto &o : brighter["objects"])
+        for (const char *k : {"baseColorTexture", "normalTexture"})
+            o["material"][k] = src + "/scenes/" + o["material"][k].get<std::string>();
+    const std::string brighterScene = write("skybox_brighter.json", brighter.dump());
+    const std::string sky = dir + "/check_skybox/raster.exr";
+    r = plumb("--quiet render " + brighterScene + " --integrator raster-equivalent --model unlit "
+              "--no-objects -o " + dir + "/skybox_brighter.exr" + small);
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = plumb("--quiet compare " + sky + " " + dir + "/skybox_brighter.exr -o " + dir +
+              "/skybox_brighter_report");
+    EXPECT_EQ(r.code, 1) << "a skybox 3% off must fail (see " << dir
+                         << "/skybox_brighter_report/index.html): " << r.err;
+    EXPECT_NE(r.err.find("all."), std::string::npos) << r.err;
+
+    // A program that draws the objects where the skybox reference has none: coverage.
+    r = plumb("--quiet raster " + scene + " --shader unlit-texture -o " + dir +
+              "/skybox_with_objects.exr" + small);
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = plumb("--quiet compare " + dir + "/skybox_with_objects.exr " + dir +
+              "/check_skybox/reference.exr -o " + dir + "/skybox_with_objects_report");
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("all.coverage"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace plumb

@@ -593,6 +593,25 @@ TEST(CheckCli, UserProgramIsHeldToWhatItReads) {
     EXPECT_NE(r.err.find("leaves out what it does not read"), std::string::npos) << r.err;
 }
 
+// A program that ignores a material input the scene uses (emission here) renders another
+// object: the reference keeps the input and the check fails, naming it. Declared with
+// --inputs, the program is held to what it says it implements, and passes.
+TEST(CheckCli, IgnoredSceneEmissionFailsUnlessDeclared) {
+    const std::string dir = test::outputDir("check-emission");
+    const std::string common = "--quiet check " + source("scenes/diagnose/materials.json") +
+                               " --plant emissive-missing --width 64 --height 64 --no-path";
+    CliRun r = plumbCli(common + " -o " + dir + "/ignored", "emission-ignored");
+    EXPECT_EQ(r.code, 1) << "a program without the scene's emission must fail (see " << dir
+                         << "/ignored/index.html): " << r.err;
+    EXPECT_NE(r.err.find("does not read emission"), std::string::npos) << r.err;
+    r = plumbCli(common + " --inputs lights,diffuse-ibl,specular-ibl,colorTexture,"
+                          "metallicRoughnessTexture,normalTexture,occlusionTexture -o " +
+                     dir + "/declared",
+                 "emission-declared");
+    EXPECT_EQ(r.code, 0) << "with emission declared out, the program is its own formula: "
+                         << r.err;
+}
+
 // GLSL that does not compile: one line naming the file, exit 2, no JSON written.
 TEST(DiagnoseCli, ProgramThatDoesNotCompile) {
     const std::string dir = test::outputDir("diagnose-bad");

@@ -121,7 +121,10 @@ def scene_size(root, scene, size):
 
 
 def judged_regions(j):
-    """interior and every object:N of a compare JSON (what the defaults judge, with `all`)."""
+    """interior and every object:N of a compare JSON (what the defaults judge, with `all`);
+    `all` alone where the reference shows no geometry (the skybox: environmentOnly)."""
+    if j.get("environmentOnly"):
+        return ["all"]
     return ["interior"] + sorted((r for r in j["regions"] if r.startswith("object:")),
                                  key=lambda r: int(r.split(":")[1]))
 
@@ -340,7 +343,7 @@ def thresholds_of(ch):
 def worst_object(regions, key):
     best = (None, None)
     for name, r in regions.items():
-        if name == "interior" or not r or r.get(key) is None:
+        if not name.startswith("object:") or not r or r.get(key) is None:
             continue
         if best[0] is None or r[key] > best[0]:
             best = (r[key], name.split(":")[1])
@@ -411,14 +414,11 @@ def main():
         if i % 12 == 11 or i == len(jobs) - 1:
             progress("correct programs: %d / %d" % (i + 1, len(jobs)))
     for c in cases:
-        # The skybox program draws the environment only, no geometry: plumb check holds it to
-        # the unlit model on the scene's objects, so it cannot pass on a scene with objects
-        # (docs/CALIBRATION.md, "Left out"). It is measured on its background and left out.
-        c["included"] = c["figures"] is not None and c["shader"] != "skybox"
+        # The skybox program draws the environment only: plumb check renders its reference with
+        # `--no-objects` and the defaults judge every pixel (`all`, the JSON's environmentOnly).
+        c["included"] = c["figures"] is not None
         if c["figures"] is None:
             c["excludedWhy"] = "plumb check exit %d: %s" % (c["code"], c["stderr"].strip()[-300:])
-        elif c["shader"] == "skybox":
-            c["excludedWhy"] = "draws no geometry (see Left out)"
 
     # ---- 2. Failed share at the candidate tolerances ------------------------------------------
     reruns = 0
@@ -717,18 +717,13 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
     A("## Left out")
     A("")
     left = [c for c in cases if not c["included"]]
-    A("- `skybox` (%d cases): the program draws the environment only, never the objects "
-      "(`skybox.vert`: depth = far, behind everything), while `plumb check` holds it to "
-      "`--model unlit` on the scene's objects (check.cpp: \"skybox -> the background (unlit on "
-      "no geometry)\"); every bundled scene has objects, so each check fails on coverage "
-      "(the objects' pixels are background in the raster image) whatever the thresholds. Its "
-      "`background` figures are in the table below (as `bg`); a reference for the skybox "
-      "(raster-equivalent of the background alone) is plumb check's to add." % len(
-          [c for c in left if c["shader"] == "skybox"]))
     for c in left:
-        if c["shader"] != "skybox":
-            A("- %s %s %s %s: %s" % (c["shader"], c["scene"], c["profile"], c["format"],
-                                     c.get("excludedWhy", "")))
+        A("- %s %s %s %s: %s" % (c["shader"], c["scene"], c["profile"], c["format"],
+                                 c.get("excludedWhy", "")))
+    if not left:
+        A("- none. (The `skybox` program draws the environment alone: its reference is "
+          "`plumb render --no-objects`, and with no geometry in the reference the defaults "
+          "judge `all`; its rows show the `all` figures.)")
     A("")
     # Full tables.
     A("## Correct programs, one row per case")
@@ -751,7 +746,7 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
                 c["format"], c["profile"], c["shader"], short(c["scene"]), c["width"],
                 c["height"], c["code"], c.get("excludedWhy", "")))
             continue
-        it = fg["regions"]["interior"] or {}
+        it = judged_figures(fg)
         orl, orl_id = worst_object(fg["regions"], "rell1")
         op9, op9_id = worst_object(fg["regions"], "p999")
         ocv, ocv_id = worst_object(fg["regions"], "coverage")
@@ -768,23 +763,6 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
               with_id(orl, orl_id), with_id(op9, op9_id), fmt(fg["all"]["coverage"]),
               with_id(ocv, ocv_id), fg["all"]["nonFinite"], " | ".join(fails)))
     A("")
-    sky = [c for c in cases if c["shader"] == "skybox" and c["figures"]]
-    if sky:
-        A("Skybox `background` figures (the pixels the program draws), from the same runs:")
-        A("")
-        A("| format | profile | scene | bg px | bg rell1 | bg e p50 | bg e p99 | bg e p99.9 |")
-        A("| --- | --- | --- | --- | --- | --- | --- | --- |")
-        for c in sky:
-            bg = background_of(c)
-            A("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
-                c["format"], c["profile"], short(c["scene"]), bg.get("pixels", "-"),
-                fmt(bg.get("rell1")), fmt(bg.get("p50")), fmt(bg.get("p99")),
-                fmt(bg.get("p999"))))
-        A("")
-        A("(The background region is the reference's: its pixels next to an object, partly "
-          "covered in the reference's sub-samples and sky only in the skybox's, carry the "
-          "large percentiles.)")
-        A("")
     A("## Mutations, one row per case")
     A("")
     A("Held to the chosen defaults of the format (failed at its tolerance). vis = visibility "
@@ -802,7 +780,7 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
                 m["format"], mut_name(m), m["shader"], short(m["scene"]), m["code"],
                 m["stderr"].strip()[-150:].replace("\n", " ").replace("|", "/")))
             continue
-        it = fg["regions"]["interior"] or {}
+        it = judged_figures(fg)
         orl, orl_id = worst_object(fg["regions"], "rell1")
         ofl, ofl_id = worst_object(fg["regions"], "failed")
         reason = (fg["reasons"][0] if fg["reasons"] else "").replace("|", "/")
@@ -840,14 +818,10 @@ def write_markdown(args, cases, mcases, chosen, gl, elapsed, reruns, skipped_pre
     return "\n".join(L)
 
 
-def background_of(c):
-    path = c["dir"] + ".json"
-    try:
-        with open(path) as f:
-            j = json.load(f)
-        return region_figures(j, "background") or {}
-    except OSError:
-        return {}
+def judged_figures(fg):
+    """The region a case's table row shows: interior, or `all` with no geometry (skybox)."""
+    r = fg["regions"]
+    return (r["interior"] if "interior" in r else r.get("all")) or {}
 
 
 def short(scene):

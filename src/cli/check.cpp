@@ -6,21 +6,28 @@
 // Which reference: each reference program is compared with the model and the inputs it
 // implements (DESIGN.md "The reference shades with exactly the inputs the program reads"):
 //   unlit-texture -> unlit, phong-normalmap -> blinn-phong, mirror -> mirror,
-//   skybox -> the background (unlit on no geometry), pbr-direct -> pbr without IBL,
+//   skybox -> the environment alone (`render --no-objects`: the program draws no
+//   geometry; compare's defaults then judge every pixel), pbr-direct -> pbr without IBL,
 //   pbr-ibl -> pbr with lights and IBL;
 //   a user program -> the inputs it reads (its active uniforms, through the bindings), with
-//   the model inferred from them unless --model names it (src/diagnose/program_reading.h);
+//   the model inferred from them unless --model names it (src/diagnose/program_reading.h),
+//   and the scene's material inputs it does not read wherever they change the reference
+//   (emission it ignores is a wrong image, not another course level); --inputs declares
+//   the inputs instead;
 //   --plant ID [--variant V] -> the catalogue's mutation (src/cli/plant.cpp), checked as a
 //   user program (what tools/calibrate.py measures every mutation with).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
 
 #include "cli/command.h"
+#include "compare/comparison.h"
 #include "core/error.h"
 #include "core/staged_folder.h"
 #include "diagnose/program_reading.h"
 #include "image/image_io.h"
+#include "integrators/integrator.h"
 #include "raster/egl_context.h"
 #include "raster/shader_contract.h"
 
@@ -31,17 +38,44 @@ namespace {
 struct CheckArgs {
     std::string scene, outDir, shader = "pbr-ibl", vert, frag, bindings, outputEncoding,
                                 textureDecode, textureFormat, profile, json, model, plant,
-                                variant;
+                                variant, inputs;
     std::vector<std::string> thresholds;
     int ssaa = 4, width = 0, height = 0, spp = 64;
     double tolerance = 0;  // 0: compare's default for the texture format
     bool noPath = false;
 };
 
-// The reference model and inputs of the user's program: what it reads (src/diagnose/
-// program_reading.h), the model inferred unless --model names it. Says on stderr which
-// inputs the reference leaves out because the program does not read them.
-std::vector<std::string> userReferenceOptions(const CheckArgs &a) {
+// The scene's material inputs (glTF 2.0 section 3.9): what the surface is. A program that
+// leaves one out renders a different object, so the reference keeps it where the scene uses
+// it visibly (below). The lighting inputs (lights, diffuse-ibl, specular-ibl) are the
+// course level's choice (a direct-light program is a lesser model of the same scene, as a
+// rasterizer without shadows is) and are left out with a note.
+const char *const kMaterialInputs[] = {"emission",         "colorTexture",
+                                       "metallicRoughnessTexture", "normalTexture",
+                                       "occlusionTexture", "emissiveTexture"};
+
+bool isMaterialInput(const std::string &name) {
+    for (const char *m : kMaterialInputs)
+        if (name == m) return true;
+    return false;
+}
+
+// What the reference of a user's program shades: the model and the inputs it reads
+// (src/diagnose/program_reading.h), or the inputs --inputs declares; and the material
+// inputs the program leaves out (kept by the reference if the scene uses them visibly).
+struct UserReference {
+    std::string model, inputs;
+    std::vector<std::string> leftOut, materialLeftOut;
+};
+
+// "a, b, c"
+std::string joined(const std::vector<std::string> &names) {
+    std::string s;
+    for (const std::string &n : names) s += (s.empty() ? "" : ", ") + n;
+    return s;
+}
+
+UserReference userReference(const CheckArgs &a) {
     RasterOptions ro;
     ro.vertPath = a.vert;
     ro.fragPath = a.frag;
@@ -49,25 +83,44 @@ std::vector<std::string> userReferenceOptions(const CheckArgs &a) {
     const ShadingModel model = parseShadingModel(a.model).value_or(ShadingModel::Pbr);
     GlContext gl;
     const ProgramReading r = readProgram(gl, ro, !a.model.empty(), model);
-    const std::string inputs = formatShadeInputs(r.options.inputs);
-    if (!globalOptions().quiet) {
-        std::string left;
-        for (const std::string &n : shadeInputNames())
-            if (("," + inputs + ",").find("," + n + ",") == std::string::npos)
-                left += (left.empty() ? "" : ", ") + n;
-        std::fprintf(stderr, "plumb check: your program implements %s; the reference %s\n",
-                     shadingModelName(r.options.model),
-                     left.empty() ? "shades every input"
-                                  : ("leaves out what it does not read: " + left).c_str());
-    }
-    return {"--model", shadingModelName(r.options.model), "--inputs", inputs};
+    UserReference u;
+    u.model = shadingModelName(r.options.model);
+    u.inputs = a.inputs.empty() ? formatShadeInputs(r.options.inputs)
+                                : formatShadeInputs(parseShadeInputs(a.inputs, "--inputs"));
+    for (const std::string &n : shadeInputNames())
+        if (("," + u.inputs + ",").find("," + n + ",") == std::string::npos) {
+            u.leftOut.push_back(n);
+            if (a.inputs.empty() && isMaterialInput(n)) u.materialLeftOut.push_back(n);
+        }
+    return u;
+}
+
+// Whether the material inputs a program leaves out change the reference where the scene
+// uses them: `without` (the reference of what it reads) against `with` (those inputs
+// kept). Both are plumb's own evaluation of one model, exact to float rounding, so any
+// pixel past the float tolerance, or a relative L1 past the default bound, is visible.
+bool leftOutInputsAreVisible(const std::string &without, const std::string &with,
+                             std::string *figures) {
+    const CompareDefaults d = compareDefaults("float");
+    char bound[64];
+    std::snprintf(bound, sizeof bound, "all.rell1=%.17g", d.rell1);
+    const Comparison c = compareFiles(
+        without, with, {parseThreshold("all.failed=0"), parseThreshold(bound)}, d.tolerance);
+    for (const RegionFigures &f : c.figures)
+        if (f.name == "all") {
+            char text[160];
+            std::snprintf(text, sizeof text, "relative L1 %.3g, %.3g%% of the pixels past %g",
+                          figure(f, "rell1"), 100 * figure(f, "failed"), d.tolerance);
+            *figures = text;
+        }
+    return c.verdict != Verdict::Pass;
 }
 
 // The reference model and inputs for a reference program (see the file comment).
-std::vector<std::string> referenceOptions(const CheckArgs &a) {
-    if (!a.frag.empty()) return userReferenceOptions(a);
+std::vector<std::string> programReferenceOptions(const CheckArgs &a) {
     if (!a.model.empty()) return {"--model", a.model};
-    if (a.shader == "unlit-texture" || a.shader == "skybox") return {"--model", "unlit"};
+    if (a.shader == "skybox") return {"--model", "unlit", "--no-objects"};
+    if (a.shader == "unlit-texture") return {"--model", "unlit"};
     if (a.shader == "phong-normalmap") return {"--model", "blinn-phong"};
     if (a.shader == "mirror") return {"--model", "mirror"};
     if (a.shader == "pbr-direct") return {"--no-ibl"};
@@ -91,6 +144,10 @@ Command registerCheck(CLI::App &app) {
                     "The model your program implements (reference side): pbr | blinn-phong | "
                     "unlit | mirror (default: pbr, or the reference program's)")
         ->check(CLI::IsMember({"pbr", "blinn-phong", "unlit", "mirror"}));
+    sub->add_option("--inputs", a->inputs,
+                    "The scene inputs your program implements, comma-separated (as plumb "
+                    "render --inputs; default: what it reads, with the scene's material "
+                    "inputs it leaves out kept where they show)");
     sub->add_option("--output-encoding", a->outputEncoding, "What your program writes");
     sub->add_option("--texture-decode", a->textureDecode, "auto | manual");
     sub->add_option("--texture-format", a->textureFormat, "float | native");
@@ -142,6 +199,9 @@ Command registerCheck(CLI::App &app) {
                 } else if (!a->variant.empty()) {
                     throw InputError(a->variant, "--variant needs --plant");
                 }
+                if (!a->inputs.empty() && a->frag.empty())
+                    throw InputError(a->inputs, "--inputs declares what your program (--frag) "
+                                                "implements; a reference program's are known");
                 StagedFolder staged(a->outDir);
                 const std::string dir = staged.path();
                 if (!a->plant.empty()) copyPlanted(planted, dir);
@@ -182,16 +242,62 @@ Command registerCheck(CLI::App &app) {
                 std::vector<std::string> ref = {"render", a->scene, "-o", reference,
                                                 "--integrator", "raster-equivalent", "--ssaa",
                                                 std::to_string(a->ssaa)};
-                for (const std::string &s : referenceOptions(*a)) ref.push_back(s);
-                if (int code = run(ref); code != 0) return code;
+                if (a->frag.empty()) {
+                    for (const std::string &s : programReferenceOptions(*a)) ref.push_back(s);
+                    if (int code = run(ref); code != 0) return code;
+                } else {
+                    // A user's program: the inputs it reads, and the material inputs it
+                    // leaves out wherever the scene uses them visibly (fail closed: a
+                    // program that ignores the scene's emission renders another object).
+                    const UserReference u = userReference(*a);
+                    ref.insert(ref.end(), {"--model", u.model, "--inputs", u.inputs});
+                    if (int code = run(ref); code != 0) return code;
+                    std::vector<std::string> leftOut = u.leftOut;
+                    if (!u.materialLeftOut.empty()) {
+                        std::string kept = u.inputs == "none" ? "" : u.inputs;
+                        for (const std::string &n : u.materialLeftOut)
+                            kept += (kept.empty() ? "" : ",") + n;
+                        const std::string withThem = dir + "/reference-scene-inputs.exr";
+                        std::vector<std::string> full = ref;
+                        full[3] = withThem;  // "render", SCENE, "-o", OUT
+                        full.back() = kept;
+                        if (int code = run(full); code != 0) return code;
+                        std::string figures;
+                        if (leftOutInputsAreVisible(reference, withThem, &figures)) {
+                            std::filesystem::rename(withThem, reference);
+                            std::fprintf(stderr,
+                                         "plumb check: your program does not read %s, which "
+                                         "this scene uses (%s without them): the reference "
+                                         "keeps them; --inputs declares what your program "
+                                         "implements\n",
+                                         joined(u.materialLeftOut).c_str(), figures.c_str());
+                            for (const std::string &n : u.materialLeftOut)
+                                leftOut.erase(std::find(leftOut.begin(), leftOut.end(), n));
+                        } else {
+                            std::filesystem::remove(withThem);
+                        }
+                    }
+                    if (!globalOptions().quiet)
+                        std::fprintf(stderr, "plumb check: your program implements %s; the "
+                                             "reference %s%s\n",
+                                     u.model.c_str(),
+                                     leftOut.empty()
+                                         ? "shades every input"
+                                         : ((a->inputs.empty()
+                                                 ? "leaves out what it does not read: "
+                                                 : "leaves out what --inputs does not name: ") +
+                                            joined(leftOut)).c_str(),
+                                     "");
+                }
 
                 // 3. The ground-truth view, for the report reader (not held to thresholds:
                 //    a rasterizer leaves out shadows and interreflection by design).
                 if (!a->noPath) {
-                    if (int code = run({"render", a->scene, "-o", path, "--spp",
-                                        std::to_string(a->spp), "--preview",
-                                        dir + "/path.png"});
-                        code != 0)
+                    std::vector<std::string> p = {"render", a->scene, "-o", path, "--spp",
+                                                  std::to_string(a->spp), "--preview",
+                                                  dir + "/path.png"};
+                    if (a->frag.empty() && a->shader == "skybox") p.push_back("--no-objects");
+                    if (int code = run(p); code != 0)
                         return code;
                 }
 

@@ -25,7 +25,7 @@ struct RenderArgs {
     std::string scene, output, integrator = "path", profile, crop, preview, view = "Standard",
                                 tablesDir;
     std::string model = "pbr", inputs = "all";
-    bool noLights = false, noIbl = false;
+    bool noLights = false, noIbl = false, noObjects = false;
     int spp = 64, threads = 0, width = 0, height = 0, maxDepth = 8, ssaa = 4;
     uint64_t seed = 0;
 };
@@ -85,6 +85,9 @@ Command registerRender(CLI::App &app) {
         ->check(CLI::IsMember({"pbr", "blinn-phong", "unlit", "mirror"}));
     sub->add_flag("--no-lights", a->noLights, "Comparison integrators: leave punctual lights out");
     sub->add_flag("--no-ibl", a->noIbl, "Comparison integrators: leave the environment terms out");
+    sub->add_flag("--no-objects", a->noObjects,
+                  "Render the environment alone (the camera still framed on the objects): "
+                  "the reference of a skybox program, which draws no geometry");
     sub->add_option("--inputs", a->inputs,
                     "Comparison integrators: the inputs shading uses, a comma-separated list "
                     "of lights, diffuse-ibl, specular-ibl, emission, colorTexture, "
@@ -124,7 +127,10 @@ Command registerRender(CLI::App &app) {
                     threads = std::make_unique<tbb::global_control>(
                         tbb::global_control::max_allowed_parallelism, size_t(a->threads));
 
+                // Framed before --no-objects takes the objects away, as plumb raster frames
+                // the skybox program's camera: both renderers see the same view.
                 Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
+                if (a->noObjects) scene.instances.clear();
                 EmbreeScene accel(scene);
                 std::unique_ptr<IblTables> tables;
                 if (integrator->needsIblTables() || !a->tablesDir.empty()) {
@@ -149,6 +155,7 @@ Command registerRender(CLI::App &app) {
                     {"seed", std::to_string(o.seed)},
                     {"inputs", formatShadeInputs(o.inputs)},
                     {"ssaa", std::to_string(o.ssaa)},
+                    {"objects", a->noObjects ? "none" : "all"},
                     {"seconds", std::to_string(stats.seconds)}});
                 writeExr(a->output, film.layers(), meta);
                 if (!a->preview.empty()) {

@@ -97,7 +97,7 @@ const char *verdictName(Verdict v) {
     return "?";
 }
 
-CompareDefaults compareDefaults(const std::string &textureFormat) {
+CompareDefaults compareDefaults(const std::string &textureFormat, bool environmentOnly) {
     // Calibrated on every reference program x bundled scene x profile x texture format on
     // llvmpipe, and every mutation of the catalogue (tools/calibrate.py,
     // docs/CALIBRATION.md): each bound is the worst correct program's figure with its
@@ -105,7 +105,12 @@ CompareDefaults compareDefaults(const std::string &textureFormat) {
     const bool native = textureFormat == "native";
     const double failed = native ? kNativeFailedShare : kFloatFailedShare,
                  rell1 = native ? kNativeRell1 : kFloatRell1;
-    return {native ? kNativeTolerance : kFloatTolerance,
+    const double tolerance = native ? kNativeTolerance : kFloatTolerance;
+    if (environmentOnly)
+        return {tolerance, failed, rell1,
+                {"all.nonFinite=0", thresholdSpec("all.coverage", kCoverageShare),
+                 thresholdSpec("all.failed", failed), thresholdSpec("all.rell1", rell1)}};
+    return {tolerance, failed, rell1,
             {"all.nonFinite=0", thresholdSpec("all.coverage", kCoverageShare),
              thresholdSpec("object:*.coverage", kCoverageShare), thresholdSpec("interior.failed", failed),
              thresholdSpec("object:*.failed", failed), thresholdSpec("interior.rell1", rell1),
@@ -373,7 +378,11 @@ Comparison compareFiles(const std::string &testPath, const std::string &referenc
     const Regions refOnly = buildRegions(refView, refView, excludeBackfaces);
     if (auto it = c.testMeta.find("textureFormat"); it != c.testMeta.end())
         c.textureFormat = it->second;
-    const CompareDefaults defaults = compareDefaults(c.textureFormat);
+    // No geometry anywhere in the reference (a skybox's): the defaults judge every pixel.
+    const Mask *refGeometry = refOnly.find("geometry"), *refBackground = refOnly.find("background");
+    c.environmentOnly = refGeometry && refBackground && refGeometry->count() == 0 &&
+                        refBackground->count() > 0;
+    const CompareDefaults defaults = compareDefaults(c.textureFormat, c.environmentOnly);
     c.tolerance = std::isnan(tolerance) ? defaults.tolerance : tolerance;
     c.defaults = thresholdsGiven.empty();
     std::vector<Threshold> thresholds = thresholdsGiven;
@@ -475,6 +484,7 @@ nlohmann::json toJson(const Comparison &c) {
     j["reasons"] = c.reasons;
     j["tolerance"] = c.tolerance;
     j["defaultThresholds"] = c.defaults;
+    j["environmentOnly"] = c.environmentOnly;
     j["textureFormat"] = c.textureFormat;
     j["test"] = c.testPath;
     j["reference"] = c.referencePath;

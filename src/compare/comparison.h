@@ -83,10 +83,14 @@ struct Threshold {
 // calibrated defaults (docs/CALIBRATION.md).
 struct CompareDefaults {
     double tolerance;                 // per-pixel relative error allowed
+    double failedShare, rell1;        // the bounds of `failed` and `rell1`, per region
     std::vector<std::string> thresholds;
 };
 // "native" (8-bit textures filtered by GL) or anything else (float textures).
-CompareDefaults compareDefaults(const std::string &textureFormat);
+// `environmentOnly`: the reference shows no geometry at all (its layers say nothing is
+// there at any pixel, as for a skybox program: `plumb render --no-objects`), so there is
+// no interior and no object to judge; the same bounds then hold over every pixel.
+CompareDefaults compareDefaults(const std::string &textureFormat, bool environmentOnly = false);
 // The share of pixels whose coverage may differ by default (GL's rasterization rules
 // against ray hits at silhouettes), whatever the texture format.
 double defaultCoverageShare();
@@ -116,6 +120,7 @@ struct Comparison {
     std::vector<LayerFigures> layers;
     double tolerance = 0;     // per-pixel relative error allowed (the `failed` figures)
     bool defaults = false;    // the thresholds are the defaults for the texture format
+    bool environmentOnly = false;  // the reference shows no geometry (defaults judge `all`)
     std::string textureFormat;  // the test's plumb/textureFormat ("" when absent)
     std::vector<Threshold> thresholds;
     Verdict verdict = Verdict::Pass;

@@ -148,7 +148,11 @@ void writeReport(const std::string &dir, const Comparison &c) {
       << (c.defaults ? " (defaults for " + std::string(c.textureFormat == "native"
                                                            ? "native 8-bit"
                                                            : "float") +
-                           " textures)"
+                           " textures" +
+                           (c.environmentOnly ? "; the reference shows no geometry, so every "
+                                                "pixel is judged"
+                                              : "") +
+                           ")"
                      : std::string());
     if (const Mask *bf = c.regions.find("backface"))
         o << "<br>back faces: " << bf->count() << " pixels, "
