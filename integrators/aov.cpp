@@ -105,7 +105,7 @@ Film AovIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
         if (ctx.tables) {
             const float intensity = scene.environment.intensity;
             const glm::vec3 r = 2.f * glm::dot(n, v) * n - v;
-            const float l = sp.perceptualRoughness * kPrefilterMaxLod;
+            const float l = prefilterLod(sp.perceptualRoughness, ctx.tables->prefilter.levels());
             const glm::vec3 e = ctx.tables->irradiance.sampleBilinear(n, 0) * intensity;
             const glm::vec3 p = ctx.tables->prefilter.sampleTrilinear(r, l) * intensity;
             const glm::vec2 ab = sampleBrdfLut(ctx.tables->brdfLut, NoV, sp.perceptualRoughness);

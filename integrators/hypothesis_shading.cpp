@@ -76,7 +76,7 @@ glm::vec3 shadePbr(const RenderContext &ctx, const ShadingPoint &sp, glm::vec3 v
         const glm::vec3 r = reflection(n, v, m);
         const float lod = m[M::PrefilterLodMapping]
                               ? sp.perceptualRoughness
-                              : sp.perceptualRoughness * kPrefilterMaxLod;
+                              : prefilterLod(sp.perceptualRoughness, t.prefilter.levels());
         const glm::vec3 irradiance =
             in.diffuseIBL ? t.irradiance.sampleBilinear(cubeLookup(n, m), 0) * intensity
                           : glm::vec3(0.f);

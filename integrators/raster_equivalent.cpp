@@ -40,7 +40,8 @@ glm::vec3 RasterEquivalentIntegrator::shade(const RenderContext &ctx, const Shad
         const glm::vec3 irradiance =
             in.diffuseIBL ? t.irradiance.sampleBilinear(n, 0) * intensity : glm::vec3(0.f);
         const glm::vec3 prefiltered =
-            in.specularIBL ? t.prefilter.sampleTrilinear(r, sp.perceptualRoughness * kPrefilterMaxLod) *
+            in.specularIBL ? t.prefilter.sampleTrilinear(
+                                 r, prefilterLod(sp.perceptualRoughness, t.prefilter.levels())) *
                                  intensity
                            : glm::vec3(0.f);
         const glm::vec2 AB = sampleBrdfLut(t.brdfLut, NoV, sp.perceptualRoughness);

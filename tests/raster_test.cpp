@@ -305,6 +305,33 @@ TEST(RasterVsReference, PbrIblSphereGridGltf) {
     sphereGridIbl("gltf");
 }
 
+// The prefilter lod follows the table's own level count on both sides (lod = roughness x
+// (levels - 1)): with 3 levels instead of 5, a C++ side that kept MAX_REFLECTION_LOD = 4
+// would sample level 2 from roughness 0.5 on where GL samples level 1.
+TEST(RasterVsReference, PrefilterLodFollowsTheTablesLevelCount) {
+    const std::string dir = caseDir("prefilter_levels_3");
+    const std::string json =
+        "{\n  \"objects\": [\n    " + sphereGrid("[0.95, 0.64, 0.54]") +
+        "],\n  \"environment\": {\"equirect\": \"" + studioHdr() +
+        "\", \"resolution\": 64},\n  " + kGridCamera +
+        ",\n  \"image\": {\"width\": 64, \"height\": 64}\n}\n";
+    const Scene scene = loadScene(writeText(dir + "/scene.json", json));
+    IblOptions io;
+    io.quiet = true;
+    io.useCache = false;
+    io.prefilterLevels = 3;
+    const IblTables tables = buildIblTables(scene.environment, scene.profile, io);
+    ASSERT_EQ(tables.prefilter.levels(), 3);
+    RenderOptions o;
+    o.ssaa = 2;
+    const Film ref = renderCpp(scene, "raster-equivalent", o, &tables);
+    const RasterResult glr = renderGl(scene, "pbr-ibl", o.ssaa, &tables);
+    const double bound = 2e-3;
+    EXPECT_MATCHES(compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry,
+                           "prefilter_levels_3", bound),
+                   bound, "pbr-ibl on a 3-level prefiltered cube");
+}
+
 // pbr-direct: point, directional and spot lights, no IBL (the reference shades only the
 // inputs the program reads: punctual lights), a constant environment behind.
 void sphereGridDirect(const std::string &profile) {

@@ -995,7 +995,7 @@ glm::vec3 sampleIrradiance(const IblTables &t, glm::vec3 n) {
 }
 
 glm::vec3 samplePrefilter(const IblTables &t, glm::vec3 r, float roughness) {
-    return t.prefilter.sampleTrilinear(r, roughness * kPrefilterMaxLod);
+    return t.prefilter.sampleTrilinear(r, prefilterLod(roughness, t.prefilter.levels()));
 }
 
 glm::vec2 sampleBrdfLut(const Image &lut, float NoV, float roughness) {

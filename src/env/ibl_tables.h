@@ -50,6 +50,15 @@ inline constexpr int kIrradianceSize = 32;
 inline constexpr int kPrefilterBaseSize = 256;
 inline constexpr int kPrefilterLevels = 5;
 inline constexpr float kPrefilterMaxLod = 4.f;
+
+// The prefiltered cube's mip level for a perceptual roughness: level i of `levels` holds
+// roughness i / (levels - 1), so lod = roughness (levels - 1), from the table's own level
+// count (a table of other than kPrefilterLevels levels, shrunk in tests or given with
+// --prefilter, keeps the mapping). GL twin: `roughness * prefilterMaxLod`, the uniform
+// set to levels - 1 (raster_renderer.cpp setFrameUniforms); prefilterRoughness inverts it.
+inline float prefilterLod(float perceptualRoughness, int levels) {
+    return perceptualRoughness * float(levels > 1 ? levels - 1 : 0);
+}
 inline constexpr int kBrdfLutSize = 512;
 
 struct IblOptions {
