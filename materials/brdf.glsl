@@ -66,7 +66,7 @@ vec3 F0_Metallic(vec3 baseColor, float metallic) {
 float k_LearnOpenGL(float perceptualRoughness, int kind) {
     return kind == LIGHT_KIND_PUNCTUAL
                ? k_Direct(perceptualRoughness)
-               : k_IBL(perceptualRoughness * perceptualRoughness);
+               : k_IBL(alphaFromRoughness(perceptualRoughness));
 }
 
 // ---- The BRDF -----------------------------------------------------------------------------
@@ -83,7 +83,7 @@ vec3 evalBrdf_LearnOpenGL(SurfaceParams p, float NoV, float NoL, float NoH,
     vec3 diffuse = (vec3(1.0) - s * F) * (1.0 - p.metallic) * p.baseColor *
                    Fd_Lambert();
     if (isDeltaLobe(p.perceptualRoughness)) return diffuse;
-    float alpha = p.perceptualRoughness * p.perceptualRoughness;
+    float alpha = alphaFromRoughness(p.perceptualRoughness);
     float D = D_GGX(NoH, alpha);
     vec3 specular =
         s * D * F / (4.0 * (NoV * (1.0 - k) + k) * (NoL * (1.0 - k) + k));
@@ -100,7 +100,7 @@ vec3 evalBrdf_Gltf(SurfaceParams p, float NoV, float NoL, float NoH,
     vec3 Fm = p.specularFactor * F_Schlick(p.baseColor, VoH);
     float DV = 0.0;
     if (!isDeltaLobe(p.perceptualRoughness)) {
-        float alpha = p.perceptualRoughness * p.perceptualRoughness;
+        float alpha = alphaFromRoughness(p.perceptualRoughness);
         DV = D_GGX(NoH, alpha) * V_SmithGGXCorrelated(NoV, NoL, alpha);
     }
     return (1.0 - p.metallic) * ((1.0 - Fd) * p.baseColor * Fd_Lambert() + Fd * DV) +
@@ -141,7 +141,7 @@ BrdfTerms evalBrdfTerms_LearnOpenGL(SurfaceParams p, float NoV, float NoL,
     t.F = p.specularFactor * F_Schlick(F0_Metallic(p.baseColor, p.metallic), VoH);
     t.kD = (vec3(1.0) - t.F) * (1.0 - p.metallic);
     if (isDeltaLobe(p.perceptualRoughness)) return t;
-    float alpha = p.perceptualRoughness * p.perceptualRoughness;
+    float alpha = alphaFromRoughness(p.perceptualRoughness);
     t.D = D_GGX(NoH, alpha);
     t.G = G_Smith_Schlick(NoV, NoL, k);
     t.V = 1.0 / (4.0 * (NoV * (1.0 - k) + k) * (NoL * (1.0 - k) + k));
@@ -158,7 +158,7 @@ BrdfTerms evalBrdfTerms_Gltf(SurfaceParams p, float NoV, float NoL, float NoH,
     t.F = (1.0 - p.metallic) * vec3(Fd) + p.metallic * Fm;
     t.kD = vec3((1.0 - p.metallic) * (1.0 - Fd));
     if (isDeltaLobe(p.perceptualRoughness)) return t;
-    float alpha = p.perceptualRoughness * p.perceptualRoughness;
+    float alpha = alphaFromRoughness(p.perceptualRoughness);
     t.D = D_GGX(NoH, alpha);
     t.V = V_SmithGGXCorrelated(NoV, NoL, alpha);
     t.G = 4.0 * NoV * NoL * t.V;

@@ -69,7 +69,7 @@ inline glm::vec3 F0_Metallic(glm::vec3 baseColor, float metallic) {
 inline float k_LearnOpenGL(float perceptualRoughness, LightKind kind) {
     return kind == LightKind::Punctual
                ? k_Direct(perceptualRoughness)
-               : k_IBL(perceptualRoughness * perceptualRoughness);
+               : k_IBL(alphaFromRoughness(perceptualRoughness));
 }
 
 // ---- The BRDF -----------------------------------------------------------------------------
@@ -86,7 +86,7 @@ inline glm::vec3 evalBrdf_LearnOpenGL(const SurfaceParams &p, float NoV, float N
     const glm::vec3 diffuse = (glm::vec3(1.f) - s * F) * (1.f - p.metallic) * p.baseColor *
                               Fd_Lambert();
     if (isDeltaLobe(p.perceptualRoughness)) return diffuse;
-    const float alpha = p.perceptualRoughness * p.perceptualRoughness;
+    const float alpha = alphaFromRoughness(p.perceptualRoughness);
     const float D = D_GGX(NoH, alpha);
     const glm::vec3 specular =
         s * D * F / (4.f * (NoV * (1.f - k) + k) * (NoL * (1.f - k) + k));
@@ -103,7 +103,7 @@ inline glm::vec3 evalBrdf_Gltf(const SurfaceParams &p, float NoV, float NoL, flo
     const glm::vec3 Fm = p.specularFactor * F_Schlick(p.baseColor, VoH);
     float DV = 0.f;
     if (!isDeltaLobe(p.perceptualRoughness)) {
-        const float alpha = p.perceptualRoughness * p.perceptualRoughness;
+        const float alpha = alphaFromRoughness(p.perceptualRoughness);
         DV = D_GGX(NoH, alpha) * V_SmithGGXCorrelated(NoV, NoL, alpha);
     }
     return (1.f - p.metallic) * ((1.f - Fd) * p.baseColor * Fd_Lambert() + Fd * DV) +
@@ -160,7 +160,7 @@ inline BrdfTerms evalBrdfTerms_LearnOpenGL(const SurfaceParams &p, float NoV, fl
     t.F = p.specularFactor * F_Schlick(F0_Metallic(p.baseColor, p.metallic), VoH);
     t.kD = (glm::vec3(1.f) - t.F) * (1.f - p.metallic);
     if (isDeltaLobe(p.perceptualRoughness)) return t;
-    const float alpha = p.perceptualRoughness * p.perceptualRoughness;
+    const float alpha = alphaFromRoughness(p.perceptualRoughness);
     t.D = D_GGX(NoH, alpha);
     t.G = G_Smith_Schlick(NoV, NoL, k);
     t.V = 1.f / (4.f * (NoV * (1.f - k) + k) * (NoL * (1.f - k) + k));
@@ -177,7 +177,7 @@ inline BrdfTerms evalBrdfTerms_Gltf(const SurfaceParams &p, float NoV, float NoL
     t.F = (1.f - p.metallic) * glm::vec3(Fd) + p.metallic * Fm;
     t.kD = glm::vec3((1.f - p.metallic) * (1.f - Fd));
     if (isDeltaLobe(p.perceptualRoughness)) return t;
-    const float alpha = p.perceptualRoughness * p.perceptualRoughness;
+    const float alpha = alphaFromRoughness(p.perceptualRoughness);
     t.D = D_GGX(NoH, alpha);
     t.V = V_SmithGGXCorrelated(NoV, NoL, alpha);
     t.G = 4.f * NoV * NoL * t.V;

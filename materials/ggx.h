@@ -18,6 +18,15 @@
 
 namespace plumb {
 
+// The GGX width from the glTF perceptual roughness: alpha = r^2 (Burley 2012, "Physically
+// Based Shading at Disney", section 5.4; glTF 2.0 Appendix B). Every alpha plumb forms goes
+// through here (the float BRDF and the double table builders; the independent quadratures
+// of src/furnace and tools/ keep their own).
+template <typename T>
+inline T alphaFromRoughness(T perceptualRoughness) {
+    return perceptualRoughness * perceptualRoughness;
+}
+
 // Walter et al. 2007, "Microfacet Models for Refraction through Rough Surfaces", eq. 33;
 // Trowbridge and Reitz 1975. D = alpha2 / (pi (NoH^2 (alpha2 - 1) + 1)^2), here with the
 // denominator's base written NoH^2 alpha2 + (1 - NoH^2): the same number, but it stays

@@ -17,7 +17,7 @@ inline float alphaWithMistakes(float r, const Mistakes &m) {
     if (m[MistakeId::RoughnessNotSquared]) return r;
     if (m[MistakeId::RoughnessSquaredTwice]) return (r * r) * (r * r);
     if (m.alphaPower != 2.f) return glm::pow(r, m.alphaPower);
-    return r * r;
+    return alphaFromRoughness(r);
 }
 
 // The F0 of the metal end of the mix: baseColor, or 0.04 (f0-not-mixed-by-metallic).

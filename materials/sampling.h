@@ -28,6 +28,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/constants.hpp>
 
+#include "core/luminance.h"
 #include "materials/brdf.h"
 #include "materials/ggx.h"
 #include "materials/profile.h"
@@ -156,10 +157,6 @@ inline float pdfGgxReflection(glm::vec3 vLocal, glm::vec3 lLocal, float alpha) {
 
 // ---- The mixture of the two lobes -------------------------------------------------------------
 
-// Rec. 709 luminance (ITU-R BT.709 primaries), the lobe weights' scalar.
-inline float luminanceRec709(glm::vec3 c) {
-    return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
-}
 
 // The probability of sampling the specular lobe (the diffuse lobe gets the rest), from an
 // estimate of each lobe's albedo: the terms of brdf.h at VoH = NoV (the centre of the specular
@@ -177,12 +174,12 @@ inline float specularSamplingProbability(Profile profile, const SurfaceParams &p
     const bool noSpecular =
         NoV <= 0.f ||
         p.specularFactor <= 0.f;
-    const bool noDiffuse = p.metallic >= 1.f || luminanceRec709(p.baseColor) <= 0.f;
+    const bool noDiffuse = p.metallic >= 1.f || luminance(p.baseColor) <= 0.f;
     if (noSpecular) return 0.f;
     if (noDiffuse) return 1.f;
     const BrdfTerms t = evalBrdfTerms(profile, p, NoV, NoV, 1.f, NoV, LightKind::Environment);
-    const float wSpec = luminanceRec709(t.F);
-    const float wDiff = luminanceRec709(t.kD * p.baseColor);
+    const float wSpec = luminance(t.F);
+    const float wDiff = luminance(t.kD * p.baseColor);
     if (!(wSpec + wDiff > 0.f)) return 0.5f;
     return glm::clamp(wSpec / (wSpec + wDiff), 0.1f, 0.9f);
 }
@@ -213,7 +210,7 @@ inline float pdfBrdf(Profile profile, const SurfaceParams &p, glm::vec3 n, glm::
     const float pSpec = specularSamplingProbability(profile, p, vLocal.z);
     float pdf = (1.f - pSpec) * pdfCosineHemisphere(lLocal);
     if (pSpec > 0.f && !isDeltaLobe(p.perceptualRoughness)) {
-        const float alpha = p.perceptualRoughness * p.perceptualRoughness;
+        const float alpha = alphaFromRoughness(p.perceptualRoughness);
         pdf += pSpec * pdfGgxReflection(vLocal, lLocal, alpha);
     }
     return pdf;
@@ -237,7 +234,7 @@ inline BrdfSample sampleBrdf(Profile profile, const SurfaceParams &p, glm::vec3 
             s.isDelta = true;
             return s;
         }
-        const float alpha = p.perceptualRoughness * p.perceptualRoughness;
+        const float alpha = alphaFromRoughness(p.perceptualRoughness);
         const glm::vec3 h = sampleGgxVndf(vLocal, alpha, u);
         lLocal = 2.f * glm::dot(vLocal, h) * h - vLocal;  // reflect(-v, h)
     } else {

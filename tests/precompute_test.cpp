@@ -179,7 +179,7 @@ TEST(GpuPrecompute, MutatedUserShadersFailTheirTable) {
          "", ""},
         {"prefilter with alpha = roughness (not its square)", 1, "",
          mutate("prefilter_alpha_r.frag", "precompute_prefilter.frag",
-                "float alpha = roughness * roughness;", "float alpha = roughness;"),
+                "float alpha = alphaFromRoughness(roughness);", "float alpha = roughness;"),
          ""},
         {"LUT with the punctual k = (r + 1)^2 / 8", 2, "", "",
          mutate("lut_k_direct.frag", "precompute_brdf_lut.frag",

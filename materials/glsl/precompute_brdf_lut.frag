@@ -27,7 +27,7 @@ uniform int sampleCount;  // set by the harness (README "plumb raster")
 layout(location = 0) out vec4 FragColor;
 
 vec2 integrateBrdf(float NoV, float roughness) {
-    float alpha = roughness * roughness;
+    float alpha = alphaFromRoughness(roughness);
     vec3 v = vec3(sqrt(1.0 - NoV * NoV), 0.0, NoV);
     float A = 0.0, B = 0.0;
     for (int i = 0; i < sampleCount; ++i) {

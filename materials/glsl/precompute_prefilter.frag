@@ -34,7 +34,7 @@ void main() {
         FragColor = vec4(textureLod(environmentMap, n, lod).rgb, 1.0);
         return;
     }
-    float alpha = roughness * roughness;
+    float alpha = alphaFromRoughness(roughness);
     mat3 frame = frameFromNormal(n);
     vec3 sum = vec3(0.0);
     float weight = 0.0;

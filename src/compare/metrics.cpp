@@ -4,13 +4,15 @@
 #include <cmath>
 #include <limits>
 
+#include "core/luminance.h"
+
 namespace plumb {
 
 Image luminance(const Image &rgb) {
     Image y(rgb.width, rgb.height, 1);
     for (size_t p = 0; p < size_t(rgb.width) * rgb.height; ++p) {
         const float *c = &rgb.pixels[p * rgb.channels];
-        y.pixels[p] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+        y.pixels[p] = plumb::luminance(c[0], c[1], c[2]);
     }
     return y;
 }

@@ -63,10 +63,10 @@ const char *kOutput = "fragColor = vec4(shade(sp, v), 1.0);";
 const char *kEmission = "vec3 color = sp.emission;";
 // brdf.glsl.
 const char *kAlphaD =
-    "float alpha = p.perceptualRoughness * p.perceptualRoughness;\n"
+    "float alpha = alphaFromRoughness(p.perceptualRoughness);\n"
     "    float D = D_GGX(NoH, alpha);";
 const char *kAlphaGltf =
-    "float alpha = p.perceptualRoughness * p.perceptualRoughness;\n"
+    "float alpha = alphaFromRoughness(p.perceptualRoughness);\n"
     "        DV = D_GGX(NoH, alpha) * V_SmithGGXCorrelated(NoV, NoL, alpha);";
 const char *kDiffuseLo =
     "vec3 diffuse = (vec3(1.0) - s * F) * (1.0 - p.metallic) * p.baseColor *\n"

@@ -27,7 +27,8 @@ double rectSolidAngle(double s0, double s1, double t0, double t1) {
 }
 
 // Rec. 709 Y of a radiance with negative channels (not physical) read as 0.
-float luminance(glm::vec3 c) { return luminanceRec709(glm::max(c, glm::vec3(0.f))); }
+// Negative texels (none pass the loaders' radiance check; clamp: true zeroes them) weigh 0.
+float nonNegativeLuminance(glm::vec3 c) { return luminance(glm::max(c, glm::vec3(0.f))); }
 
 // A CDF's entries through one interface: the marginal's plain doubles, a row's Bins.
 struct PlainCdf {
@@ -111,7 +112,7 @@ EnvSampler::EnvSampler(const Environment &env) {
     if (env.kind == Environment::Kind::Constant || !env.cubemap) {
         constant_ = true;
         const glm::vec3 c = env.kind == Environment::Kind::Constant ? env.constant : glm::vec3(0.f);
-        black_ = !(luminance(c) > 0.f);
+        black_ = !(nonNegativeLuminance(c) > 0.f);
         return;
     }
     build(*env.cubemap);
@@ -143,7 +144,7 @@ void EnvSampler::build(const Cubemap &cube) {
             const int face = row / P, y = row % P - 1;
             for (int x = -1; x <= N; ++x)
                 lum[(size_t(face) * P + (y + 1)) * P + (x + 1)] =
-                    luminance(cube.seamlessTexel(face, 0, x, y));
+                    nonNegativeLuminance(cube.seamlessTexel(face, 0, x, y));
         }
     });
     // Cell (i, j): max Y of texels (i - 1 .. i, j - 1 .. j), i.e. lum indices (i .. i + 1).

@@ -98,6 +98,7 @@
 #include "core/progress.h"
 #include "core/warnings.h"
 #include "image/image_io.h"
+#include "core/luminance.h"
 #include "materials/ggx.h"
 
 namespace plumb {
@@ -120,7 +121,6 @@ constexpr double kDominantRefine = 4;         // ... are redone at kappa / this
 constexpr int kDeferLevel = 4;                // horizon cells coarser than this always split
 constexpr double kHorizonTolerance = 1e-3;    // horizon cells: budget of their bound
 constexpr double kBrightFactor = 10;          // above this x the budget: exact bilinear
-constexpr float kLum[3] = {0.2126f, 0.7152f, 0.0722f};  // Rec. 709 Y
 
 // Gauss-Legendre nodes and weights on [0, 1] (Newton on P_n from Tricomi's guesses).
 struct GaussRule {
@@ -205,7 +205,7 @@ struct Kernel {
 
 // The prefilter's kernel at perceptual roughness r (alpha = r^2), with its acceptance kappa.
 Kernel prefilterKernel(double r, PrefilterWeighting weighting = PrefilterWeighting::NoL) {
-    Kernel k(r * r);
+    Kernel k(alphaFromRoughness(r));
     k.kappa = r > 0.6 ? kKappaBroad : kKappa;
     k.weightNoL = weighting == PrefilterWeighting::NoL;
     return k;
@@ -436,8 +436,8 @@ struct Scratch {
     std::vector<UsedCell> dominant;
 };
 
-float luminance(const float e[3]) { return kLum[0] * e[0] + kLum[1] * e[1] + kLum[2] * e[2]; }
-double luminance(const glm::dvec3 &v) { return kLum[0] * v.x + kLum[1] * v.y + kLum[2] * v.z; }
+float luminance(const float e[3]) { return plumb::luminance(e[0], e[1], e[2]); }
+double luminance(const glm::dvec3 &v) { return plumb::luminance(v); }
 
 // int L(l) w(n.l) dl over the sphere (w = 0 below the horizon), per channel: steps 2 to 4
 // of the file comment.
@@ -475,7 +475,7 @@ glm::dvec3 integrateZonal(const MomentTree &tree, const Kernel &kernel, const gl
         // About the luminance-weighted mean of mu (exact for a point source), with the
         // moments shifted to it: d = mean - mu_c.
         const double eLum = luminance(m.E);
-        const double mLum = kLum[0] * nM[0] + kLum[1] * nM[1] + kLum[2] * nM[2];
+        const double mLum = luminance(glm::dvec3(nM[0], nM[1], nM[2]));
         const double d = eLum > 0 ? std::clamp(mLum / eLum, -1 - muC, 1 - muC) : 0.0;
         double w0, w1, w2;
         kernel.eval(muC + d, w0, w1, w2);
@@ -682,7 +682,7 @@ const LutRules &lutRules() {
 glm::dvec2 lutTexel(Profile profile, double NoV, double roughness,
                     LutSmith smith = LutSmith::Profile) {
     const LutRules &R = lutRules();
-    const double alpha = roughness * roughness, alpha2 = alpha * alpha;
+    const double alpha = alphaFromRoughness(roughness), alpha2 = alpha * alpha;
     const bool kDirect = smith == LutSmith::KDirect;
     const float alphaF = float(alpha),
                 kF = kDirect ? k_Direct(float(roughness)) : k_IBL(alphaF);

@@ -1,0 +1,1258 @@
+// Term-level twin tests (issue 12, section 5): every GLSL function of materials/ against
+// its C++ twin, evaluated at exactly the same float inputs.
+//
+// The whole-image tests (raster_test.cpp) hold the twins together only on average (a mean
+// bound of 2e-3): a 0.5% drift planted in one GLSL term passed them. Here each function
+// is evaluated alone on a grid of inputs (grazing angles, roughness at 0, at the delta
+// threshold and at 1, metallic 0, 1 and between, both profiles, both light kinds): a
+// fragment shader reads its point's inputs from an RGBA32F texture with texelFetch (no
+// filtering, no conversion: the shader sees the very floats the C++ side is called with),
+// calls the GLSL function and writes its result into RGBA32F colour attachments, one grid
+// point per pixel (float targets are not clamped). The C++ twin is then called on the
+// same floats and every output is compared:
+//     error = |seen (GL) - expected (C++)| / max(|expected|, floor).
+//
+// Bounds. Both sides run the same float operations in the same order. GLSL 4.10 section
+// 4.7.1 ("Range and Precision") makes + - * correctly rounded, as in C++, so those agree
+// exactly; what may differ is
+//   - a / b and 1.0 / b: 2.5 ULP;
+//   - inversesqrt: 2 ULP; sqrt: inherited from 1.0 / inversesqrt, 4.5 ULP; normalize,
+//     like every builtin defined by an equation, inherits the errors of its equation;
+//   - exp2(x): (3 + 2|x|) ULP; log2: 3 ULP, or 2^-21 absolute inside [0.5, 2]; pow(x, y):
+//     inherited from exp2(y log2(x)) (so up to ~1e-5 relative: see Spec_BlinnPhong);
+//   - the trigonometric functions: undefined precision (see spotAttenuation);
+//   - denormals may be flushed to 0 (hence a floor of 1e-30 on every comparison);
+//   - without `precise` (GLSL 4.10, "The precise Qualifier") a compiler may contract
+//     a * b + c into one fma and reassociate: about 1 ULP per site where no cancellation
+//     follows.
+// Each function's bound is the sum of its allowances, in ULP (1 ULP <= 2^-23 of the
+// value), stated where its test is. Where an output is a difference of larger terms
+// (1 - F, a unit vector's components, the spot cone's falloff) its floor is the size of
+// those terms: the error there is absolute on that scale, which is what the allowances
+// bound.
+//
+// A planted 0.1% drift (a GLSL function's result times 1.001) must fail its test: every
+// bound is under 1e-4 (most under 4e-6) wherever the values are above the floor, except
+// the spot cone's falloff near its 0.001 guard, and each grid has points above the floor
+// (for the cone: the points inside the inner cone, where the falloff is exactly 1).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "chi2.h"  // Pcg32
+#include "gl_util.h"
+#include "integrators/lights.h"
+#include "materials/blinn_phong.h"
+#include "materials/brdf.h"
+#include "materials/fresnel.h"
+#include "materials/ggx.h"
+#include "materials/lambert.h"
+#include "materials/normal_map.h"
+#include "materials/punctual_light.h"
+#include "raster/gl_errors.h"
+#include "raster/gl_program.h"
+#include "test_util.h"
+
+namespace plumb {
+namespace {
+
+using test::gl;
+using test::Pcg32;
+
+// ---- The harness ----------------------------------------------------------------------
+
+constexpr int kMaxInputs = 24;   // floats per grid point: six RGBA32F texels
+constexpr int kMaxOutputs = 16;  // floats per grid point: four RGBA32F colour attachments
+constexpr int kGridWidth = 128;  // grid points per row of the render target
+
+// One ULP of a normal float is at most 2^-23 of its value.
+constexpr double kUlp = 1.0 / 8388608.0;
+constexpr double ulps(double n) {
+    return n * kUlp;
+}
+// Below this an expected value counts as 0: GLSL may flush denormals (GLSL 4.10 section
+// 4.7.1), and a flushed 1e-38 then costs 1e-8 of error, not 100%.
+constexpr double kTinyFloor = 1e-30;
+
+// One grid point: the inputs x[0..] that both twins are called with.
+using Point = std::array<float, kMaxInputs>;
+
+struct Tolerance {
+    double bound = 0;           // the largest error allowed
+    double floor = kTinyFloor;  // error = |seen - expected| / max(|expected|, floor),
+                                // never below kTinyFloor
+};
+// The tolerance of output `output` at a point (most functions: one for all).
+using ToleranceAt = std::function<Tolerance(const float *x, int output)>;
+
+ToleranceAt everywhere(double bound, double floor = kTinyFloor) {
+    return [=](const float *, int) { return Tolerance{bound, floor}; };
+}
+
+// A GLSL function and its C++ twin. `glsl` and `cpp` read the point's inputs x[i] and
+// write its outputs y[i] (GLSL: globals float x[], y[]; vec3At(i) reads x[i..i+2],
+// put(i, v) writes y[i..i+2]; C++: the same with x, y passed), so that the two read
+// alike.
+struct Twin {
+    std::string function;                // in messages: "D_GGX (ggx.glsl)"
+    std::vector<std::string> glslFiles;  // the files #included, in order
+    std::vector<std::string> inputs;     // names of x[0..], for messages
+    std::vector<std::string> outputs;    // names of y[0..]
+    std::string glslHelpers;             // GLSL definitions placed before the body
+    std::string glsl;                    // GLSL statements
+    std::function<void(const float *x, float *y)> cpp;
+    ToleranceAt tolerance;
+    std::function<void(const GlProgram &)> uniforms;  // uniforms the files read, if any
+};
+
+glm::vec3 vec3At(const float *x, int i) {
+    return glm::vec3(x[i], x[i + 1], x[i + 2]);
+}
+void put(float *y, int i, glm::vec3 v) {
+    y[i] = v.x;
+    y[i + 1] = v.y;
+    y[i + 2] = v.z;
+}
+
+int slotsOf(const Twin &t) {
+    return (int(t.inputs.size()) + 3) / 4;
+}
+int targetsOf(const Twin &t) {
+    return (int(t.outputs.size()) + 3) / 4;
+}
+
+// One triangle that covers the viewport (gl_VertexID 0..2): fragment (x, y) is pixel
+// (x, y).
+constexpr const char *kVertexShader = R"(#version 410 core
+void main() {
+    const vec2 corners[3] = vec2[3](vec2(-1.0, -1.0), vec2(3.0, -1.0), vec2(-1.0, 3.0));
+    gl_Position = vec4(corners[gl_VertexID], 0.0, 1.0);
+}
+)";
+
+std::string fragmentShader(const Twin &t) {
+    const int slots = slotsOf(t), targets = targetsOf(t);
+    std::ostringstream s;
+    s << "#version 410 core\n"
+      << "// tests/glsl_twin_test.cpp: " << t.function
+      << " at one grid point per pixel.\n";
+    for (const std::string &f : t.glslFiles) s << "#include \"" << f << "\"\n";
+    s << "uniform sampler2D twinInputs;  // texel (px * " << slots
+      << " + j, py) = x[4j..4j+3] of pixel (px, py)\n";
+    for (int i = 0; i < targets; ++i)
+        s << "layout(location = " << i << ") out vec4 twinOut" << i << ";\n";
+    s << "float x[" << slots * 4 << "];\nfloat y[" << targets * 4 << "];\n"
+      << "vec3 vec3At(int i) { return vec3(x[i], x[i + 1], x[i + 2]); }\n"
+      << "void put(int i, vec3 v) { y[i] = v.x; y[i + 1] = v.y; y[i + 2] = v.z; }\n"
+      << t.glslHelpers << "\n"
+      << "void twin() {\n"
+      << t.glsl << "\n}\n"
+      << "void main() {\n"
+      << "    ivec2 px = ivec2(gl_FragCoord.xy);\n"
+      << "    for (int j = 0; j < " << slots << "; ++j) {\n"
+      << "        vec4 v = texelFetch(twinInputs, ivec2(px.x * " << slots
+      << " + j, px.y), 0);\n"
+      << "        x[4 * j] = v.x; x[4 * j + 1] = v.y; x[4 * j + 2] = v.z; x[4 * j + 3] = "
+         "v.w;\n"
+      << "    }\n"
+      << "    for (int i = 0; i < " << targets * 4 << "; ++i) y[i] = 0.0;\n"
+      << "    twin();\n";
+    for (int i = 0; i < targets; ++i)
+        s << "    twinOut" << i << " = vec4(y[" << 4 * i << "], y[" << 4 * i + 1
+          << "], y[" << 4 * i + 2 << "], y[" << 4 * i + 3 << "]);\n";
+    s << "}\n";
+    return s.str();
+}
+
+// The GL side: outputs.size() floats per point, point-major.
+std::vector<float> evaluateGl(const Twin &t, const std::vector<Point> &points) {
+    gl();
+    // One folder per test: ctest runs tests in parallel processes.
+    const std::string dir =
+        test::outputDir(std::string("glsl_twin/") +
+                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::ofstream(dir + "/twin.vert", std::ios::binary) << kVertexShader;
+    std::ofstream(dir + "/twin.frag", std::ios::binary) << fragmentShader(t);
+    const GlProgram program(dir + "/twin.vert", dir + "/twin.frag");
+
+    const int n = int(points.size()), slots = slotsOf(t), targets = targetsOf(t);
+    const int w = std::min(n, kGridWidth), h = (n + w - 1) / w;
+    // Texel (px * slots + j, py) holds x[4j..4j+3] of point py * w + px; the padding of
+    // the last row repeats point 0.
+    std::vector<float> texels(size_t(w) * size_t(h) * size_t(slots) * 4);
+    for (int i = 0; i < w * h; ++i) {
+        const Point &p = points[size_t(i < n ? i : 0)];
+        std::copy(p.begin(), p.begin() + slots * 4,
+                  texels.begin() + size_t(i) * slots * 4);
+    }
+    GLuint input = 0, fbo = 0, vao = 0;
+    GLuint outputs[kMaxOutputs / 4] = {};
+    glActiveTexture(GL_TEXTURE0);
+    glGenTextures(1, &input);
+    glBindTexture(GL_TEXTURE_2D, input);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w * slots, h, 0, GL_RGBA, GL_FLOAT,
+                 texels.data());
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    GLenum buffers[kMaxOutputs / 4];
+    glGenTextures(targets, outputs);
+    for (int i = 0; i < targets; ++i) {
+        glBindTexture(GL_TEXTURE_2D, outputs[i]);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+        buffers[i] = GLenum(GL_COLOR_ATTACHMENT0 + i);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, buffers[i], GL_TEXTURE_2D, outputs[i], 0);
+    }
+    glBindTexture(GL_TEXTURE_2D, input);
+    glDrawBuffers(targets, buffers);
+    checkFramebufferComplete("the twin harness's targets");
+    glViewport(0, 0, w, h);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_SCISSOR_TEST);
+    program.use();
+    program.set("twinInputs", 0);
+    if (t.uniforms) t.uniforms(program);
+    glGenVertexArrays(1, &vao);  // core profile draws need one, even without attributes
+    glBindVertexArray(vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    checkGlErrors("evaluating " + t.function);
+
+    const size_t m = t.outputs.size();
+    std::vector<float> out(size_t(n) * m), px(size_t(w) * size_t(h) * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    for (int i = 0; i < targets; ++i) {
+        glReadBuffer(buffers[i]);
+        glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, px.data());
+        for (int p = 0; p < n; ++p)
+            for (int c = 0; c < 4 && size_t(4 * i + c) < m; ++c)
+                out[size_t(p) * m + size_t(4 * i + c)] = px[size_t(p) * 4 + size_t(c)];
+    }
+    checkGlErrors("reading back " + t.function);
+    glBindVertexArray(0);
+    glDeleteVertexArrays(1, &vao);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteTextures(targets, outputs);
+    glDeleteTextures(1, &input);
+    glUseProgram(0);
+    return out;
+}
+
+std::string describe(const Twin &t, const Point &p) {
+    std::ostringstream s;
+    s.precision(9);
+    for (size_t i = 0; i < t.inputs.size(); ++i)
+        if (!t.inputs[i].empty())
+            s << (s.tellp() > 0 ? ", " : "") << t.inputs[i] << " = " << p[i];
+    return s.str();
+}
+
+struct Miss {
+    double error = 0, bound = 0;
+    size_t point = 0, output = 0;
+    float expected = 0, seen = 0;
+};
+
+// Evaluates `t` on both sides at every point and fails, naming the function, the points,
+// the expected (C++) and seen (GL) values, when an error exceeds its bound. Prints the
+// worst error relative to its bound either way (the measurements of the report).
+void expectTwins(const Twin &t, const std::vector<Point> &points) {
+    ASSERT_FALSE(points.empty());
+    ASSERT_LE(t.inputs.size(), size_t(kMaxInputs));
+    ASSERT_LE(t.outputs.size(), size_t(kMaxOutputs));
+    const std::vector<float> seen = evaluateGl(t, points);
+    const size_t m = t.outputs.size();
+    std::vector<Miss> misses;
+    Miss worst;
+    double worstRatio = -1;
+    float expected[kMaxOutputs];
+    for (size_t p = 0; p < points.size(); ++p) {
+        std::fill(expected, expected + kMaxOutputs, 0.f);
+        t.cpp(points[p].data(), expected);
+        for (size_t o = 0; o < m; ++o) {
+            const float e = expected[o], g = seen[p * m + o];
+            const Tolerance tol = t.tolerance(points[p].data(), int(o));
+            double error;
+            if (std::isfinite(e) && std::isfinite(g))
+                error = std::abs(double(g) - double(e)) /
+                        std::max({std::abs(double(e)), tol.floor, kTinyFloor});
+            else  // the same infinity, or both NaN, is agreement
+                error = (e == g || (std::isnan(e) && std::isnan(g)))
+                            ? 0
+                            : std::numeric_limits<double>::infinity();
+            const Miss miss{error, tol.bound, p, o, e, g};
+            const double ratio = error / tol.bound;
+            if (ratio > worstRatio) worstRatio = ratio, worst = miss;
+            if (!(error <= tol.bound)) misses.push_back(miss);
+        }
+    }
+    std::printf("[ twin     ] %s: %zu points, worst error %.3g (bound %.3g) at %s: %s\n",
+                t.function.c_str(), points.size(), worst.error, worst.bound,
+                describe(t, points[worst.point]).c_str(),
+                t.outputs[worst.output].c_str());
+    if (misses.empty()) return;
+    std::sort(misses.begin(), misses.end(), [](const Miss &a, const Miss &b) {
+        return a.error / a.bound > b.error / b.bound;
+    });
+    std::ostringstream s;
+    s.precision(9);
+    s << t.function << " differs from its C++ twin at " << misses.size() << " of "
+      << points.size() * m << " outputs (" << points.size() << " points); the worst:\n";
+    for (size_t i = 0; i < std::min<size_t>(misses.size(), 8); ++i) {
+        const Miss &x = misses[i];
+        s << "  point " << x.point << " (" << describe(t, points[x.point])
+          << "): " << t.outputs[x.output] << " expected (C++) " << x.expected
+          << ", seen (GL) " << x.seen << ", error " << x.error << " > bound " << x.bound
+          << "\n";
+    }
+    ADD_FAILURE() << s.str();
+}
+
+// ---- Grids ----------------------------------------------------------------------------
+
+// Cosines from grazing (0) to normal incidence (1), dense at both ends.
+const std::vector<float> &cosines() {
+    static const std::vector<float> v = {
+        0.f,   1e-6f, 1e-5f, 1e-4f,  1e-3f,  0.005f,  0.01f,    0.02f, 0.05f, 0.1f,
+        0.15f, 0.2f,  0.3f,  0.4f,   0.5f,   0.6f,    0.7f,     0.8f,  0.85f, 0.9f,
+        0.95f, 0.98f, 0.99f, 0.995f, 0.999f, 0.9999f, 0.99999f, 1.f};
+    return v;
+}
+
+// Perceptual roughness: 0, both sides of the delta threshold 1e-3, D_GGX's float limit
+// (~0.013), and up to 1.
+const std::vector<float> &roughnesses() {
+    static const std::vector<float> v = {0.f,   5e-4f, 9.99e-4f, 1e-3f, 1.001e-3f, 2e-3f,
+                                         5e-3f, 0.01f, 0.013f,   0.02f, 0.05f,     0.1f,
+                                         0.2f,  0.3f,  0.4f,     0.5f,  0.6f,      0.7f,
+                                         0.8f,  0.9f,  0.95f,    0.99f, 0.999f,    1.f};
+    return v;
+}
+
+// Roughness above the delta threshold, where D_GGX is defined.
+std::vector<float> lobeRoughnesses() {
+    std::vector<float> v;
+    for (float r : roughnesses())
+        if (!isDeltaLobe(r)) v.push_back(r);
+    return v;
+}
+
+// The cartesian product of the lists: point i of the result has x[k] from lists[k].
+std::vector<Point> grid(const std::vector<std::vector<float>> &lists) {
+    std::vector<Point> points(1, Point{});
+    for (size_t k = 0; k < lists.size(); ++k) {
+        std::vector<Point> next;
+        for (const Point &p : points)
+            for (float v : lists[k]) {
+                Point q = p;
+                q[k] = v;
+                next.push_back(q);
+            }
+        points.swap(next);
+    }
+    return points;
+}
+
+// The four clamped dot products of a pair of directions v, l around n = +z, formed as the
+// programs form them (brdf.h's evalBrdf(n, v, l): the half-vector guard, clamps at 0).
+struct Dots {
+    float NoV, NoL, NoH, VoH;
+};
+
+glm::vec3 direction(float thetaDeg, float phiDeg) {
+    const float t = glm::radians(thetaDeg), p = glm::radians(phiDeg);
+    return glm::vec3(std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t));
+}
+
+Dots dotsOf(glm::vec3 v, glm::vec3 l) {
+    const glm::vec3 n(0.f, 0.f, 1.f);
+    const glm::vec3 vl = v + l;
+    const float len2 = glm::dot(vl, vl);
+    const glm::vec3 h = len2 > 1e-12f ? vl / std::sqrt(len2) : n;
+    return {std::max(glm::dot(n, v), 0.f), std::max(glm::dot(n, l), 0.f),
+            std::max(glm::dot(n, h), 0.f), std::max(glm::dot(v, h), 0.f)};
+}
+
+// Pairs of directions from normal incidence to grazing and below the horizon, at azimuth
+// differences from 0 (l = v when the polar angles agree) to 180 degrees
+// (l = reflect(-v, n), NoH = 1; and l = -v at the horizon, where the guard picks h = n).
+std::vector<Dots> configurations() {
+    const float thetas[] = {0.f,  5.f,  20.f, 35.f,  45.f,   60.f, 70.f,
+                            80.f, 85.f, 89.f, 89.9f, 89.99f, 90.f, 100.f};
+    const float phis[] = {0.f, 30.f, 90.f, 150.f, 180.f};
+    std::vector<Dots> out;
+    for (float tv : thetas)
+        for (float tl : thetas)
+            for (float phi : phis)
+                out.push_back(dotsOf(direction(tv, 0.f), direction(tl, phi)));
+    return out;
+}
+
+// A pseudo-random material: metallic 0, 1 or between, colours from black to white,
+// specularFactor 1, between and 0. (Braced lists: their elements are drawn in order, so
+// the grid is the same with every compiler.)
+struct Material {
+    glm::vec3 baseColor;
+    float metallic, specularFactor;
+};
+
+Material material(Pcg32 &rng) {
+    Material m;
+    const float u = rng.uniform();
+    m.baseColor = u < 0.1f   ? glm::vec3(1.f)
+                  : u < 0.2f ? glm::vec3(0.f)
+                             : glm::vec3{rng.uniform(), rng.uniform(), rng.uniform()};
+    const float metals[] = {0.f, 1.f, 0.5f, rng.uniform()};
+    m.metallic = metals[rng.next() % 4];
+    const float s[] = {1.f, 1.f, 0.5f, 0.f};
+    m.specularFactor = s[rng.next() % 4];
+    return m;
+}
+
+// The inputs of the BRDF functions: x[0..3] = NoV NoL NoH VoH, x[4..6] = baseColor,
+// x[7] = metallic, x[8] = perceptualRoughness, x[9] = specularFactor, x[10] = profile,
+// x[11] = light kind. Every configuration at every roughness, for each (profile, kind).
+const std::vector<std::string> kBrdfInputs = {"NoV",
+                                              "NoL",
+                                              "NoH",
+                                              "VoH",
+                                              "baseColor.r",
+                                              "baseColor.g",
+                                              "baseColor.b",
+                                              "metallic",
+                                              "perceptualRoughness",
+                                              "specularFactor",
+                                              "profile",
+                                              "kind"};
+
+std::vector<Point> brdfPoints(Profile profile, const std::vector<LightKind> &kinds) {
+    Pcg32 rng(12);
+    std::vector<Point> points;
+    for (LightKind kind : kinds)
+        for (const Dots &d : configurations())
+            for (float r : roughnesses()) {
+                const Material m = material(rng);
+                Point p{};
+                p[0] = d.NoV, p[1] = d.NoL, p[2] = d.NoH, p[3] = d.VoH;
+                p[4] = m.baseColor.r, p[5] = m.baseColor.g, p[6] = m.baseColor.b;
+                p[7] = m.metallic, p[8] = r, p[9] = m.specularFactor;
+                p[10] = float(int(profile)), p[11] = float(int(kind));
+                points.push_back(p);
+            }
+    return points;
+}
+
+// SurfaceParams from x[i..i+5] (baseColor, metallic, perceptualRoughness,
+// specularFactor).
+constexpr const char *kSurfaceAtGlsl = R"(
+SurfaceParams surfaceAt(int i) {
+    return SurfaceParams(vec3At(i), x[i + 3], x[i + 4], x[i + 5]);
+}
+)";
+SurfaceParams surfaceAt(const float *x, int i) {
+    SurfaceParams p;
+    p.baseColor = vec3At(x, i);
+    p.metallic = x[i + 3];
+    p.perceptualRoughness = x[i + 4];
+    p.specularFactor = x[i + 5];
+    return p;
+}
+
+const std::vector<std::string> kBrdfFiles = {"ggx.glsl", "fresnel.glsl", "lambert.glsl",
+                                             "brdf.glsl"};
+
+// ---- ggx.glsl -------------------------------------------------------------------------
+
+// Budget: + - * (correctly rounded on both sides), one division (2.5 ULP), up to one
+// contraction in the denominator's base d (both of its terms positive: 1 ULP on d, 2 on
+// d^2) and a reassociation of pi d d (1): 5.5, and 0.5 for the final rounding: 6 ULP
+// (7e-7).
+TEST(GlslTwin, DGgx) {
+    std::vector<float> alphas;
+    for (float r : lobeRoughnesses()) alphas.push_back(r * r);
+    Twin t;
+    t.function = "D_GGX (ggx.glsl)";
+    t.glslFiles = {"ggx.glsl"};
+    t.inputs = {"NoH", "alpha"};
+    t.outputs = {"D"};
+    t.glsl = "y[0] = D_GGX(x[0], x[1]);";
+    t.cpp = [](const float *x, float *y) { y[0] = D_GGX(x[0], x[1]); };
+    t.tolerance = everywhere(ulps(6));
+    expectTwins(t, grid({cosines(), alphas}));
+}
+
+// alpha = r^2: one multiplication, correctly rounded on both sides: exact (0 ULP).
+TEST(GlslTwin, AlphaFromRoughness) {
+    Twin t;
+    t.function = "alphaFromRoughness (ggx.glsl)";
+    t.glslFiles = {"ggx.glsl"};
+    t.inputs = {"perceptualRoughness"};
+    t.outputs = {"alpha"};
+    t.glsl = "y[0] = alphaFromRoughness(x[0]);";
+    t.cpp = [](const float *x, float *y) { y[0] = alphaFromRoughness(x[0]); };
+    t.tolerance = everywhere(ulps(0));
+    expectTwins(t, grid({roughnesses()}));
+}
+
+// Budget: one division (2.5 ULP) and one contraction in the denominator (1 ULP, positive
+// terms): 3.5, and 0.5 for rounding: 4 ULP. k_Direct and k_IBL: + * and a division by a
+// power of two (exact): 1 ULP.
+TEST(GlslTwin, GSchlickGgxAndItsK) {
+    std::vector<float> ks;
+    for (float r : roughnesses()) ks.push_back(k_Direct(r)), ks.push_back(k_IBL(r * r));
+    ks.push_back(1.f);
+    Twin t;
+    t.function = "G_SchlickGGX, k_Direct, k_IBL (ggx.glsl)";
+    t.glslFiles = {"ggx.glsl"};
+    t.inputs = {"NoX", "k"};
+    t.outputs = {"G_SchlickGGX", "k_Direct(NoX)", "k_IBL(NoX)"};
+    t.glsl =
+        "y[0] = G_SchlickGGX(x[0], x[1]); y[1] = k_Direct(x[0]); y[2] = k_IBL(x[0]);";
+    t.cpp = [](const float *x, float *y) {
+        y[0] = G_SchlickGGX(x[0], x[1]);
+        y[1] = k_Direct(x[0]);
+        y[2] = k_IBL(x[0]);
+    };
+    t.tolerance = [](const float *, int o) { return Tolerance{ulps(o == 0 ? 4 : 1)}; };
+    expectTwins(t, grid({cosines(), ks}));
+}
+
+// The learnopengl profile's G. Budget: two G_SchlickGGX (4 ULP each) and their product
+// (0.5): 8.5 ULP (1e-6).
+TEST(GlslTwin, GSmithSchlick) {
+    std::vector<float> ks;
+    for (float r : {0.f, 1e-3f, 0.05f, 0.3f, 0.7f, 1.f})
+        ks.push_back(k_Direct(r)), ks.push_back(k_IBL(r * r));
+    Twin t;
+    t.function = "G_Smith_Schlick (ggx.glsl)";
+    t.glslFiles = {"ggx.glsl"};
+    t.inputs = {"NoV", "NoL", "k"};
+    t.outputs = {"G"};
+    t.glsl = "y[0] = G_Smith_Schlick(x[0], x[1], x[2]);";
+    t.cpp = [](const float *x, float *y) { y[0] = G_Smith_Schlick(x[0], x[1], x[2]); };
+    t.tolerance = everywhere(ulps(8.5));
+    expectTwins(t, grid({cosines(), cosines(), ks}));
+}
+
+// The gltf profile's V. Budget: two sqrt (4.5 ULP each, of positive terms: the sum GGX
+// carries at most 4.5 of them), two contractions under the roots (0.5 ULP each on the
+// root), the products and the sum (1.5), one division (2.5): 4.5 + 1 + 1.5 + 2.5 = 9.5,
+// and 0.5 for rounding: 10 ULP (1.2e-6).
+TEST(GlslTwin, VSmithGgxCorrelated) {
+    std::vector<float> alphas;
+    for (float r : roughnesses()) alphas.push_back(r * r);
+    Twin t;
+    t.function = "V_SmithGGXCorrelated (ggx.glsl)";
+    t.glslFiles = {"ggx.glsl"};
+    t.inputs = {"NoV", "NoL", "alpha"};
+    t.outputs = {"V"};
+    t.glsl = "y[0] = V_SmithGGXCorrelated(x[0], x[1], x[2]);";
+    t.cpp = [](const float *x, float *y) {
+        y[0] = V_SmithGGXCorrelated(x[0], x[1], x[2]);
+    };
+    t.tolerance = everywhere(ulps(10));
+    expectTwins(t, grid({cosines(), cosines(), alphas}));
+}
+
+// Budget, Lambda_GGX: sqrt (4.5 ULP), a contraction under it (0.5), a division (2.5):
+// 7.5 ULP of sqrt(..) / NoX >= 1, from which 1 is subtracted: the floor is 1 (the error
+// is absolute where Lambda < 1), and 8 ULP. G1_Smith: sqrt (4.5), a contraction (0.5),
+// the sum (0.5, positive terms), a division (2.5): 8 ULP.
+TEST(GlslTwin, LambdaGgxAndG1Smith) {
+    std::vector<float> alphas;
+    for (float r : roughnesses()) alphas.push_back(r * r);
+    Twin t;
+    t.function = "Lambda_GGX, G1_Smith (ggx.glsl)";
+    t.glslFiles = {"ggx.glsl"};
+    t.inputs = {"NoX", "alpha"};
+    t.outputs = {"Lambda_GGX", "G1_Smith"};
+    t.glsl = "y[0] = Lambda_GGX(x[0], x[1]); y[1] = G1_Smith(x[0], x[1]);";
+    t.cpp = [](const float *x, float *y) {
+        y[0] = Lambda_GGX(x[0], x[1]);
+        y[1] = G1_Smith(x[0], x[1]);
+    };
+    t.tolerance = [](const float *, int o) {
+        return o == 0 ? Tolerance{ulps(8), 1.0} : Tolerance{ulps(8)};
+    };
+    expectTwins(t, grid({cosines(), alphas}));
+}
+
+// ---- fresnel.glsl ---------------------------------------------------------------------
+
+// x from a rounding below 0 (VoH a rounding above 1) to 1.
+std::vector<float> oneMinusCosines() {
+    std::vector<float> v = {-2.4e-7f, -1.2e-7f, -6e-8f};
+    for (float c : cosines()) v.push_back(1.f - c);
+    return v;
+}
+
+// Budget: pow5 is three products (a compiler may reassociate them: 1 ULP), 1.5 ULP.
+// F_Schlick and F_SchlickRoughness add one product and one sum of positive terms, which
+// may be contracted: 1.5 + 1.5 = 3, and 1 for rounding: 4 ULP. (max and the subtraction
+// of f0 in F_SchlickRoughness are exact on both sides: the same operands.)
+TEST(GlslTwin, Pow5) {
+    Twin t;
+    t.function = "pow5 (fresnel.glsl)";
+    t.glslFiles = {"fresnel.glsl"};
+    t.inputs = {"x"};
+    t.outputs = {"pow5"};
+    t.glsl = "y[0] = pow5(x[0]);";
+    t.cpp = [](const float *x, float *y) { y[0] = pow5(x[0]); };
+    t.tolerance = everywhere(ulps(1.5));
+    expectTwins(t, grid({oneMinusCosines()}));
+}
+
+// F0: the dielectric's 0.04, black, white, colours and metals' F0 in between.
+const std::vector<float> &reflectances() {
+    static const std::vector<float> v = {0.f,   0.02f, 0.04f, 0.1f, 0.3f,
+                                         0.56f, 0.9f,  0.97f, 1.f};
+    return v;
+}
+
+TEST(GlslTwin, FSchlick) {
+    Twin t;
+    t.function = "F_Schlick (fresnel.glsl, vec3 and float)";
+    t.glslFiles = {"fresnel.glsl"};
+    t.inputs = {"f0.r", "f0.g", "f0.b", "VoH"};
+    t.outputs = {"F.r", "F.g", "F.b", "F(scalar f0 = f0.r)"};
+    t.glsl = "put(0, F_Schlick(vec3At(0), x[3])); y[3] = F_Schlick(x[0], x[3]);";
+    t.cpp = [](const float *x, float *y) {
+        put(y, 0, F_Schlick(vec3At(x, 0), x[3]));
+        y[3] = F_Schlick(x[0], x[3]);
+    };
+    t.tolerance = everywhere(ulps(4));
+    std::vector<float> beyond = cosines();
+    beyond.push_back(1.f + 1.2e-7f);  // VoH a rounding above 1
+    expectTwins(t, grid({reflectances(), {0.04f, 0.5f}, {1.f, 0.2f}, beyond}));
+}
+
+TEST(GlslTwin, FSchlickRoughness) {
+    Twin t;
+    t.function = "F_SchlickRoughness (fresnel.glsl, vec3 and float)";
+    t.glslFiles = {"fresnel.glsl"};
+    t.inputs = {"f0.r", "f0.g", "f0.b", "NoV", "perceptualRoughness"};
+    t.outputs = {"F.r", "F.g", "F.b", "F(scalar f0 = f0.r)"};
+    t.glsl =
+        "put(0, F_SchlickRoughness(vec3At(0), x[3], x[4]));"
+        " y[3] = F_SchlickRoughness(x[0], x[3], x[4]);";
+    t.cpp = [](const float *x, float *y) {
+        put(y, 0, F_SchlickRoughness(vec3At(x, 0), x[3], x[4]));
+        y[3] = F_SchlickRoughness(x[0], x[3], x[4]);
+    };
+    t.tolerance = everywhere(ulps(4));
+    expectTwins(t, grid({reflectances(), {0.04f}, {0.7f}, cosines(), roughnesses()}));
+}
+
+// ---- lambert.glsl ---------------------------------------------------------------------
+
+// Budget: 1 / pi, a division (2.5 ULP) of the literal pi converted to float (correctly
+// rounded on both sides): 2.5, and 0.5 for glm's constant, which is 1 / pi rounded once:
+// 3 ULP. Evaluated at one point per pixel of a small grid (the function has no input).
+TEST(GlslTwin, FdLambert) {
+    Twin t;
+    t.function = "Fd_Lambert (lambert.glsl)";
+    t.glslFiles = {"lambert.glsl"};
+    t.inputs = {"pixel"};
+    t.outputs = {"Fd_Lambert"};
+    t.glsl = "y[0] = Fd_Lambert();";
+    t.cpp = [](const float *, float *y) { y[0] = Fd_Lambert(); };
+    t.tolerance = everywhere(ulps(3));
+    std::vector<float> pixels;
+    for (int i = 0; i < 256; ++i) pixels.push_back(float(i));
+    expectTwins(t, grid({pixels}));
+}
+
+// ---- brdf.glsl ------------------------------------------------------------------------
+
+// The mix of F0_Metallic: GLSL defines mix(x, y, a) as x (1 - a) + y a (GLSL 4.10 section
+// 8.3), which glm computes as written; without `precise` a compiler may contract it or
+// rewrite it as x + a (y - x), whose rounding is on the scale of the larger of x and y
+// (it cancels towards a dark metal's F0). So the F0 of each channel is compared with the
+// floor max(0.04, baseColor), with 2 ULP.
+double mixFloor(const float *x, int baseColorIndex, int channel) {
+    return std::max(double(kDielectricF0), double(x[baseColorIndex + channel]));
+}
+
+// F0_Metallic: the mix (above). k_LearnOpenGL: k_Direct or k_IBL (1 ULP). isDeltaLobe:
+// exact.
+TEST(GlslTwin, BrdfHelpers) {
+    Twin t;
+    t.function = "F0_Metallic, k_LearnOpenGL, isDeltaLobe (brdf.glsl)";
+    t.glslFiles = kBrdfFiles;
+    t.inputs = {"baseColor.r", "baseColor.g",         "baseColor.b",
+                "metallic",    "perceptualRoughness", "kind"};
+    t.outputs = {"F0.r", "F0.g", "F0.b", "k_LearnOpenGL", "isDeltaLobe"};
+    t.glsl =
+        "put(0, F0_Metallic(vec3At(0), x[3]));\n"
+        "y[3] = k_LearnOpenGL(x[4], int(x[5]));\n"
+        "y[4] = isDeltaLobe(x[4]) ? 1.0 : 0.0;";
+    t.cpp = [](const float *x, float *y) {
+        put(y, 0, F0_Metallic(vec3At(x, 0), x[3]));
+        y[3] = k_LearnOpenGL(x[4], LightKind(int(x[5])));
+        y[4] = isDeltaLobe(x[4]) ? 1.f : 0.f;
+    };
+    t.tolerance = [](const float *x, int o) {
+        if (o < 3) return Tolerance{ulps(2), mixFloor(x, 0, o)};
+        return Tolerance{o == 3 ? ulps(1) : 0.0};
+    };
+    expectTwins(t, grid({reflectances(),
+                         {0.3f},
+                         {0.9f},
+                         {0.f, 0.25f, 0.5f, 0.9f, 1.f},
+                         roughnesses(),
+                         {0.f, 1.f}}));
+}
+
+// evalBrdf, per profile and light kind. Budget, learnopengl: D 6 ULP, F 4 (F_Schlick),
+// the denominator's two contractions 2, its products 1, the division 2.5, the products of
+// s, D and F 1.5, the sum with the diffuse part 0.5: 17.5. gltf: D 6, V 10, Fd 4 and its
+// s 0.5, the products D V, Fd D V, metallic Fm D V and (1 - metallic) (...) 2, the sums
+// 1: 23.5. Bound: 24 ULP (2.9e-6) relative to f, or to the size of f's terms where they
+// cancel: the diffuse part (1 - s F)(1 - metallic) baseColor / pi subtracts s F from 1
+// (its error is absolute on the scale of baseColor / pi), and learnopengl's F0 is a mix
+// (mixFloor: its error is on the scale of s D V max(0.04, baseColor)). The floor is the
+// sum of the two.
+double brdfFloor(const float *x, int channel) {
+    const SurfaceParams p = surfaceAt(x, 4);
+    const BrdfTerms b = evalBrdfTerms(Profile(int(x[10])), p, x[0], x[1], x[2], x[3],
+                                      LightKind(int(x[11])));
+    return double(p.baseColor[channel]) * double(Fd_Lambert()) +
+           double(p.specularFactor) * double(b.D) * double(b.V) * mixFloor(x, 4, channel);
+}
+
+// `cases`: the profiles and light kinds of the points, for messages.
+Twin evalBrdfTwin(const std::string &cases) {
+    Twin t;
+    t.function = "evalBrdf (brdf.glsl, " + cases + ")";
+    t.glslFiles = kBrdfFiles;
+    t.inputs = kBrdfInputs;
+    t.outputs = {"f.r", "f.g", "f.b"};
+    t.glslHelpers = kSurfaceAtGlsl;
+    t.glsl =
+        "put(0, evalBrdf(int(x[10]), surfaceAt(4), x[0], x[1], x[2], x[3], int(x[11])));";
+    t.cpp = [](const float *x, float *y) {
+        put(y, 0,
+            evalBrdf(Profile(int(x[10])), surfaceAt(x, 4), x[0], x[1], x[2], x[3],
+                     LightKind(int(x[11]))));
+    };
+    t.tolerance = [](const float *x, int o) {
+        return Tolerance{ulps(24), brdfFloor(x, o)};
+    };
+    return t;
+}
+
+TEST(GlslTwin, EvalBrdfLearnOpenGlPunctual) {
+    expectTwins(evalBrdfTwin("learnopengl, punctual"),
+                brdfPoints(Profile::LearnOpenGL, {LightKind::Punctual}));
+}
+
+TEST(GlslTwin, EvalBrdfLearnOpenGlEnvironment) {
+    expectTwins(evalBrdfTwin("learnopengl, environment"),
+                brdfPoints(Profile::LearnOpenGL, {LightKind::Environment}));
+}
+
+TEST(GlslTwin, EvalBrdfGltf) {
+    expectTwins(evalBrdfTwin("gltf, both light kinds"),
+                brdfPoints(Profile::Gltf, {LightKind::Punctual, LightKind::Environment}));
+}
+
+// evalBrdfTerms. Budget: D 6 ULP; learnopengl's G 8.5 (G_Smith_Schlick) and V = 1 / (4
+// (..)
+// (..)) 6 (two contractions, two products, a division, rounding); gltf's V 10 and
+// G = 4 NoV NoL V 11; F: F_Schlick 4, s 0.5, gltf's (1 - metallic) Fd + metallic Fm 1.5:
+// 6. Bound: the largest, 11 ULP (1.3e-6). Floors: kD = (1 - F)(1 - metallic)
+// (learnopengl) or (1 - metallic)(1 - Fd) (gltf) is a difference from 1: floor 1;
+// learnopengl's F has a mix in its F0: floor s max(0.04, baseColor) (mixFloor).
+// `cases`: the profiles and light kinds of the points, for messages.
+Twin evalBrdfTermsTwin(const std::string &cases) {
+    Twin t;
+    t.function = "evalBrdfTerms (brdf.glsl, " + cases + ")";
+    t.glslFiles = kBrdfFiles;
+    t.inputs = kBrdfInputs;
+    t.outputs = {"D", "G", "V", "F.r", "F.g", "F.b", "kD.r", "kD.g", "kD.b"};
+    t.glslHelpers = kSurfaceAtGlsl;
+    t.glsl =
+        "BrdfTerms b = evalBrdfTerms(int(x[10]), surfaceAt(4), x[0], x[1], x[2], x[3],\n"
+        "                            int(x[11]));\n"
+        "y[0] = b.D; y[1] = b.G; y[2] = b.V; put(3, b.F); put(6, b.kD);";
+    t.cpp = [](const float *x, float *y) {
+        const BrdfTerms b = evalBrdfTerms(Profile(int(x[10])), surfaceAt(x, 4), x[0],
+                                          x[1], x[2], x[3], LightKind(int(x[11])));
+        y[0] = b.D, y[1] = b.G, y[2] = b.V;
+        put(y, 3, b.F);
+        put(y, 6, b.kD);
+    };
+    t.tolerance = [](const float *x, int o) {
+        if (o >= 6) return Tolerance{ulps(11), 1.0};
+        if (o >= 3) return Tolerance{ulps(11), double(x[9]) * mixFloor(x, 4, o - 3)};
+        return Tolerance{ulps(11)};
+    };
+    return t;
+}
+
+TEST(GlslTwin, EvalBrdfTermsLearnOpenGl) {
+    expectTwins(
+        evalBrdfTermsTwin("learnopengl, both light kinds"),
+        brdfPoints(Profile::LearnOpenGL, {LightKind::Punctual, LightKind::Environment}));
+}
+
+TEST(GlslTwin, EvalBrdfTermsGltf) {
+    expectTwins(evalBrdfTermsTwin("gltf"),
+                brdfPoints(Profile::Gltf, {LightKind::Punctual}));
+}
+
+// deltaLobeWeight. Budget: F_Schlick 4 ULP, gltf's (1 - metallic) F + metallic F 1.5, the
+// product by s 0.5: 6 ULP; learnopengl's F0 is a mix: floor s max(0.04, baseColor)
+// (mixFloor). NoV <= 0 gives 0 on both sides.
+// `cases`: the profiles and light kinds of the points, for messages.
+Twin deltaLobeWeightTwin(const std::string &cases) {
+    Twin t;
+    t.function = "deltaLobeWeight (brdf.glsl, " + cases + ")";
+    t.glslFiles = kBrdfFiles;
+    t.inputs = kBrdfInputs;
+    t.outputs = {"W.r", "W.g", "W.b"};
+    t.glslHelpers = kSurfaceAtGlsl;
+    t.glsl = "put(0, deltaLobeWeight(int(x[10]), surfaceAt(4), x[0]));";
+    t.cpp = [](const float *x, float *y) {
+        put(y, 0, deltaLobeWeight(Profile(int(x[10])), surfaceAt(x, 4), x[0]));
+    };
+    t.tolerance = [](const float *x, int o) {
+        return Tolerance{ulps(6), double(x[9]) * mixFloor(x, 4, o)};
+    };
+    return t;
+}
+
+std::vector<Point> deltaLobePoints(Profile profile) {
+    std::vector<Point> points = brdfPoints(profile, {LightKind::Environment});
+    for (size_t i = 0; i < points.size(); i += 7)
+        points[i][0] = -points[i][0];  // NoV < 0
+    return points;
+}
+
+TEST(GlslTwin, DeltaLobeWeightLearnOpenGl) {
+    expectTwins(deltaLobeWeightTwin("learnopengl"),
+                deltaLobePoints(Profile::LearnOpenGL));
+}
+
+TEST(GlslTwin, DeltaLobeWeightGltf) {
+    expectTwins(deltaLobeWeightTwin("gltf"), deltaLobePoints(Profile::Gltf));
+}
+
+// iblCompose: x[0] = NoV, x[1..2] = (A, B), x[3] = ao, x[4..9] = the surface, x[10] =
+// profile, x[12..14] = irradiance, x[16..18] = prefiltered. Budget: F_SchlickRoughness
+// (4 ULP), F0_Metallic or kS(0.04) (2), the products and sums of the composition (6) and
+// gltf's final mix (2): 14 ULP. kD = 1 - s Fr (learnopengl) and 1 - Ed (gltf) subtract
+// from 1, and mix may be computed as x + a (y - x): their errors are absolute on the
+// scale of the terms, irradiance baseColor and prefiltered, so the floor is the point's
+// largest irradiance plus its largest prefiltered radiance.
+// `cases`: the profiles and light kinds of the points, for messages.
+Twin iblComposeTwin(const std::string &cases) {
+    Twin t;
+    t.function = "iblCompose (brdf.glsl, " + cases + ")";
+    t.glslFiles = kBrdfFiles;
+    t.inputs = {"NoV",
+                "A",
+                "B",
+                "ao",
+                "baseColor.r",
+                "baseColor.g",
+                "baseColor.b",
+                "metallic",
+                "perceptualRoughness",
+                "specularFactor",
+                "profile",
+                "",
+                "irradiance.r",
+                "irradiance.g",
+                "irradiance.b",
+                "",
+                "prefiltered.r",
+                "prefiltered.g",
+                "prefiltered.b"};
+    t.outputs = {"color.r", "color.g", "color.b"};
+    t.glslHelpers = kSurfaceAtGlsl;
+    t.glsl =
+        "put(0, iblCompose(int(x[10]), surfaceAt(4), x[0], vec3At(12), vec3At(16), x[1], "
+        "x[2],\n"
+        "                  x[3]));";
+    t.cpp = [](const float *x, float *y) {
+        put(y, 0,
+            iblCompose(Profile(int(x[10])), surfaceAt(x, 4), x[0], vec3At(x, 12),
+                       vec3At(x, 16), x[1], x[2], x[3]));
+    };
+    t.tolerance = [](const float *x, int) {
+        const float irradiance = std::max({x[12], x[13], x[14]});
+        const float prefiltered = std::max({x[16], x[17], x[18]});
+        return Tolerance{ulps(14), double(irradiance) + double(prefiltered)};
+    };
+    return t;
+}
+
+std::vector<Point> iblPoints(Profile profile) {
+    Pcg32 rng(5);
+    std::vector<Point> points;
+    for (float NoV : cosines())
+        for (float r : roughnesses())
+            for (int j = 0; j < 6; ++j) {
+                const Material m = material(rng);
+                Point p{};
+                p[0] = NoV;
+                // The LUT's (A, B): A + B <= 1, B small (Karis 2013, figure 3).
+                p[1] = rng.uniform();
+                p[2] = 0.2f * rng.uniform() * (1.f - p[1]);
+                p[3] = j == 0 ? 1.f : rng.uniform();
+                p[4] = m.baseColor.r, p[5] = m.baseColor.g, p[6] = m.baseColor.b;
+                p[7] = m.metallic, p[8] = r, p[9] = m.specularFactor;
+                p[10] = float(int(profile));
+                for (int c = 0; c < 3; ++c) {
+                    p[size_t(12 + c)] = 4.f * rng.uniform();
+                    p[size_t(16 + c)] = 4.f * rng.uniform();
+                }
+                points.push_back(p);
+            }
+    return points;
+}
+
+TEST(GlslTwin, IblComposeLearnOpenGl) {
+    expectTwins(iblComposeTwin("learnopengl"), iblPoints(Profile::LearnOpenGL));
+}
+
+TEST(GlslTwin, IblComposeGltf) {
+    expectTwins(iblComposeTwin("gltf"), iblPoints(Profile::Gltf));
+}
+
+// ---- normal_map.glsl ------------------------------------------------------------------
+
+// perturbNormal: the result is a unit vector, compared absolutely (floor 1). Budget: each
+// normalize is x inversesqrt(dot(x, x)) (2 ULP, the dot's contractions 1, the product
+// 0.5: 3.5 ULP of 1); the Gram-Schmidt step T - N dot(N, T) amplifies N's error by at
+// most 1 / sin(angle(N, T)) <= 4 (the grid keeps N and T 15 degrees or more apart, as a
+// mesh's tangent frame is); cross and the final combination 3; the last normalize 3.5:
+// 3.5 + 3.5 + 4 x 3.5 + 3.5 + 3 + 3.5 = 31 ULP, 32 ULP (3.8e-6).
+TEST(GlslTwin, PerturbNormal) {
+    Twin t;
+    t.function = "perturbNormal (normal_map.glsl)";
+    t.glslFiles = {"normal_map.glsl"};
+    t.inputs = {"texel.r", "texel.g", "texel.b", "normalScale", "N.x", "N.y",
+                "N.z",     "w",       "T.x",     "T.y",         "T.z"};
+    t.outputs = {"n.x", "n.y", "n.z"};
+    t.glsl = "put(0, perturbNormal(vec3At(0), x[3], vec3At(4), vec3At(8), x[7]));";
+    t.cpp = [](const float *x, float *y) {
+        put(y, 0, perturbNormal(vec3At(x, 0), x[3], vec3At(x, 4), vec3At(x, 8), x[7]));
+    };
+    t.tolerance = everywhere(ulps(32), 1.0);
+    Pcg32 rng(3);
+    auto unit = [&]() {
+        const float z = 2.f * rng.uniform() - 1.f, phi = 6.2831853f * rng.uniform();
+        const float r = std::sqrt(std::max(0.f, 1.f - z * z));
+        return glm::vec3(r * std::cos(phi), r * std::sin(phi), z);
+    };
+    std::vector<Point> points;
+    const float scales[] = {1.f, 0.f, 0.5f, 2.f};
+    for (int i = 0; i < 2048; ++i) {
+        // The default texel (no normal map) and texels whose n_ts is well defined.
+        glm::vec3 texel(0.5f, 0.5f, 1.f);
+        if (i % 16 != 0) do
+                texel = glm::vec3{rng.uniform(), rng.uniform(), rng.uniform()};
+            while (glm::length(texel * 2.f - 1.f) < 0.1f);
+        const glm::vec3 N = unit() * (0.3f + 2.7f * rng.uniform());  // unnormalised
+        glm::vec3 T;
+        do T = unit() * (0.3f + 2.7f * rng.uniform());
+        while (std::abs(glm::dot(glm::normalize(N), glm::normalize(T))) > 0.96f);
+        Point p{};
+        p[0] = texel.x, p[1] = texel.y, p[2] = texel.z, p[3] = scales[i % 4];
+        p[4] = N.x, p[5] = N.y, p[6] = N.z, p[7] = (i / 4) % 2 ? -1.f : 1.f;
+        p[8] = T.x, p[9] = T.y, p[10] = T.z;
+        points.push_back(p);
+    }
+    expectTwins(t, points);
+}
+
+// ---- blinn_phong.glsl -----------------------------------------------------------------
+
+// pow(x, y) inherits exp2(y log2(x)) (GLSL 4.10 section 4.7.1): log2 is within 2^-21
+// absolute inside [0.5, 2] and 3 ULP outside, the product y log2(x) adds 0.5 ULP, exp2(a)
+// is within (3 + 2|a|) ULP. An absolute error e on a = y log2(x) is a relative error
+// ln(2) e on the result. The bound at (x, y), with 1 ULP for glm's pow (C++):
+double powBound(double x, double y) {
+    if (x <= 0) return ulps(1);  // pow(0, y > 0) = 0 on both sides
+    const double l = std::log2(x), a = y * l;
+    const double log2Error =
+        (x >= 0.5 && x <= 2) ? std::ldexp(1.0, -21) : ulps(3) * std::abs(l);
+    const double aError = std::abs(y) * log2Error + ulps(0.5) * std::abs(a);
+    return std::log(2.0) * aError + ulps(3 + 2 * std::abs(a)) + ulps(1);
+}
+
+const std::vector<float> &shininesses() {
+    static const std::vector<float> v = {1.f,  2.f,  5.f,   8.f,  16.f,
+                                         32.f, 64.f, 100.f, 128.f};
+    return v;
+}
+
+// Budget: powBound (7e-5 at most where the result is a normal float: shininess 128,
+// NoH = 0.6).
+TEST(GlslTwin, SpecBlinnPhong) {
+    Twin t;
+    t.function = "Spec_BlinnPhong (blinn_phong.glsl)";
+    t.glslFiles = {"blinn_phong.glsl"};
+    t.inputs = {"NoH", "shininess"};
+    t.outputs = {"spec"};
+    t.glsl = "y[0] = Spec_BlinnPhong(x[0], x[1]);";
+    t.cpp = [](const float *x, float *y) { y[0] = Spec_BlinnPhong(x[0], x[1]); };
+    t.tolerance = [](const float *x, int) { return Tolerance{powBound(x[0], x[1])}; };
+    expectTwins(t, grid({cosines(), shininesses()}));
+}
+
+// Budget: Spec_BlinnPhong's powBound, and 4 ULP for the products and sums (positive
+// terms, which may be contracted) that compose the colour.
+TEST(GlslTwin, ShadeBlinnPhong) {
+    Twin t;
+    t.function = "shadeBlinnPhong (blinn_phong.glsl)";
+    t.glslFiles = {"blinn_phong.glsl"};
+    t.inputs = {"albedo.r",
+                "albedo.g",
+                "albedo.b",
+                "NoL",
+                "E.r",
+                "E.g",
+                "E.b",
+                "NoH",
+                "ambientStrength",
+                "specularStrength",
+                "shininess"};
+    t.outputs = {"color.r", "color.g", "color.b"};
+    t.glsl =
+        "put(0, shadeBlinnPhong(vec3At(0), x[3], x[7], vec3At(4), x[8], x[9], x[10]));";
+    t.cpp = [](const float *x, float *y) {
+        put(y, 0,
+            shadeBlinnPhong(vec3At(x, 0), x[3], x[7], vec3At(x, 4), x[8], x[9], x[10]));
+    };
+    t.tolerance = [](const float *x, int) {
+        return Tolerance{powBound(x[7], x[10]) + ulps(4)};
+    };
+    Pcg32 rng(7);
+    std::vector<Point> points;
+    for (float NoL : cosines())
+        for (float NoH : cosines())
+            for (float shininess : {kBlinnPhongShininess, 8.f, 100.f}) {
+                Point p{};
+                p[0] = rng.uniform(), p[1] = rng.uniform(), p[2] = rng.uniform();
+                p[3] = NoL;
+                p[4] = 10.f * rng.uniform(), p[5] = 10.f * rng.uniform();
+                p[6] = 10.f * rng.uniform();
+                p[7] = NoH;
+                const bool defaults = rng.uniform() < 0.5f;
+                p[8] = defaults ? kBlinnPhongAmbientStrength : rng.uniform();
+                p[9] = defaults ? kBlinnPhongSpecularStrength : rng.uniform();
+                p[10] = shininess;
+                points.push_back(p);
+            }
+    expectTwins(t, points);
+}
+
+// ---- punctual_light.glsl and glsl/lights.glsl -----------------------------------------
+
+// GLSL leaves the precision of cos undefined (GLSL 4.10 section 4.7.1: "the trigonometric
+// functions"), and Vulkan's minimum for SPIR-V (2^-11 absolute) would hide a 0.1% drift
+// of the cone falloff. The spot tests therefore assume cos within kCosError = 2^-20
+// absolute on [0, pi/2], which admits hardware cosines (CUDA's __cosf: 2^-21.19 on
+// [-pi, pi], CUDA C Programming Guide, "Intrinsic Functions"; llvmpipe measures 0.5
+// ULP), and this test checks the assumption on the driver at hand, so that a driver with
+// a coarser cos fails here, saying so, rather than in spotAttenuation.
+constexpr double kCosError = 1.0 / 1048576.0;
+
+std::vector<float> coneAngles() {
+    std::vector<float> v;
+    for (int i = 0; i <= 400; ++i) v.push_back(1.5707963f * float(i) / 400.f);
+    return v;
+}
+
+TEST(GlslTwin, CosineIsAsPreciseAsTheSpotBoundsAssume) {
+    Twin t;
+    t.function = "cos (GLSL builtin, as spotAttenuation uses it)";
+    t.inputs = {"angle"};
+    t.outputs = {"cos"};
+    t.glsl = "y[0] = cos(x[0]);";
+    t.cpp = [](const float *x, float *y) { y[0] = glm::cos(x[0]); };
+    t.tolerance = everywhere(kCosError, 1.0);
+    expectTwins(t, grid({coneAngles()}));
+}
+
+// spotAttenuation's a = (c - cos(outer)) / (cos(inner) - cos(outer)), clamped, squared,
+// with c = dot(spotAxis, -l) and Delta = max(0.001, cos(inner) - cos(outer)). The
+// cosines' errors (kCosError each, both sides' functions: 2 kCosError) move a by at most
+// 2 kCosError (|a - 1| + |a|) / Delta <= 2 kCosError (1 + 2 |a|) / Delta; the division
+// (2.5 ULP of scale) and the products and sum of c scale + offset (which cancel to a, so
+// their rounding is absolute on the scale of |c| scale: 2 ULP of it, contraction
+// included) add (2.5 + 2) ULP (1 + |c|) scale. a^2 doubles a's error (2 a, a <= 1) and
+// adds 0.5 ULP. The attenuation is in [0, 1]: compared absolutely (floor 1).
+double spotBound(float innerConeAngle, float outerConeAngle) {
+    const double cosInner = std::cos(double(innerConeAngle));
+    const double cosOuter = std::cos(double(outerConeAngle));
+    const double scale = 1.0 / std::max(0.001, cosInner - cosOuter);
+    const double aError = 2 * kCosError * 3 * scale + ulps(4.5) * 2 * scale;
+    return 2 * aError + ulps(0.5);
+}
+
+TEST(GlslTwin, SpotAttenuation) {
+    Twin t;
+    t.function = "spotAttenuation (punctual_light.glsl)";
+    t.glslFiles = {"punctual_light.glsl"};
+    t.inputs = {"spotAxis.x", "spotAxis.y", "spotAxis.z", "innerConeAngle",
+                "l.x",        "l.y",        "l.z",        "outerConeAngle"};
+    t.outputs = {"attenuation"};
+    t.glsl = "y[0] = spotAttenuation(vec3At(0), vec3At(4), x[3], x[7]);";
+    t.cpp = [](const float *x, float *y) {
+        y[0] = spotAttenuation(vec3At(x, 0), vec3At(x, 4), x[3], x[7]);
+    };
+    t.tolerance = [](const float *x, int) {
+        return Tolerance{spotBound(x[3], x[7]), 1.0};
+    };
+    Pcg32 rng(9);
+    std::vector<Point> points;
+    for (float inner : {0.f, 0.1f, 0.3f, 0.5f, 0.785398f, 1.2f})
+        for (float width : {0.f, 0.0005f, 0.01f, 0.1f, 0.3f, 0.6f})
+            for (int i = 0; i < 24; ++i) {
+                const float outer = std::min(inner + width, 1.5707963f);
+                // The axis, and l at an angle to -axis from 0 to past the outer cone.
+                const glm::vec3 axis = glm::normalize(glm::vec3{
+                    rng.uniform() - 0.5f, rng.uniform() - 0.5f, rng.uniform() - 0.5f});
+                const glm::vec3 side =
+                    glm::normalize(glm::cross(axis, glm::vec3(0.3f, 1.f, 0.2f)));
+                const float angle = (outer + 0.2f) * float(i) / 23.f;
+                const glm::vec3 l = -(std::cos(angle) * axis + std::sin(angle) * side);
+                Point p{};
+                p[0] = axis.x, p[1] = axis.y, p[2] = axis.z, p[3] = inner;
+                p[4] = l.x, p[5] = l.y, p[6] = l.z, p[7] = outer;
+                points.push_back(p);
+            }
+    expectTwins(t, points);
+}
+
+// Budget: one division, 2.5 ULP, and 0.5 for rounding: 3 ULP.
+TEST(GlslTwin, InverseSquare) {
+    Twin t;
+    t.function = "inverseSquare (punctual_light.glsl)";
+    t.glslFiles = {"punctual_light.glsl"};
+    t.inputs = {"d2"};
+    t.outputs = {"1/d2"};
+    t.glsl = "y[0] = inverseSquare(x[0]);";
+    t.cpp = [](const float *x, float *y) { y[0] = inverseSquare(x[0]); };
+    t.tolerance = everywhere(ulps(3));
+    std::vector<float> d2;
+    for (int i = 0; i <= 400; ++i)
+        d2.push_back(std::pow(10.f, -6.f + 12.f * float(i) / 400.f));
+    expectTwins(t, grid({d2}));
+}
+
+// The lights of the illuminate test: each type, a spot at the cone guard (inner = outer),
+// a point light among the shading points.
+std::vector<Light> testLights() {
+    std::vector<Light> lights(8);
+    lights[0].position = {1.f, 2.f, 3.f}, lights[0].color = {1.f, 0.5f, 0.25f};
+    lights[0].intensity = 10.f;
+    lights[1].position = {-2.f, 0.5f, 1.f}, lights[1].intensity = 3.7f;
+    lights[2].position = {0.01f, 0.02f, -0.01f}, lights[2].color = {0.2f, 0.9f, 0.4f};
+    lights[2].intensity = 0.5f;
+    for (int i : {3, 4}) lights[size_t(i)].type = Light::Type::Directional;
+    lights[3].direction = glm::normalize(glm::vec3(1.f, -2.f, -0.5f));
+    lights[3].color = {0.9f, 0.8f, 0.7f}, lights[3].intensity = 2.5f;
+    lights[4].direction = {0.f, -1.f, 0.f};
+    for (int i : {5, 6, 7}) lights[size_t(i)].type = Light::Type::Spot;
+    lights[5].position = {0.f, 3.f, 0.f};
+    lights[5].direction = glm::normalize(glm::vec3(0.f, -1.f, 0.1f));
+    lights[5].innerConeAngle = 0.2f, lights[5].outerConeAngle = 0.6f;
+    lights[5].intensity = 20.f;
+    lights[6].position = {2.f, 2.f, 2.f};
+    lights[6].direction = glm::normalize(glm::vec3(-1.f));
+    lights[6].color = {0.3f, 0.6f, 1.f}, lights[6].intensity = 7.f;
+    lights[7].position = {-1.f, 2.5f, -1.f};
+    lights[7].direction = glm::normalize(glm::vec3(0.4f, -1.f, 0.3f));
+    lights[7].innerConeAngle = 0.5f, lights[7].outerConeAngle = 0.5f;
+    return lights;
+}
+
+// illuminate (glsl/lights.glsl, the contract's light uniforms, set as raster_renderer.cpp
+// sets them) against illuminate (integrators/lights.h). x[0..2] = p, x[3] = the light.
+// Budget: l = d / sqrt(d2), sqrt and a division, 7 ULP, 8 with the dot's contraction, on
+// a unit vector (floor 1); distance: sqrt, 5 ULP; E = colour x inverseSquare (d2's dot
+// contraction 1, the division 2.5, the product 0.5, rounding 0.5: 5 ULP) x the spot's
+// attenuation (spotBound, absolute: floor = the unattenuated colour / d2). A directional
+// light's distance is 3.4e38 in GLSL (no infinity literal) and infinity in C++: the C++
+// value is mapped to 3.4e38, as lights.glsl documents.
+TEST(GlslTwin, Illuminate) {
+    const std::vector<Light> lights = testLights();
+    Twin t;
+    t.function = "illuminate (glsl/lights.glsl)";
+    t.glslFiles = {"glsl/lights.glsl"};
+    t.inputs = {"p.x", "p.y", "p.z", "light"};
+    t.outputs = {"l.x", "l.y", "l.z", "distance", "E.r", "E.g", "E.b"};
+    t.glsl =
+        "LightSample s = illuminate(int(x[3]), vec3At(0));\n"
+        "put(0, s.l); y[3] = s.distance; put(4, s.E);";
+    t.cpp = [&](const float *x, float *y) {
+        const LightSample s = illuminate(lights[size_t(x[3])], vec3At(x, 0));
+        put(y, 0, s.l);
+        y[3] = std::isinf(s.distance) ? 3.4e38f : s.distance;
+        put(y, 4, s.E);
+    };
+    t.tolerance = [&](const float *x, int o) {
+        const Light &light = lights[size_t(x[3])];
+        if (o < 3) return Tolerance{ulps(8), 1.0};
+        if (o == 3) return Tolerance{ulps(5)};
+        if (light.type == Light::Type::Directional) return Tolerance{0};
+        const glm::vec3 d = light.position - vec3At(x, 0);
+        const double unattenuated =
+            double(light.color[o - 4] * light.intensity) / double(glm::dot(d, d));
+        if (light.type == Light::Type::Point) return Tolerance{ulps(5)};
+        return Tolerance{spotBound(light.innerConeAngle, light.outerConeAngle) + ulps(5),
+                         unattenuated};
+    };
+    t.uniforms = [&](const GlProgram &p) {
+        // raster_renderer.cpp: lightPositions holds the direction towards a directional
+        // light, lightColors colour x intensity.
+        constexpr int n = 8;
+        int types[n] = {};
+        glm::vec3 positions[n], directions[n], colors[n];
+        float inner[n] = {}, outer[n] = {};
+        for (int i = 0; i < n; ++i) {
+            const Light &l = lights[size_t(i)];
+            types[i] = int(l.type);
+            positions[i] = l.type == Light::Type::Directional ? -l.direction : l.position;
+            directions[i] = l.direction;
+            colors[i] = l.color * l.intensity;
+            inner[i] = l.innerConeAngle;
+            outer[i] = l.outerConeAngle;
+        }
+        p.set("lightCount", n);
+        p.setArray("lightTypes", types, n);
+        p.setArray("lightPositions", positions, n);
+        p.setArray("lightDirections", directions, n);
+        p.setArray("lightColors", colors, n);
+        p.setArray("lightInnerCone", inner, n);
+        p.setArray("lightOuterCone", outer, n);
+    };
+    std::vector<float> coords;
+    for (int i = 0; i < 9; ++i) coords.push_back(-2.f + 0.5f * float(i));
+    std::vector<float> indices;
+    for (int i = 0; i < int(lights.size()); ++i) indices.push_back(float(i));
+    expectTwins(t, grid({coords, coords, coords, indices}));
+}
+
+}  // namespace
+}  // namespace plumb
