@@ -9,6 +9,7 @@
 #include "core/progress.h"
 #include "env/ibl_tables.h"
 #include "integrators/lights.h"
+#include "materials/half_vector.h"
 
 namespace plumb {
 
@@ -91,8 +92,7 @@ Film AovIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
         const float NoV = glm::max(glm::dot(n, v), 0.f);
         if (!scene.lights.empty()) {
             const LightSample ls = illuminate(scene.lights[0], sp.p);
-            const glm::vec3 vl = v + ls.l;
-            const glm::vec3 hv = glm::dot(vl, vl) > 1e-12f ? glm::normalize(vl) : n;
+            const glm::vec3 hv = halfVector(v, ls.l, n);
             const BrdfTerms t = evalBrdfTerms(
                 scene.profile, params, NoV, glm::max(glm::dot(n, ls.l), 0.f),
                 glm::max(glm::dot(n, hv), 0.f), glm::max(glm::dot(v, hv), 0.f),

@@ -7,6 +7,7 @@
 #include "integrators/lights.h"
 #include "integrators/raster_equivalent.h"
 #include "materials/blinn_phong.h"
+#include "materials/half_vector.h"
 #include "materials/mistaken_brdf.h"
 
 namespace plumb {
@@ -57,9 +58,7 @@ glm::vec3 shadePbr(const RenderContext &ctx, const ShadingPoint &sp, glm::vec3 v
         const float directAo = m[M::OcclusionAppliedToDirect] ? sp.occlusion : 1.f;
         for (const Light &light : scene.lights) {
             const LightSample ls = illuminateWithMistakes(light, sp.p, m);
-            const glm::vec3 vl = v + ls.l;
-            const float len2 = glm::dot(vl, vl);
-            const glm::vec3 h = len2 > 1e-12f ? vl / glm::sqrt(len2) : n;
+            const glm::vec3 h = halfVector(v, ls.l, n);
             const float NoL = glm::max(glm::dot(n, ls.l), 0.f);
             const float NoH = glm::max(glm::dot(n, h), 0.f);
             const float VoH = glm::max(glm::dot(v, h), 0.f);
@@ -100,8 +99,7 @@ glm::vec3 shadeBlinnPhongWithMistakes(const RenderContext &ctx, const ShadingPoi
     const Light *light = firstPointLight(ctx.scene);
     if (!light) return sp.baseColor * o.ambientStrength;
     const LightSample ls = illuminateWithMistakes(*light, sp.p, m);
-    const glm::vec3 vl = v + ls.l;
-    const glm::vec3 h = glm::dot(vl, vl) > 1e-12f ? glm::normalize(vl) : sp.n;
+    const glm::vec3 h = halfVector(v, ls.l, sp.n);
     const float NoL = glm::max(glm::dot(sp.n, ls.l), 0.f);
     return shadeBlinnPhong(sp.baseColor, m[M::MissingNdotL] ? 1.f : NoL,
                            glm::max(glm::dot(sp.n, h), 0.f), ls.E, o.ambientStrength,

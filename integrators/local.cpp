@@ -9,6 +9,7 @@
 #include "env/env_sampling.h"
 #include "integrators/lights.h"
 #include "integrators/path.h"
+#include "materials/half_vector.h"
 #include "materials/sampling.h"
 
 namespace plumb {
@@ -86,9 +87,7 @@ Film LocalIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
                 auto fEnv = [&](glm::vec3 l) {
                     if (o.inputs.diffuseIBL && o.inputs.specularIBL)
                         return evalBrdf(profile, params, n, v, l, LightKind::Environment);
-                    const glm::vec3 vl = v + l;
-                    const glm::vec3 hv =
-                        glm::dot(vl, vl) > 1e-12f ? glm::normalize(vl) : n;
+                    const glm::vec3 hv = halfVector(v, l, n);
                     const BrdfTerms t = evalBrdfTerms(
                         profile, params, glm::max(glm::dot(n, v), 0.f),
                         glm::max(glm::dot(n, l), 0.f), glm::max(glm::dot(n, hv), 0.f),

@@ -10,6 +10,7 @@
 #include "env/ibl_tables.h"
 #include "integrators/lights.h"
 #include "materials/blinn_phong.h"
+#include "materials/half_vector.h"
 
 namespace plumb {
 
@@ -68,8 +69,7 @@ glm::vec3 RasterEquivalentIntegrator::shadeModel(const RenderContext &ctx,
             const Light *light = firstPointLight(ctx.scene);
             if (!light) return sp.baseColor * o.ambientStrength;
             const LightSample ls = illuminate(*light, sp.p);
-            const glm::vec3 vl = v + ls.l;
-            const glm::vec3 h = glm::dot(vl, vl) > 1e-12f ? glm::normalize(vl) : sp.n;
+            const glm::vec3 h = halfVector(v, ls.l, sp.n);
             return shadeBlinnPhong(sp.baseColor, glm::max(glm::dot(sp.n, ls.l), 0.f),
                                    glm::max(glm::dot(sp.n, h), 0.f), ls.E, o.ambientStrength,
                                    o.specularStrength, o.shininess);

@@ -29,6 +29,7 @@
 
 #include "materials/fresnel.h"
 #include "materials/ggx.h"
+#include "materials/half_vector.h"
 #include "materials/lambert.h"
 #include "materials/profile.h"
 
@@ -123,9 +124,7 @@ inline glm::vec3 evalBrdf(Profile profile, const SurfaceParams &p, float NoV, fl
 // NoL = 0 or NoV = 0 after clamping, so f NoL or the view's weight is 0 there anyway).
 inline glm::vec3 evalBrdf(Profile profile, const SurfaceParams &p, glm::vec3 n, glm::vec3 v,
                           glm::vec3 l, LightKind kind) {
-    const glm::vec3 vl = v + l;
-    const float len2 = glm::dot(vl, vl);
-    const glm::vec3 h = len2 > 1e-12f ? vl / glm::sqrt(len2) : n;
+    const glm::vec3 h = halfVector(v, l, n);
     const float NoV = glm::max(glm::dot(n, v), 0.f);
     const float NoL = glm::max(glm::dot(n, l), 0.f);
     const float NoH = glm::max(glm::dot(n, h), 0.f);

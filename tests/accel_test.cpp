@@ -147,8 +147,15 @@ struct Rendered {
 };
 
 Rendered renderModel(const Scene &scene, ShadingModel model, int ssaa) {
+    // The course-level models read no IBL table (raster_equivalent.cpp shadeModel): small
+    // tables, no cache, so that a cold cache costs no 30 s of full-size tables (the defaults
+    // of env/ibl_tables.h) and the test writes nothing under the user's cache folder.
     IblOptions io;
     io.quiet = true;
+    io.useCache = false;
+    io.irradianceSize = 4;
+    io.prefilterBaseSize = 16;
+    io.brdfLutSize = 16;
     const IblTables tables = buildIblTables(scene.environment, scene.profile, io);
     RenderOptions o;
     o.ssaa = ssaa;

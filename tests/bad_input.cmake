@@ -7,8 +7,11 @@ if(Python3_Interpreter_FOUND)
 else()
   set(PLUMB_PYTHON python3)
 endif()
-plumb_test(bad_input_test SOURCES bad_input_test.cpp LABEL bad-input
+# Each category runs tens of inputs through the binary: slow; the GLSL ones need GL.
+plumb_test(bad_input_test SOURCES bad_input_test.cpp LABELS bad-input cli slow
            DEPS nlohmann_json::nlohmann_json)
+plumb_test_labels(bad_input_test TESTS BadInput.Glsl BadInput.Bindings
+                  LABELS bad-input cli slow gl)
 target_compile_definitions(bad_input_test PRIVATE
   PLUMB_PYTHON="${PLUMB_PYTHON}"
   PLUMB_BAD_INPUTS_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/make_bad_inputs.py")

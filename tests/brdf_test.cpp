@@ -295,16 +295,20 @@ TEST(Brdf, AlbedoMatchesQuadrature) {
     uint64_t seed = 1000;
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
         const auto table = albedoTable(profile);
+        int checked = 0;
         for (const auto &[key, expected] : table) {
             const double mu = key.first * 1e-4, r = key.second * 1e-4;
             const int i = int(std::lround(mu * 32));
             if (i != 1 && i != 2 && i != 4 && i != 8 && i != 16 && i != 24 && i != 32) continue;
+            ++checked;
             const Estimate e = albedoMC(profile, whiteMetal(float(r)), float(mu),
                                         LightKind::Environment, 40000, ++seed);
             EXPECT_NEAR(e.mean, expected, 5 * e.sigma + 3e-4)
                 << profileName(profile) << " F0 = 1 metal, mu = " << mu << ", roughness = " << r
                 << ": quadrature " << expected << ", Monte Carlo " << e.mean << " +- " << e.sigma;
         }
+        // The table's mu grid must still hold the sampled rows (k / 32), or nothing is checked.
+        EXPECT_GE(checked, 7) << profileName(profile) << ": rows of the albedo table checked";
     }
 }
 
@@ -412,7 +416,8 @@ TEST(Brdf, DielectricGainsEnergyAtGrazing) {
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
         const SurfaceParams mirror{glm::vec3(1.f), 0.f, 0.f, 1.f};
         const Estimate e = albedoMC(profile, mirror, 0.05f, LightKind::Environment, 40000, 17);
-        const double expectedSpecular = F_Schlick(0.04f, 0.05f);
+        // F_Schlick(0.04, 0.05) by hand, not through fresnel.h: 0.04 + 0.96 x 0.95^5.
+        const double expectedSpecular = 0.04 + 0.96 * std::pow(0.95, 5);
         EXPECT_GT(e.mean, 1 + expectedSpecular * 0.8) << describe(profile, mirror)
                                                       << ": albedo " << e.mean << " +- " << e.sigma;
         const SurfaceParams rough{glm::vec3(1.f), 0.f, 0.3f, 1.f};

@@ -204,8 +204,14 @@ TEST(HypothesisShading, NoSwitchIsRasterEquivalentExactly) {
     const EmbreeScene accel(scene);
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
         scene.profile = profile;
+        // Both sides read the same tables, so their size does not matter: small ones, no
+        // cache (the full-size defaults of env/ibl_tables.h cost 20 s on a cold cache).
         IblOptions io;
         io.quiet = true;
+        io.useCache = false;
+        io.irradianceSize = 8;
+        io.prefilterBaseSize = 32;
+        io.brdfLutSize = 32;
         const IblTables tables = buildIblTables(scene.environment, profile, io);
         const RenderContext ctx{scene, camera, accel, nullptr, &tables};
         const Mistakes none;

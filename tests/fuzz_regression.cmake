@@ -4,7 +4,7 @@
 # ctest -L fuzz.
 plumb_test(fuzz_regression_test
            SOURCES fuzz_regression_test.cpp ${CMAKE_SOURCE_DIR}/fuzz/fuzz_targets.cpp
-           LABEL fuzz DEPS plumb_scene plumb_env plumb_raster plumb_image)
+           LABELS fuzz DEPS plumb_scene plumb_env plumb_raster plumb_image)
 target_include_directories(fuzz_regression_test PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)
 target_compile_definitions(fuzz_regression_test PRIVATE
   PLUMB_FUZZ_FIXTURES_DIR="${CMAKE_SOURCE_DIR}/fuzz/fixtures"

@@ -145,8 +145,18 @@ TEST(Ggx, VCorrelatedIsHeitzEq99) {
 }
 
 TEST(Ggx, SmithSchlickIsProductOfG1) {
-    EXPECT_FLOAT_EQ(G_Smith_Schlick(0.3f, 0.8f, 0.2f),
-                    G_SchlickGGX(0.3f, 0.2f) * G_SchlickGGX(0.8f, 0.2f));
+    // Worked by hand, not through ggx.h: with k = 0.2, G1(0.3) = 0.3 / (0.3 x 0.8 + 0.2)
+    // = 15/22 and G1(0.8) = 0.8 / (0.8 x 0.8 + 0.2) = 20/21, so G = 300/462 = 50/77.
+    EXPECT_NEAR(G_Smith_Schlick(0.3f, 0.8f, 0.2f), 50.0 / 77.0, 1e-6);
+    // k = 1/2 is alpha = 1, where Heitz 2014's Lambda = (1/x - 1) / 2 gives the exact Smith
+    // G1 = 1 / (1 + Lambda) = 2x / (1 + x) (derived here, independent of ggx.h's forms): the
+    // separable product is then 4 NoV NoL / ((1 + NoV)(1 + NoL)) for every pair.
+    for (double NoV : {0.0, 0.05, 0.3, 0.6, 1.0})
+        for (double NoL : {0.0, 0.1, 0.45, 0.8, 1.0}) {
+            const double expected = 4 * NoV * NoL / ((1 + NoV) * (1 + NoL));
+            EXPECT_NEAR(G_Smith_Schlick(float(NoV), float(NoL), 0.5f), expected, 1e-6)
+                << "NoV = " << NoV << ", NoL = " << NoL;
+        }
     EXPECT_FLOAT_EQ(k_Direct(0.f), 0.125f);
     EXPECT_FLOAT_EQ(k_Direct(1.f), 0.5f);
     EXPECT_FLOAT_EQ(k_IBL(0.5f), 0.25f);

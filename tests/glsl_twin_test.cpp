@@ -55,6 +55,7 @@
 #include "materials/brdf.h"
 #include "materials/fresnel.h"
 #include "materials/ggx.h"
+#include "materials/half_vector.h"
 #include "materials/lambert.h"
 #include "materials/normal_map.h"
 #include "materials/punctual_light.h"
@@ -978,6 +979,44 @@ TEST(GlslTwin, PerturbNormal) {
         p[0] = texel.x, p[1] = texel.y, p[2] = texel.z, p[3] = scales[i % 4];
         p[4] = N.x, p[5] = N.y, p[6] = N.z, p[7] = (i / 4) % 2 ? -1.f : 1.f;
         p[8] = T.x, p[9] = T.y, p[10] = T.z;
+        points.push_back(p);
+    }
+    expectTwins(t, points);
+}
+
+// ---- half_vector.glsl -----------------------------------------------------------------
+
+// halfVector: a unit vector (or the fallback), compared absolutely (floor 1). Budget: the
+// sum (0.5 ULP a component), the dot's contractions (1), sqrt (correctly rounded in C++,
+// inherited from inversesqrt as 1 / inversesqrt(x) in GLSL: 2 + 2.5) and the division
+// (2.5): 9 ULP (1.1e-6). The grid includes l = -v exactly and near it (the guard's two
+// sides) and l = v.
+TEST(GlslTwin, HalfVector) {
+    Twin t;
+    t.function = "halfVector (half_vector.glsl)";
+    t.glslFiles = {"half_vector.glsl"};
+    t.inputs = {"v.x", "v.y", "v.z", "l.x", "l.y", "l.z", "n.x", "n.y", "n.z"};
+    t.outputs = {"h.x", "h.y", "h.z"};
+    t.glsl = "put(0, halfVector(vec3At(0), vec3At(3), vec3At(6)));";
+    t.cpp = [](const float *x, float *y) {
+        put(y, 0, halfVector(vec3At(x, 0), vec3At(x, 3), vec3At(x, 6)));
+    };
+    t.tolerance = everywhere(ulps(9), 1.0);
+    Pcg32 rng(5);
+    auto unit = [&]() {
+        const float z = 2.f * rng.uniform() - 1.f, phi = 6.2831853f * rng.uniform();
+        const float r = std::sqrt(std::max(0.f, 1.f - z * z));
+        return glm::vec3(r * std::cos(phi), r * std::sin(phi), z);
+    };
+    std::vector<Point> points;
+    for (int i = 0; i < 1024; ++i) {
+        const glm::vec3 v = unit(), n = unit();
+        glm::vec3 l = unit();
+        if (i % 8 == 1) l = -v;                                        // v + l = 0: fallback
+        if (i % 8 == 2) l = glm::normalize(-v + 1e-3f * unit());       // just past the guard
+        if (i % 8 == 3) l = v;
+        Point p{};
+        for (int k = 0; k < 3; ++k) p[k] = v[k], p[3 + k] = l[k], p[6 + k] = n[k];
         points.push_back(p);
     }
     expectTwins(t, points);

@@ -3,3 +3,6 @@
 # closed forms, convergence, determinism, NaN handling, the split-sum formula on the
 # independent LUT quadrature (tests/data/brdf_lut_*.csv), mirrors and the AOV layers.
 plumb_test(integrators_test SOURCES furnace_test.cpp integrator_test.cpp DEPS plumb_integrators)
+plumb_test_labels(integrators_test TESTS Furnace.* Integrators.LocalVsRasterEquivalentConstantEnv
+                  Integrators.RasterEquivalentMatchesSplitSumFormula
+                  Integrators.MirrorSphereReflectsEnvironment LABELS slow)

@@ -403,6 +403,10 @@ TEST(LoopGuard, ReferenceProgramsRenderBitForBit) {
         o.fragPath = materialsDir() + "/glsl/" + shader + ".frag";
         const RasterResult user = renderRaster(gl(), scene, camera, &tables, o, warnings);
         EXPECT_TRUE(sameBits(user.layers[0].image, reference.layers[0].image)) << shader;
+        // Two images that drew nothing would be the same bits too.
+        double sum = 0;
+        for (float v : reference.layers[0].image.pixels) sum += v;
+        EXPECT_GT(sum, 1.0) << shader << ": the reference program draws something";
     }
 }
 
@@ -428,6 +432,10 @@ TEST(LoopGuard, PrecomputeShadersAreGuarded) {
     user.brdfLutShader = materialsDir() + "/glsl/precompute_brdf_lut.frag";
     const GpuPrecomputeResult guarded =
         gpuPrecomputeIblTables(gl(), env, Profile::LearnOpenGL, user, warnings);
+    // Tables of the asked sizes (empty ones would be the same bits too).
+    ASSERT_EQ(reference.tables.brdfLut.width, o.brdfLutSize);
+    ASSERT_EQ(reference.tables.irradiance.face(0, 0).width, o.irradianceSize);
+    ASSERT_EQ(reference.tables.prefilter.levels(), o.prefilterLevels);
     EXPECT_TRUE(sameBits(guarded.tables.brdfLut, reference.tables.brdfLut));
     for (int f = 0; f < 6; ++f) {
         EXPECT_TRUE(sameBits(guarded.tables.irradiance.face(f, 0),

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -105,10 +106,21 @@ const Image &referenceImage(const std::string &scene, const std::string &shader)
     return it->second;
 }
 
-// sum |test - ref| / sum |ref| over RGB of the pixels with coverage 1 in both.
-double relativeL1(const Image &test, const Image &ref, int *pixels) {
-    double num = 0, den = 0;
+// sum |test - ref| / sum |ref| over RGB of the pixels with coverage 1 in both. Where it is
+// undefined (images of different sizes, no pixel covered in both, a reference that is black
+// over them) it fails the calling test, saying which, and returns NaN, which every bound
+// of the callers rejects as well.
+double relativeL1(const Image &test, const Image &ref, int *pixels, const std::string &what) {
     *pixels = 0;
+    if (test.width != ref.width || test.height != ref.height || test.channels != ref.channels ||
+        ref.channels < 4 || ref.empty()) {
+        ADD_FAILURE() << what << ": relative L1 of a " << test.width << "x" << test.height
+                      << "x" << test.channels << " image against a " << ref.width << "x"
+                      << ref.height << "x" << ref.channels
+                      << " reference is undefined (same size, RGBA needed)";
+        return std::nan("");
+    }
+    double num = 0, den = 0;
     for (int y = 0; y < ref.height; ++y)
         for (int x = 0; x < ref.width; ++x) {
             const float *t = test.at(x, y), *r = ref.at(x, y);
@@ -119,7 +131,17 @@ double relativeL1(const Image &test, const Image &ref, int *pixels) {
                 den += std::abs(double(r[c]));
             }
         }
-    return den > 0 ? num / den : 0;
+    if (*pixels == 0) {
+        ADD_FAILURE() << what << ": no pixel has coverage 1 in both images, so the relative L1 "
+                      << "compares nothing";
+        return std::nan("");
+    }
+    if (!(den > 0)) {
+        ADD_FAILURE() << what << ": the reference is black (or not finite) over the " << *pixels
+                      << " covered pixels, so the relative L1 is undefined";
+        return std::nan("");
+    }
+    return num / den;
 }
 
 // An sRGB preview (RGB) of a linear beauty image, for a person looking at a failure.
@@ -229,7 +251,7 @@ TEST(Mutations, SurfaceMutationsChangeTheImage) {
         }
         writePreview(caseDir(m) + "/mutation.png", r.layers.at(0).image);
         int pixels = 0;
-        const double d = relativeL1(r.layers.at(0).image, ref, &pixels);
+        const double d = relativeL1(r.layers.at(0).image, ref, &pixels, label(m));
         char line[256];
         std::snprintf(line, sizeof line, "[ measured ] %-44s %-14s %-22s rel. L1 %7.4f (%d px)\n",
                       label(m).c_str(), m.shader.c_str(),
@@ -243,15 +265,37 @@ TEST(Mutations, SurfaceMutationsChangeTheImage) {
     std::ofstream(test::outputDir("mutations") + "/differences.txt") << table;
 }
 
-// Two renders of the same reference program are identical, so every difference measured
-// above is the mutation's.
+// Two renders of the same reference program are identical, bit for bit, on every pixel and
+// channel (coverage included), so every difference measured above is the mutation's.
 TEST(Mutations, ReferenceRenderIsDeterministic) {
     const std::string scene = "scenes/diagnose/materials.json";
     RasterOptions o = options();
     o.shader = "pbr-ibl";
     const Image a = render(loaded(scene), o).layers.at(0).image;
-    int pixels = 0;
-    EXPECT_EQ(relativeL1(a, referenceImage(scene, "pbr-ibl"), &pixels), 0.0);
+    const Image &b = referenceImage(scene, "pbr-ibl");
+    ASSERT_FALSE(a.empty());
+    ASSERT_EQ(a.width, b.width);
+    ASSERT_EQ(a.height, b.height);
+    ASSERT_EQ(a.channels, b.channels);
+    ASSERT_EQ(a.pixels.size(), b.pixels.size());
+    ASSERT_GE(a.channels, 4);
+    // Something was drawn: two empty images would be identical too.
+    int covered = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) covered += a.at(x, y)[3] >= 1.f;
+    EXPECT_GT(covered, 1000) << "the scene's geometry covers too little of the image";
+    size_t differing = 0, first = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i)
+        if (std::memcmp(&a.pixels[i], &b.pixels[i], sizeof(float)) != 0 && differing++ == 0)
+            first = i;
+    if (differing > 0) {
+        const size_t px = first / size_t(a.channels);
+        ADD_FAILURE() << differing << " of " << a.pixels.size()
+                      << " floats differ between two renders; the first at pixel ("
+                      << px % size_t(a.width) << ", " << px / size_t(a.width) << ") channel "
+                      << first % size_t(a.channels) << ": " << a.pixels[first] << " vs "
+                      << b.pixels[first];
+    }
 }
 
 // ---- The course-style program of the end-to-end test --------------------------------------
@@ -274,7 +318,8 @@ TEST(CourseProgram, MatchesReferencePbrIbl) {
                          ".png",
                      image);
         int pixels = 0;
-        const double d = relativeL1(image, referenceImage(scene, "pbr-ibl"), &pixels);
+        const double d =
+            relativeL1(image, referenceImage(scene, "pbr-ibl"), &pixels, scene);
         std::printf("[ measured ] course pbr_ibl on %-30s rel. L1 %.2e (%d px)\n", scene, d,
                     pixels);
         EXPECT_LT(d, 2e-3) << scene;

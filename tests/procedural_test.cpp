@@ -33,6 +33,7 @@ void checkFrames(const Mesh &m, const char *what) {
             EXPECT_NEAR(glm::dot(n, t), 0.f, 1e-5f);
         }
     }
+    EXPECT_GT(checked, 0) << what << ": no triangle with a usable UV parametrisation was checked";
     EXPECT_EQ(wrongWinding, 0) << what << ": triangles wound clockwise seen from outside";
     EXPECT_EQ(wrongHandedness, 0) << what << ": of " << checked
                                   << " corners, these have B = w cross(N, T) against -dP/dv";
@@ -58,12 +59,15 @@ TEST(Procedural, PlaneFacingCameraShowsTextureUpright) {
     // A plane facing +Z seen by a camera looking down -Z: uv (0, 0) (the image's top-left)
     // is at the top-left.
     Mesh p = makePlane({0, 0, 1}, {2.f, 2.f}, 1);
+    int found = 0;
     for (size_t i = 0; i < p.positions.size(); ++i) {
         if (p.uv0[i] == glm::vec2(0.f, 0.f)) {
+            ++found;
             EXPECT_LT(p.positions[i].x, 0.f);
             EXPECT_GT(p.positions[i].y, 0.f);
         }
     }
+    EXPECT_GT(found, 0) << "no vertex has uv (0, 0): the orientation was not checked";
 }
 
 TEST(Procedural, SphereTessellationIsSmooth) {

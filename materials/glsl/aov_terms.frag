@@ -12,6 +12,7 @@
 #include "fresnel.glsl"
 #include "lambert.glsl"
 #include "brdf.glsl"
+#include "half_vector.glsl"
 #include "shading_point.glsl"
 #include "lights.glsl"
 
@@ -39,8 +40,7 @@ void main() {
     BrdfTerms t = BrdfTerms(0.0, 0.0, 0.0, vec3(0.0), vec3(0.0));
     if (lightCount > 0) {
         LightSample ls = illuminate(0, sp.p);
-        vec3 vl = v + ls.l;
-        vec3 h = dot(vl, vl) > 1e-12 ? normalize(vl) : n;
+        vec3 h = halfVector(v, ls.l, n);
         t = evalBrdfTerms(profile, params, NoV, max(dot(n, ls.l), 0.0), max(dot(n, h), 0.0),
                           max(dot(v, h), 0.0), LIGHT_KIND_PUNCTUAL);
     }

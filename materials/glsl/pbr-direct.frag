@@ -7,6 +7,7 @@
 #include "fresnel.glsl"
 #include "lambert.glsl"
 #include "brdf.glsl"
+#include "half_vector.glsl"
 #include "shading_point.glsl"
 #include "lights.glsl"
 
@@ -23,9 +24,7 @@ vec3 shade(ShadingPoint sp, vec3 v) {
     vec3 color = sp.emission;
     for (int i = 0; i < lightCount; ++i) {
         LightSample ls = illuminate(i, sp.p);
-        vec3 vl = v + ls.l;
-        float len2 = dot(vl, vl);
-        vec3 h = len2 > 1e-12 ? vl / sqrt(len2) : n;
+        vec3 h = halfVector(v, ls.l, n);
         float NoL = max(dot(n, ls.l), 0.0);
         float NoH = max(dot(n, h), 0.0);
         float VoH = max(dot(v, h), 0.0);

@@ -7,6 +7,7 @@
 #include "fresnel.glsl"
 #include "lambert.glsl"
 #include "brdf.glsl"
+#include "half_vector.glsl"
 #include "blinn_phong.glsl"
 #include "punctual_light.glsl"
 #include "shading_point.glsl"
@@ -28,7 +29,7 @@ void main() {
     float d2 = dot(d, d);
     vec3 l = d / sqrt(d2);
     vec3 E = lightColor * inverseSquare(d2);
-    vec3 h = normalize(v + l);
+    vec3 h = halfVector(v, l, n);
     float NoL = max(dot(n, l), 0.0);
     float NoH = max(dot(n, h), 0.0);
     fragColor = vec4(shadeBlinnPhong(sp.baseColor, NoL, NoH, E, ambientStrength,
