@@ -61,6 +61,7 @@
 #include "materials/punctual_light.h"
 #include "raster/gl_errors.h"
 #include "raster/gl_program.h"
+#include "raster/raster_renderer.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -1262,30 +1263,9 @@ TEST(GlslTwin, Illuminate) {
         return Tolerance{spotBound(light.innerConeAngle, light.outerConeAngle) + ulps(5),
                          unattenuated};
     };
-    t.uniforms = [&](const GlProgram &p) {
-        // raster_renderer.cpp: lightPositions holds the direction towards a directional
-        // light, lightColors colour x intensity.
-        constexpr int n = 8;
-        int types[n] = {};
-        glm::vec3 positions[n], directions[n], colors[n];
-        float inner[n] = {}, outer[n] = {};
-        for (int i = 0; i < n; ++i) {
-            const Light &l = lights[size_t(i)];
-            types[i] = int(l.type);
-            positions[i] = l.type == Light::Type::Directional ? -l.direction : l.position;
-            directions[i] = l.direction;
-            colors[i] = l.color * l.intensity;
-            inner[i] = l.innerConeAngle;
-            outer[i] = l.outerConeAngle;
-        }
-        p.set("lightCount", n);
-        p.setArray("lightTypes", types, n);
-        p.setArray("lightPositions", positions, n);
-        p.setArray("lightDirections", directions, n);
-        p.setArray("lightColors", colors, n);
-        p.setArray("lightInnerCone", inner, n);
-        p.setArray("lightOuterCone", outer, n);
-    };
+    // The renderer's own upload (raster_renderer.h), so that the test holds the GLSL to
+    // the uniforms plumb raster gives it.
+    t.uniforms = [&](const GlProgram &p) { setLightUniforms(p, lights); };
     std::vector<float> coords;
     for (int i = 0; i < 9; ++i) coords.push_back(-2.f + 0.5f * float(i));
     std::vector<float> indices;

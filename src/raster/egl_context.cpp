@@ -3,7 +3,7 @@
 //
 // epoxy/gl.h must come before EGL/egl.h (the reverse fails to compile), and EGL is called
 // directly from libEGL: epoxy's EGL dispatch refuses eglGetPlatformDisplay before a
-// display exists (DESIGN.md "Dependencies").
+// display exists (docs/ARCHITECTURE.md "Dependencies").
 #include <epoxy/gl.h>
 // (epoxy first)
 #include <EGL/egl.h>

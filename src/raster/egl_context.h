@@ -1,5 +1,5 @@
 // A headless OpenGL 4.x core context through EGL, with no window and no display server
-// (DESIGN.md "Dependencies": EGL from libEGL, GL through epoxy).
+// (docs/ARCHITECTURE.md "Dependencies": EGL from libEGL, GL through epoxy).
 //
 // Platforms, in order: EGL_MESA_platform_surfaceless (Mesa: llvmpipe in CI, or a Mesa GPU
 // driver), then EGL_EXT_platform_device (NVIDIA's driver, which has no surfaceless

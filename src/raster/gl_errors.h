@@ -1,4 +1,4 @@
-// GL device errors (DESIGN.md "Verdicts fail closed": a device error is a failure with its
+// GL device errors (docs/VERDICTS.md "Verdicts fail closed": a device error is a failure with its
 // reason, never a pass). GL reports errors only when asked (GL 4.6 section 2.3.1,
 // glGetError), so the GL code asks after every upload, draw and read-back; an error there
 // (GL_OUT_OF_MEMORY above all) or an incomplete framebuffer throws DeviceError (core/error.h),

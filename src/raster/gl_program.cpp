@@ -359,7 +359,7 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
     id_ = glCreateProgram();
     glAttachShader(id_, vs.shader);
     glAttachShader(id_, fs_.shader);
-    // The contract's attribute locations (DESIGN.md "Shader contract"), for programs that
+    // The contract's attribute locations (docs/CONTRACT.md "Shader contract"), for programs that
     // do not say layout(location = ...) themselves.
     glBindAttribLocation(id_, 0, "position");
     glBindAttribLocation(id_, 1, "normal");

@@ -66,7 +66,7 @@ GLuint constant2D(glm::vec4 c) {
 }
 
 // A cube texture from `levels` levels of `cube`, times `scale`; faces in GL order, face
-// image row 0 = t = 0 (passed to glTexImage2D as is: DESIGN.md "Cubemaps").
+// image row 0 = t = 0 (passed to glTexImage2D as is: docs/CONVENTIONS.md "Cubemaps").
 GLuint uploadCube(const Cubemap &cube, int levels, float scale) {
     GLuint t = 0;
     glGenTextures(1, &t);
@@ -234,7 +234,7 @@ void GlScene::drawInstance(int i) const {
     const Material &mat =
         scene_.materials[size_t(scene_.meshes[size_t(inst.mesh)].material)];
     // A mirroring model matrix turns the object's counter-clockwise triangles clockwise
-    // on screen: GL's front face follows sign(det M) (DESIGN.md "Transforms, normals,
+    // on screen: GL's front face follows sign(det M) (docs/CONVENTIONS.md "Transforms, normals,
     // tangents").
     glFrontFace(glm::determinant(glm::mat3(inst.model)) < 0.f ? GL_CW : GL_CCW);
     if (mat.doubleSided) {

@@ -1,4 +1,4 @@
-// The scene uploaded to GL once (DESIGN.md "Colour and textures", "Cubemaps",
+// The scene uploaded to GL once (docs/CONVENTIONS.md "Colour and textures", "Cubemaps",
 // "Transforms, normals, tangents", "Shader contract"):
 //  - one VAO per mesh, in object space, with the contract's attribute locations (0
 //  position

@@ -1,5 +1,5 @@
 // The split-sum tables computed on the GPU, as a LearnOpenGL-style renderer computes them
-// (plumb raster --gpu-precompute; DESIGN.md "Image-based lighting": "The GPU precompute that
+// (plumb raster --gpu-precompute; docs/CONVENTIONS.md "Image-based lighting": "The GPU precompute that
 // a GL renderer does ... is checked separately, table against table"). The reference
 // fragment shaders are materials/glsl/precompute_{irradiance,prefilter,brdf_lut}.frag; the
 // user's --irradiance, --prefilter and --brdf-lut shaders replace them one by one, with the

@@ -1,5 +1,5 @@
 // The loop guard: plumb notices when a user's GLSL program did not finish, and never
-// judges a frame that was cut short (DESIGN.md "Verdicts fail closed").
+// judges a frame that was cut short (docs/VERDICTS.md "Verdicts fail closed").
 //
 // Why: no GL call reports a shader that loops too long. llvmpipe (Mesa 22.3, gallivm
 // lp_bld_ir_common.c) gives each shader invocation one loop budget of

@@ -1,6 +1,6 @@
 // Table against table: the GPU-precomputed split-sum tables (gpu_precompute.h, the
 // reference shaders or the user's) against the CPU tables (src/env/ibl_tables.h), each with
-// its own tolerance (DESIGN.md "Image-based lighting"). Used by `plumb raster
+// its own tolerance (docs/CONVENTIONS.md "Image-based lighting"). Used by `plumb raster
 // --gpu-precompute` and tests/precompute_test.cpp, and meant for `plumb furnace`.
 //
 // Error measures:

@@ -21,7 +21,7 @@ namespace plumb {
 
 namespace {
 
-constexpr int kMaxLights = 8;  // DESIGN.md "Shader contract": lightTypes[8], ...
+constexpr int kMaxLights = 8;  // docs/CONTRACT.md "Shader contract": lightTypes[8], ...
 
 struct ProgramFiles {
     const char *name, *vert, *frag;
@@ -148,7 +148,7 @@ class Framebuffer {
     std::unique_ptr<FragmentLoopFlags> flags_;
 };
 
-// The contract's per-frame uniforms (DESIGN.md "Shader contract").
+// The contract's per-frame uniforms (docs/CONTRACT.md "Shader contract").
 void setFrameUniforms(const GlProgram &p, const Scene &scene, const Camera &camera,
                       int prefilterLevels) {
     p.set("view", camera.view());
@@ -161,43 +161,10 @@ void setFrameUniforms(const GlProgram &p, const Scene &scene, const Camera &came
     p.set("specularStrength", kBlinnPhongSpecularStrength);
     p.set("shininess", kBlinnPhongShininess);
 
-    // Lights: lightPositions holds the direction towards the light for directional
-    // lights; lightColors = colour x intensity (E = lightColor / d^2); unused entries are
-    // zero.
-    int types[kMaxLights] = {};
-    glm::vec3 positions[kMaxLights] = {}, directions[kMaxLights] = {},
-              colors[kMaxLights] = {};
-    float inner[kMaxLights] = {}, outer[kMaxLights] = {};
-    const int count = std::min(int(scene.lights.size()), kMaxLights);
-    for (int i = 0; i < count; ++i) {
-        const Light &l = scene.lights[size_t(i)];
-        types[i] = int(l.type);
-        positions[i] = l.type == Light::Type::Directional ? -l.direction : l.position;
-        directions[i] = l.direction;
-        colors[i] = l.color * l.intensity;
-        inner[i] = l.innerConeAngle;
-        outer[i] = l.outerConeAngle;
-    }
-    p.set("lightCount", count);
-    p.setArray("lightTypes", types, kMaxLights);
-    p.setArray("lightPositions", positions, kMaxLights);
-    p.setArray("lightDirections", directions, kMaxLights);
-    p.setArray("lightColors", colors, kMaxLights);
-    p.setArray("lightInnerCone", inner, kMaxLights);
-    p.setArray("lightOuterCone", outer, kMaxLights);
-    // The single-light uniforms: the first point light.
-    glm::vec3 lightPosition(0.f), lightColor(0.f);
-    for (const Light &l : scene.lights)
-        if (l.type == Light::Type::Point) {
-            lightPosition = l.position;
-            lightColor = l.color * l.intensity;
-            break;
-        }
-    p.set("lightPosition", lightPosition);
-    p.set("lightColor", lightColor);
+    setLightUniforms(p, scene.lights);
 }
 
-// Every active sampler gets its own unit (DESIGN.md "Shader contract"); what is bound
+// Every active sampler gets its own unit (docs/CONTRACT.md "Shader contract"); what is bound
 // there depends on the instance's material.
 struct SamplerSlot {
     std::string name;
@@ -338,6 +305,45 @@ void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
 
 }  // namespace
 
+// The contract's light uniforms (docs/CONTRACT.md "Uniforms"): the arrays of up to
+// kMaxLights lights, and the single-light uniforms of the first point light.
+void setLightUniforms(const GlProgram &p, const std::vector<Light> &lights) {
+    // Lights: lightPositions holds the direction towards the light for directional
+    // lights; lightColors = colour x intensity (E = lightColor / d^2); unused entries are
+    // zero.
+    int types[kMaxLights] = {};
+    glm::vec3 positions[kMaxLights] = {}, directions[kMaxLights] = {},
+              colors[kMaxLights] = {};
+    float inner[kMaxLights] = {}, outer[kMaxLights] = {};
+    const int count = std::min(int(lights.size()), kMaxLights);
+    for (int i = 0; i < count; ++i) {
+        const Light &l = lights[size_t(i)];
+        types[i] = int(l.type);
+        positions[i] = l.type == Light::Type::Directional ? -l.direction : l.position;
+        directions[i] = l.direction;
+        colors[i] = l.color * l.intensity;
+        inner[i] = l.innerConeAngle;
+        outer[i] = l.outerConeAngle;
+    }
+    p.set("lightCount", count);
+    p.setArray("lightTypes", types, kMaxLights);
+    p.setArray("lightPositions", positions, kMaxLights);
+    p.setArray("lightDirections", directions, kMaxLights);
+    p.setArray("lightColors", colors, kMaxLights);
+    p.setArray("lightInnerCone", inner, kMaxLights);
+    p.setArray("lightOuterCone", outer, kMaxLights);
+    // The single-light uniforms: the first point light.
+    glm::vec3 lightPosition(0.f), lightColor(0.f);
+    for (const Light &l : lights)
+        if (l.type == Light::Type::Point) {
+            lightPosition = l.position;
+            lightColor = l.color * l.intensity;
+            break;
+        }
+    p.set("lightPosition", lightPosition);
+    p.set("lightColor", lightColor);
+}
+
 std::vector<std::string> rasterShaderNames() {
     std::vector<std::string> names;
     for (const ProgramFiles &p : kPrograms) names.push_back(p.name);
@@ -460,7 +466,7 @@ std::vector<ExrLayer> RasterFrame::readBeauty() const {
     const RasterOptions &o = f.o;
     const int w = f.w, h = f.h, k = f.k;
     PLUMB_CHECK(f.fb != nullptr, "RasterFrame::readBeauty after finish");
-    // A frame the program did not finish is never judged (DESIGN.md "Verdicts fail
+    // A frame the program did not finish is never judged (docs/VERDICTS.md "Verdicts fail
     // closed"): the vertex stage first, since its cut can leave the fragments unflagged.
     throwIfDidNotFinish(f.vertexFlags, f.program->vertexPath());
     throwIfDidNotFinish(f.fb->readLoopFlags(), f.program->fragmentPath());

@@ -1,5 +1,5 @@
 // The GL side of plumb: renders a scene with a reference program (materials/glsl/) into
-// the same EXR layers as the reference renderer (DESIGN.md "Pixels and samples", "Layers
+// the same EXR layers as the reference renderer (docs/CONVENTIONS.md "Pixels and samples", "Layers
 // both renderers write").
 //
 // Beauty: an RGBA32F framebuffer of k W x k H with a depth buffer; the program's objects,
@@ -34,7 +34,7 @@ std::vector<std::string> rasterShaderNames();
 // then).
 bool rasterShaderNeedsIblTables(const std::string &shader);
 
-// What a user's program writes (DESIGN.md "Shader contract": --output-encoding). Display
+// What a user's program writes (docs/CONTRACT.md "Shader contract": --output-encoding). Display
 // encodings are clamped to [0, 1] (as an 8-bit framebuffer would) and inverted per
 // sub-sample before the box filter; sub-samples at 1 are counted in a `clipped.Y` layer.
 enum class OutputEncoding { Linear, Srgb, Gamma22, ReinhardGamma22 };
@@ -48,7 +48,7 @@ float decodeOutput(OutputEncoding e, float value);
 struct RasterOptions {
     std::string shader =
         "pbr-ibl";  // one of rasterShaderNames(), when no vert/frag is given
-    // The user's own program (DESIGN.md "Shader contract"), replacing `shader`.
+    // The user's own program (docs/CONTRACT.md "Shader contract"), replacing `shader`.
     std::string vertPath, fragPath;
     std::map<std::string, std::string> bindings;  // contract name -> the program's name
     OutputEncoding outputEncoding = OutputEncoding::Linear;
@@ -103,6 +103,14 @@ class RasterFrame {
 // shader, a program that does not compile or link (naming its file and line), or a
 // contract type mismatch; ProgramDidNotFinish when the user's program did not finish a
 // sample (loop_guard.h: the frame is never returned); DeviceError on a GL error.
+class GlProgram;
+
+// Uploads the lights to the program's contract uniforms (lightCount, lightTypes,
+// lightPositions = the direction towards a directional light, lightDirections, lightColors =
+// colour x intensity, lightInnerCone, lightOuterCone; lightPosition and lightColor of the
+// first point light); uniforms the program does not declare are skipped.
+void setLightUniforms(const GlProgram &p, const std::vector<Light> &lights);
+
 RasterResult renderRaster(const GlContext &context, const Scene &scene,
                           const Camera &camera,
                           const std::function<const IblTables *()> &tables,

@@ -218,7 +218,7 @@ ProgramInterface checkProgramInterface(GlProgram &program, const std::string &fr
                          kAttributeNames[a.location] + " there");
     }
     pi.attributes = attrs.empty() ? "none" : attrs;
-    // Derivatives (DESIGN.md "Pixels and samples": their values depend on k).
+    // Derivatives (docs/CONVENTIONS.md "Pixels and samples": their values depend on k).
     static const std::regex deriv(R"(\b(dFdx|dFdy|fwidth)(Fine|Coarse)?\s*\()");
     std::string text = program.fragmentText();
     text = std::regex_replace(text, std::regex(R"(//[^\n]*)"), "");

@@ -1,4 +1,4 @@
-// The shader contract of DESIGN.md "Shader contract", checked against a linked program:
+// The shader contract of docs/CONTRACT.md "Shader contract", checked against a linked program:
 // which contract inputs it reads (its active uniforms, through an optional bindings file
 // that maps the contract's names onto the user's), which it declares with the wrong type,
 // which uniforms are unknown, which attributes it reads, and whether it uses derivatives.
@@ -40,7 +40,7 @@ struct ProgramInterface {
     std::vector<std::string> unknown;  // active uniforms outside the contract
     bool usesDerivatives = false;      // dFdx / dFdy / fwidth in the fragment shader
     // gl_FrontFacing in the fragment shader: without it, back faces of double-sided
-    // materials are left out of pass/fail (DESIGN.md "Faces"; src/compare/regions.h).
+    // materials are left out of pass/fail (docs/CONVENTIONS.md "Faces"; src/compare/regions.h).
     bool readsFrontFacing = false;
     std::string attributes;            // one line: what it reads at locations 0-3
 };
@@ -58,7 +58,7 @@ bool readsFrontFacing(const std::string &fragmentText);
 
 // What the program consumes, for --explain: uniforms and what the harness binds to them,
 // samplers and their texture units, attributes, and the reference inputs it implies
-// (DESIGN.md "The reference shades with exactly the inputs the program reads").
+// (docs/CONTRACT.md "The reference shades with exactly the inputs the program reads").
 std::string explainProgram(const GlProgram &program, const ProgramInterface &interface);
 
 }  // namespace plumb
