@@ -283,7 +283,8 @@ def exr_seeds():
     os.makedirs(d, exist_ok=True)
     o = lambda n: os.path.join(d, n)
     pat = ["--pattern", "noise:type=uniform:min=0:max=1", "8x6"]
-    # As `plumb render` writes: beauty, AOV layers, plumb/ metadata (DESIGN.md).
+    # As `plumb render` writes: beauty, AOV layers, plumb/ metadata
+    # (docs/CONVENTIONS.md "Layers both renderers write").
     oiio(*pat, "12", "-d", "float",
          "--chnames", "R,G,B,A,N.X,N.Y,N.Z,uv.U,uv.V,variance.R,variance.G,variance.B",
          "--attrib", "plumb/renderer", "path", "--attrib", "plumb/readsFrontFacing", "false",

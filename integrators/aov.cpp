@@ -51,7 +51,7 @@ Film AovIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
     Progress progress("aov", uint64_t(crop.x1 - crop.x0) * (crop.y1 - crop.y0), o.quiet);
     const auto t0 = std::chrono::steady_clock::now();
     // Non-finite values (a NaN texel, say) are counted and written as 0, never as NaN
-    // (STYLE.md 7); depth's +inf on the background is the layer's defined value.
+    // (docs/CODE_STYLE.md 7); depth's +inf on the background is the layer's defined value.
     std::atomic<uint64_t> nans{0};
     auto put = [&](int layer, int x, int y, std::initializer_list<float> values) {
         float *p = film.pixel(layer, x, y);

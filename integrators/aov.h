@@ -1,4 +1,4 @@
-// `aov`: the layers both renderers write (DESIGN.md "Layers both renderers write"), at
+// `aov`: the layers both renderers write (docs/CONVENTIONS.md "Layers both renderers write"), at
 // pixel centres (GL's layer pass is 1x; ids are never averaged). A difference between the
 // two renderers is traced to the first layer where they part.
 //   N.X/Y/Z shading normal (world)   Ng.X/Y/Z geometric normal   T.X/Y/Z/W tangent, w

@@ -1,4 +1,4 @@
-// The film: the named layers an integrator writes (DESIGN.md "Layers both renderers
+// The film: the named layers an integrator writes (docs/CONVENTIONS.md "Layers both renderers
 // write"), one float image each, and the parallel pixel loop that fills them.
 #pragma once
 

@@ -1,5 +1,5 @@
 // The reference's formula with the catalogue's switches on (materials/mistakes.h): what a
-// program with those mistakes draws, for `plumb diagnose` (DESIGN.md "Diagnosis", step 3).
+// program with those mistakes draws, for `plumb diagnose` (docs/DIAGNOSIS.md "Diagnosis", step 3).
 // shadeHypothesis is RasterEquivalentIntegrator::shadeModel (raster_equivalent.cpp) term for
 // term, with the lookups' and the light loop's switches here and the BRDF's in
 // materials/mistaken_brdf.h; with Mistakes{} it returns exactly shadeModel's colour

@@ -1,4 +1,4 @@
-// The integrators (DESIGN.md "Image-based lighting: ... what each integrator computes"):
+// The integrators (docs/CONVENTIONS.md "Image-based lighting: what each integrator computes"):
 //   path               full light transport, the ground truth
 //   local              the camera hit only, no occlusion: the exact integral of f L cos
 //   raster-equivalent  the program's own formula: split-sum IBL on the tables, exact lights
@@ -24,8 +24,8 @@ class EmbreeScene;
 class EnvSampler;
 struct IblTables;
 
-// The shading model a comparison integrator evaluates: the course's levels (DESIGN.md
-// "Shading models"). `path` and `local` are always the PBR profile.
+// The shading model a comparison integrator evaluates: the course's levels
+// (docs/CONVENTIONS.md "Shading models"). `path` and `local` are always the PBR profile.
 enum class ShadingModel { Pbr, BlinnPhong, Unlit, Mirror };
 const char *shadingModelName(ShadingModel m);
 // The model named `name` (shadingModelName's names); nullopt for another name.
@@ -48,7 +48,8 @@ struct RenderOptions {
     Crop crop;
     ShadeInputs inputs;     // what shading uses (comparison integrators)
     ShadingModel model = ShadingModel::Pbr;  // raster-equivalent's model
-    // Blinn-Phong constants (the phong-normalmap level's uniforms, DESIGN.md defaults).
+    // Blinn-Phong constants (the phong-normalmap level's uniforms, defaults of
+    // docs/CONVENTIONS.md "Shading models").
     float ambientStrength = 0.1f, specularStrength = 0.2f, shininess = 32.f;
     bool quiet = false;
 };
@@ -73,7 +74,7 @@ struct RenderContext {
 class Integrator {
 public:
     virtual ~Integrator() = default;
-    // One line: name and settings (STYLE.md 11).
+    // One line: name and settings (docs/CODE_STYLE.md 11).
     virtual std::string toString() const = 0;
     virtual bool needsIblTables() const { return false; }
     virtual bool needsEnvSampler() const { return false; }
@@ -82,7 +83,7 @@ public:
                         RenderStats &stats) const = 0;
 };
 
-// GL's k x k sub-sample centres of pixel (x, y), DESIGN.md "Pixels and samples":
+// GL's k x k sub-sample centres of pixel (x, y), docs/CONVENTIONS.md "Pixels and samples":
 // (x + (a + 0.5) / k, y + (b + 0.5) / k), a, b in [0, k).
 inline glm::vec2 subsampleCentre(int x, int y, int a, int b, int k) {
     return {float(x) + (float(a) + 0.5f) / float(k), float(y) + (float(b) + 0.5f) / float(k)};

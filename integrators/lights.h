@@ -16,7 +16,7 @@ struct LightSample {
     glm::vec3 E;      // irradiance normal to l: colour x intensity x falloff
 };
 
-// The light of the course's single-light uniforms (DESIGN.md "Shader contract":
+// The light of the course's single-light uniforms (docs/CONTRACT.md "Shader contract":
 // lightPosition, lightColor): the scene's first point light, or null.
 inline const Light *firstPointLight(const Scene &scene) {
     for (const Light &l : scene.lights)

@@ -69,7 +69,7 @@ Film LocalIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
                     }
                 // The sub-sample's value: emission and lights, the mirror's delta lobe, the
                 // environment integral; a non-finite value is counted and dropped, never
-                // written (STYLE.md 7).
+                // written (docs/CODE_STYLE.md 7).
                 glm::dvec3 sub(direct);
                 if (!useEnv) {
                     if (!finite(sub)) {

@@ -64,7 +64,7 @@ glm::vec3 RasterEquivalentIntegrator::shadeModel(const RenderContext &ctx,
             return ctx.scene.environment.radiance(2.f * glm::dot(n, v) * n - v);
         }
         case ShadingModel::BlinnPhong: {
-            // The course's level uses the first point light (DESIGN.md "Shader contract":
+            // The course's level uses the first point light (docs/CONTRACT.md "Shader contract":
             // lightPosition, lightColor); E = lightColor / d^2.
             const Light *light = firstPointLight(ctx.scene);
             if (!light) return sp.baseColor * o.ambientStrength;
@@ -106,7 +106,8 @@ Film RasterEquivalentIntegrator::render(const RenderContext &ctx, const RenderOp
                                          -ray.dir, o)
                             : ctx.scene.environment.radiance(ray.dir);  // the skybox
                 if (!std::isfinite(c.x + c.y + c.z)) {
-                    nans.fetch_add(1, std::memory_order_relaxed);  // STYLE.md 7: never written
+                    // docs/CODE_STYLE.md 7: never written.
+                    nans.fetch_add(1, std::memory_order_relaxed);
                     continue;
                 }
                 sum += c;

@@ -3,10 +3,11 @@
 // light only), image-based lighting by the split-sum approximation evaluated on the very
 // tables GL is given (irradianceMap, prefilterMap, brdfLUT) through the same seamless
 // bilinear and trilinear lookups (src/env), plus emission. A correct GL program matches
-// it to well under 1% (DESIGN.md). The lower course levels have their own models
-// (RenderOptions::model): `unlit` (baseColor), `blinn-phong` (the phong-normalmap level:
-// albedo (ambientStrength + NoL E) + specularStrength NoH^shininess E for the first point
-// light, E = lightColor / d^2) and `mirror` (env(reflect(I, normalize(N_interp))) at level 0).
+// it to well under 1% (docs/CONVENTIONS.md "The one rule"). The lower course levels have
+// their own models (RenderOptions::model): `unlit` (baseColor), `blinn-phong` (the
+// phong-normalmap level: albedo (ambientStrength + NoL E) + specularStrength NoH^shininess E
+// for the first point light, E = lightColor / d^2) and `mirror`
+// (env(reflect(I, normalize(N_interp))) at level 0).
 #pragma once
 
 #include "integrators/integrator.h"

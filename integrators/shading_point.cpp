@@ -12,7 +12,7 @@ glm::vec4 texel(const Scene &scene, const TextureRef &ref, bool enabled, glm::ve
     return sampleBilinear(scene.textures[ref.texture], uv);
 }
 
-// The 1x1 texel the harness binds for a missing normal map (DESIGN.md "Shader contract").
+// The 1x1 texel the harness binds for a missing normal map (docs/CONTRACT.md "Shader contract").
 constexpr glm::vec4 kFlatNormalTexel(0.5f, 0.5f, 1.f, 1.f);
 
 // Every switch off: the reference (a namespace constant, so the per-sample call pays no
@@ -100,7 +100,7 @@ ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, glm::vec3 dir,
     sp.nInterp = glm::normalize(N);
     glm::vec3 Tn = glm::normalize(T);
     // Double-sided back faces: N, T and B all negate (B computed before the flip), so the
-    // mapped normal negates too (DESIGN.md "Faces").
+    // mapped normal negates too (docs/CONVENTIONS.md "Faces").
     if (!sp.frontFacing) {
         sp.n = -sp.n;
         sp.nInterp = -sp.nInterp;

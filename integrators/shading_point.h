@@ -3,7 +3,7 @@
 // M T) and interpolated barycentrically unnormalised, exactly as GL interpolates a
 // vertex shader's outputs (perspective-correct interpolation of a world-space attribute
 // is the world-space barycentric blend); normals and tangents are normalised per sample
-// (DESIGN.md "Transforms, normals, tangents").
+// (docs/CONVENTIONS.md "Transforms, normals, tangents").
 #pragma once
 
 #include <glm/glm.hpp>
@@ -14,7 +14,7 @@
 
 namespace plumb {
 
-// Which of the scene's inputs shading uses: DESIGN.md "The reference shades with exactly
+// Which of the scene's inputs shading uses: docs/CONTRACT.md "The reference shades with exactly
 // the inputs the program reads". The path tracer uses them all.
 struct ShadeInputs {
     bool punctualLights = true;

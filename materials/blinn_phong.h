@@ -1,8 +1,9 @@
-// The Blinn-Phong model of the course's `phong-normalmap` level (DESIGN.md "Shading models").
-// C++ twin of blinn_phong.glsl (STYLE.md 2: same names, argument order and doc lines).
+// The Blinn-Phong model of the course's `phong-normalmap` level (docs/CONVENTIONS.md
+// "Shading models").
+// C++ twin of blinn_phong.glsl (docs/CODE_STYLE.md 2: same names, argument order and doc lines).
 //
 // Not a physically based BRDF: the course's shading as written, with the light's irradiance
-// E = lightColor / d^2 (DESIGN.md "Lights") and the constants from uniforms (defaults
+// E = lightColor / d^2 (docs/CONVENTIONS.md "Lights") and the constants from uniforms (defaults
 // ambientStrength 0.1, specularStrength 0.2, shininess 32):
 //     color = albedo (ambientStrength + NoL E) + specularStrength pow(NoH, shininess) E.
 // The specular term is not gated by NoL (as in the course); NoL and NoH are clamped to >= 0

@@ -1,12 +1,13 @@
 // The two BRDF profiles composed from their terms, and the split-sum IBL composition
-// (DESIGN.md "Shading models", "Image-based lighting"). GLSL twin of brdf.h (STYLE.md 2:
-// same names, argument order and doc lines; keep the two files side by side when editing).
+// (docs/CONVENTIONS.md "Shading models", "Image-based lighting"). GLSL twin of brdf.h
+// (docs/CODE_STYLE.md 2: same names, argument order and doc lines; keep the two files side
+// by side when editing).
 // GLSL 330/410: function definitions only, no #version, no main; #included textually after
 // ggx.glsl, fresnel.glsl and lambert.glsl (each is guarded, so including them twice is fine).
 //
 // Inputs: SurfaceParams (the glTF factors after textures; perceptualRoughness r is converted
-// to alpha = r^2 here, once), the clamped dot products NoV NoL NoH VoH (DESIGN.md "Below the
-// horizon"), and the kind of light, which picks learnopengl's Schlick-GGX k:
+// to alpha = r^2 here, once), the clamped dot products NoV NoL NoH VoH (docs/CONVENTIONS.md
+// "Below the horizon"), and the kind of light, which picks learnopengl's Schlick-GGX k:
 //     LIGHT_KIND_PUNCTUAL     k = k_Direct(r) = (r + 1)^2 / 8   (point, directional, spot)
 //     LIGHT_KIND_ENVIRONMENT  k = k_IBL(alpha) = alpha / 2      (the environment AND all
 //                             indirect light, whichever sampling strategy found the direction)
@@ -15,15 +16,18 @@
 // evalBrdf returns f, the BRDF without the cosine: a caller multiplies by NoL.
 //
 // Mirrors. perceptualRoughness < 1e-3 (isDeltaLobe) is a perfect mirror: the specular lobe is
-// a Dirac delta around l = reflect(-v, n) (DESIGN.md "Shading models"). evalBrdf then returns
-// the diffuse part only (the delta has no finite value at any pair of directions, so a
-// punctual light gets no specular); the path tracer samples the delta (sampling.h) and
-// weights the radiance from reflect(-v, n) by deltaLobeWeight(), derived in brdf.h.
+// a Dirac delta around l = reflect(-v, n) (docs/CONVENTIONS.md "Shading models"). evalBrdf
+// then returns the diffuse part only (the delta has no finite value at any pair of
+// directions, so a punctual light gets no specular); the path tracer samples the delta
+// (sampling.h) and weights the radiance from reflect(-v, n) by deltaLobeWeight(), derived
+// in brdf.h.
 //
-// specularFactor s multiplies every Fresnel term (DESIGN.md "Shading models"), in both
-// profiles: learnopengl's F (so a metal too), and gltf's dielectric Fd AND metal Fm. DESIGN.md's
-// gltf formulas leave Fm unscaled; plumb scales it so that the rule holds in both profiles
-// (s = 0 gives a metal no reflection at all, as learnopengl does; docs/CONVENTIONS.md).
+// specularFactor s multiplies every Fresnel term (docs/CONVENTIONS.md "Shading models"), in
+// both profiles: learnopengl's F (so a metal too), and gltf's dielectric Fd AND metal Fm.
+// The design card's gltf formulas leave Fm unscaled; plumb scales it so that the rule holds in
+// both profiles (s = 0 gives a metal no reflection at all, as learnopengl does;
+// docs/CONVENTIONS.md 1). For s = 1 the terms are exactly the gltf formula and the Sample
+// Viewer's composition as written.
 //
 // C++-only parts of brdf.h (noted here so the twins stay comparable): the evalBrdf overload
 // taking directions (n, v, l), and the static_assert on the enum values.
@@ -31,11 +35,12 @@
 #define PLUMB_BRDF_GLSL
 
 // The shading inputs of one point. (The C++ twin's defaults: GLSL structs have none.)
+// specularFactor is the s of docs/CONVENTIONS.md "Shading models".
 struct SurfaceParams {
     vec3 baseColor;
     float metallic;
     float perceptualRoughness;  // glTF roughness; alpha = perceptualRoughness^2
-    float specularFactor;       // DESIGN.md's s (a test knob, not KHR_materials_specular)
+    float specularFactor;       // s (a test knob, not KHR_materials_specular)
 };
 
 // C++ twin: enum class LightKind { Punctual = 0, Environment = 1 }.
@@ -47,10 +52,11 @@ const int PROFILE_GLTF = 1;
 
 // The F0 of glTF's dielectric (IOR 1.5): ((1.5 - 1) / (1.5 + 1))^2 = 0.04.
 const float kDielectricF0 = 0.04;
-// Below this perceptual roughness the specular lobe is a delta (DESIGN.md "Shading models").
+// Below this perceptual roughness the specular lobe is a delta (docs/CONVENTIONS.md
+// "Shading models").
 const float kDeltaRoughness = 1e-3;
 
-// DESIGN.md "Shading models": roughness < 1e-3 is a perfect mirror (a delta lobe).
+// docs/CONVENTIONS.md "Shading models": roughness < 1e-3 is a perfect mirror (a delta lobe).
 bool isDeltaLobe(float perceptualRoughness) {
     return perceptualRoughness < kDeltaRoughness;
 }
@@ -61,7 +67,7 @@ vec3 F0_Metallic(vec3 baseColor, float metallic) {
     return mix(vec3(kDielectricF0), baseColor, metallic);
 }
 
-// DESIGN.md "Shading models" (learnopengl): k_Direct for punctual lights, k_IBL for the
+// docs/CONVENTIONS.md "Shading models" (learnopengl): k_Direct for punctual lights, k_IBL for the
 // environment and all indirect light.
 float k_LearnOpenGL(float perceptualRoughness, int kind) {
     return kind == LIGHT_KIND_PUNCTUAL
@@ -71,7 +77,8 @@ float k_LearnOpenGL(float perceptualRoughness, int kind) {
 
 // ---- The BRDF -----------------------------------------------------------------------------
 
-// LearnOpenGL "PBR/Lighting" (Cook and Torrance 1982; Karis 2013), DESIGN.md `learnopengl`:
+// LearnOpenGL "PBR/Lighting" (Cook and Torrance 1982; Karis 2013); docs/CONVENTIONS.md
+// "Shading models", `learnopengl`:
 // f = (1 - s F)(1 - metallic) baseColor / pi + s D G F / (4 NoV NoL), with
 // G / (4 NoV NoL) = 1 / (4 (NoV (1 - k) + k)(NoL (1 - k) + k)) written without epsilons
 // (G1(x) / x = 1 / (x (1 - k) + k)), F = F_Schlick(F0_Metallic, VoH). A delta lobe
@@ -91,9 +98,10 @@ vec3 evalBrdf_LearnOpenGL(SurfaceParams p, float NoV, float NoL, float NoH,
 }
 
 // glTF 2.0 specification appendix B; glTF Sample Viewer (brdf.glsl, the metallic-roughness
-// mix), DESIGN.md `gltf`: Fd = s (0.04 + 0.96 (1 - VoH)^5), Fm = s (baseColor + (1 - baseColor)
-// (1 - VoH)^5), f = (1 - metallic) [(1 - Fd) baseColor / pi + Fd D V] + metallic Fm D V, with V
-// the height-correlated V_SmithGGXCorrelated. A delta lobe contributes its diffuse part only.
+// mix); docs/CONVENTIONS.md "Shading models", `gltf`: Fd = s (0.04 + 0.96 (1 - VoH)^5),
+// Fm = s (baseColor + (1 - baseColor) (1 - VoH)^5),
+// f = (1 - metallic) [(1 - Fd) baseColor / pi + Fd D V] + metallic Fm D V, with V the
+// height-correlated V_SmithGGXCorrelated. A delta lobe contributes its diffuse part only.
 vec3 evalBrdf_Gltf(SurfaceParams p, float NoV, float NoL, float NoH,
                    float VoH) {
     float Fd = p.specularFactor * F_Schlick(kDielectricF0, VoH);
@@ -107,14 +115,14 @@ vec3 evalBrdf_Gltf(SurfaceParams p, float NoV, float NoL, float NoH,
            p.metallic * Fm * DV;
 }
 
-// DESIGN.md "Shading models": the profile's f (without the cosine) for one light kind.
+// docs/CONVENTIONS.md "Shading models": the profile's f (without the cosine) for one light kind.
 vec3 evalBrdf(int profile, SurfaceParams p, float NoV, float NoL,
               float NoH, float VoH, int kind) {
     if (profile == PROFILE_GLTF) return evalBrdf_Gltf(p, NoV, NoL, NoH, VoH);
     return evalBrdf_LearnOpenGL(p, NoV, NoL, NoH, VoH, k_LearnOpenGL(p.perceptualRoughness, kind));
 }
 
-// ---- Per-term values (the brdf.* AOV layers, DESIGN.md "Layers both renderers write") ------
+// ---- Per-term values (the brdf.* AOV layers, docs/CONVENTIONS.md "Layers both renderers write")
 
 // The factors of f, such that, for either profile,
 //     f = kD baseColor / pi + F D V      (and G = 4 NoV NoL V):
@@ -133,8 +141,8 @@ struct BrdfTerms {
     vec3 kD;
 };
 
-// DESIGN.md "Layers both renderers write": the terms of f, as the learnopengl profile composes
-// them (LearnOpenGL "PBR/Lighting": kS = F, kD = (1 - kS)(1 - metallic)).
+// docs/CONVENTIONS.md "Layers both renderers write": the terms of f, as the learnopengl
+// profile composes them (LearnOpenGL "PBR/Lighting": kS = F, kD = (1 - kS)(1 - metallic)).
 BrdfTerms evalBrdfTerms_LearnOpenGL(SurfaceParams p, float NoV, float NoL,
                                     float NoH, float VoH, float k) {
     BrdfTerms t = BrdfTerms(0.0, 0.0, 0.0, vec3(0.0), vec3(0.0));
@@ -148,8 +156,9 @@ BrdfTerms evalBrdfTerms_LearnOpenGL(SurfaceParams p, float NoV, float NoL,
     return t;
 }
 
-// DESIGN.md "Layers both renderers write": the terms of f, as the gltf profile composes them
-// (glTF Sample Viewer: f = kD baseColor / pi + ((1 - metallic) Fd + metallic Fm) D V).
+// docs/CONVENTIONS.md "Layers both renderers write": the terms of f, as the gltf profile
+// composes them (glTF Sample Viewer: f = kD baseColor / pi + ((1 - metallic) Fd + metallic
+// Fm) D V).
 BrdfTerms evalBrdfTerms_Gltf(SurfaceParams p, float NoV, float NoL, float NoH,
                              float VoH) {
     BrdfTerms t = BrdfTerms(0.0, 0.0, 0.0, vec3(0.0), vec3(0.0));
@@ -165,7 +174,7 @@ BrdfTerms evalBrdfTerms_Gltf(SurfaceParams p, float NoV, float NoL, float NoH,
     return t;
 }
 
-// DESIGN.md "Layers both renderers write": the profile's terms for one light kind.
+// docs/CONVENTIONS.md "Layers both renderers write": the profile's terms for one light kind.
 BrdfTerms evalBrdfTerms(int profile, SurfaceParams p, float NoV, float NoL,
                         float NoH, float VoH, int kind) {
     if (profile == PROFILE_GLTF) return evalBrdfTerms_Gltf(p, NoV, NoL, NoH, VoH);
@@ -177,8 +186,8 @@ BrdfTerms evalBrdfTerms(int profile, SurfaceParams p, float NoV, float NoL,
 // (The derivation of the weight is in brdf.h, "The mirror's delta lobe": the alpha -> 0 limit
 // of the specular albedo is G(NoV, NoV) F(NoV) with G -> 1.)
 
-// DESIGN.md "Shading models" (mirror: a delta lobe); the limit derived above: the factor on
-// the radiance from reflect(-v, n), for the environment and all indirect light.
+// docs/CONVENTIONS.md "Shading models" (mirror: a delta lobe); the limit derived above: the
+// factor on the radiance from reflect(-v, n), for the environment and all indirect light.
 vec3 deltaLobeWeight(int profile, SurfaceParams p, float NoV) {
     if (NoV <= 0.0) return vec3(0.0);
     if (profile == PROFILE_GLTF) {
@@ -192,10 +201,12 @@ vec3 deltaLobeWeight(int profile, SurfaceParams p, float NoV) {
 //
 // irradiance = the irradianceMap texel at n ((1/pi) int L max(n.l, 0) dl: a white environment
 // gives 1), prefiltered = the prefilterMap at reflect(-v, n) and lod = roughness x 4, (A, B) =
-// the brdfLUT at (NoV, roughness) (DESIGN.md "Image-based lighting"; Karis 2013, "Real Shading
-// in Unreal Engine 4", split-sum approximation), ao = occlusion (environment terms only).
+// the brdfLUT at (NoV, roughness) (docs/CONVENTIONS.md "Image-based lighting"; Karis 2013,
+// "Real Shading in Unreal Engine 4", split-sum approximation), ao = occlusion (environment
+// terms only).
 
-// LearnOpenGL "Specular IBL" (final composition), DESIGN.md `learnopengl`:
+// LearnOpenGL "Specular IBL" (final composition); docs/CONVENTIONS.md "Image-based
+// lighting: the tables", `learnopengl`:
 // Fr = F_SchlickRoughness(F0, NoV, r), kD = (1 - s Fr)(1 - metallic),
 // color = (kD irradiance baseColor + s prefiltered (Fr A + B)) ao.
 vec3 iblCompose_LearnOpenGL(SurfaceParams p, float NoV, vec3 irradiance,
@@ -207,7 +218,8 @@ vec3 iblCompose_LearnOpenGL(SurfaceParams p, float NoV, vec3 irradiance,
     return (kD * irradiance * p.baseColor + s * prefiltered * (Fr * A + B)) * ao;
 }
 
-// glTF Sample Viewer (ibl.glsl, single scattering, no multi-scatter term), DESIGN.md `gltf`:
+// glTF Sample Viewer (ibl.glsl, single scattering, no multi-scatter term);
+// docs/CONVENTIONS.md "Image-based lighting: the tables", `gltf`:
 // kS(F0) = F_SchlickRoughness(F0, NoV, r), Ed = s (kS(0.04) A + B),
 // dielectric = (1 - Ed) irradiance baseColor + Ed prefiltered,
 // metal = s (kS(baseColor) A + B) prefiltered, color = mix(dielectric, metal, metallic) ao.
@@ -221,7 +233,7 @@ vec3 iblCompose_Gltf(SurfaceParams p, float NoV, vec3 irradiance,
     return mix(dielectric, metal, p.metallic) * ao;
 }
 
-// DESIGN.md "Image-based lighting": the profile's split-sum composition.
+// docs/CONVENTIONS.md "Image-based lighting": the profile's split-sum composition.
 vec3 iblCompose(int profile, SurfaceParams p, float NoV,
                 vec3 irradiance, vec3 prefiltered, float A, float B,
                 float ao) {

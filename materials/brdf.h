@@ -1,10 +1,11 @@
 // The two BRDF profiles composed from their terms, and the split-sum IBL composition
-// (DESIGN.md "Shading models", "Image-based lighting"). C++ twin of brdf.glsl (STYLE.md 2:
-// same names, argument order and doc lines; keep the two files side by side when editing).
+// (docs/CONVENTIONS.md "Shading models", "Image-based lighting"). C++ twin of brdf.glsl
+// (docs/CODE_STYLE.md 2: same names, argument order and doc lines; keep the two files side
+// by side when editing).
 //
 // Inputs: SurfaceParams (the glTF factors after textures; perceptualRoughness r is converted
-// to alpha = r^2 here, once), the clamped dot products NoV NoL NoH VoH (DESIGN.md "Below the
-// horizon"), and the kind of light, which picks learnopengl's Schlick-GGX k:
+// to alpha = r^2 here, once), the clamped dot products NoV NoL NoH VoH (docs/CONVENTIONS.md
+// "Below the horizon"), and the kind of light, which picks learnopengl's Schlick-GGX k:
 //     LightKind::Punctual     k = k_Direct(r) = (r + 1)^2 / 8   (point, directional, spot)
 //     LightKind::Environment  k = k_IBL(alpha) = alpha / 2      (the environment AND all
 //                             indirect light, whichever sampling strategy found the direction)
@@ -13,16 +14,18 @@
 // evalBrdf returns f, the BRDF without the cosine: a caller multiplies by NoL.
 //
 // Mirrors. perceptualRoughness < 1e-3 (isDeltaLobe) is a perfect mirror: the specular lobe is
-// a Dirac delta around l = reflect(-v, n) (DESIGN.md "Shading models"). evalBrdf then returns
-// the diffuse part only (the delta has no finite value at any pair of directions, so a
-// punctual light gets no specular); the path tracer samples the delta (sampling.h) and
-// weights the radiance from reflect(-v, n) by deltaLobeWeight(), derived there.
+// a Dirac delta around l = reflect(-v, n) (docs/CONVENTIONS.md "Shading models"). evalBrdf
+// then returns the diffuse part only (the delta has no finite value at any pair of
+// directions, so a punctual light gets no specular); the path tracer samples the delta
+// (sampling.h) and weights the radiance from reflect(-v, n) by deltaLobeWeight(), derived
+// there.
 //
-// specularFactor s multiplies every Fresnel term (DESIGN.md "Shading models"), in both
-// profiles: learnopengl's F (so a metal too), and gltf's dielectric Fd AND metal Fm. DESIGN.md's
-// gltf formulas leave Fm unscaled; plumb scales it so that the rule holds in both profiles
-// (s = 0 gives a metal no reflection at all, as learnopengl does; docs/CONVENTIONS.md,
-// exactly as DESIGN.md's gltf formula and Sample Viewer composition are written).
+// specularFactor s multiplies every Fresnel term (docs/CONVENTIONS.md "Shading models"), in
+// both profiles: learnopengl's F (so a metal too), and gltf's dielectric Fd AND metal Fm.
+// The design card's gltf formulas leave Fm unscaled; plumb scales it so that the rule holds in
+// both profiles (s = 0 gives a metal no reflection at all, as learnopengl does;
+// docs/CONVENTIONS.md 1). For s = 1 the terms are exactly the gltf formula and the Sample
+// Viewer's composition as written.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -36,11 +39,12 @@
 namespace plumb {
 
 // The shading inputs of one point. Defaults are glTF's material defaults except roughness.
+// specularFactor is the s of docs/CONVENTIONS.md "Shading models".
 struct SurfaceParams {
     glm::vec3 baseColor{1.f};
     float metallic = 0.f;
     float perceptualRoughness = 0.5f;  // glTF roughness; alpha = perceptualRoughness^2
-    float specularFactor = 1.f;        // DESIGN.md's s (a test knob, not KHR_materials_specular)
+    float specularFactor = 1.f;        // s (a test knob, not KHR_materials_specular)
 };
 
 // GLSL twin: ints LIGHT_KIND_PUNCTUAL = 0, LIGHT_KIND_ENVIRONMENT = 1.
@@ -51,10 +55,11 @@ static_assert(static_cast<int>(Profile::LearnOpenGL) == 0 && static_cast<int>(Pr
 
 // The F0 of glTF's dielectric (IOR 1.5): ((1.5 - 1) / (1.5 + 1))^2 = 0.04.
 inline constexpr float kDielectricF0 = 0.04f;
-// Below this perceptual roughness the specular lobe is a delta (DESIGN.md "Shading models").
+// Below this perceptual roughness the specular lobe is a delta (docs/CONVENTIONS.md
+// "Shading models").
 inline constexpr float kDeltaRoughness = 1e-3f;
 
-// DESIGN.md "Shading models": roughness < 1e-3 is a perfect mirror (a delta lobe).
+// docs/CONVENTIONS.md "Shading models": roughness < 1e-3 is a perfect mirror (a delta lobe).
 inline bool isDeltaLobe(float perceptualRoughness) {
     return perceptualRoughness < kDeltaRoughness;
 }
@@ -65,7 +70,7 @@ inline glm::vec3 F0_Metallic(glm::vec3 baseColor, float metallic) {
     return glm::mix(glm::vec3(kDielectricF0), baseColor, metallic);
 }
 
-// DESIGN.md "Shading models" (learnopengl): k_Direct for punctual lights, k_IBL for the
+// docs/CONVENTIONS.md "Shading models" (learnopengl): k_Direct for punctual lights, k_IBL for the
 // environment and all indirect light.
 inline float k_LearnOpenGL(float perceptualRoughness, LightKind kind) {
     return kind == LightKind::Punctual
@@ -75,7 +80,8 @@ inline float k_LearnOpenGL(float perceptualRoughness, LightKind kind) {
 
 // ---- The BRDF -----------------------------------------------------------------------------
 
-// LearnOpenGL "PBR/Lighting" (Cook and Torrance 1982; Karis 2013), DESIGN.md `learnopengl`:
+// LearnOpenGL "PBR/Lighting" (Cook and Torrance 1982; Karis 2013); docs/CONVENTIONS.md
+// "Shading models", `learnopengl`:
 // f = (1 - s F)(1 - metallic) baseColor / pi + s D G F / (4 NoV NoL), with
 // G / (4 NoV NoL) = 1 / (4 (NoV (1 - k) + k)(NoL (1 - k) + k)) written without epsilons
 // (G1(x) / x = 1 / (x (1 - k) + k)), F = F_Schlick(F0_Metallic, VoH). A delta lobe
@@ -95,9 +101,10 @@ inline glm::vec3 evalBrdf_LearnOpenGL(const SurfaceParams &p, float NoV, float N
 }
 
 // glTF 2.0 specification appendix B; glTF Sample Viewer (brdf.glsl, the metallic-roughness
-// mix), DESIGN.md `gltf`: Fd = s (0.04 + 0.96 (1 - VoH)^5), Fm = s (baseColor + (1 - baseColor)
-// (1 - VoH)^5), f = (1 - metallic) [(1 - Fd) baseColor / pi + Fd D V] + metallic Fm D V, with V
-// the height-correlated V_SmithGGXCorrelated. A delta lobe contributes its diffuse part only.
+// mix); docs/CONVENTIONS.md "Shading models", `gltf`: Fd = s (0.04 + 0.96 (1 - VoH)^5),
+// Fm = s (baseColor + (1 - baseColor) (1 - VoH)^5),
+// f = (1 - metallic) [(1 - Fd) baseColor / pi + Fd D V] + metallic Fm D V, with V the
+// height-correlated V_SmithGGXCorrelated. A delta lobe contributes its diffuse part only.
 inline glm::vec3 evalBrdf_Gltf(const SurfaceParams &p, float NoV, float NoL, float NoH,
                                float VoH) {
     const float Fd = p.specularFactor * F_Schlick(kDielectricF0, VoH);
@@ -111,7 +118,7 @@ inline glm::vec3 evalBrdf_Gltf(const SurfaceParams &p, float NoV, float NoL, flo
            p.metallic * Fm * DV;
 }
 
-// DESIGN.md "Shading models": the profile's f (without the cosine) for one light kind.
+// docs/CONVENTIONS.md "Shading models": the profile's f (without the cosine) for one light kind.
 inline glm::vec3 evalBrdf(Profile profile, const SurfaceParams &p, float NoV, float NoL,
                           float NoH, float VoH, LightKind kind) {
     if (profile == Profile::Gltf) return evalBrdf_Gltf(p, NoV, NoL, NoH, VoH);
@@ -119,9 +126,10 @@ inline glm::vec3 evalBrdf(Profile profile, const SurfaceParams &p, float NoV, fl
 }
 
 // The same f from directions (C++ only: the GLSL programs form their dot products inline).
-// n, v, l unit; v and l point away from the surface. Dot products are clamped at 0 (DESIGN.md
-// "Below the horizon"); h = normalize(v + l), or n where v + l vanishes (l = -v, which has
-// NoL = 0 or NoV = 0 after clamping, so f NoL or the view's weight is 0 there anyway).
+// n, v, l unit; v and l point away from the surface. Dot products are clamped at 0
+// (docs/CONVENTIONS.md "Below the horizon"); h = normalize(v + l), or n where v + l
+// vanishes (l = -v, which has NoL = 0 or NoV = 0 after clamping, so f NoL or the view's
+// weight is 0 there anyway).
 inline glm::vec3 evalBrdf(Profile profile, const SurfaceParams &p, glm::vec3 n, glm::vec3 v,
                           glm::vec3 l, LightKind kind) {
     const glm::vec3 h = halfVector(v, l, n);
@@ -132,7 +140,7 @@ inline glm::vec3 evalBrdf(Profile profile, const SurfaceParams &p, glm::vec3 n, 
     return evalBrdf(profile, p, NoV, NoL, NoH, VoH, kind);
 }
 
-// ---- Per-term values (the brdf.* AOV layers, DESIGN.md "Layers both renderers write") ------
+// ---- Per-term values (the brdf.* AOV layers, docs/CONVENTIONS.md "Layers both renderers write")
 
 // The factors of f, such that, for either profile,
 //     f = kD baseColor / pi + F D V      (and G = 4 NoV NoL V):
@@ -151,8 +159,8 @@ struct BrdfTerms {
     glm::vec3 kD{0.f};
 };
 
-// DESIGN.md "Layers both renderers write": the terms of f, as the learnopengl profile composes
-// them (LearnOpenGL "PBR/Lighting": kS = F, kD = (1 - kS)(1 - metallic)).
+// docs/CONVENTIONS.md "Layers both renderers write": the terms of f, as the learnopengl
+// profile composes them (LearnOpenGL "PBR/Lighting": kS = F, kD = (1 - kS)(1 - metallic)).
 inline BrdfTerms evalBrdfTerms_LearnOpenGL(const SurfaceParams &p, float NoV, float NoL,
                                            float NoH, float VoH, float k) {
     BrdfTerms t;
@@ -166,8 +174,9 @@ inline BrdfTerms evalBrdfTerms_LearnOpenGL(const SurfaceParams &p, float NoV, fl
     return t;
 }
 
-// DESIGN.md "Layers both renderers write": the terms of f, as the gltf profile composes them
-// (glTF Sample Viewer: f = kD baseColor / pi + ((1 - metallic) Fd + metallic Fm) D V).
+// docs/CONVENTIONS.md "Layers both renderers write": the terms of f, as the gltf profile
+// composes them (glTF Sample Viewer: f = kD baseColor / pi + ((1 - metallic) Fd + metallic
+// Fm) D V).
 inline BrdfTerms evalBrdfTerms_Gltf(const SurfaceParams &p, float NoV, float NoL, float NoH,
                                     float VoH) {
     BrdfTerms t;
@@ -183,7 +192,7 @@ inline BrdfTerms evalBrdfTerms_Gltf(const SurfaceParams &p, float NoV, float NoL
     return t;
 }
 
-// DESIGN.md "Layers both renderers write": the profile's terms for one light kind.
+// docs/CONVENTIONS.md "Layers both renderers write": the profile's terms for one light kind.
 inline BrdfTerms evalBrdfTerms(Profile profile, const SurfaceParams &p, float NoV, float NoL,
                                float NoH, float VoH, LightKind kind) {
     if (profile == Profile::Gltf) return evalBrdfTerms_Gltf(p, NoV, NoL, NoH, VoH);
@@ -210,12 +219,13 @@ inline BrdfTerms evalBrdfTerms(Profile profile, const SurfaceParams &p, float No
 //  - learnopengl: W = s F_Schlick(F0_Metallic, NoV);
 //  - gltf:        W = s [(1 - metallic) F_Schlick(0.04, NoV) + metallic F_Schlick(baseColor, NoV)].
 // (learnopengl's punctual k_Direct(0) = 1/8 would not give G = 1, but a punctual light never
-// reaches a delta lobe: DESIGN.md, "a punctual light then contributes no specular".) At
+// reaches a delta lobe: docs/CONVENTIONS.md "Shading models", "a punctual light then
+// contributes no specular".) At
 // NoV = 0 the limit is 0 (G1(0) = 0 for every alpha > 0); NoV <= 0 returns 0.
 // The diffuse part of a mirror material is a regular lobe, evaluated by evalBrdf.
 
-// DESIGN.md "Shading models" (mirror: a delta lobe); the limit derived above: the factor on
-// the radiance from reflect(-v, n), for the environment and all indirect light.
+// docs/CONVENTIONS.md "Shading models" (mirror: a delta lobe); the limit derived above: the
+// factor on the radiance from reflect(-v, n), for the environment and all indirect light.
 inline glm::vec3 deltaLobeWeight(Profile profile, const SurfaceParams &p, float NoV) {
     if (NoV <= 0.f) return glm::vec3(0.f);
     if (profile == Profile::Gltf) {
@@ -229,10 +239,12 @@ inline glm::vec3 deltaLobeWeight(Profile profile, const SurfaceParams &p, float 
 //
 // irradiance = the irradianceMap texel at n ((1/pi) int L max(n.l, 0) dl: a white environment
 // gives 1), prefiltered = the prefilterMap at reflect(-v, n) and lod = roughness x 4, (A, B) =
-// the brdfLUT at (NoV, roughness) (DESIGN.md "Image-based lighting"; Karis 2013, "Real Shading
-// in Unreal Engine 4", split-sum approximation), ao = occlusion (environment terms only).
+// the brdfLUT at (NoV, roughness) (docs/CONVENTIONS.md "Image-based lighting"; Karis 2013,
+// "Real Shading in Unreal Engine 4", split-sum approximation), ao = occlusion (environment
+// terms only).
 
-// LearnOpenGL "Specular IBL" (final composition), DESIGN.md `learnopengl`:
+// LearnOpenGL "Specular IBL" (final composition); docs/CONVENTIONS.md "Image-based
+// lighting: the tables", `learnopengl`:
 // Fr = F_SchlickRoughness(F0, NoV, r), kD = (1 - s Fr)(1 - metallic),
 // color = (kD irradiance baseColor + s prefiltered (Fr A + B)) ao.
 inline glm::vec3 iblCompose_LearnOpenGL(const SurfaceParams &p, float NoV, glm::vec3 irradiance,
@@ -244,7 +256,8 @@ inline glm::vec3 iblCompose_LearnOpenGL(const SurfaceParams &p, float NoV, glm::
     return (kD * irradiance * p.baseColor + s * prefiltered * (Fr * A + B)) * ao;
 }
 
-// glTF Sample Viewer (ibl.glsl, single scattering, no multi-scatter term), DESIGN.md `gltf`:
+// glTF Sample Viewer (ibl.glsl, single scattering, no multi-scatter term);
+// docs/CONVENTIONS.md "Image-based lighting: the tables", `gltf`:
 // kS(F0) = F_SchlickRoughness(F0, NoV, r), Ed = s (kS(0.04) A + B),
 // dielectric = (1 - Ed) irradiance baseColor + Ed prefiltered,
 // metal = s (kS(baseColor) A + B) prefiltered, color = mix(dielectric, metal, metallic) ao.
@@ -258,7 +271,7 @@ inline glm::vec3 iblCompose_Gltf(const SurfaceParams &p, float NoV, glm::vec3 ir
     return glm::mix(dielectric, metal, p.metallic) * ao;
 }
 
-// DESIGN.md "Image-based lighting": the profile's split-sum composition.
+// docs/CONVENTIONS.md "Image-based lighting": the profile's split-sum composition.
 inline glm::vec3 iblCompose(Profile profile, const SurfaceParams &p, float NoV,
                             glm::vec3 irradiance, glm::vec3 prefiltered, float A, float B,
                             float ao) {

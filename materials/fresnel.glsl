@@ -1,4 +1,4 @@
-// Fresnel terms. GLSL twin of fresnel.h (STYLE.md 2: same names, argument order and doc
+// Fresnel terms. GLSL twin of fresnel.h (docs/CODE_STYLE.md 2: same names, argument order and doc
 // lines; keep the two files side by side when editing either).
 // GLSL 330/410: function definitions only, no #version, no main; #included textually.
 //

@@ -1,5 +1,5 @@
-// Fresnel terms. C++ twin of fresnel.glsl (STYLE.md 2: same names, argument order and doc
-// lines; keep the two files side by side when editing either).
+// Fresnel terms. C++ twin of fresnel.glsl (docs/CODE_STYLE.md 2: same names, argument order
+// and doc lines; keep the two files side by side when editing either).
 //
 // Schlick's approximation replaces the dielectric Fresnel reflectance by
 //     F(theta) = F0 + (1 - F0) (1 - cos theta)^5,

@@ -1,13 +1,14 @@
-// The GGX (Trowbridge-Reitz) microfacet terms. GLSL twin of ggx.h (STYLE.md 2: same names,
-// argument order and doc lines; keep the two files side by side when editing either).
+// The GGX (Trowbridge-Reitz) microfacet terms. GLSL twin of ggx.h (docs/CODE_STYLE.md 2:
+// same names, argument order and doc lines; keep the two files side by side when editing
+// either).
 // GLSL 330/410: function definitions only, no #version, no main; #included textually.
 //
-// Vocabulary (STYLE.md 4): perceptualRoughness is the glTF input r, alpha = r^2 the GGX
+// Vocabulary (docs/CODE_STYLE.md 4): perceptualRoughness is the glTF input r, alpha = r^2 the GGX
 // width, alpha2 = alpha^2. Dot products are NoV NoL NoH VoH, clamped to >= 0 by the caller
-// (DESIGN.md "Below the horizon"). `G_...` is a bare masking-shadowing term, `V_...` is
-// G / (4 NoV NoL) (STYLE.md 3).
+// (docs/CONVENTIONS.md "Below the horizon"). `G_...` is a bare masking-shadowing term, `V_...` is
+// G / (4 NoV NoL) (docs/CODE_STYLE.md 3).
 //
-// What plumb uses where (DESIGN.md "Shading models", "Sampling in the path tracer"):
+// What plumb uses where (docs/CONVENTIONS.md "Shading models", "Sampling in the path tracer"):
 //  - learnopengl: G_Smith_Schlick with k_Direct (punctual lights) or k_IBL (environment and
 //    all indirect light);
 //  - gltf: V_SmithGGXCorrelated;

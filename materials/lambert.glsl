@@ -1,5 +1,5 @@
-// Lambertian diffuse term. GLSL twin of lambert.h (STYLE.md 2: same names, argument order
-// and doc lines; keep the two files side by side when editing either).
+// Lambertian diffuse term. GLSL twin of lambert.h (docs/CODE_STYLE.md 2: same names,
+// argument order and doc lines; keep the two files side by side when editing either).
 // GLSL 330/410: function definitions only, no #version, no main; #included textually.
 #ifndef PLUMB_LAMBERT_GLSL
 #define PLUMB_LAMBERT_GLSL

@@ -1,5 +1,5 @@
-// Lambertian diffuse term. C++ twin of lambert.glsl (STYLE.md 2: same names, argument order
-// and doc lines; keep the two files side by side when editing either).
+// Lambertian diffuse term. C++ twin of lambert.glsl (docs/CODE_STYLE.md 2: same names,
+// argument order and doc lines; keep the two files side by side when editing either).
 #pragma once
 
 #include <glm/gtc/constants.hpp>

@@ -1,9 +1,9 @@
-// The catalogue of mistakes that `plumb diagnose` names (DESIGN.md "Diagnosis", step 3): each
-// entry is a switch in the reference shading (Mistakes, read by integrators/shading_point.cpp
-// and src/diagnose/hypothesis_shading.cpp) and a mutation of the reference GLSL
-// (src/diagnose/mutations.cpp, which plants it to test the diagnosis). The two must describe
-// the same wrong code: `wrong` below is that code, in the course's (LearnOpenGL's) terms, and
-// the single source of truth for both sides.
+// The catalogue of mistakes that `plumb diagnose` names (docs/DIAGNOSIS.md "Diagnosis",
+// step 3): each entry is a switch in the reference shading (Mistakes, read by
+// integrators/shading_point.cpp and src/diagnose/hypothesis_shading.cpp) and a mutation of
+// the reference GLSL (src/diagnose/mutations.cpp, which plants it to test the diagnosis).
+// The two must describe the same wrong code: `wrong` below is that code, in the course's
+// (LearnOpenGL's) terms, and the single source of truth for both sides.
 //
 // Ids are stable: reports, JSON and scripts name them.
 #pragma once
@@ -56,7 +56,7 @@ enum class MistakeId {
     PrefilterWeightingWrong,    // prefilter-weighting-wrong
     LutUsesKDirect,             // lut-uses-k-direct
     LutAxesSwappedPrecompute,   // lut-axes-swapped, in the --brdf-lut shader
-    // ---- Continuous fits (least squares; DESIGN.md "Diagnosis") ------------------------------
+    // ---- Continuous fits (least squares; docs/DIAGNOSIS.md "Diagnosis") ------------------------
     EffectiveAlpha,             // effective-alpha (Mistakes::alphaPower)
     ExposureScale,              // exposure-scale (Mistakes::exposure)
     OutputGamma,                // output-gamma (Mistakes::outputPower)
@@ -72,7 +72,7 @@ struct MistakeInfo {
     const char *name;     // the stable id: "k-direct-under-ibl"
     MistakeStage stage;
     const char *wrong;    // the wrong code, as a user writes it
-    const char *right;    // what DESIGN.md's reference does instead
+    const char *right;    // what plumb's reference does instead
 };
 
 // Every entry, in MistakeId order.
@@ -84,7 +84,7 @@ const MistakeInfo *findMistake(const std::string &name, bool precompute = false)
 const char *mistakeStageName(MistakeStage s);
 
 // One of the 48 signed axis permutations of a direction, the user-side forms of a cube map
-// lookup remapped (DESIGN.md "Diagnosis": a lookup texture(cube, vec3(-d.x, d.z, d.y)) and
+// lookup remapped (docs/DIAGNOSIS.md "Diagnosis": a lookup texture(cube, vec3(-d.x, d.z, d.y)) and
 // the like). Index 0 is the identity; permutation p maps d to
 //     out[i] = sign_i * d[axis_i],
 // axis = the p / 8-th of the six orders (x y z, x z y, y x z, y z x, z x y, z y x) and
@@ -114,7 +114,7 @@ struct Mistakes {
     int cubePermutation = 0;          // CubemapLookupRemapped: applied to every cube lookup
     TextureSwap textureSwap = TextureSwap::None;
 
-    // Continuous forms (fitted by least squares, DESIGN.md "Diagnosis"):
+    // Continuous forms (fitted by least squares, docs/DIAGNOSIS.md "Diagnosis"):
     float alphaPower = 2.f;    // alpha = roughness^alphaPower in D (and gltf's V); 2 is right
     float exposure = 1.f;      // the program's output is exposure x the reference
     float outputPower = 1.f;   // ... raised to this power (1 / 2.2: an extra gamma encode)

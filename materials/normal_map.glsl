@@ -1,4 +1,4 @@
-// Tangent-space normal mapping, identical on both sides (DESIGN.md "Normal mapping").
+// Tangent-space normal mapping, identical on both sides (docs/CONVENTIONS.md "Normal mapping").
 // C++ twin: normal_map.h. Tangent space is OpenGL's (+Y up in the image), as glTF 2.0
 // specifies for normalTexture (section 3.9.3).
 

@@ -1,4 +1,4 @@
-// The BRDF profiles of DESIGN.md "Shading models": which Smith term and which Fresnel
+// The BRDF profiles of docs/CONVENTIONS.md "Shading models": which Smith term and which Fresnel
 // composition a program uses. `learnopengl` is the course's Cook-Torrance (Schlick-GGX G
 // with k by light kind); `gltf` is the glTF Sample Viewer's metallic-roughness BRDF with
 // height-correlated Smith visibility.

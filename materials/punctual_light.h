@@ -1,4 +1,4 @@
-// KHR_lights_punctual as both renderers evaluate it (DESIGN.md "Lights"). GLSL twin:
+// KHR_lights_punctual as both renderers evaluate it (docs/CONVENTIONS.md "Lights"). GLSL twin:
 // punctual_light.glsl. Units are used as the extension gives them: a point or spot light
 // of intensity I (candela) gives the irradiance E = I / d^2 normal to the light (no 4 pi,
 // no 683 lm/W), a directional light of intensity I (lux) gives E = I. `range` is ignored.

@@ -1,13 +1,14 @@
-// Sampling the BRDFs of brdf.h in the path tracer (DESIGN.md "Sampling in the path tracer").
-// C++ only: the rasterizer does not sample (no GLSL twin).
+// Sampling the BRDFs of brdf.h in the path tracer (docs/CONVENTIONS.md "Sampling in the
+// path tracer"). C++ only: the rasterizer does not sample (no GLSL twin).
 //
 // Conventions. A local frame has z = n (Frame, below); "Local" vectors are in it. Directions
 // point away from the surface. A pdf is a density over solid angle on the whole sphere of l.
-// Samples below the shading normal's horizon (NoL <= 0: f NoL = 0 there, DESIGN.md "Below the
-// horizon") are returned invalid (pdf = 0): the probability of such a sample is simply
-// missing from the mixture's pdf, which then integrates to less than 1 over the upper
-// hemisphere (the VNDF lobe reflects some half vectors below it). This is the usual
-// convention (pbrt-v4, Mitsuba 3) and keeps pdfBrdf() the exact density of valid samples.
+// Samples below the shading normal's horizon (NoL <= 0: f NoL = 0 there,
+// docs/CONVENTIONS.md "Below the horizon") are returned invalid (pdf = 0): the probability
+// of such a sample is simply missing from the mixture's pdf, which then integrates to less
+// than 1 over the upper hemisphere (the VNDF lobe reflects some half vectors below it).
+// This is the usual convention (pbrt-v4, Mitsuba 3) and keeps pdfBrdf() the exact density
+// of valid samples.
 //
 // The pieces:
 //  - Frame::fromNormal        Duff et al. 2017, "Building an Orthonormal Basis, Revisited"
@@ -17,7 +18,8 @@
 //  - sampleGgxVndf            Heitz 2018, "Sampling the GGX Distribution of Visible Normals",
 //                             JCGT 7(4): h with density D_v(h) = G1(v) max(0, v.h) D(h) / NoV
 //                             (Heitz and d'Eon 2014, with the exact Smith G1, whatever the
-//                             profile's G: DESIGN.md)
+//                             profile's G: docs/CONVENTIONS.md "Sampling in the path
+//                             tracer")
 //  - pdfGgxReflection         the density of l = reflect(-v, h): D_v(h) / (4 VoH) (Walter et
 //                             al. 2007 eq. 14), = G1(v) D(h) / (4 NoV)
 //  - sampleBrdf / pdfBrdf     the one-sample mixture of the two lobes (Veach 1997, ch. 9),

@@ -4,7 +4,7 @@
 //    let rays through; instanced meshes land where their model matrix puts them; a ray
 //    leaving a surface at a grazing angle does not hit that surface again.
 //  - ShadingModels.*: raster-equivalent's unlit, mirror and blinn-phong models against
-//    their closed forms (DESIGN.md "Shading models").
+//    their closed forms (docs/CONVENTIONS.md "Shading models").
 #include <array>
 #include <glm/gtc/matrix_transform.hpp>
 #include <limits>
@@ -187,8 +187,9 @@ TEST(ShadingModels, UnlitIsBaseColor) {
 
 TEST(ShadingModels, BlinnPhongMatchesClosedForm) {
     // One sub-sample per pixel at its centre: the plane z = 0 under a point light, shaded
-    // with the DESIGN.md formula albedo (ambient + NoL E) + specular NoH^shininess E,
-    // E = colour x intensity / d^2, computed here from the pixel's ray.
+    // with the formula of docs/CONVENTIONS.md "Shading models",
+    // albedo (ambient + NoL E) + specular NoH^shininess E, E = colour x intensity / d^2,
+    // computed here from the pixel's ray.
     Scene scene = planeScene({0.6f, 0.4f, 0.3f});
     Light l;
     l.position = {0.5f, 0.7f, 1.5f};

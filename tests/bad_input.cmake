@@ -1,4 +1,4 @@
-# The data-driven bad-input test (DESIGN.md "Verdicts fail closed"):
+# The data-driven bad-input test (docs/VERDICTS.md "Verdicts fail closed"):
 # bad_inputs/make_bad_inputs.py writes the malformed inputs under the build's test-output
 # folder, bad_input_test runs each through the real plumb binary. ctest -L bad-input.
 find_package(Python3 COMPONENTS Interpreter)

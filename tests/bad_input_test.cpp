@@ -1,4 +1,4 @@
-// The data-driven bad-input test (DESIGN.md "Verdicts fail closed"): every malformed input
+// The data-driven bad-input test (docs/VERDICTS.md "Verdicts fail closed"): every malformed input
 // that tests/bad_inputs/make_bad_inputs.py writes goes through the real plumb binary, which
 // must exit with the expected code, say so in one line on stderr naming the file and the
 // problem, and leave nothing behind: no output file, no report folder, no temporary.

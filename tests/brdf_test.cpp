@@ -1,7 +1,8 @@
-// The BRDF compositions of materials/brdf.h: DESIGN.md's formulas written out literally,
-// reciprocity, energy, the split-sum composition, the mirror's delta lobe, and Monte Carlo
-// albedos (with sampling.h) against the known-answer tables that tools/albedo_quadrature and
-// tools/brdf_lut_quadrature computed by independent quadrature (tests/data/*.csv).
+// The BRDF compositions of materials/brdf.h: the formulas of docs/CONVENTIONS.md "Shading
+// models" written out literally, reciprocity, energy, the split-sum composition, the mirror's
+// delta lobe, and Monte Carlo albedos (with sampling.h) against the known-answer tables that
+// tools/albedo_quadrature and tools/brdf_lut_quadrature computed by independent quadrature
+// (tests/data/*.csv).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -49,7 +50,7 @@ SurfaceParams randomSurface(Pcg32 &rng, float minRoughness) {
     return p;
 }
 
-// ---- DESIGN.md "Shading models", written out literally in double ---------------------------
+// ---- docs/CONVENTIONS.md "Shading models", written out literally in double ---------------------
 
 glm::dvec3 designF0(const SurfaceParams &p) {
     return glm::mix(glm::dvec3(0.04), glm::dvec3(p.baseColor), double(p.metallic));
@@ -410,9 +411,9 @@ TEST(Brdf, DielectricGainsEnergyAtGrazing) {
     // directions have a large VoH (small F: the diffuse keeps ~95%) while the specular lobe
     // around the mirror direction has VoH ~ NoV (F near 1), so a white dielectric reflects
     // more than it receives: about 1.74 for a mirror at NoV = 0.05 (diffuse ~0.96 plus
-    // F_Schlick(0.04, 0.05) = 0.78). That is the models as DESIGN.md writes them (and the
-    // course and the Sample Viewer render them); plumb reproduces it, it does not fix it.
-    // This test pins the fact down, so that nobody "corrects" one renderer only.
+    // F_Schlick(0.04, 0.05) = 0.78). That is the models as docs/CONVENTIONS.md writes them
+    // (and the course and the Sample Viewer render them); plumb reproduces it, it does not
+    // fix it. This test pins the fact down, so that nobody "corrects" one renderer only.
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
         const SurfaceParams mirror{glm::vec3(1.f), 0.f, 0.f, 1.f};
         const Estimate e = albedoMC(profile, mirror, 0.05f, LightKind::Environment, 40000, 17);

@@ -30,7 +30,8 @@ std::string str(glm::vec3 v) {
 const auto makeCube = test::cubeFromTexels;
 
 // Per face: its value in the constant-face tests (distinct sums for every pair and triple).
-constexpr float kFaceValue[6] = {1, 20, 2, 60, 6, 200};  // +X +Y +Z are 1, 2, 6 as in DESIGN.md
+// +X +Y +Z are 1, 2, 6 as in docs/CONVENTIONS.md "Cubemaps".
+constexpr float kFaceValue[6] = {1, 20, 2, 60, 6, 200};
 
 TEST(Cubemap, MatchesGlSpecTable) {
     // GL 4.6 Table 8.19: +X (sc, tc, ma) = (-rz, -ry, rx), -X (+rz, -ry, rx),

@@ -1,4 +1,4 @@
-// Device errors end a command with one line, exit 2 and no output (DESIGN.md "Verdicts fail
+// Device errors end a command with one line, exit 2 and no output (docs/VERDICTS.md "Verdicts fail
 // closed"): Embree out of memory under a memory limit (it used to print a line and render
 // the scene without its geometry, exit 0), Embree's error path itself, GL errors and
 // incomplete framebuffers (src/raster/gl_errors.h), GL out of memory under a memory limit.

@@ -1,4 +1,4 @@
-// Equirect maps and their conversion to a cube (DESIGN.md "Cubemaps").
+// Equirect maps and their conversion to a cube (docs/CONVENTIONS.md "Cubemaps").
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// White-furnace tests of the path tracer and of `local` (DESIGN.md "plumb furnace"): closed
+// White-furnace tests of the path tracer and of `local` (README.md "plumb furnace"): closed
 // forms and the independent quadrature of tools/albedo_quadrature.cpp, reached through the
 // whole renderer (scene, camera, Embree, environment sampling, MIS, Russian roulette, film).
 //

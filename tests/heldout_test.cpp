@@ -134,13 +134,14 @@ TEST(HeldOut, SeedReflectionPasses) {
     }
 }
 
-// Her Blinn-Phong with a normal map deviates from the course's model (DESIGN.md
-// "blinn-phong": albedo (0.1 + NoL E) + 0.2 pow(NoH, 32) E, E = lightColor / d^2) in two
-// ways: the ambient term is the full albedo (`vec3 ambient = 1.0 * color;`, not 0.1), and
-// the light's irradiance E is left out of the diffuse and specular terms (no lightColor, no
-// 1 / d^2: she never reads lightColor). On the normal-mapped plane (one point light of
-// intensity 6 about 2 m away, E ~ 1.4) both show everywhere: relative L1 of order 1 over
-// the whole plane, so the interior fails on rell1 and on the failed share.
+// Her Blinn-Phong with a normal map deviates from the course's model (docs/CONVENTIONS.md
+// "Shading models", blinn-phong: albedo (0.1 + NoL E) + 0.2 pow(NoH, 32) E,
+// E = lightColor / d^2) in two ways: the ambient term is the full albedo
+// (`vec3 ambient = 1.0 * color;`, not 0.1), and the light's irradiance E is left out of the
+// diffuse and specular terms (no lightColor, no 1 / d^2: she never reads lightColor). On the
+// normal-mapped plane (one point light of intensity 6 about 2 m away, E ~ 1.4) both show
+// everywhere: relative L1 of order 1 over the whole plane, so the interior fails on rell1
+// and on the failed share.
 TEST(HeldOut, SeedBlinnPhongFails) {
     const std::string seed = test::testData("seed/");
     const Check c = check("seed-blinn-phong", src("scenes/normal_map_plane.json"),

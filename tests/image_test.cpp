@@ -104,8 +104,8 @@ TEST(Image, SrgbRoundTrip) {
         ASSERT_EQ(decoded.pixels[i], srgbToLinear(ramp.pixels[i])) << "value " << ramp.pixels[i];
 }
 
-// Layers with dotted names (DESIGN.md "Layers both renderers write") and metadata survive
-// a write and a read.
+// Layers with dotted names (docs/CONVENTIONS.md "Layers both renderers write") and metadata
+// survive a write and a read.
 TEST(Image, ExrLayersRoundTrip) {
     const std::string dir = freshDir("image_exr_roundtrip");
     const std::string path = dir + "/layers.exr";
@@ -316,7 +316,7 @@ TEST_F(Preview, WritesPng) {
     EXPECT_TRUE(tempFilesIn(dir).empty());
 }
 
-// ---- Inputs checked before work (DESIGN.md "Verdicts fail closed") --------------------
+// ---- Inputs checked before work (docs/VERDICTS.md "Verdicts fail closed") --------------------
 
 // A PNG whose IHDR claims `w` x `h` RGBA pixels, with a few bytes of data (PNG, ISO/IEC
 // 15948 sections 5.3 and 11.2.2): the header alone is valid.

@@ -1,5 +1,5 @@
-// Procedural objects: analytic frames that satisfy DESIGN.md's handedness rule, outward
-// winding, smooth enough tessellation.
+// Procedural objects: analytic frames that satisfy the handedness rule of docs/CONVENTIONS.md
+// "Transforms, normals, tangents", outward winding, smooth enough tessellation.
 #include "scene/procedural.h"
 #include "test_util.h"
 

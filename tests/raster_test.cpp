@@ -1,6 +1,6 @@
 // The GL side (src/raster, materials/glsl) against the C++ side, in one process, on
 // llvmpipe with no display (surfaceless EGL): a correct GL program must match the
-// reference's comparison integrators to well under 1% (DESIGN.md, "The one rule").
+// reference's comparison integrators to well under 1% (docs/CONVENTIONS.md "The one rule").
 //
 // Each case writes its scene (JSON, and the textures, cube faces or glTF it needs) under
 // the test output folder, loads it with loadScene, renders it with the GL renderer and
@@ -414,7 +414,7 @@ void append(std::string &buf, const std::vector<T> &v) {
 // A glTF plane facing +Z, 2 x 2 m, made of two quads: the left one with u running along
 // +X, the right one mirrored (u running along -X), v down the image on both. It has no
 // TANGENT: the loader generates them (MikkTSpace on (u, 1 - v)), giving T = +X, w = +1 on
-// the left and T = -X, w = -1 on the right (DESIGN.md "Transforms, normals, tangents": B
+// the left and T = -X, w = -1 on the right (docs/CONVENTIONS.md "Transforms, normals, tangents": B
 // = w cross(N, T) points along -dP/dv = +Y on both halves). Each quad is a 8 x 8 grid.
 void writeMirroredPlaneGltf(const std::string &dir) {
     // Textures: an sRGB checker and a normal map whose tilt varies along u and v.
@@ -529,8 +529,9 @@ TEST(RasterVsReference, NormalMappedPlaneWithMirroredUvs) {
                            "normal_map_mirrored_pbr_direct", bound),
                    bound, "pbr-direct on the normal-mapped plane with mirrored UVs");
 
-    // Both halves are in the picture, with the handedness DESIGN.md prescribes: w = +1
-    // and T = +X left of the seam, w = -1 and T = -X right of it, on both sides.
+    // Both halves are in the picture, with the handedness docs/CONVENTIONS.md prescribes
+    // ("Transforms, normals, tangents"): w = +1 and T = +X left of the seam, w = -1 and
+    // T = -X right of it, on both sides.
     const Film aov = renderCpp(scene, "aov", o, nullptr);
     const Image *tGl = findLayer(glr.layers, "T"), *tRef = findLayer(aov.layers(), "T");
     ASSERT_TRUE(tGl && tRef);
@@ -589,7 +590,8 @@ TEST(RasterVsReference, MirrorSphereInFaceCodedCube) {
         " \"yfovDeg\": 45},\n  \"image\": {\"width\": 96, \"height\": 96}\n}\n";
     const Scene scene = loadScene(writeText(dir + "/scene.json", json));
     const Film ref = renderCppLoop(scene, 3, [&](const ShadingPoint &sp, const Ray &ray) {
-        // env(reflect(I, normalize(N_interp))) at level 0 (DESIGN.md `mirror`).
+        // env(reflect(I, normalize(N_interp))) at level 0 (docs/CONVENTIONS.md "Shading
+        // models", `mirror`).
         const glm::vec3 r = glm::reflect(ray.dir, sp.nInterp);
         return scene.environment.radiance(r);
     });
@@ -603,10 +605,10 @@ TEST(RasterVsReference, MirrorSphereInFaceCodedCube) {
 }
 
 // skybox against the reference's background (raster-equivalent's missed rays), and
-// against DESIGN.md directly: looking along +X with +Y up, the face +X fills the centre,
-// and, since sc = -rz and tc = -ry there, its s ramp (red) decreases to the right (image
-// right is +Z) and its t ramp (green) increases downwards (the face file's top row is t =
-// 0).
+// against docs/CONVENTIONS.md "Cubemaps" directly: looking along +X with +Y up, the face +X
+// fills the centre, and, since sc = -rz and tc = -ry there, its s ramp (red) decreases to
+// the right (image right is +Z) and its t ramp (green) increases downwards (the face file's
+// top row is t = 0).
 TEST(RasterVsReference, SkyboxFaceCodedCubeOrientation) {
     const std::string dir = caseDir("skybox_face_coded");
     const std::string faces = faceCodedCube(dir, 32);
@@ -691,7 +693,7 @@ TEST(RasterVsReference, UnlitTextureMatchesAovBaseColor) {
 
 // --texture-format native: the 8-bit texels uploaded as GL_SRGB8_ALPHA8, decoded and
 // filtered by llvmpipe. Its sRGB decode is a polynomial up to 2.5% off (0.5% on average,
-// DESIGN.md "Colour and textures", measured), and 8-bit filtering quantises bilinear
+// docs/CONVENTIONS.md "Colour and textures", measured), and 8-bit filtering quantises bilinear
 // weights to 1/256 (up to 1/512 of the step between two texels): the bound is 1% mean, 5x
 // the average decode error, still tight enough that a missing or doubled decode (tens of
 // percent) fails.
@@ -719,7 +721,7 @@ TEST(RasterVsReference, NativeTexturesWithinTheirWiderBound) {
 // depth and ids per pixel, excluding silhouette pixels (an objectId discontinuity to a
 // 4-neighbour in either image), where a pixel centre may land on either side of an edge.
 // The scene has a non-uniform scale, a mirroring instance (det M < 0: glFrontFace CW) and
-// a double-sided plane seen from behind (N and T negated, DESIGN.md "Faces").
+// a double-sided plane seen from behind (N and T negated, docs/CONVENTIONS.md "Faces").
 TEST(RasterLayers, MatchTheAovIntegrator) {
     const std::string dir = caseDir("layers");
     const std::string json = R"({
@@ -892,7 +894,7 @@ TEST(GlslProgram, CompileErrorsNameTheIncludedFileAndLine) {
     }
 }
 
-// ---- The user's own program (DESIGN.md "Shader contract")
+// ---- The user's own program (docs/CONTRACT.md "Shader contract")
 // -----------------------------------
 
 std::string example(const std::string &file) {
@@ -902,7 +904,7 @@ std::string example(const std::string &file) {
 // The course-style example, through its bindings file and --output-encoding gamma2.2,
 // against the C++ Blinn-Phong twin (as PhongNormalMapMirroredUvs), on pixels its display
 // encoding did not clip. Bound as for the reference programs: the example follows
-// DESIGN.md's conventions, and the pow(1/2.2) / pow(2.2) round trip adds ~1e-7.
+// the conventions of docs/CONVENTIONS.md, and the pow(1/2.2) / pow(2.2) round trip adds ~1e-7.
 TEST(UserProgram, CourseExampleMatchesReference) {
     const Scene scene = mirroredPlaneScene("user_course_example");
     const Light &light = scene.lights.at(0);
@@ -1070,7 +1072,7 @@ TEST(UserProgram, ManualTextureDecodeAndSrgbOutput) {
 }
 
 // A program that declares samplers nothing in the contract provides (of both types, 2D
-// and cube): each still gets a unit of its own with a dummy of its type (DESIGN.md "Shader
+// and cube): each still gets a unit of its own with a dummy of its type (docs/CONTRACT.md "Shader
 // contract"). Were they left on unit 0 beside colorTexture, GL would refuse to draw (two
 // sampler types on one unit) and the image would be black.
 TEST(UserProgram, UnboundSamplersDoNotBlackenTheImage) {

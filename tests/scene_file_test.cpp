@@ -145,7 +145,7 @@ TEST(SceneFile, MissingSceneFile) {
     }
 }
 
-// ---- Bad input that must be a clear error (DESIGN.md "Verdicts fail closed") -----------
+// ---- Bad input that must be a clear error (docs/VERDICTS.md "Verdicts fail closed") -----------
 
 TEST(SceneFile, StrictJsonNamesDuplicatesAndOverflows) {
     struct Bad {

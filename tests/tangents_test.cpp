@@ -1,6 +1,7 @@
 // Normals and tangents (src/scene/tangents.cpp): frames on every shared model, agreement
-// with the TANGENTs that exporters stored (MikkTSpace on (u, 1 - v), DESIGN.md), and
-// small synthetic meshes whose frames are known in closed form.
+// with the TANGENTs that exporters stored (MikkTSpace on (u, 1 - v), docs/CONVENTIONS.md
+// "Transforms, normals, tangents"), and small synthetic meshes whose frames are known in
+// closed form.
 #include "scene/tangents.h"
 
 #include <gtest/gtest.h>

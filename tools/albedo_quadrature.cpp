@@ -1,12 +1,12 @@
 // albedo_quadrature: the directional albedo of the GGX specular lobe of each profile, by
 // deterministic quadrature, written as the known-answer tables tests/data/albedo_<profile>.csv
-// (STYLE.md 10). It shares no code with materials/: D, G and V are written again below, in
-// textbook forms different from the renderer's.
+// (docs/CODE_STYLE.md 10). It shares no code with materials/: D, G and V are written again
+// below, in textbook forms different from the renderer's.
 //
 //   E(mu, r) = int_{H^2} f_spec(v, l) NoL dl,   mu = NoV,  F = 1 (an F0 = 1 metal),
 //   f_spec = D(h) G(v, l) / (4 NoV NoL),  alpha = r^2,
 //   learnopengl: G = G1(NoV) G1(NoL), G1(x) = x / (x (1 - k) + k), k = alpha / 2 (the
-//                environment's and all indirect light's k; DESIGN.md "Shading models");
+//                environment's and all indirect light's k; docs/CONVENTIONS.md "Shading models");
 //   gltf:        G = 1 / (1 + Lambda(v) + Lambda(l)) (height-correlated Smith, Heitz 2014
 //                eq. 99), Lambda = (-1 + sqrt(1 + alpha^2 tan^2 theta)) / 2 (eq. 72).
 //

@@ -1,7 +1,8 @@
 // brdf_lut_quadrature: the split-sum DFG table (Karis 2013, "Real Shading in Unreal Engine
-// 4"), the brdfLUT of DESIGN.md "Image-based lighting", by deterministic quadrature, written as
-// the known-answer tables tests/data/brdf_lut_<profile>.csv (STYLE.md 10). It shares no code
-// with materials/ (nor with albedo_quadrature.cpp: each tool is one self-contained program).
+// 4"), the brdfLUT of docs/CONVENTIONS.md "Image-based lighting", by deterministic
+// quadrature, written as the known-answer tables tests/data/brdf_lut_<profile>.csv
+// (docs/CODE_STYLE.md 10). It shares no code with materials/ (nor with
+// albedo_quadrature.cpp: each tool is one self-contained program).
 //
 //   A(NoV, r) = int (1 - (1 - VoH)^5) f_spec / F NoL dl   (the scale on F0: LUT channel R)
 //   B(NoV, r) = int (1 - VoH)^5 f_spec / F NoL dl         (the bias: LUT channel G)
@@ -12,10 +13,11 @@
 // so that F0 A + B = int F_Schlick(F0, VoH) f_spec / F NoL dl, and A + B is the F = 1 albedo
 // (tests/data/albedo_<profile>.csv).
 //
-// The texels: DESIGN.md's LUT is 512 x 512, texel (i, j) at NoV = (i + 0.5) / 512 and
-// r = (j + 0.5) / 512 (GL row j = roughness, row 0 = roughness 0; R = A, G = B). The tables
-// hold a subset of those very texel centres: i, j in {0, 8, 24, 40, ..., 504, 511} (every 16th
-// texel from 8, and both edges), 34 x 34 texels per profile.
+// The texels: the LUT of docs/CONVENTIONS.md "Image-based lighting: the tables" is
+// 512 x 512, texel (i, j) at NoV = (i + 0.5) / 512 and r = (j + 0.5) / 512 (GL row j = roughness,
+// row 0 = roughness 0; R = A, G = B). The tables hold a subset of those very texel centres:
+// i, j in {0, 8, 24, 40, ..., 504, 511} (every 16th texel from 8, and both edges), 34 x 34
+// texels per profile.
 //
 // Method (as albedo_quadrature.cpp). Over half vectors h (l = 2 (v.h) h - v, dl = 4 (v.h) dh,
 // Walter et al. 2007 eq. 14), v = (sin theta_v, 0, cos theta_v), h = (sin t cos phi,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Calibrates plumb compare's default thresholds (DESIGN.md "Verdicts fail closed").
+"""Calibrates plumb compare's default thresholds (docs/VERDICTS.md "Verdicts fail closed").
 
 Run outside CI (about 25 minutes on 2 shared, busy cores at the default size, 192 wide):
 

@@ -3,7 +3,7 @@
 // tangent-space normal map, one point light, gamma-corrected output. Run it with
 //   plumb raster SCENE -o out.exr --vert normal_mapping.vert --frag normal_mapping.frag \
 //       --bindings bindings.json --output-encoding gamma2.2
-// It follows DESIGN.md's conventions, so it matches plumb's phong-normalmap reference:
+// It follows docs/CONVENTIONS.md, so it matches plumb's phong-normalmap reference:
 // the TBN is built per fragment (Gram-Schmidt, B = w cross(N, T)), the light's irradiance is
 // lightColor / d^2, ambient 0.1, specular 0.2, shininess 32.
 out vec4 FragColor;

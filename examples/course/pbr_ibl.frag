@@ -6,10 +6,10 @@
 // ...), mapped onto plumb's contract by pbr_bindings.json. Run it with
 //   plumb check SCENE --vert pbr_ibl.vert --frag pbr_ibl.frag --bindings pbr_bindings.json \
 //       --output-encoding reinhard-gamma2.2
-// It is correct for plumb's learnopengl profile (DESIGN.md "Shading models", "Image-based
-// lighting"): the light's irradiance is lightColor / d^2, k = (r + 1)^2 / 8 for the lights,
-// and the tables (irradianceMap, prefilterMap, brdfLUT) are the harness's. Point lights only,
-// opaque single-sided materials, as in the course.
+// It is correct for plumb's learnopengl profile (docs/CONVENTIONS.md "Shading models",
+// "Image-based lighting"): the light's irradiance is lightColor / d^2, k = (r + 1)^2 / 8
+// for the lights, and the tables (irradianceMap, prefilterMap, brdfLUT) are the harness's.
+// Point lights only, opaque single-sided materials, as in the course.
 out vec4 FragColor;
 
 in vec2 TexCoords;

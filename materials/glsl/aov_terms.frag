@@ -1,6 +1,6 @@
 #version 410 core
 // The harness's second AOV program (not a course level): the per-term layers of
-// integrators/aov.cpp at pixel centres (DESIGN.md "Layers both renderers write"), packed
+// integrators/aov.cpp at pixel centres (docs/CONVENTIONS.md "Layers both renderers write"), packed
 // into five RGBA32F targets that raster_renderer.cpp unpacks:
 //   0: brdf.D, brdf.G (learnopengl) or brdf.V (gltf), ibl.lod, coverage
 //   1: brdf.F.rgb, ibl.dfg.A    2: brdf.kD.rgb, ibl.dfg.B

@@ -1,5 +1,5 @@
 // Punctual lights seen from a shading point: GLSL twin of integrators/lights.h (illuminate),
-// reading the contract's light uniforms (DESIGN.md "Shader contract"; docs/CONVENTIONS.md 5
+// reading the contract's light uniforms (docs/CONTRACT.md "Shader contract"; docs/CONVENTIONS.md 5
 // adds lightInnerCone / lightOuterCone for spot lights). Formulas: punctual_light.glsl.
 #ifndef PLUMB_LIGHTS_GLSL
 #define PLUMB_LIGHTS_GLSL

@@ -1,6 +1,6 @@
 #version 410 core
 // mirror: the course's "Cubemaps" reflection level: env(reflect(I, normalize(N_interp)))
-// from the source cubemap at level 0 (DESIGN.md "Shading models": `mirror`), with I the
+// from the source cubemap at level 0 (docs/CONVENTIONS.md "Shading models": `mirror`), with I the
 // view ray towards the fragment and N_interp the interpolated vertex normal (no normal map;
 // flipped on back faces of double-sided materials, as integrators/shading_point.cpp does).
 #include "ggx.glsl"

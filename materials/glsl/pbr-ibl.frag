@@ -5,8 +5,8 @@
 //   color = emission
 //         + sum over lights  f(n, v, l) E NoL            (no occlusion on direct light)
 //         + iblCompose(irradiance(n), prefiltered(r, roughness x 4), LUT(NoV, roughness), ao)
-// DESIGN.md "Shading models", "Image-based lighting"; Karis 2013, "Real Shading in Unreal
-// Engine 4" (split-sum approximation).
+// docs/CONVENTIONS.md "Shading models", "Image-based lighting"; Karis 2013, "Real Shading
+// in Unreal Engine 4" (split-sum approximation).
 #include "ggx.glsl"
 #include "fresnel.glsl"
 #include "lambert.glsl"
@@ -32,7 +32,7 @@ vec3 shade(ShadingPoint sp, vec3 v) {
     vec3 color = sp.emission;
     // Punctual lights: f E NoL, exact (the C++ evalBrdf(profile, params, n, v, l, kind)
     // overload, with its dot products formed here: h = normalize(v + l), or n where v + l
-    // vanishes; all clamped at 0, DESIGN.md "Below the horizon").
+    // vanishes; all clamped at 0, docs/CONVENTIONS.md "Below the horizon").
     for (int i = 0; i < lightCount; ++i) {
         LightSample ls = illuminate(i, sp.p);
         vec3 h = halfVector(v, ls.l, n);

@@ -1,7 +1,7 @@
 #version 410 core
 // phong-normalmap: the course's "Normal Mapping" level: Blinn-Phong (blinn_phong.glsl) with
 // the normal map, lit by the first point light through the single-light uniforms
-// (DESIGN.md "Shader contract": lightPosition, lightColor), E = lightColor / d^2:
+// (docs/CONTRACT.md "Shader contract": lightPosition, lightColor), E = lightColor / d^2:
 //   color = albedo (ambientStrength + NoL E) + specularStrength pow(NoH, shininess) E.
 #include "ggx.glsl"
 #include "fresnel.glsl"

@@ -1,11 +1,11 @@
 #version 410 core
-// The vertex stage of the GPU precomputation of the split-sum tables (DESIGN.md "Image-based
-// lighting"), shared by plumb's reference precompute shaders and the user's --irradiance,
-// --prefilter and --brdf-lut fragment shaders. No attributes: one triangle that covers the
-// viewport (gl_VertexID 0..2), drawn once per cube face and level (or once for the LUT) into
-// a render target of the table's size, so that fragment (x, y) is texel (x, y) and its
-// centre is at s = (x + 0.5) / size, t = (y + 0.5) / size (GL row 0 = texel row 0 = t = 0,
-// the face image's top row, DESIGN.md "Cubemaps").
+// The vertex stage of the GPU precomputation of the split-sum tables (docs/CONVENTIONS.md
+// "Image-based lighting"), shared by plumb's reference precompute shaders and the user's
+// --irradiance, --prefilter and --brdf-lut fragment shaders. No attributes: one triangle
+// that covers the viewport (gl_VertexID 0..2), drawn once per cube face and level (or once
+// for the LUT) into a render target of the table's size, so that fragment (x, y) is texel
+// (x, y) and its centre is at s = (x + 0.5) / size, t = (y + 0.5) / size (GL row 0 = texel
+// row 0 = t = 0, the face image's top row, docs/CONVENTIONS.md "Cubemaps").
 //
 // Outputs (the precompute contract, README "plumb raster"; LearnOpenGL's names):
 //   localPos, WorldPos  the unnormalised direction through (s, t) of cube face `face`, from

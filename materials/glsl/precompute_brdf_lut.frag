@@ -2,8 +2,8 @@
 // The DFG LUT of a LearnOpenGL-style renderer, done on the GPU (plumb raster
 // --gpu-precompute): texel (i, j) at NoV = (i + 0.5) / size (x, TexCoords.s) and perceptual
 // roughness (j + 0.5) / size (y, TexCoords.t; GL row 0 = roughness 0), R = A (scale on F0),
-// G = B (bias), with the profile's Smith term (DESIGN.md "Image-based lighting"; the axis
-// mapping written at the consumer in pbr-ibl.frag and at the CPU producer in
+// G = B (bias), with the profile's Smith term (docs/CONVENTIONS.md "Image-based lighting";
+// the axis mapping written at the consumer in pbr-ibl.frag and at the CPU producer in
 // src/env/ibl_tables.h).
 //
 // Karis 2013, "Real Shading in Unreal Engine 4" (IntegrateBRDF), with the half vectors

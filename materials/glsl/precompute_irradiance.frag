@@ -1,8 +1,8 @@
 #version 410 core
 // The irradiance convolution of a LearnOpenGL-style renderer, done on the GPU (plumb raster
 // --gpu-precompute): texel = (1/pi) int L(l) max(n.l, 0) dl over the cosine-weighted
-// hemisphere of the texel's centre direction n (DESIGN.md "Image-based lighting"; a white
-// environment gives 1).
+// hemisphere of the texel's centre direction n (docs/CONVENTIONS.md "Image-based lighting";
+// a white environment gives 1).
 //
 // Method: a deterministic quadrature over the texels of one box-filtered mip of the source
 // (the 64^2 level, or level 0 when the environment is smaller): each texel's radiance

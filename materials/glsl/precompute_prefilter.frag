@@ -2,7 +2,7 @@
 // The GGX-prefiltered environment of a LearnOpenGL-style renderer, done on the GPU (plumb
 // raster --gpu-precompute): level i for roughness i / 4, texel = int L D NoL dl /
 // int D NoL dl with n = v = r (Karis 2013, "Real Shading in Unreal Engine 4",
-// PrefilterEnvMap; DESIGN.md "Image-based lighting"). Level 0 (roughness 0: every half
+// PrefilterEnvMap; docs/CONVENTIONS.md "Image-based lighting"). Level 0 (roughness 0: every half
 // vector is n) is the environment itself, read bilinearly at the texel centre from the mip
 // of the level's size (an environment of 2^k times the base size: exactly the box-halved
 // texel, as the CPU table resamples it).

@@ -1,6 +1,6 @@
 // The surface as a fragment sees it: GLSL twin of integrators/shading_point.cpp
 // (makeShadingPoint) and of the alpha-MASK test of src/accel/embree_scene.cpp (filter).
-// Reads surface.vert's outputs and the contract's material uniforms (DESIGN.md "Shader
+// Reads surface.vert's outputs and the contract's material uniforms (docs/CONTRACT.md "Shader
 // contract"); #included by the reference programs after normal_map.glsl and brdf.glsl.
 #ifndef PLUMB_SHADING_POINT_GLSL
 #define PLUMB_SHADING_POINT_GLSL
@@ -75,7 +75,7 @@ ShadingPoint makeShadingPoint() {
     sp.nInterp = normalize(vNormal);
     vec3 Tn = normalize(vTangent.xyz);
     // Double-sided back faces: N, T and B all negate (B computed before the flip), so the
-    // mapped normal negates too (DESIGN.md "Faces"). Single-sided back faces are culled.
+    // mapped normal negates too (docs/CONVENTIONS.md "Faces"). Single-sided back faces are culled.
     if (!sp.frontFacing) {
         sp.n = -sp.n;
         sp.nInterp = -sp.nInterp;

@@ -1,11 +1,11 @@
 #version 410 core
-// The reference programs' vertex shader (and the harness's AOV pass). DESIGN.md "Transforms,
-// normals, tangents": world position M p, normal M^-T N (normalMatrix), tangent M T.xyz with
-// its handedness w passed through (not corrected for det M < 0). The fragment shader
-// receives them interpolated unnormalised, as integrators/shading_point.cpp blends them
-// barycentrically, and normalises per fragment (shading_point.glsl).
+// The reference programs' vertex shader (and the harness's AOV pass). docs/CONVENTIONS.md
+// "Transforms, normals, tangents": world position M p, normal M^-T N (normalMatrix),
+// tangent M T.xyz with its handedness w passed through (not corrected for det M < 0). The
+// fragment shader receives them interpolated unnormalised, as integrators/shading_point.cpp
+// blends them barycentrically, and normalises per fragment (shading_point.glsl).
 
-// DESIGN.md "Shader contract": attribute locations.
+// docs/CONTRACT.md "Shader contract": attribute locations.
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec4 tangent;  // w = handedness

@@ -1,6 +1,6 @@
 #version 410 core
 // unlit-texture: the course's first level, the texture as it is: baseColor = factor x
-// texture (DESIGN.md "Shading models": `unlit`). Compared with the aov integrator's
+// texture (docs/CONVENTIONS.md "Shading models": `unlit`). Compared with the aov integrator's
 // baseColor layer (integrators/aov.cpp).
 #include "ggx.glsl"
 #include "fresnel.glsl"

@@ -164,7 +164,7 @@ struct EmbreeScene::Impl {
 
 // Every step that can fail is checked (rtcGetDeviceError and the error function: an
 // out-of-memory build otherwise leaves a scene without the geometry, which renders as
-// background: DESIGN.md "Verdicts fail closed"); the first error throws DeviceError.
+// background: docs/VERDICTS.md "Verdicts fail closed"); the first error throws DeviceError.
 EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
     Impl &m = *impl_;
     m.scene = &scene;

@@ -4,7 +4,7 @@
 // report; exit 1 past the thresholds, so renderer authors can use it in CI.
 //
 // Which reference: each reference program is compared with the model and the inputs it
-// implements (DESIGN.md "The reference shades with exactly the inputs the program reads"):
+// implements (docs/CONTRACT.md "The reference shades with exactly the inputs the program reads"):
 //   unlit-texture -> unlit, phong-normalmap -> blinn-phong, mirror -> mirror,
 //   skybox -> the environment alone (`render --no-objects`: the program draws no
 //   geometry; compare's defaults then judge every pixel), pbr-direct -> pbr without IBL,

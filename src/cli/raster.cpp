@@ -1,5 +1,5 @@
 // plumb raster SCENE -o OUT.exr: the GL side, headless (EGL), running a reference program
-// (materials/glsl/) and writing the same EXR layers as `plumb render` (DESIGN.md "Layers
+// (materials/glsl/) and writing the same EXR layers as `plumb render` (docs/CONVENTIONS.md "Layers
 // both renderers write"), linear float32, with metadata.
 #include <algorithm>
 #include <cstdio>
@@ -139,7 +139,7 @@ Command registerRaster(CLI::App &app) {
             };
             Warnings warnings;
             // --gpu-precompute: the GPU tables against the CPU ones, table against table
-            // (DESIGN.md "Image-based lighting"); the render below uses the CPU tables.
+            // (docs/CONVENTIONS.md "Image-based lighting"); the render below uses the CPU tables.
             bool precomputeFailed = false;
             if (a->gpuPrecompute || !a->irradiance.empty() || !a->prefilter.empty() ||
                 !a->brdfLut.empty() || !a->writePrecompute.empty()) {

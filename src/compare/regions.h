@@ -1,4 +1,4 @@
-// Pixel masks from the layers both renderers write (DESIGN.md "Layers both renderers
+// Pixel masks from the layers both renderers write (docs/CONVENTIONS.md "Layers both renderers
 // write"): where to look at an error, and which pixels to leave out.
 //
 //   all         every pixel whose reference beauty R G B is finite (less the clipped
@@ -13,13 +13,13 @@
 //               differ by sampling pattern alone, jittered path tracer against GL's grid)
 //   backface    (only when either side has a `frontFacing.Y` layer: 1 front, 0 back, NaN
 //               background) pixels where the test's or the reference's frontFacing is 0.
-//               DESIGN.md "Faces": for a program that does not read gl_FrontFacing (the
+//               docs/CONVENTIONS.md "Faces": for a program that does not read gl_FrontFacing (the
 //               test's `plumb/readsFrontFacing` metadata is "false"), back faces are
 //               reported in this region only and taken out of every other region, so they
 //               never enter pass/fail; otherwise they stay in the other regions too
 //   object:N, material:N   interior pixels with the reference's objectId / materialId N
 //               (silhouettes are judged by coverage, not by value: see below)
-// Which pixels are judged (docs/VERDICTS.md; DESIGN.md "Verdicts fail closed"):
+// Which pixels are judged (docs/VERDICTS.md "Verdicts fail closed"):
 //   - the regions are the reference's: a pixel where the reference's beauty is finite is in
 //     `all` whatever the test holds there, so a test that breaks a pixel cannot remove it
 //     from judgement. A non-finite reference pixel cannot be judged: Regions counts it and

@@ -1,4 +1,4 @@
-// Errors in plumb come in three tiers (STYLE.md 7):
+// Errors in plumb come in three tiers (docs/CODE_STYLE.md 7):
 //  - InputError: the user's input is wrong (scene file, glTF, image, shader, CLI path).
 //    Thrown at load time, caught once in main, printed as one line, exit code 2.
 //  - CHECK: an invariant of plumb itself; failing one is a bug in plumb.
@@ -35,7 +35,7 @@ public:
 
 // The user's GLSL program did not finish (a loop ran past plumb's limit, or the driver cut
 // one short): judged, and it does not hold. Caught in main, one line, exit code 1
-// (DESIGN.md "Verdicts fail closed": a frame cut short is never judged).
+// (docs/VERDICTS.md "Verdicts fail closed": a frame cut short is never judged).
 class ProgramDidNotFinish : public std::runtime_error {
 public:
     explicit ProgramDidNotFinish(const std::string &message) : std::runtime_error(message) {}

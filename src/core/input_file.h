@@ -1,4 +1,4 @@
-// Only regular files are read (DESIGN.md "Verdicts fail closed": inputs are checked before
+// Only regular files are read (docs/VERDICTS.md "Verdicts fail closed": inputs are checked before
 // work). A FIFO would block the read forever, /dev/zero would never end, a folder has no
 // bytes: each is refused by name before anything opens it. Symbolic links are followed, so
 // a link to a regular file is a regular file.

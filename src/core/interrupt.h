@@ -1,4 +1,4 @@
-// What a command leaves behind when it is stopped (DESIGN.md "Verdicts fail closed": no
+// What a command leaves behind when it is stopped (docs/VERDICTS.md "Verdicts fail closed": no
 // half-written output). Paths under construction (temporary files, staged report folders)
 // are registered while they exist; SIGINT and SIGTERM remove every one of them and end the
 // process with 130 / 143 (128 + the signal, the shell's convention).

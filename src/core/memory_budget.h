@@ -1,4 +1,4 @@
-// The memory budget of one input (DESIGN.md "Verdicts fail closed": image headers are read
+// The memory budget of one input (docs/VERDICTS.md "Verdicts fail closed": image headers are read
 // and the decoded size held to a memory budget before decoding). A 100-byte PNG can claim
 // 65535 x 65535 pixels; without the budget plumb would try to allocate 64 GiB and die of
 // std::bad_alloc (or the OOM killer) instead of naming the file.

@@ -1,4 +1,4 @@
-// A report folder that appears whole or not at all (DESIGN.md "Verdicts fail closed").
+// A report folder that appears whole or not at all (docs/VERDICTS.md "Verdicts fail closed").
 // The work is written into a hidden sibling, `.NAME.plumb-staging-PID`, on the same file
 // system, and commit() renames it onto NAME (rename(2) is atomic; into an existing NAME
 // file by file, see commit()); a folder that is not

@@ -1,4 +1,4 @@
-// `plumb diagnose`: from "it looks wrong" to "which line" (DESIGN.md "Diagnosis"; issue
+// `plumb diagnose`: from "it looks wrong" to "which line" (docs/DIAGNOSIS.md "Diagnosis"; issue
 // 6).
 //
 //  1. Inputs. The harness's AOV pass against the path tracer's `aov` (mesh, UV, normal

@@ -1,4 +1,4 @@
-// One finding of `plumb diagnose` (issue 6, DESIGN.md "Diagnosis"): a catalogue entry
+// One finding of `plumb diagnose` (issue 6, docs/DIAGNOSIS.md "Diagnosis"): a catalogue entry
 // (materials/mistakes.h) with how much of the error it explains.
 #pragma once
 

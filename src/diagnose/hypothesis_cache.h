@@ -1,4 +1,4 @@
-// The disk cache of hypothesis renders (DESIGN.md "Diagnosis", step 4: they depend on the
+// The disk cache of hypothesis renders (docs/DIAGNOSIS.md "Diagnosis", step 4: they depend on the
 // scene, the probe and the hypothesis, not on the user's program). One file per render,
 // ~/.cache/plumb/diagnose/<key>.bin: a header line, then RGB as 16-bit floats of
 // sign(x) |x|^(1/2.2) (about 1e-3 relative precision over 18 decades;

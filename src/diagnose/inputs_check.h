@@ -1,7 +1,7 @@
-// Diagnosis stage 1 (DESIGN.md "Diagnosis"): the harness's AOV pass (what GL was given: the
-// mesh as rasterised, its UVs, normals and tangent frames) against the path tracer's `aov`
-// layers. A difference here is an input problem (a mesh, UV or tangent difference between
-// the two renderers), reported as such before any formula is blamed.
+// Diagnosis stage 1 (docs/DIAGNOSIS.md "Diagnosis"): the harness's AOV pass (what GL was
+// given: the mesh as rasterised, its UVs, normals and tangent frames) against the path
+// tracer's `aov` layers. A difference here is an input problem (a mesh, UV or tangent
+// difference between the two renderers), reported as such before any formula is blamed.
 #pragma once
 
 #include <vector>

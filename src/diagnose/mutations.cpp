@@ -275,7 +275,8 @@ std::vector<Entry> buildEntries() {
                         {{kReflect, "vec3 r = reflect(v, n);" + mark}}));
     // The program's cube lookups (irradianceMap at n, prefilterMap at r) remapped by one
     // signed axis permutation (the skybox is the harness's, not the program's): a flipped
-    // y (2), a flipped z (4), and DESIGN.md's vec3(-d.x, d.z, d.y) (9).
+    // y (2), a flipped z (4), and the example of docs/DIAGNOSIS.md "Diagnosis", step 3,
+    // vec3(-d.x, d.z, d.y) (9).
     for (int p : {2, 4, 9}) {
         v.push_back(surface(
             "cubemap-lookup-remapped", ibl, kMaterialsScene,

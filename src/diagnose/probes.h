@@ -1,4 +1,4 @@
-// The diagnosis's probes (DESIGN.md "Diagnosis", step 2): the user's program run on
+// The diagnosis's probes (docs/DIAGNOSIS.md "Diagnosis", step 2): the user's program run on
 // controlled inputs, the same inputs given to the reference. Each probe is the user's
 // scene (its geometry and camera) with the environment, the lights or the materials
 // replaced; probes are chosen to fit what the program reads.

@@ -21,7 +21,7 @@ std::string glslPathOf(const std::string &file) {
 
 }  // namespace
 
-// DESIGN.md "The reference shades with exactly the inputs the program reads".
+// docs/CONTRACT.md "The reference shades with exactly the inputs the program reads".
 ProgramReading readProgram(const GlContext &gl, const RasterOptions &raster,
                            bool modelGiven, ShadingModel model) {
     gl.makeCurrent();

@@ -1,4 +1,4 @@
-// What a program reads, and so what the reference shades with (DESIGN.md "The reference
+// What a program reads, and so what the reference shades with (docs/CONTRACT.md "The reference
 // shades with exactly the inputs the program reads"): its active uniforms after linking,
 // through the bindings file, give the reference's inputs (lights if any light uniform;
 // diffuse IBL if irradianceMap; specular IBL if prefilterMap; emission if emissiveFactor

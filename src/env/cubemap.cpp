@@ -1,5 +1,5 @@
 // OpenGL's cube map: GL 4.6 section 8.13 (face selection, Table 8.19) and section 8.14.2
-// with GL_TEXTURE_CUBE_MAP_SEAMLESS (filtering across faces). DESIGN.md "Cubemaps".
+// with GL_TEXTURE_CUBE_MAP_SEAMLESS (filtering across faces). docs/CONVENTIONS.md "Cubemaps".
 #include "env/cubemap.h"
 
 #include <tbb/blocked_range.h>

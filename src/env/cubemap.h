@@ -6,7 +6,7 @@
 // (GL_TEXTURE_CUBE_MAP_SEAMLESS, section 8.14.2 / 8.13.1): a bilinear footprint that
 // leaves a face takes its texels from the adjacent face; at a corner, where one of the
 // four texels lies outside both of the face's edges, that texel is the average of the
-// three texels that meet at the corner. See DESIGN.md "Cubemaps".
+// three texels that meet at the corner. See docs/CONVENTIONS.md "Cubemaps".
 #pragma once
 
 #include <array>

@@ -32,7 +32,7 @@ std::string sizeText(const Image &img) {
     return std::to_string(img.width) + "x" + std::to_string(img.height);
 }
 
-// Resamples `source` to faces of `size` texels (DESIGN.md: `resolution`). Downsampling
+// Resamples `source` to faces of `size` texels (docs/CONVENTIONS.md 7: `resolution`). Downsampling
 // first box-filters by halving (the 2x2 mip chain, exact area averages) while the result
 // stays at least `size`; what is left, a factor below 2 (or an upsampling), is one seamless
 // bilinear lookup of that level at each new texel centre. A power-of-two factor (Yokohama
@@ -119,8 +119,8 @@ Environment loadCubemap(const std::array<std::string, 6> &files, int resolution,
                                                "alpha, RGB, RGBA)");
             isFloat[f] = isFloatImageFile(files[f], bits);
             clamped[f] = checkRadiance(stored, files[f], clamp);
-            // LDR faces are sRGB-decoded on the CPU before any filtering (DESIGN.md
-            // "Colour and textures").
+            // LDR faces are sRGB-decoded on the CPU before any filtering
+            // (docs/CONVENTIONS.md "Colour and textures").
             faces[f] = isFloat[f] ? std::move(stored) : decodeSrgb(std::move(stored));
         } catch (...) {
             errors[f] = std::current_exception();

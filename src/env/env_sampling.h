@@ -1,4 +1,4 @@
-// Importance sampling of the environment for the path tracer (DESIGN.md "Sampling in the
+// Importance sampling of the environment for the path tracer (docs/CONVENTIONS.md "Sampling in the
 // path tracer"): directions drawn with a density proportional to a bound of the radiance, so
 // that every direction where the environment's bilinear radiance is nonzero has density.
 //

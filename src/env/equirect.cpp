@@ -1,5 +1,6 @@
-// Equirectangular maps to cube maps (DESIGN.md "Cubemaps"): u = 0.5 + atan2(d.x, -d.z)/(2 pi),
-// v = acos(d.y)/pi, v = 0 the image's top row; -Z is the image centre, +X at u = 3/4.
+// Equirectangular maps to cube maps (docs/CONVENTIONS.md "Cubemaps"):
+// u = 0.5 + atan2(d.x, -d.z)/(2 pi), v = acos(d.y)/pi, v = 0 the image's top row; -Z is the
+// image centre, +X at u = 3/4.
 #include "env/equirect.h"
 
 #include <tbb/blocked_range.h>

@@ -1,7 +1,7 @@
-// Equirectangular (latitude-longitude) maps, converted once to a cube map (DESIGN.md
-// "Cubemaps"): each cube texel centre takes direction d and reads the source bilinearly
-// (wrapping in u, clamped in v) at u = 0.5 + atan2(d.x, -d.z) / (2 pi), v = acos(d.y) / pi
-// (v = 0 the top row).
+// Equirectangular (latitude-longitude) maps, converted once to a cube map
+// (docs/CONVENTIONS.md "Cubemaps"): each cube texel centre takes direction d and reads the
+// source bilinearly (wrapping in u, clamped in v) at u = 0.5 + atan2(d.x, -d.z) / (2 pi),
+// v = acos(d.y) / pi (v = 0 the top row).
 #pragma once
 
 #include <glm/glm.hpp>
@@ -21,7 +21,7 @@ glm::vec3 equirectDirection(glm::vec2 uv);
 int equirectFaceSize(int equirectWidth);
 
 // Converts an RGB(A) equirect image to a cube map of faces `faceSize`, one bilinear
-// source lookup at each cube texel's centre direction (DESIGN.md). Both renderers then
+// source lookup at each cube texel's centre direction (docs/CONVENTIONS.md 6). Both renderers then
 // read this cube map, so its resampling error is common to both and never a finding.
 Cubemap equirectToCubemap(const Image &equirect, int faceSize);
 

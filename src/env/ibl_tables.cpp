@@ -1,5 +1,5 @@
-// The split-sum IBL tables (DESIGN.md "Image-based lighting: the tables"; Karis 2013, "Real
-// Shading in Unreal Engine 4"), their cache and their GL-equivalent samplers.
+// The split-sum IBL tables (docs/CONVENTIONS.md "Image-based lighting: the tables"; Karis
+// 2013, "Real Shading in Unreal Engine 4"), their cache and their GL-equivalent samplers.
 //
 // ---- The cube tables: one quadrature for both ------------------------------------------------
 //
@@ -53,8 +53,8 @@
 // closed forms 1.2e-5 / 3.9e-5; against brute force with a bright patch, max relative error
 // 2.2e-6 (irradiance) and 1.9e-5 (prefilter); venice_sunset max 3.3e-5 (prefilter texels
 // next to the sun, on its lobe's shoulder and far from it; irradiance texels facing the sun
-// and with the sun on their horizon 2e-6). The 0.1% of DESIGN.md holds with a margin of
-// about 30.
+// and with the sun on their horizon 2e-6). The 0.1% of docs/CONVENTIONS.md "Image-based
+// lighting: the tables" holds with a margin of about 30.
 //
 // ---- The LUT ------------------------------------------------------------------------------------
 //

@@ -1,6 +1,6 @@
-// The split-sum image-based-lighting tables of DESIGN.md "Image-based lighting: the tables",
-// computed on the CPU (Karis 2013, "Real Shading in Unreal Engine 4", section "Image Based
-// Lighting"), cached on disk, and sampled the way GL samples them.
+// The split-sum image-based-lighting tables of docs/CONVENTIONS.md "Image-based lighting:
+// the tables", computed on the CPU (Karis 2013, "Real Shading in Unreal Engine 4", section
+// "Image Based Lighting"), cached on disk, and sampled the way GL samples them.
 //
 //   irradianceMap  cube, 32^2 faces, one level: texel = (1/pi) int L(l) max(n.l, 0) dl at the
 //                  texel's centre direction n (a white environment gives 1).
@@ -45,7 +45,8 @@ class Warnings;
 
 // Bump when a table's definition, method or file layout changes: old cache files then miss.
 inline constexpr int kIblTablesVersion = 1;
-// DESIGN.md's table parameters (course shaders hard-code MAX_REFLECTION_LOD = 4.0).
+// The table parameters of docs/CONVENTIONS.md "Image-based lighting: the tables" (course
+// shaders hard-code MAX_REFLECTION_LOD = 4.0).
 inline constexpr int kIrradianceSize = 32;
 inline constexpr int kPrefilterBaseSize = 256;
 inline constexpr int kPrefilterLevels = 5;
@@ -66,7 +67,7 @@ struct IblOptions {
     bool useCache = true;    // read and write the cache
     bool quiet = false;      // no progress bar
     Warnings *warnings = nullptr;  // where cache warnings go (stderr when null)
-    // Table parameters (DESIGN.md's values; tests shrink them).
+    // Table parameters (docs/CONVENTIONS.md's values; tests shrink them).
     int irradianceSize = kIrradianceSize;
     int prefilterBaseSize = kPrefilterBaseSize;  // capped at the environment's face size
     int prefilterLevels = kPrefilterLevels;
@@ -92,9 +93,9 @@ IblTables buildIblTables(const Environment &env, Profile profile, const IblOptio
 
 // Variants of the tables as a precompute mistake of materials/mistakes.h computes them
 // (src/diagnose/precompute_findings.cpp names the mistake a user's table matches); the
-// defaults are DESIGN.md's tables, bit for bit.
+// defaults are docs/CONVENTIONS.md's tables, bit for bit.
 enum class PrefilterWeighting {
-    NoL,         // int L D NoL dl / int D NoL dl (Karis 2013; DESIGN.md)
+    NoL,         // int L D NoL dl / int D NoL dl (Karis 2013; docs/CONVENTIONS.md)
     Unweighted,  // int L D dl / int D dl over NoL > 0: prefilter-weighting-wrong (samples
                  // h ~ D NoH averaged without their NoL weight)
 };
@@ -123,7 +124,7 @@ glm::vec3 prefilteredAt(const Cubemap &env, glm::vec3 r, float roughness);
 // (A, B) of the LUT at one (NoV, perceptualRoughness), NoV in (0, 1].
 glm::vec2 brdfLutAt(Profile profile, float NoV, float roughness);
 
-// ---- Sampling the tables as GL does (DESIGN.md: raster-equivalent reads these) -----------
+// ---- Sampling the tables as GL does (docs/CONVENTIONS.md: raster-equivalent reads these) -------
 
 // irradianceMap: GL_LINEAR, seamless, level 0.
 glm::vec3 sampleIrradiance(const IblTables &t, glm::vec3 n);

@@ -1,4 +1,4 @@
-// An environment is radiance: finite and non-negative in every texel plumb reads (DESIGN.md
+// An environment is radiance: finite and non-negative in every texel plumb reads (docs/VERDICTS.md
 // "Verdicts fail closed": environments free of NaN, Inf and negative texels). One NaN texel
 // would turn every IBL table entry that integrates over it into NaN, and a negative one
 // would subtract light; either makes both renderers agree on nonsense. So such texels are

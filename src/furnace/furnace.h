@@ -1,5 +1,5 @@
 // plumb furnace: white-furnace and white-environment energy tests of both renderers and of
-// the user's program (issue 7; DESIGN.md "Image-based lighting", "Shading models").
+// the user's program (issue 7; docs/CONVENTIONS.md "Image-based lighting", "Shading models").
 //
 // Each material of furnaceMaterials() is a unit sphere alone in a constant environment of
 // radiance 1, seen from +Z, and rendered by
@@ -46,11 +46,12 @@ inline constexpr double kMinMu = 0.1;
 inline constexpr double kBinWidth = 0.05;
 inline constexpr double kPathTolerance = 0.005;  // relative, plus kPathSigmas x the noise
 inline constexpr double kPathSigmas = 5;
-inline constexpr double kGlTolerance = 0.005;  // relative ("well under 1%", DESIGN.md)
+// Relative ("well under 1%", docs/CONVENTIONS.md "The one rule").
+inline constexpr double kGlTolerance = 0.005;
 
 struct FurnaceOptions {
     Profile profile = Profile::LearnOpenGL;
-    // The user's surface program (DESIGN.md "Shader contract"); "" = none.
+    // The user's surface program (docs/CONTRACT.md "Shader contract"); "" = none.
     std::string vert, frag;
     std::map<std::string, std::string> bindings;
     OutputEncoding outputEncoding = OutputEncoding::Linear;

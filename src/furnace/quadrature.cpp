@@ -114,7 +114,8 @@ double schlickWeight(double VoH) {
 }
 
 // Karis 2013, "Real Shading in Unreal Engine 4" (Schlick-GGX, k = alpha / 2 for image-based
-// light; DESIGN.md learnopengl), separable: G = G1(NoV) G1(NoL), G1(x) = x / (x (1 - k) + k).
+// light; docs/CONVENTIONS.md "Shading models", learnopengl), separable: G = G1(NoV) G1(NoL),
+// G1(x) = x / (x (1 - k) + k).
 double smithSchlickSeparable(double NoV, double NoL, double alpha) {
     const double k = alpha / 2;
     return NoV / (NoV * (1 - k) + k) * (NoL / (NoL * (1 - k) + k));

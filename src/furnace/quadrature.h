@@ -1,13 +1,15 @@
-// The furnace's expected curves, by quadrature independent of the renderers (STYLE.md 10):
-// D, G, V and Fresnel are written again in quadrature.cpp from the papers, and nothing
-// here calls materials/ or src/env/. tests/furnace_cli_test.cpp holds them against the
-// tables of tools/albedo_quadrature.cpp and tools/brdf_lut_quadrature.cpp (tests/data).
+// The furnace's expected curves, by quadrature independent of the renderers
+// (docs/CODE_STYLE.md 10): D, G, V and Fresnel are written again in quadrature.cpp from the
+// papers, and nothing here calls materials/ or src/env/. tests/furnace_cli_test.cpp holds
+// them against the tables of tools/albedo_quadrature.cpp and tools/brdf_lut_quadrature.cpp
+// (tests/data).
 //
-// In a constant environment of radiance 1 (DESIGN.md "Image-based lighting"), a convex
+// In a constant environment of radiance 1 (docs/CONVENTIONS.md "Image-based lighting"), a convex
 // object never sees itself, so a pixel of material m at mu = n.v shows
 //   exact (what `path` computes, at any depth):  E(mu) = int f(v, l) NoL dl
 //   split-sum (what a correct GL program computes on correct tables, irradiance = 1 and
-//   every prefiltered value = 1): the profile's composition of DESIGN.md on (A, B).
+//   every prefiltered value = 1): the profile's composition (docs/CONVENTIONS.md
+//   "Image-based lighting: the tables") on (A, B).
 // Both reduce to three integrals of mu (and perceptual roughness r, alpha = r^2), with
 // Fc = (1 - VoH)^5 and Gvis = f_spec / F = D G / (4 NoV NoL):
 //   A(mu, r)  = int (1 - Fc) Gvis NoL dl       the LUT's R (scale on F0)
@@ -24,7 +26,8 @@
 // An F0 = 1 metal has E = A + B on both sides: the split sum is exact for it in a white
 // environment, and 1 - E is the energy the single-scattering model loses (shaded in the
 // plots). roughness 0 is the mirror: A = 1 - Fc(mu), B = Fc(mu) (the renderers treat
-// roughness < 1e-3 as one, DESIGN.md; the furnace's mirror is exactly 0).
+// roughness < 1e-3 as one, docs/CONVENTIONS.md "Shading models"; the furnace's mirror is
+// exactly 0).
 #pragma once
 
 #include <string>

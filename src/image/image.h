@@ -1,6 +1,7 @@
 // A float image in memory: `channels` interleaved floats per pixel, row 0 at the top (the
-// decoded file's first row; DESIGN.md "Pixels and samples"). Colour data is linear Rec.709
-// once loaded: sRGB decoding happens where a texture's role is known (color.h).
+// decoded file's first row; docs/CONVENTIONS.md "Pixels and samples"). Colour data is
+// linear Rec.709 once loaded: sRGB decoding happens where a texture's role is known
+// (color.h).
 #pragma once
 
 #include <cstddef>

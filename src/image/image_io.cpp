@@ -31,7 +31,7 @@ int bitsOf(const OIIO::ImageSpec &spec) {
     }
 }
 
-// The header first (DESIGN.md "Verdicts fail closed"): ImageInput::open has read only the
+// The header first (docs/VERDICTS.md "Verdicts fail closed"): ImageInput::open has read only the
 // header, so the size the decode would allocate (width x height x channels floats: all
 // plumb's decodes are to float) is held to the memory budget before any pixel is read. A
 // decompression bomb (a 100-byte PNG whose IHDR claims 65535 x 65535) stops here, named.

@@ -1,5 +1,5 @@
 // PNG previews through OpenColorIO (CPU processor, packed RGB). Previews never enter a
-// comparison (DESIGN.md "Colour and textures").
+// comparison (docs/CONVENTIONS.md "Colour and textures").
 #include "image/preview.h"
 
 #include <OpenColorIO/OpenColorIO.h>

@@ -1,7 +1,7 @@
 // Decoder libraries that print on stderr. libpng's default error handler (which
 // OpenImageIO 2.4 keeps for reading) prints "libpng error: IDAT: ..." itself before
 // OpenImageIO turns the same failure into an error message; plumb then says it again, as its
-// one error line (DESIGN.md "Verdicts fail closed": one line naming the file). So stderr
+// one error line (docs/VERDICTS.md "Verdicts fail closed": one line naming the file). So stderr
 // (descriptor 2) is pointed at /dev/null while an image is decoded: the library's own
 // words reach the user through the InputError, once.
 #pragma once

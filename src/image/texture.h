@@ -1,6 +1,6 @@
 // A material texture as both renderers see it: a linear float RGBA image (level 0 only),
-// glTF wrap modes, and GL_LINEAR filtering (DESIGN.md "Colour and textures": glTF min/mag
-// filters are recorded for `plumb info` but not honoured).
+// glTF wrap modes, and GL_LINEAR filtering (docs/CONVENTIONS.md "Colour and textures": glTF
+// min/mag filters are recorded for `plumb info` but not honoured).
 #pragma once
 
 #include <glm/glm.hpp>
@@ -50,7 +50,8 @@ Image expandToRgba(const Image &src);
 
 // A Texture from a file's stored texel values (as readImage returns them): expanded to
 // RGBA (grey -> rgb, missing alpha = 1), and decoded from sRGB on the CPU with the exact
-// piecewise function when `encoding` is Srgb (before any filtering, DESIGN.md).
+// piecewise function when `encoding` is Srgb (before any filtering, docs/CONVENTIONS.md
+// "Colour and textures").
 Texture makeTexture(const std::string &name, const Image &stored, int bitsPerChannel,
                     TextureEncoding encoding);
 

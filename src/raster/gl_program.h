@@ -1,5 +1,5 @@
 // GLSL programs: a tiny #include preprocessor, compile and link with errors that name the
-// right file and line, and the program's active uniforms (what it reads: DESIGN.md "The
+// right file and line, and the program's active uniforms (what it reads: docs/CONTRACT.md "The
 // reference shades with exactly the inputs the program reads").
 #pragma once
 

@@ -1,9 +1,9 @@
 // The split-sum tables computed on the GPU, as a LearnOpenGL-style renderer computes them
-// (plumb raster --gpu-precompute; docs/CONVENTIONS.md "Image-based lighting": "The GPU precompute that
-// a GL renderer does ... is checked separately, table against table"). The reference
-// fragment shaders are materials/glsl/precompute_{irradiance,prefilter,brdf_lut}.frag; the
-// user's --irradiance, --prefilter and --brdf-lut shaders replace them one by one, with the
-// same vertex stage (materials/glsl/precompute.vert) and uniforms:
+// (plumb raster --gpu-precompute; docs/CONVENTIONS.md "Image-based lighting": "The GPU
+// precompute that a GL renderer does ... is checked separately, table against table"). The
+// reference fragment shaders are materials/glsl/precompute_{irradiance,prefilter,brdf_lut}.frag;
+// the user's --irradiance, --prefilter and --brdf-lut shaders replace them one by one, with
+// the same vertex stage (materials/glsl/precompute.vert) and uniforms:
 //   samplerCube environmentMap  the environment's radiance (without intensity, as the CPU
 //                               tables), level 0 plus box-filtered mips, trilinear, seamless
 //   float resolution            its level-0 face size in texels

@@ -2,8 +2,8 @@
 // and GL's view and projection matrices come from the same numbers, so a world point
 // projected by GL lands on the pixel whose ray passes through it (tests/camera_test.cpp).
 //
-// Pixels (DESIGN.md "Pixels and samples"): (x, y) with x right, y down, row 0 at the top,
-// pixel centres at +0.5. Rays start at the near plane, since GL clips there.
+// Pixels (docs/CONVENTIONS.md "Pixels and samples"): (x, y) with x right, y down, row 0 at
+// the top, pixel centres at +0.5. Rays start at the near plane, since GL clips there.
 #pragma once
 
 #include <glm/glm.hpp>

@@ -54,8 +54,9 @@ Mesh makeSphere(float radius, int rings) {
             const glm::vec3 n(std::sin(theta) * std::sin(phi), std::cos(theta),
                               std::sin(theta) * std::cos(phi));
             // T = dP/dphi / |dP/dphi|, defined at the poles too. -dP/dv = -dP/dtheta points
-            // north, and cross(n, T) does as well, so w = +1 everywhere (DESIGN.md rule:
-            // B = w cross(N, T) points along -dP/dv).
+            // north, and cross(n, T) does as well, so w = +1 everywhere (the rule of
+            // docs/CONVENTIONS.md "Transforms, normals, tangents": B = w cross(N, T) points
+            // along -dP/dv).
             const glm::vec3 t(std::cos(phi), 0.f, -std::sin(phi));
             mesh.positions.push_back(radius * n);
             mesh.normals.push_back(n);

@@ -1,4 +1,4 @@
-// Procedural objects of the scene file (DESIGN.md "The interface"): analytic normals,
+// Procedural objects of the scene file (README.md "Scenes"): analytic normals,
 // tangents and UVs, tessellated finely enough that interpolated shading normals are
 // smooth (see procedural.cpp for the figures).
 #pragma once

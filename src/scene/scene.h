@@ -1,5 +1,5 @@
 // The scene model: what both renderers read, loaded once (scene_file.cpp, gltf_loader.cpp,
-// procedural.cpp). Every convention of DESIGN.md that concerns data lives here or in the
+// procedural.cpp). Every convention of docs/CONVENTIONS.md that concerns data lives here or in the
 // loaders: meshes stay in object space with their per-instance model matrix (never
 // flattened), tangents are present on every mesh (generated when the source has none),
 // textures are decoded float images with their encoding known.
@@ -46,8 +46,8 @@ struct TextureRef {
 enum class AlphaMode { Opaque, Mask, Blend };
 
 // glTF metallic-roughness material (glTF 2.0 section 3.9), plus plumb's `specularFactor`
-// test knob (DESIGN.md "Shading models": it multiplies every Fresnel term; 0 makes a pure
-// Lambertian). Parameters are the glTF factors; textures multiply them.
+// test knob (docs/CONVENTIONS.md "Shading models": it multiplies every Fresnel term; 0
+// makes a pure Lambertian). Parameters are the glTF factors; textures multiply them.
 struct Material {
     std::string name;
     glm::vec4 baseColorFactor{1.f};
@@ -85,7 +85,7 @@ struct Instance {
 };
 
 // KHR_lights_punctual light in world space. Units as the extension defines them and
-// DESIGN.md "Lights" uses them: point and spot give E = intensity / d^2 (candela as is),
+// docs/CONVENTIONS.md "Lights" uses them: point and spot give E = intensity / d^2 (candela as is),
 // directional gives E = intensity (lux).
 struct Light {
     enum class Type { Point = 0, Directional = 1, Spot = 2 };

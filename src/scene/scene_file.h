@@ -1,4 +1,4 @@
-// The JSON scene file of DESIGN.md "The interface, as users type it".
+// The JSON scene file of README.md "Scenes".
 #pragma once
 
 #include <string>

@@ -11,7 +11,7 @@
 //     orthogonalised against N (Gram-Schmidt) and normalised;
 //  4. vertices whose corners fall into different groups are split.
 //
-// Handedness (DESIGN.md "Transforms, normals, tangents"): the bitangent that shaders
+// Handedness (docs/CONVENTIONS.md "Transforms, normals, tangents"): the bitangent that shaders
 // build is B = w cross(N, T), and it must point along -dP/dv: glTF's v runs down the
 // image while a normal map's +Y (OpenGL convention) points up it. So w =
 // sign(dot(cross(N, T), -dP/dv)). MikkTSpace computes w from the UV orientation of (u, v)
@@ -80,8 +80,8 @@ double cornerAngle(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b, glm::dvec3 n) {
     return std::acos(std::clamp(glm::dot(p1, p2) / (l1 * l2), -1.0, 1.0));
 }
 
-// Tangents for a mesh without texture coordinates: DESIGN.md fixes uv0 = (0, 0), any unit
-// T perpendicular to N and w = 1.
+// Tangents for a mesh without texture coordinates: docs/CONVENTIONS.md "Transforms, normals,
+// tangents" fixes uv0 = (0, 0), any unit T perpendicular to N and w = 1.
 void tangentsWithoutUVs(Mesh &mesh) {
     const size_t n = mesh.positions.size();
     mesh.uv0.assign(n, glm::vec2(0.f));

@@ -15,9 +15,10 @@ void generateNormals(Mesh &mesh);
 // derivatives, accumulated over the corners that share position, normal and UV and whose
 // UV orientation agrees (so mirrored UV islands get their own frame), orthogonalised
 // against the normal (Gram-Schmidt), with handedness w such that B = w cross(N, T)
-// points along -dP/dv (DESIGN.md: MikkTSpace run on (u, 1 - v)). Corners of triangles
-// with degenerate UVs take the frame of their neighbours, else any unit T perpendicular
-// to N with w = 1. A mesh without UVs gets uv0 = (0, 0), such a T and w = 1.
+// points along -dP/dv (docs/CONVENTIONS.md "Transforms, normals, tangents": MikkTSpace run
+// on (u, 1 - v)). Corners of triangles with degenerate UVs take the frame of their
+// neighbours, else any unit T perpendicular to N with w = 1. A mesh without UVs gets
+// uv0 = (0, 0), such a T and w = 1.
 // Vertices are split where corners sharing a vertex need different tangents.
 void generateTangents(Mesh &mesh);
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes plumb's bad-input cases (issue 11; DESIGN.md "Verdicts fail closed").
+"""Writes plumb's bad-input cases (issue 11; docs/VERDICTS.md "Verdicts fail closed").
 
     make_bad_inputs.py OUT_DIR [--category NAME]...
 
@@ -221,7 +221,7 @@ def with_texture(doc, image):
     return doc
 
 
-# Shaders under plumb's contract (DESIGN.md "Shader contract"): the smallest valid pair.
+# Shaders under plumb's contract (docs/CONTRACT.md "Shader contract"): the smallest valid pair.
 VERT = """#version 330 core
 layout (location = 0) in vec3 aPos;
 uniform mat4 projection;
