@@ -114,7 +114,7 @@ const std::vector<MistakeInfo> kCatalogue = {
      "albedo = texture(colorTexture, uv).rgb (the harness decodes sRGB textures)"},
     {M::TextureUnitsSwapped, "texture-units-swapped", S::Output,
      "one texture sampled where another belongs (e.g. the normal map as base colour)",
-     "each sampler bound to its texture unit (DESIGN.md \"Shader contract\")"},
+     "each sampler bound to its texture unit (docs/CONTRACT.md \"Samplers and textures\")"},
 
     {M::IrradianceMissingInvPi, "irradiance-missing-inv-pi", S::Precompute,
      "the irradiance convolution sums L cos without the 1 / pi (a white environment gives pi)",

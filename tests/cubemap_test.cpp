@@ -189,7 +189,7 @@ TEST(Cubemap, CornerAverages) {
                         << want << " of faces " << fx << ", " << fy << ", " << fz;
                 }
         if (n == 8) {
-            EXPECT_FLOAT_EQ(cube.sampleBilinear({1, 1, 1}).x, 3.f) << "DESIGN.md: faces 1, 2, 6";
+            EXPECT_FLOAT_EQ(cube.sampleBilinear({1, 1, 1}).x, 3.f) << "docs/CONVENTIONS.md \"Cubemaps\": faces 1, 2, 6";
         }
     }
 }

@@ -442,6 +442,13 @@ const std::vector<std::string> kBrdfInputs = {"NoV",
                                               "profile",
                                               "kind"};
 
+// A direction uniform on the sphere (z uniform in [-1, 1], phi uniform: Archimedes).
+glm::vec3 uniformUnitVector(Pcg32 &rng) {
+    const float z = 2.f * rng.uniform() - 1.f, phi = 6.2831853f * rng.uniform();
+    const float r = std::sqrt(std::max(0.f, 1.f - z * z));
+    return glm::vec3(r * std::cos(phi), r * std::sin(phi), z);
+}
+
 std::vector<Point> brdfPoints(Profile profile, const std::vector<LightKind> &kinds) {
     Pcg32 rng(12);
     std::vector<Point> points;
@@ -959,11 +966,7 @@ TEST(GlslTwin, PerturbNormal) {
     };
     t.tolerance = everywhere(ulps(32), 1.0);
     Pcg32 rng(3);
-    auto unit = [&]() {
-        const float z = 2.f * rng.uniform() - 1.f, phi = 6.2831853f * rng.uniform();
-        const float r = std::sqrt(std::max(0.f, 1.f - z * z));
-        return glm::vec3(r * std::cos(phi), r * std::sin(phi), z);
-    };
+    auto unit = [&]() { return uniformUnitVector(rng); };
     std::vector<Point> points;
     const float scales[] = {1.f, 0.f, 0.5f, 2.f};
     for (int i = 0; i < 2048; ++i) {
@@ -1004,11 +1007,7 @@ TEST(GlslTwin, HalfVector) {
     };
     t.tolerance = everywhere(ulps(9), 1.0);
     Pcg32 rng(5);
-    auto unit = [&]() {
-        const float z = 2.f * rng.uniform() - 1.f, phi = 6.2831853f * rng.uniform();
-        const float r = std::sqrt(std::max(0.f, 1.f - z * z));
-        return glm::vec3(r * std::cos(phi), r * std::sin(phi), z);
-    };
+    auto unit = [&]() { return uniformUnitVector(rng); };
     std::vector<Point> points;
     for (int i = 0; i < 1024; ++i) {
         const glm::vec3 v = unit(), n = unit();

@@ -37,7 +37,7 @@ Command registerFurnace(CLI::App &app) {
     sub->add_option("--profile", a->profile, "BRDF profile your program implements")
         ->check(CLI::IsMember({"learnopengl", "gltf"}));
     CLI::Option *vert =
-        sub->add_option("--vert", a->vert, "Your vertex shader (DESIGN.md \"Shader contract\")");
+        sub->add_option("--vert", a->vert, "Your vertex shader (docs/CONTRACT.md)");
     CLI::Option *frag = sub->add_option("--frag", a->frag, "Your fragment shader");
     vert->needs(frag);
     frag->needs(vert);
@@ -57,7 +57,7 @@ Command registerFurnace(CLI::App &app) {
     sub->add_option("--spp", a->spp, "Path tracer samples per pixel (default 128)")
         ->check(CLI::Range(1, 1 << 20));
     sub->add_option("--lut-size", a->lutSize,
-                    "Size of the BRDF LUT, CPU and GPU (default 512, DESIGN.md's)")
+                    "Size of the BRDF LUT, CPU and GPU (default 512)")
         ->check(CLI::Range(8, 2048));
     sub->add_option("--seed", a->seed, "Path tracer seed");
     sub->add_flag("-q,--quiet", a->quiet, "No progress output (as the global -q)");

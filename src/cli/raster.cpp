@@ -40,8 +40,7 @@ Command registerRaster(CLI::App &app) {
     CLI::Option *shader = sub->add_option("--shader", a->shader, "Reference program")
                               ->check(CLI::IsMember(rasterShaderNames()));
     CLI::Option *vert = sub->add_option("--vert", a->vert,
-                                        "Your vertex shader (DESIGN.md "
-                                        "\"Shader contract\")")
+                                        "Your vertex shader (docs/CONTRACT.md)")
                             ->check(CLI::ExistingFile);
     CLI::Option *frag = sub->add_option("--frag", a->frag, "Your fragment shader")
                             ->check(CLI::ExistingFile);

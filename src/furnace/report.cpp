@@ -235,8 +235,8 @@ void writeFurnaceReport(const std::string &dir, const FurnaceResult &r) {
     // Step 4: the white-environment test of the precomputation.
     o << "<h2>White environment: the IBL precomputation, texel by texel</h2>\n"
          "<p>In a constant environment of radiance 1 the irradiance map and every prefiltered "
-         "level must be 1 and the LUT must equal the CPU table (DESIGN.md &ldquo;Image-based "
-         "lighting&rdquo;). Cubes: relative error per texel; LUT: absolute. Reference: "
+         "level must be 1 and the LUT must equal the CPU table (docs/CONVENTIONS.md "
+         "&ldquo;Image-based lighting&rdquo;). Cubes: relative error per texel; LUT: absolute. Reference: "
          "<code>"
       << html(r.referencePrecompute) << "</code>.</p>\n";
     o << "<table><tr><th>program</th><th>table</th><th>texels</th><th>max error</th>"

@@ -196,7 +196,7 @@ ProgramInterface checkProgramInterface(GlProgram &program, const std::string &fr
                         " but the shader contract has " + glslTypeName(c->type) +
                         (c->arraySize > 1 ? "[" + std::to_string(c->arraySize) + "]"
                                           : "") +
-                        " (DESIGN.md \"Shader contract\")");
+                        " (docs/CONTRACT.md)");
             }
         }
         if (c->arraySize > 1 && u.size > c->arraySize)

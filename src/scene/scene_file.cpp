@@ -393,7 +393,7 @@ Light readLight(Scene &scene, Reader &r, int index) {
     if (r.has("range")) {
         l.range = r.number("range", 0.f, 0.f);
         scene.warnings.add(r.file() + ": '" + r.path() +
-                           ".range' is ignored by both renderers (DESIGN.md \"Lights\")");
+                           ".range' is ignored by both renderers (docs/CONVENTIONS.md \"Lights\")");
     }
     r.finish();
     return l;
