@@ -29,6 +29,7 @@
 #include "image/image_io.h"
 #include "integrators/integrator.h"
 #include "raster/egl_context.h"
+#include "raster/raster_renderer.h"
 #include "raster/shader_contract.h"
 
 namespace plumb::cli {
@@ -117,14 +118,18 @@ bool leftOutInputsAreVisible(const std::string &without, const std::string &with
 }
 
 // The reference model and inputs for a reference program (see the file comment).
-std::vector<std::string> programReferenceOptions(const CheckArgs &a) {
+std::vector<std::string> programModelOptions(const CheckArgs &a) {
     if (!a.model.empty()) return {"--model", a.model};
-    if (a.shader == "skybox") return {"--model", "unlit", "--no-objects"};
-    if (a.shader == "unlit-texture") return {"--model", "unlit"};
+    if (a.shader == "unlit-texture" || a.shader == "skybox") return {"--model", "unlit"};
     if (a.shader == "phong-normalmap") return {"--model", "blinn-phong"};
     if (a.shader == "mirror") return {"--model", "mirror"};
     if (a.shader == "pbr-direct") return {"--no-ibl"};
     return {};
+}
+std::vector<std::string> programReferenceOptions(const CheckArgs &a) {
+    std::vector<std::string> o = programModelOptions(a);
+    if (!rasterShaderDrawsObjects(a.shader)) o.push_back("--no-objects");
+    return o;
 }
 
 }  // namespace
@@ -279,15 +284,14 @@ Command registerCheck(CLI::App &app) {
                     }
                     if (!globalOptions().quiet)
                         std::fprintf(stderr, "plumb check: your program implements %s; the "
-                                             "reference %s%s\n",
+                                             "reference %s\n",
                                      u.model.c_str(),
                                      leftOut.empty()
                                          ? "shades every input"
                                          : ((a->inputs.empty()
                                                  ? "leaves out what it does not read: "
                                                  : "leaves out what --inputs does not name: ") +
-                                            joined(leftOut)).c_str(),
-                                     "");
+                                            joined(leftOut)).c_str());
                 }
 
                 // 3. The ground-truth view, for the report reader (not held to thresholds:
@@ -296,7 +300,8 @@ Command registerCheck(CLI::App &app) {
                     std::vector<std::string> p = {"render", a->scene, "-o", path, "--spp",
                                                   std::to_string(a->spp), "--preview",
                                                   dir + "/path.png"};
-                    if (a->frag.empty() && a->shader == "skybox") p.push_back("--no-objects");
+                    if (a->frag.empty() && !rasterShaderDrawsObjects(a->shader))
+                        p.push_back("--no-objects");
                     if (int code = run(p); code != 0)
                         return code;
                 }

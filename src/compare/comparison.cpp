@@ -107,10 +107,10 @@ CompareDefaults compareDefaults(const std::string &textureFormat, bool environme
                  rell1 = native ? kNativeRell1 : kFloatRell1;
     const double tolerance = native ? kNativeTolerance : kFloatTolerance;
     if (environmentOnly)
-        return {tolerance, failed, rell1,
+        return {tolerance, rell1,
                 {"all.nonFinite=0", thresholdSpec("all.coverage", kCoverageShare),
                  thresholdSpec("all.failed", failed), thresholdSpec("all.rell1", rell1)}};
-    return {tolerance, failed, rell1,
+    return {tolerance, rell1,
             {"all.nonFinite=0", thresholdSpec("all.coverage", kCoverageShare),
              thresholdSpec("object:*.coverage", kCoverageShare), thresholdSpec("interior.failed", failed),
              thresholdSpec("object:*.failed", failed), thresholdSpec("interior.rell1", rell1),

@@ -83,7 +83,7 @@ struct Threshold {
 // calibrated defaults (docs/CALIBRATION.md).
 struct CompareDefaults {
     double tolerance;                 // per-pixel relative error allowed
-    double failedShare, rell1;        // the bounds of `failed` and `rell1`, per region
+    double rell1;                     // the bound of `rell1`, per region
     std::vector<std::string> thresholds;
 };
 // "native" (8-bit textures filtered by GL) or anything else (float textures).

@@ -436,8 +436,8 @@ struct Scratch {
     std::vector<UsedCell> dominant;
 };
 
-float luminance(const float e[3]) { return plumb::luminance(e[0], e[1], e[2]); }
-double luminance(const glm::dvec3 &v) { return plumb::luminance(v); }
+using plumb::luminance;  // core/luminance.h, beside the texel overload below
+float luminance(const float e[3]) { return luminance(e[0], e[1], e[2]); }
 
 // int L(l) w(n.l) dl over the sphere (w = 0 below the horizon), per channel: steps 2 to 4
 // of the file comment.

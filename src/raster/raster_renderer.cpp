@@ -354,6 +354,10 @@ bool rasterShaderNeedsIblTables(const std::string &shader) {
     return programFiles(shader).ibl;
 }
 
+bool rasterShaderDrawsObjects(const std::string &shader) {
+    return programFiles(shader).objects;
+}
+
 std::vector<std::string> outputEncodingNames() {
     return {"linear", "srgb", "gamma2.2", "reinhard-gamma2.2"};
 }

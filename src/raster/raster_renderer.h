@@ -33,6 +33,9 @@ std::vector<std::string> rasterShaderNames();
 // Whether reference program `shader` reads the split-sum tables (the CLI builds them only
 // then).
 bool rasterShaderNeedsIblTables(const std::string &shader);
+// Whether reference program `shader` draws the scene's objects (the skybox draws only the
+// environment: its reference is `plumb render --no-objects`).
+bool rasterShaderDrawsObjects(const std::string &shader);
 
 // What a user's program writes (docs/CONTRACT.md "Shader contract": --output-encoding). Display
 // encodings are clamped to [0, 1] (as an 8-bit framebuffer would) and inverted per
