@@ -21,7 +21,9 @@ namespace plumb {
 class AovIntegrator : public Integrator {
 public:
     explicit AovIntegrator(const RenderOptions &) {}
-    std::string toString() const override { return "aov (pixel centres, the layers of docs/CONVENTIONS.md)"; }
+    std::string toString() const override {
+        return "aov (pixel centres, the layers of docs/CONVENTIONS.md)";
+    }
     bool needsIblTables() const override { return true; }
     Film render(const RenderContext &ctx, const RenderOptions &options,
                 RenderStats &stats) const override;
