@@ -8,7 +8,8 @@
 #include "accel/embree_scene.h"
 #include "core/progress.h"
 #include "env/ibl_tables.h"
-#include "integrators/lights.h"
+#include "materials/environment_lookup.h"
+#include "materials/lights.h"
 #include "materials/half_vector.h"
 
 namespace plumb {
@@ -18,6 +19,9 @@ Film AovIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
     const Scene &scene = ctx.scene;
     const int w = ctx.camera.width(), h = ctx.camera.height();
     const bool gltf = scene.profile == Profile::Gltf;
+    // Every input: the layers show the scene's first light and its tables whatever a
+    // program reads.
+    const FrameInputs frame = frameInputs(ctx, ShadeInputs());
     Film film(w, h);
     const int beauty = film.addLayer("", {"R", "G", "B", "A"});
     const int N = film.addLayer("N", {"X", "Y", "Z"});
@@ -90,8 +94,8 @@ Film AovIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
         put(frontFacing, x, y, {sp.frontFacing ? 1.f : 0.f});
         const SurfaceParams params = surfaceParams(sp);
         const float NoV = glm::max(glm::dot(n, v), 0.f);
-        if (!scene.lights.empty()) {
-            const LightSample ls = illuminate(scene.lights[0], sp.p);
+        if (!frame.lights.empty()) {
+            const LightSample ls = illuminate(frame.lights[0], sp.p);
             const glm::vec3 hv = halfVector(v, ls.l, n);
             const BrdfTerms t = evalBrdfTerms(
                 scene.profile, params, NoV, glm::max(glm::dot(n, ls.l), 0.f),
@@ -103,12 +107,11 @@ Film AovIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
             put(kD, x, y, {t.kD.r, t.kD.g, t.kD.b});
         }
         if (ctx.tables) {
-            const float intensity = scene.environment.intensity;
-            const glm::vec3 r = 2.f * glm::dot(n, v) * n - v;
-            const float l = prefilterLod(sp.perceptualRoughness, ctx.tables->prefilter.levels());
-            const glm::vec3 e = ctx.tables->irradiance.sampleBilinear(n, 0) * intensity;
-            const glm::vec3 p = ctx.tables->prefilter.sampleTrilinear(r, l) * intensity;
-            const glm::vec2 ab = sampleBrdfLut(ctx.tables->brdfLut, NoV, sp.perceptualRoughness);
+            const glm::vec3 r = reflectView(v, n);
+            const float l = sp.perceptualRoughness * frame.prefilterMaxLod;
+            const glm::vec3 e = frame.irradiance(n);
+            const glm::vec3 p = frame.prefiltered(r, l);
+            const glm::vec2 ab = frame.brdfLut(NoV, sp.perceptualRoughness);
             put(irr, x, y, {e.r, e.g, e.b});
             put(pre, x, y, {p.r, p.g, p.b});
             put(dfg, x, y, {ab.x, ab.y});

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "env/ibl_tables.h"
 
 #include "integrators/aov.h"
 #include "integrators/local.h"
@@ -11,13 +12,9 @@
 
 namespace plumb {
 
-SurfaceParams surfaceParams(const ShadingPoint &sp) {
-    SurfaceParams p;
-    p.baseColor = sp.baseColor;
-    p.metallic = sp.metallic;
-    p.perceptualRoughness = sp.perceptualRoughness;
-    p.specularFactor = sp.specularFactor;
-    return p;
+FrameInputs frameInputs(const RenderContext &ctx, const ShadeInputs &inputs) {
+    return frameInputs(ctx.scene, ctx.tables, ctx.tables ? ctx.tables->prefilter.levels() : 0,
+                       inputs);
 }
 
 const char *shadingModelName(ShadingModel m) {

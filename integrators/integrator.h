@@ -16,6 +16,8 @@
 #include "integrators/film.h"
 #include "integrators/shading_point.h"
 #include "materials/brdf.h"
+#include "materials/programs.h"
+#include "scene/frame_inputs.h"
 #include "scene/camera.h"
 
 namespace plumb {
@@ -24,9 +26,8 @@ class EmbreeScene;
 class EnvSampler;
 struct IblTables;
 
-// The shading model a comparison integrator evaluates: the course's levels
-// (docs/CONVENTIONS.md "Shading models"). `path` and `local` are always the PBR profile.
-enum class ShadingModel { Pbr, BlinnPhong, Unlit, Mirror };
+// The shading model a comparison integrator evaluates (ShadingModel, materials/programs.h):
+// the course's levels. `path` and `local` are always the PBR profile.
 const char *shadingModelName(ShadingModel m);
 // The model named `name` (shadingModelName's names); nullopt for another name.
 std::optional<ShadingModel> parseShadingModel(const std::string &name);
@@ -48,9 +49,6 @@ struct RenderOptions {
     Crop crop;
     ShadeInputs inputs;     // what shading uses (comparison integrators)
     ShadingModel model = ShadingModel::Pbr;  // raster-equivalent's model
-    // Blinn-Phong constants (the phong-normalmap level's uniforms, defaults of
-    // docs/CONVENTIONS.md "Shading models").
-    float ambientStrength = 0.1f, specularStrength = 0.2f, shininess = 32.f;
     bool quiet = false;
 };
 
@@ -83,14 +81,14 @@ public:
                         RenderStats &stats) const = 0;
 };
 
+// The frame a program reading `inputs` sees in `ctx` (its tables' own prefilter levels).
+FrameInputs frameInputs(const RenderContext &ctx, const ShadeInputs &inputs);
+
 // GL's k x k sub-sample centres of pixel (x, y), docs/CONVENTIONS.md "Pixels and samples":
 // (x + (a + 0.5) / k, y + (b + 0.5) / k), a, b in [0, k).
 inline glm::vec2 subsampleCentre(int x, int y, int a, int b, int k) {
     return {float(x) + (float(a) + 0.5f) / float(k), float(y) + (float(b) + 0.5f) / float(k)};
 }
-
-// The material inputs of a shading point as the BRDF functions take them.
-SurfaceParams surfaceParams(const ShadingPoint &sp);
 
 // "path", "local", "raster-equivalent" or "aov"; null for an unknown name.
 std::unique_ptr<Integrator> makeIntegrator(const std::string &name, const RenderOptions &o);

@@ -7,7 +7,6 @@
 #include "core/progress.h"
 #include "core/rng.h"
 #include "env/env_sampling.h"
-#include "integrators/lights.h"
 #include "integrators/path.h"
 #include "materials/half_vector.h"
 #include "materials/sampling.h"
@@ -34,6 +33,7 @@ Film LocalIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
     std::atomic<uint64_t> nans{0};
     const auto t0 = std::chrono::steady_clock::now();
     const bool useEnv = o.inputs.diffuseIBL || o.inputs.specularIBL;
+    const FrameInputs frame = frameInputs(ctx, o.inputs);
 
     auto finite = [](glm::dvec3 c) { return std::isfinite(c.x + c.y + c.z); };
     forEachPixel(w, h, crop, progress, [&](int x, int y) {
@@ -59,14 +59,7 @@ Film LocalIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
                 const ShadingPoint sp = makeShadingPoint(scene, hit, ray.dir, o.inputs);
                 const SurfaceParams params = surfaceParams(sp);
                 const glm::vec3 n = sp.n, v = -ray.dir;
-                glm::vec3 direct = sp.emission;
-                if (o.inputs.punctualLights)
-                    for (const Light &light : scene.lights) {
-                        const LightSample ls = illuminate(light, sp.p);
-                        const float NoL = glm::max(glm::dot(n, ls.l), 0.f);
-                        direct += evalBrdf(profile, params, n, v, ls.l, LightKind::Punctual) *
-                                  ls.E * NoL;
-                    }
+                const glm::vec3 direct = shadePbrDirect(frame, sp, v);  // emission + lights
                 // The sub-sample's value: emission and lights, the mirror's delta lobe, the
                 // environment integral; a non-finite value is counted and dropped, never
                 // written (docs/CODE_STYLE.md 7).

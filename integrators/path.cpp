@@ -8,7 +8,7 @@
 #include "core/progress.h"
 #include "core/rng.h"
 #include "env/env_sampling.h"
-#include "integrators/lights.h"
+#include "materials/lights.h"
 #include "materials/brdf.h"
 #include "materials/sampling.h"
 
@@ -34,8 +34,8 @@ std::string PathIntegrator::toString() const {
            ", NEE + MIS, Russian roulette after 3 bounces)";
 }
 
-glm::vec3 PathIntegrator::Li(const RenderContext &ctx, const Ray &cameraRay, Rng &rng,
-                             bool &hitGeometry) const {
+glm::vec3 PathIntegrator::Li(const RenderContext &ctx, const FrameInputs &frame,
+                             const Ray &cameraRay, Rng &rng, bool &hitGeometry) const {
     const Scene &scene = ctx.scene;
     const Profile profile = scene.profile;
     glm::vec3 L(0.f), beta(1.f);
@@ -69,7 +69,7 @@ glm::vec3 PathIntegrator::Li(const RenderContext &ctx, const Ray &cameraRay, Rng
         const glm::vec3 origin = offsetRayOrigin(sp.p, sp.ng);
 
         // 3. Punctual lights: delta distributions, sampled explicitly, shadow-tested.
-        for (const Light &light : scene.lights) {
+        for (const FrameLight &light : frame.lights) {
             const LightSample ls = illuminate(light, sp.p);
             const float NoL = glm::dot(n, ls.l);
             if (NoL <= 0.f || glm::dot(ls.l, sp.ng) <= 0.f || ls.E == glm::vec3(0.f)) continue;
@@ -134,6 +134,7 @@ Film PathIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
     // Stratified jitter: the first m^2 samples fill an m x m grid of strata (m =
     // floor(sqrt(spp))), one jittered sample each; any others are uniform in the pixel.
     const int m = std::max(1, int(std::sqrt(double(spp_))));
+    const FrameInputs frame = frameInputs(ctx, ShadeInputs());
 
     forEachPixel(w, h, crop, progress, [&](int x, int y) {
         const uint64_t pixel = uint64_t(y) * w + x;
@@ -149,7 +150,7 @@ Film PathIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
             }
             const Ray ray = ctx.camera.generateRay(float(x) + jx, float(y) + jy);
             bool hitGeometry = false;
-            const glm::vec3 L = Li(ctx, ray, rng, hitGeometry);
+            const glm::vec3 L = Li(ctx, frame, ray, rng, hitGeometry);
             if (!std::isfinite(L.x) || !std::isfinite(L.y) || !std::isfinite(L.z)) {
                 nans.fetch_add(1, std::memory_order_relaxed);
                 continue;

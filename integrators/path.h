@@ -21,8 +21,9 @@ public:
 
     // The radiance along one camera ray (exposed for tests); `hitGeometry` tells whether
     // the camera ray hit a surface.
-    glm::vec3 Li(const RenderContext &ctx, const Ray &ray, class Rng &rng,
-                 bool &hitGeometry) const;
+    // `frame`: frameInputs(ctx, all inputs), made once per render (its lights).
+    glm::vec3 Li(const RenderContext &ctx, const FrameInputs &frame, const Ray &ray,
+                 class Rng &rng, bool &hitGeometry) const;
 
 private:
     int spp_, maxDepth_;

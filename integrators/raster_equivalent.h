@@ -1,4 +1,5 @@
-// `raster-equivalent`: the program's own formula at GL's sub-sample centres. Punctual
+// `raster-equivalent`: the program's own formula at GL's sub-sample centres: the C++ kernel of
+// the course level (materials/programs.h, the twin of the GLSL program) with no mistake. Punctual
 // lights exactly (f E NoL, no shadows, no occlusion: glTF applies occlusion to indirect
 // light only), image-based lighting by the split-sum approximation evaluated on the very
 // tables GL is given (irradianceMap, prefilterMap, brdfLUT) through the same seamless
@@ -21,14 +22,6 @@ public:
     bool needsIblTables() const override { return true; }
     Film render(const RenderContext &ctx, const RenderOptions &options,
                 RenderStats &stats) const override;
-
-    // The colour of one shading point under the PBR profile (exposed for the diagnosis and
-    // tests).
-    static glm::vec3 shade(const RenderContext &ctx, const ShadingPoint &sp, glm::vec3 v,
-                           const ShadeInputs &inputs);
-    // The colour of one shading point under the options' shading model.
-    static glm::vec3 shadeModel(const RenderContext &ctx, const ShadingPoint &sp, glm::vec3 v,
-                                const RenderOptions &options);
 
 private:
     int ssaa_;

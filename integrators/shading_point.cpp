@@ -1,6 +1,5 @@
 #include "integrators/shading_point.h"
 
-#include "materials/mistaken_brdf.h"
 #include "materials/normal_map.h"
 
 namespace plumb {
@@ -15,15 +14,12 @@ glm::vec4 texel(const Scene &scene, const TextureRef &ref, bool enabled, glm::ve
 // The 1x1 texel the harness binds for a missing normal map (docs/CONTRACT.md "Shader contract").
 constexpr glm::vec4 kFlatNormalTexel(0.5f, 0.5f, 1.f, 1.f);
 
-// Every switch off: the reference (a namespace constant, so the per-sample call pays no
-// static-initialisation guard).
-const Mistakes kReference{};
-}  // namespace
-
-ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, glm::vec3 dir,
-                              const ShadeInputs &in, const Mistakes *mistakes) {
+// The texture and tangent-space switches (materials/mistakes.h) at the lines they change, as
+// in shading_point.glsl; `m` is NoMistakes (the reference) or a hypothesis's Mistakes.
+template <class Policy>
+ShadingPoint makeShadingPointWith(const Scene &scene, const Hit &hit, glm::vec3 dir,
+                                  const ShadeInputs &in, const Policy &m) {
     using M = MistakeId;
-    const Mistakes &m = mistakes ? *mistakes : kReference;
     const Instance &inst = scene.instances[hit.instance];
     const Mesh &mesh = scene.meshes[inst.mesh];
     const Material &mat = scene.materials[mesh.material];
@@ -83,9 +79,7 @@ ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, glm::vec3 dir,
     sp.occlusion = m[M::OcclusionStrengthIgnored] ? ao.r
                                                   : 1.f + mat.occlusionStrength * (ao.r - 1.f);
     const glm::vec4 em = texel(scene, mat.emissiveTexture, in.emissiveTexture, sp.uv);
-    sp.emission = in.emission && !m[M::EmissiveMissing]
-                      ? mat.emissiveFactor * glm::vec3(em) * mat.emissiveStrength
-                      : glm::vec3(0.f);
+    sp.emission = in.emission ? mat.emissive() * glm::vec3(em) : glm::vec3(0.f);
     sp.specularFactor = mat.specularFactor;
 
     // Shading normal: "no normal map" equals mapping with the default texel (0.5, 0.5, 1),
@@ -95,8 +89,7 @@ ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, glm::vec3 dir,
         nmap = glm::vec3(texel(scene, mat.baseColorTexture, in.baseColorTexture, sp.uv));
     else if (in.normalTexture && mat.normalTexture.valid())
         nmap = glm::vec3(sampleBilinear(scene.textures[mat.normalTexture.texture], sp.uv));
-    sp.n = mistakes ? perturbNormalWithMistakes(nmap, mat.normalScale, N, T, w, m)
-                    : perturbNormal(nmap, mat.normalScale, N, T, w);
+    sp.n = perturbNormal(nmap, mat.normalScale, N, T, w, m);
     sp.nInterp = glm::normalize(N);
     glm::vec3 Tn = glm::normalize(T);
     // Double-sided back faces: N, T and B all negate (B computed before the flip), so the
@@ -108,6 +101,14 @@ ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, glm::vec3 dir,
     }
     sp.tangent = glm::vec4(Tn, w);
     return sp;
+}
+
+}  // namespace
+
+ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, glm::vec3 dir,
+                              const ShadeInputs &in, const Mistakes *mistakes) {
+    return mistakes ? makeShadingPointWith(scene, hit, dir, in, *mistakes)
+                    : makeShadingPointWith(scene, hit, dir, in, NoMistakes());
 }
 
 }  // namespace plumb

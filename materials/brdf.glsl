@@ -5,6 +5,10 @@
 // GLSL 330/410: function definitions only, no #version, no main; #included textually after
 // ggx.glsl, fresnel.glsl and lambert.glsl (each is guarded, so including them twice is fine).
 //
+// Mistakes. The catalogue's switches (materials/mistakes.h) sit at the expressions they
+// change, as `#ifdef PLUMB_MISTAKE_*` blocks at the same lines as brdf.h's reads of its
+// Mistakes policy; a program compiled without those defines is the reference.
+//
 // Inputs: SurfaceParams (the glTF factors after textures; perceptualRoughness r is converted
 // to alpha = r^2 here, once), the clamped dot products NoV NoL NoH VoH (docs/CONVENTIONS.md
 // "Below the horizon"), and the kind of light, which picks learnopengl's Schlick-GGX k:
@@ -61,10 +65,43 @@ bool isDeltaLobe(float perceptualRoughness) {
     return perceptualRoughness < kDeltaRoughness;
 }
 
+// The F0 of a metal: its base colour (glTF 2.0 specification, appendix B).
+vec3 metalF0(vec3 baseColor) {
+#ifdef PLUMB_MISTAKE_F0_NOT_MIXED_BY_METALLIC
+    return vec3(kDielectricF0);
+#else
+    return baseColor;
+#endif
+}
+
 // glTF 2.0 specification, appendix B (the metal-dielectric mix); LearnOpenGL "PBR/Lighting":
 // F0 = mix(0.04, baseColor, metallic), learnopengl's reflectance at normal incidence.
 vec3 F0_Metallic(vec3 baseColor, float metallic) {
-    return mix(vec3(kDielectricF0), baseColor, metallic);
+    return mix(vec3(kDielectricF0), metalF0(baseColor), metallic);
+}
+
+// alpha as the lights' lobe (D, and gltf's V) sees it: alphaFromRoughness(r) = r^2. Only the
+// lights' f reads it: Schlick-GGX's k, the LUT and the prefilter lod take roughness.
+float lobeAlpha(float perceptualRoughness) {
+    float r = perceptualRoughness;
+#if defined(PLUMB_MISTAKE_ROUGHNESS_NOT_SQUARED)
+    return r;
+#elif defined(PLUMB_MISTAKE_ROUGHNESS_SQUARED_TWICE)
+    return (r * r) * (r * r);
+#elif defined(PLUMB_MISTAKE_EFFECTIVE_ALPHA)
+    return pow(r, PLUMB_MISTAKE_EFFECTIVE_ALPHA);  // effective-alpha
+#else
+    return alphaFromRoughness(r);
+#endif
+}
+
+// The Lambertian's 1 / pi in the lights' diffuse lobe.
+float diffuseInvPi() {
+#ifdef PLUMB_MISTAKE_DIFFUSE_MISSING_INV_PI
+    return 1.0;
+#else
+    return Fd_Lambert();
+#endif
 }
 
 // docs/CONVENTIONS.md "Shading models" (learnopengl): k_Direct for punctual lights, k_IBL for the
@@ -86,14 +123,28 @@ float k_LearnOpenGL(float perceptualRoughness, int kind) {
 vec3 evalBrdf_LearnOpenGL(SurfaceParams p, float NoV, float NoL, float NoH,
                           float VoH, float k) {
     float s = p.specularFactor;
-    vec3 F = F_Schlick(F0_Metallic(p.baseColor, p.metallic), VoH);
-    vec3 diffuse = (vec3(1.0) - s * F) * (1.0 - p.metallic) * p.baseColor *
-                   Fd_Lambert();
+#ifdef PLUMB_MISTAKE_FRESNEL_USES_NDOTV
+    float cosF = NoV;
+#else
+    float cosF = VoH;
+#endif
+    vec3 F = F_Schlick(F0_Metallic(p.baseColor, p.metallic), cosF);
+#ifdef PLUMB_MISTAKE_KD_MISSING_ONE_MINUS_METALLIC
+    float kdMetal = 1.0;
+#else
+    float kdMetal = 1.0 - p.metallic;
+#endif
+    vec3 diffuse = (vec3(1.0) - s * F) * kdMetal * p.baseColor *
+                   diffuseInvPi();
     if (isDeltaLobe(p.perceptualRoughness)) return diffuse;
-    float alpha = alphaFromRoughness(p.perceptualRoughness);
+    float alpha = lobeAlpha(p.perceptualRoughness);
     float D = D_GGX(NoH, alpha);
+#ifdef PLUMB_MISTAKE_SPECULAR_MISSING_4_NDOTV_NDOTL
+    vec3 specular = s * D * F * G_Smith_Schlick(NoV, NoL, k);
+#else
     vec3 specular =
         s * D * F / (4.0 * (NoV * (1.0 - k) + k) * (NoL * (1.0 - k) + k));
+#endif
     return diffuse + specular;
 }
 
@@ -102,17 +153,28 @@ vec3 evalBrdf_LearnOpenGL(SurfaceParams p, float NoV, float NoL, float NoH,
 // Fm = s (baseColor + (1 - baseColor) (1 - VoH)^5),
 // f = (1 - metallic) [(1 - Fd) baseColor / pi + Fd D V] + metallic Fm D V, with V the
 // height-correlated V_SmithGGXCorrelated. A delta lobe contributes its diffuse part only.
-vec3 evalBrdf_Gltf(SurfaceParams p, float NoV, float NoL, float NoH,
-                   float VoH) {
-    float Fd = p.specularFactor * F_Schlick(kDielectricF0, VoH);
-    vec3 Fm = p.specularFactor * F_Schlick(p.baseColor, VoH);
+vec3 evalBrdf_Gltf(SurfaceParams p, float NoV, float NoL, float NoH, float VoH) {
+#ifdef PLUMB_MISTAKE_FRESNEL_USES_NDOTV
+    float cosF = NoV;
+#else
+    float cosF = VoH;
+#endif
+    float Fd = p.specularFactor * F_Schlick(kDielectricF0, cosF);
+    vec3 Fm = p.specularFactor * F_Schlick(metalF0(p.baseColor), cosF);
     float DV = 0.0;
     if (!isDeltaLobe(p.perceptualRoughness)) {
-        float alpha = alphaFromRoughness(p.perceptualRoughness);
+        float alpha = lobeAlpha(p.perceptualRoughness);
         DV = D_GGX(NoH, alpha) * V_SmithGGXCorrelated(NoV, NoL, alpha);
+#ifdef PLUMB_MISTAKE_SPECULAR_MISSING_4_NDOTV_NDOTL
+        DV *= 4.0 * NoV * NoL;  // D G, G = 4 NoV NoL V
+#endif
     }
-    return (1.0 - p.metallic) * ((1.0 - Fd) * p.baseColor * Fd_Lambert() + Fd * DV) +
-           p.metallic * Fm * DV;
+    vec3 diffuse = (1.0 - Fd) * p.baseColor * diffuseInvPi();
+#ifdef PLUMB_MISTAKE_KD_MISSING_ONE_MINUS_METALLIC
+    return diffuse + (1.0 - p.metallic) * Fd * DV + p.metallic * Fm * DV;  // kept on metals
+#else
+    return (1.0 - p.metallic) * (diffuse + Fd * DV) + p.metallic * Fm * DV;
+#endif
 }
 
 // docs/CONVENTIONS.md "Shading models": the profile's f (without the cosine) for one light kind.
@@ -214,7 +276,16 @@ vec3 iblCompose_LearnOpenGL(SurfaceParams p, float NoV, vec3 irradiance,
     float s = p.specularFactor;
     vec3 Fr = F_SchlickRoughness(F0_Metallic(p.baseColor, p.metallic), NoV,
                                  p.perceptualRoughness);
-    vec3 kD = (vec3(1.0) - s * Fr) * (1.0 - p.metallic);
+#ifdef PLUMB_MISTAKE_KD_MISSING_ONE_MINUS_METALLIC
+    float kdMetal = 1.0;
+#else
+    float kdMetal = 1.0 - p.metallic;
+#endif
+#ifdef PLUMB_MISTAKE_IBL_DIFFUSE_MISSING_KD
+    vec3 kD = vec3(1.0);
+#else
+    vec3 kD = (vec3(1.0) - s * Fr) * kdMetal;
+#endif
     return (kD * irradiance * p.baseColor + s * prefiltered * (Fr * A + B)) * ao;
 }
 
@@ -227,10 +298,21 @@ vec3 iblCompose_Gltf(SurfaceParams p, float NoV, vec3 irradiance,
                      vec3 prefiltered, float A, float B, float ao) {
     float r = p.perceptualRoughness;
     float Ed = p.specularFactor * (F_SchlickRoughness(kDielectricF0, NoV, r) * A + B);
+    vec3 metal = p.specularFactor *
+                 (F_SchlickRoughness(metalF0(p.baseColor), NoV, r) * A + B) *
+                 prefiltered;
+#if defined(PLUMB_MISTAKE_IBL_DIFFUSE_MISSING_KD) || defined(PLUMB_MISTAKE_KD_MISSING_ONE_MINUS_METALLIC)
+#ifdef PLUMB_MISTAKE_IBL_DIFFUSE_MISSING_KD
+    float kD = 1.0;
+#else
+    float kD = 1.0 - Ed;
+#endif
+    return (kD * irradiance * p.baseColor + mix(Ed * prefiltered, metal, p.metallic)) *
+           ao;
+#else
     vec3 dielectric = (1.0 - Ed) * irradiance * p.baseColor + Ed * prefiltered;
-    vec3 metal =
-        p.specularFactor * (F_SchlickRoughness(p.baseColor, NoV, r) * A + B) * prefiltered;
     return mix(dielectric, metal, p.metallic) * ao;
+#endif
 }
 
 // docs/CONVENTIONS.md "Image-based lighting": the profile's split-sum composition.

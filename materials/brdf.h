@@ -3,6 +3,11 @@
 // (docs/CODE_STYLE.md 2: same names, argument order and doc lines; keep the two files side
 // by side when editing).
 //
+// Mistakes. The functions that the catalogue's switches change (materials/mistakes.h) take a
+// policy `m` last: NoMistakes (the default, the reference: no switch survives compilation)
+// or Mistakes (a hypothesis of `plumb diagnose`). Each switch sits at the expression it
+// changes, at the same line as brdf.glsl's `#ifdef PLUMB_MISTAKE_*`.
+//
 // Inputs: SurfaceParams (the glTF factors after textures; perceptualRoughness r is converted
 // to alpha = r^2 here, once), the clamped dot products NoV NoL NoH VoH (docs/CONVENTIONS.md
 // "Below the horizon"), and the kind of light, which picks learnopengl's Schlick-GGX k:
@@ -34,6 +39,7 @@
 #include "materials/ggx.h"
 #include "materials/half_vector.h"
 #include "materials/lambert.h"
+#include "materials/mistakes.h"
 #include "materials/profile.h"
 
 namespace plumb {
@@ -64,10 +70,34 @@ inline bool isDeltaLobe(float perceptualRoughness) {
     return perceptualRoughness < kDeltaRoughness;
 }
 
+// The F0 of a metal: its base colour (glTF 2.0 specification, appendix B).
+template <class M = NoMistakes>
+glm::vec3 metalF0(glm::vec3 baseColor, const M &m = M()) {
+    return m[MistakeId::F0NotMixedByMetallic] ? glm::vec3(kDielectricF0) : baseColor;
+}
+
 // glTF 2.0 specification, appendix B (the metal-dielectric mix); LearnOpenGL "PBR/Lighting":
 // F0 = mix(0.04, baseColor, metallic), learnopengl's reflectance at normal incidence.
-inline glm::vec3 F0_Metallic(glm::vec3 baseColor, float metallic) {
-    return glm::mix(glm::vec3(kDielectricF0), baseColor, metallic);
+template <class M = NoMistakes>
+glm::vec3 F0_Metallic(glm::vec3 baseColor, float metallic, const M &m = M()) {
+    return glm::mix(glm::vec3(kDielectricF0), metalF0(baseColor, m), metallic);
+}
+
+// alpha as the lights' lobe (D, and gltf's V) sees it: alphaFromRoughness(r) = r^2. Only the
+// lights' f reads it: Schlick-GGX's k, the LUT and the prefilter lod take roughness.
+template <class M = NoMistakes>
+float lobeAlpha(float perceptualRoughness, const M &m = M()) {
+    const float r = perceptualRoughness;
+    if (m[MistakeId::RoughnessNotSquared]) return r;
+    if (m[MistakeId::RoughnessSquaredTwice]) return (r * r) * (r * r);
+    if (m.alphaPower != 2.f) return glm::pow(r, m.alphaPower);  // effective-alpha
+    return alphaFromRoughness(r);
+}
+
+// The Lambertian's 1 / pi in the lights' diffuse lobe.
+template <class M = NoMistakes>
+float diffuseInvPi(const M &m = M()) {
+    return m[MistakeId::DiffuseMissingInvPi] ? 1.f : Fd_Lambert();
 }
 
 // docs/CONVENTIONS.md "Shading models" (learnopengl): k_Direct for punctual lights, k_IBL for the
@@ -86,17 +116,23 @@ inline float k_LearnOpenGL(float perceptualRoughness, LightKind kind) {
 // G / (4 NoV NoL) = 1 / (4 (NoV (1 - k) + k)(NoL (1 - k) + k)) written without epsilons
 // (G1(x) / x = 1 / (x (1 - k) + k)), F = F_Schlick(F0_Metallic, VoH). A delta lobe
 // contributes its diffuse part only (see the file comment).
-inline glm::vec3 evalBrdf_LearnOpenGL(const SurfaceParams &p, float NoV, float NoL, float NoH,
-                                      float VoH, float k) {
+template <class M = NoMistakes>
+glm::vec3 evalBrdf_LearnOpenGL(const SurfaceParams &p, float NoV, float NoL, float NoH,
+                               float VoH, float k, const M &m = M()) {
+    using Id = MistakeId;
     const float s = p.specularFactor;
-    const glm::vec3 F = F_Schlick(F0_Metallic(p.baseColor, p.metallic), VoH);
-    const glm::vec3 diffuse = (glm::vec3(1.f) - s * F) * (1.f - p.metallic) * p.baseColor *
-                              Fd_Lambert();
+    const float cosF = m[Id::FresnelUsesNdotV] ? NoV : VoH;
+    const glm::vec3 F = F_Schlick(F0_Metallic(p.baseColor, p.metallic, m), cosF);
+    const float kdMetal = m[Id::KdMissingOneMinusMetallic] ? 1.f : 1.f - p.metallic;
+    const glm::vec3 diffuse = (glm::vec3(1.f) - s * F) * kdMetal * p.baseColor *
+                              diffuseInvPi(m);
     if (isDeltaLobe(p.perceptualRoughness)) return diffuse;
-    const float alpha = alphaFromRoughness(p.perceptualRoughness);
+    const float alpha = lobeAlpha(p.perceptualRoughness, m);
     const float D = D_GGX(NoH, alpha);
     const glm::vec3 specular =
-        s * D * F / (4.f * (NoV * (1.f - k) + k) * (NoL * (1.f - k) + k));
+        m[Id::SpecularMissing4NdotVNdotL]
+            ? s * D * F * G_Smith_Schlick(NoV, NoL, k)
+            : s * D * F / (4.f * (NoV * (1.f - k) + k) * (NoL * (1.f - k) + k));
     return diffuse + specular;
 }
 
@@ -105,24 +141,32 @@ inline glm::vec3 evalBrdf_LearnOpenGL(const SurfaceParams &p, float NoV, float N
 // Fm = s (baseColor + (1 - baseColor) (1 - VoH)^5),
 // f = (1 - metallic) [(1 - Fd) baseColor / pi + Fd D V] + metallic Fm D V, with V the
 // height-correlated V_SmithGGXCorrelated. A delta lobe contributes its diffuse part only.
-inline glm::vec3 evalBrdf_Gltf(const SurfaceParams &p, float NoV, float NoL, float NoH,
-                               float VoH) {
-    const float Fd = p.specularFactor * F_Schlick(kDielectricF0, VoH);
-    const glm::vec3 Fm = p.specularFactor * F_Schlick(p.baseColor, VoH);
+template <class M = NoMistakes>
+glm::vec3 evalBrdf_Gltf(const SurfaceParams &p, float NoV, float NoL, float NoH, float VoH,
+                        const M &m = M()) {
+    using Id = MistakeId;
+    const float cosF = m[Id::FresnelUsesNdotV] ? NoV : VoH;
+    const float Fd = p.specularFactor * F_Schlick(kDielectricF0, cosF);
+    const glm::vec3 Fm = p.specularFactor * F_Schlick(metalF0(p.baseColor, m), cosF);
     float DV = 0.f;
     if (!isDeltaLobe(p.perceptualRoughness)) {
-        const float alpha = alphaFromRoughness(p.perceptualRoughness);
+        const float alpha = lobeAlpha(p.perceptualRoughness, m);
         DV = D_GGX(NoH, alpha) * V_SmithGGXCorrelated(NoV, NoL, alpha);
+        if (m[Id::SpecularMissing4NdotVNdotL]) DV *= 4.f * NoV * NoL;  // D G, G = 4 NoV NoL V
     }
-    return (1.f - p.metallic) * ((1.f - Fd) * p.baseColor * Fd_Lambert() + Fd * DV) +
-           p.metallic * Fm * DV;
+    const glm::vec3 diffuse = (1.f - Fd) * p.baseColor * diffuseInvPi(m);
+    if (m[Id::KdMissingOneMinusMetallic])  // the diffuse lobe kept on metals
+        return diffuse + (1.f - p.metallic) * Fd * DV + p.metallic * Fm * DV;
+    return (1.f - p.metallic) * (diffuse + Fd * DV) + p.metallic * Fm * DV;
 }
 
 // docs/CONVENTIONS.md "Shading models": the profile's f (without the cosine) for one light kind.
-inline glm::vec3 evalBrdf(Profile profile, const SurfaceParams &p, float NoV, float NoL,
-                          float NoH, float VoH, LightKind kind) {
-    if (profile == Profile::Gltf) return evalBrdf_Gltf(p, NoV, NoL, NoH, VoH);
-    return evalBrdf_LearnOpenGL(p, NoV, NoL, NoH, VoH, k_LearnOpenGL(p.perceptualRoughness, kind));
+template <class M = NoMistakes>
+glm::vec3 evalBrdf(Profile profile, const SurfaceParams &p, float NoV, float NoL, float NoH,
+                   float VoH, LightKind kind, const M &m = M()) {
+    if (profile == Profile::Gltf) return evalBrdf_Gltf(p, NoV, NoL, NoH, VoH, m);
+    return evalBrdf_LearnOpenGL(p, NoV, NoL, NoH, VoH,
+                                k_LearnOpenGL(p.perceptualRoughness, kind), m);
 }
 
 // The same f from directions (C++ only: the GLSL programs form their dot products inline).
@@ -247,12 +291,17 @@ inline glm::vec3 deltaLobeWeight(Profile profile, const SurfaceParams &p, float 
 // lighting: the tables", `learnopengl`:
 // Fr = F_SchlickRoughness(F0, NoV, r), kD = (1 - s Fr)(1 - metallic),
 // color = (kD irradiance baseColor + s prefiltered (Fr A + B)) ao.
-inline glm::vec3 iblCompose_LearnOpenGL(const SurfaceParams &p, float NoV, glm::vec3 irradiance,
-                                        glm::vec3 prefiltered, float A, float B, float ao) {
+template <class M = NoMistakes>
+glm::vec3 iblCompose_LearnOpenGL(const SurfaceParams &p, float NoV, glm::vec3 irradiance,
+                                 glm::vec3 prefiltered, float A, float B, float ao,
+                                 const M &m = M()) {
+    using Id = MistakeId;
     const float s = p.specularFactor;
-    const glm::vec3 Fr = F_SchlickRoughness(F0_Metallic(p.baseColor, p.metallic), NoV,
+    const glm::vec3 Fr = F_SchlickRoughness(F0_Metallic(p.baseColor, p.metallic, m), NoV,
                                             p.perceptualRoughness);
-    const glm::vec3 kD = (glm::vec3(1.f) - s * Fr) * (1.f - p.metallic);
+    const float kdMetal = m[Id::KdMissingOneMinusMetallic] ? 1.f : 1.f - p.metallic;
+    const glm::vec3 kD =
+        m[Id::IblDiffuseMissingKd] ? glm::vec3(1.f) : (glm::vec3(1.f) - s * Fr) * kdMetal;
     return (kD * irradiance * p.baseColor + s * prefiltered * (Fr * A + B)) * ao;
 }
 
@@ -261,22 +310,31 @@ inline glm::vec3 iblCompose_LearnOpenGL(const SurfaceParams &p, float NoV, glm::
 // kS(F0) = F_SchlickRoughness(F0, NoV, r), Ed = s (kS(0.04) A + B),
 // dielectric = (1 - Ed) irradiance baseColor + Ed prefiltered,
 // metal = s (kS(baseColor) A + B) prefiltered, color = mix(dielectric, metal, metallic) ao.
-inline glm::vec3 iblCompose_Gltf(const SurfaceParams &p, float NoV, glm::vec3 irradiance,
-                                 glm::vec3 prefiltered, float A, float B, float ao) {
+template <class M = NoMistakes>
+glm::vec3 iblCompose_Gltf(const SurfaceParams &p, float NoV, glm::vec3 irradiance,
+                          glm::vec3 prefiltered, float A, float B, float ao, const M &m = M()) {
+    using Id = MistakeId;
     const float r = p.perceptualRoughness;
     const float Ed = p.specularFactor * (F_SchlickRoughness(kDielectricF0, NoV, r) * A + B);
+    const glm::vec3 metal = p.specularFactor *
+                            (F_SchlickRoughness(metalF0(p.baseColor, m), NoV, r) * A + B) *
+                            prefiltered;
+    if (m[Id::IblDiffuseMissingKd] || m[Id::KdMissingOneMinusMetallic]) {
+        const float kD = m[Id::IblDiffuseMissingKd] ? 1.f : 1.f - Ed;
+        return (kD * irradiance * p.baseColor + glm::mix(Ed * prefiltered, metal, p.metallic)) *
+               ao;
+    }
     const glm::vec3 dielectric = (1.f - Ed) * irradiance * p.baseColor + Ed * prefiltered;
-    const glm::vec3 metal =
-        p.specularFactor * (F_SchlickRoughness(p.baseColor, NoV, r) * A + B) * prefiltered;
     return glm::mix(dielectric, metal, p.metallic) * ao;
 }
 
 // docs/CONVENTIONS.md "Image-based lighting": the profile's split-sum composition.
-inline glm::vec3 iblCompose(Profile profile, const SurfaceParams &p, float NoV,
-                            glm::vec3 irradiance, glm::vec3 prefiltered, float A, float B,
-                            float ao) {
-    if (profile == Profile::Gltf) return iblCompose_Gltf(p, NoV, irradiance, prefiltered, A, B, ao);
-    return iblCompose_LearnOpenGL(p, NoV, irradiance, prefiltered, A, B, ao);
+template <class M = NoMistakes>
+glm::vec3 iblCompose(Profile profile, const SurfaceParams &p, float NoV, glm::vec3 irradiance,
+                     glm::vec3 prefiltered, float A, float B, float ao, const M &m = M()) {
+    if (profile == Profile::Gltf)
+        return iblCompose_Gltf(p, NoV, irradiance, prefiltered, A, B, ao, m);
+    return iblCompose_LearnOpenGL(p, NoV, irradiance, prefiltered, A, B, ao, m);
 }
 
 }  // namespace plumb

@@ -1,5 +1,7 @@
 #include "materials/mistakes.h"
 
+#include <cctype>
+
 namespace plumb {
 
 namespace {
@@ -7,8 +9,8 @@ namespace {
 using S = MistakeStage;
 using M = MistakeId;
 
-// `wrong` and `right` are read by people (reports) and by whoever writes a mutation
-// (src/diagnose/mutations.cpp): say exactly which expression changes.
+// `wrong` and `right` are read by people (reports) and by whoever writes the entry's switch
+// in the kernels (docs/ARCHITECTURE.md "Kernels"): say exactly which expression changes.
 const std::vector<MistakeInfo> kCatalogue = {
     {M::RoughnessNotSquared, "roughness-not-squared", S::Brdf,
      "alpha = roughness in D_GGX (and in gltf's V_SmithGGXCorrelated)",
@@ -194,6 +196,12 @@ std::string cubePermutationGlsl(int p, const std::string &d) {
         s += d + "." + "xyz"[a.axis[i]];
     }
     return s + ")";
+}
+
+std::string mistakeDefine(const std::string &id) {
+    std::string d = "PLUMB_MISTAKE_";
+    for (char c : id) d += (c == '-' || c == '.') ? '_' : char(std::toupper((unsigned char)c));
+    return d;
 }
 
 bool Mistakes::any() const {

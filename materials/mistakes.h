@@ -1,9 +1,11 @@
 // The catalogue of mistakes that `plumb diagnose` names (docs/DIAGNOSIS.md "Diagnosis",
-// step 3): each entry is a switch in the reference shading (Mistakes, read by
-// integrators/shading_point.cpp and src/diagnose/hypothesis_shading.cpp) and a mutation of
-// the reference GLSL (src/diagnose/mutations.cpp, which plants it to test the diagnosis).
-// The two must describe the same wrong code: `wrong` below is that code, in the course's
-// (LearnOpenGL's) terms, and the single source of truth for both sides.
+// step 3). Each entry is a switch at the one expression it changes, in the one kernel of
+// each language (docs/ARCHITECTURE.md "Kernels"): in C++ a read of the Mistakes policy
+// below (`m[MistakeId::X] ? wrong : right`), in GLSL `#ifdef PLUMB_MISTAKE_X` (the name
+// mistakeDefine() gives). The C++ switch is the diagnosis's hypothesis; the GLSL one,
+// compiled with its define, is the mutation that tests the diagnosis
+// (src/diagnose/mutations.cpp). `wrong` below is that code in the course's (LearnOpenGL's)
+// terms, the single description of both.
 //
 // Ids are stable: reports, JSON and scripts name them.
 #pragma once
@@ -14,7 +16,7 @@
 namespace plumb {
 
 enum class MistakeId {
-    // ---- BRDF (materials/brdf.h) -----------------------------------------------------------
+    // ---- BRDF (materials/brdf.h, pbr_direct.h, lights.h) -------------------------------
     RoughnessNotSquared,        // roughness-not-squared
     RoughnessSquaredTwice,      // roughness-squared-twice
     KDirectUnderIbl,            // k-direct-under-ibl
@@ -31,14 +33,14 @@ enum class MistakeId {
     OcclusionStrengthIgnored,   // occlusion-strength-ignored
     LightAttenuationMissing,    // light-attenuation-missing
     LightDirectionFlipped,      // light-direction-flipped
-    // ---- IBL use (integrators/raster_equivalent.cpp) ----------------------------------------
+    // ---- IBL use (materials/pbr_ibl.h, environment_lookup.h, brdf.h) ----------------------
     IblDiffuseMissingKd,        // ibl-diffuse-missing-kd
     LutAxesSwapped,             // lut-axes-swapped (the lookup; the precompute has its own form)
     PrefilterLodMapping,        // prefilter-lod-mapping
     IrradianceExtraInvPi,       // irradiance-extra-inv-pi
     ReflectWrongIncident,       // reflect-wrong-incident
     CubemapLookupRemapped,      // cubemap-lookup-remapped (Mistakes::cubePermutation)
-    // ---- Tangent space (integrators/shading_point.cpp) --------------------------------------
+    // ---- Tangent space (materials/normal_map.h, integrators/shading_point.cpp) -------------
     NormalGreenFlipped,         // normal-green-flipped
     TangentHandednessIgnored,   // tangent-handedness-ignored
     NormalMapNotRemapped,       // normal-map-not-remapped
@@ -126,5 +128,21 @@ struct Mistakes {
     }
     bool any() const;
 };
+
+// The reference: every switch off at compile time. A kernel instantiated with it has no
+// switch left (every `m[...]` folds to false, every parameter to its right value), so the
+// path tracer and raster-equivalent pay nothing for the catalogue.
+struct NoMistakes {
+    constexpr bool operator[](MistakeId) const { return false; }
+    static constexpr int cubePermutation = 0;
+    static constexpr TextureSwap textureSwap = TextureSwap::None;
+    static constexpr float alphaPower = 2.f;
+    static constexpr float exposure = 1.f;
+    static constexpr float outputPower = 1.f;
+};
+
+// The GLSL define of an entry's switch: "PLUMB_MISTAKE_" and the id in upper case with
+// '-' and '.' as '_' ("gamma-2.2-vs-srgb" -> PLUMB_MISTAKE_GAMMA_2_2_VS_SRGB).
+std::string mistakeDefine(const std::string &id);
 
 }  // namespace plumb

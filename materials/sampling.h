@@ -32,6 +32,7 @@
 
 #include "core/luminance.h"
 #include "materials/brdf.h"
+#include "materials/environment_lookup.h"
 #include "materials/ggx.h"
 #include "materials/profile.h"
 
@@ -231,14 +232,14 @@ inline BrdfSample sampleBrdf(Profile profile, const SurfaceParams &p, glm::vec3 
     if (uLobe < pSpec) {
         if (isDeltaLobe(p.perceptualRoughness)) {
             // The mirror: reflect(-v, n), chosen with probability pSpec.
-            s.l = 2.f * glm::dot(n, v) * n - v;
+            s.l = reflectView(v, n);
             s.pdf = pSpec;
             s.isDelta = true;
             return s;
         }
         const float alpha = alphaFromRoughness(p.perceptualRoughness);
         const glm::vec3 h = sampleGgxVndf(vLocal, alpha, u);
-        lLocal = 2.f * glm::dot(vLocal, h) * h - vLocal;  // reflect(-v, h)
+        lLocal = reflectView(vLocal, h);
     } else {
         lLocal = sampleCosineHemisphere(u);
     }

@@ -147,7 +147,7 @@ struct Rendered {
 };
 
 Rendered renderModel(const Scene &scene, ShadingModel model, int ssaa) {
-    // The course-level models read no IBL table (raster_equivalent.cpp shadeModel): small
+    // The course-level models read no IBL table (materials/programs.h): small
     // tables, no cache, so that a cold cache costs no 30 s of full-size tables (the defaults
     // of env/ibl_tables.h) and the test writes nothing under the user's cache folder.
     IblOptions io;

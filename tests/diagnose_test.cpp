@@ -29,14 +29,14 @@
 #include "core/warnings.h"
 #include "diagnose/diagnosis.h"
 #include "diagnose/hypothesis_cache.h"
+#include "diagnose/hypothesis_shading.h"
 #include "diagnose/mutations.h"
 #include "diagnose/program_reading.h"
 #include "env/ibl_tables.h"
 #include "gl_util.h"
-#include "integrators/hypothesis_shading.h"
 #include "integrators/raster_equivalent.h"
-#include "materials/mistaken_brdf.h"
 #include "materials/normal_map.h"
+#include "materials/programs.h"
 #include "raster/egl_context.h"
 #include "raster/gl_program.h"
 #include "raster/shader_contract.h"
@@ -116,6 +116,8 @@ SurfaceParams randomParams(std::mt19937 &rng) {
     return p;
 }
 
+// The kernels' run-time instantiation (Mistakes, every switch off) against the reference one
+// (NoMistakes, where no switch survives compilation): the same value, bit for bit.
 TEST(MistakenBrdf, NoSwitchIsTheReferenceExactly) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> u(0.01f, 1.f);
@@ -126,18 +128,17 @@ TEST(MistakenBrdf, NoSwitchIsTheReferenceExactly) {
             const float NoV = u(rng), NoL = u(rng), NoH = u(rng), VoH = u(rng);
             for (LightKind kind : {LightKind::Punctual, LightKind::Environment}) {
                 const glm::vec3 a = evalBrdf(profile, p, NoV, NoL, NoH, VoH, kind);
-                const glm::vec3 b =
-                    evalBrdfWithMistakes(profile, p, NoV, NoL, NoH, VoH, kind, none);
+                const glm::vec3 b = evalBrdf(profile, p, NoV, NoL, NoH, VoH, kind, none);
                 ASSERT_EQ(a, b) << profileName(profile) << " sample " << i;
             }
             const glm::vec3 irr(u(rng), u(rng), u(rng)), pre(u(rng), u(rng), u(rng));
             const float A = u(rng), B = 0.1f * u(rng), ao = u(rng);
             ASSERT_EQ(iblCompose(profile, p, NoV, irr, pre, A, B, ao),
-                      iblComposeWithMistakes(profile, p, NoV, irr, pre, A, B, ao, none));
+                      iblCompose(profile, p, NoV, irr, pre, A, B, ao, none));
             const glm::vec3 texel(u(rng), u(rng), u(rng)), N(u(rng), u(rng), 1.f),
                 T(1.f, u(rng), 0.f);
             ASSERT_EQ(perturbNormal(texel, 0.8f, N, T, -1.f),
-                      perturbNormalWithMistakes(texel, 0.8f, N, T, -1.f, none));
+                      perturbNormal(texel, 0.8f, N, T, -1.f, none));
         }
 }
 
@@ -149,7 +150,7 @@ TEST(MistakenBrdf, SwitchesComputeTheWrongCode) {
     Mistakes m;
     m.set(MistakeId::DiffuseMissingInvPi);
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
-        const glm::vec3 f = evalBrdfWithMistakes(profile, lambert, 0.5f, 0.7f, 0.9f, 0.8f,
+        const glm::vec3 f = evalBrdf(profile, lambert, 0.5f, 0.7f, 0.9f, 0.8f,
                                                  LightKind::Punctual, m);
         EXPECT_NEAR(f.x, 0.6f, 1e-6f) << profileName(profile);
     }
@@ -164,7 +165,7 @@ TEST(MistakenBrdf, SwitchesComputeTheWrongCode) {
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
         const float ref =
             evalBrdf(profile, metal, NoV, NoL, NoH, VoH, LightKind::Punctual).x;
-        const float wrong = evalBrdfWithMistakes(profile, metal, NoV, NoL, NoH, VoH,
+        const float wrong = evalBrdf(profile, metal, NoV, NoL, NoH, VoH,
                                                  LightKind::Punctual, m4)
                                 .x;
         EXPECT_NEAR(wrong / ref, 4.f * NoV * NoL, 1e-5f) << profileName(profile);
@@ -173,30 +174,52 @@ TEST(MistakenBrdf, SwitchesComputeTheWrongCode) {
     // far as D is concerned: compare D ratios directly.
     Mistakes mr;
     mr.set(MistakeId::RoughnessNotSquared);
-    EXPECT_EQ(alphaWithMistakes(0.5f, mr), 0.5f);
+    EXPECT_EQ(lobeAlpha(0.5f, mr), 0.5f);
     Mistakes mt;
     mt.set(MistakeId::RoughnessSquaredTwice);
-    EXPECT_FLOAT_EQ(alphaWithMistakes(0.5f, mt), 0.0625f);
+    EXPECT_FLOAT_EQ(lobeAlpha(0.5f, mt), 0.0625f);
     // fresnel-uses-ndotv changes nothing where VoH = NoV (l = v).
     Mistakes mf;
     mf.set(MistakeId::FresnelUsesNdotV);
     EXPECT_EQ(
         evalBrdf(Profile::LearnOpenGL, metal, 0.6f, 0.6f, 1.f, 0.6f, LightKind::Punctual),
-        evalBrdfWithMistakes(Profile::LearnOpenGL, metal, 0.6f, 0.6f, 1.f, 0.6f,
+        evalBrdf(Profile::LearnOpenGL, metal, 0.6f, 0.6f, 1.f, 0.6f,
                              LightKind::Punctual, mf));
-    // irradiance-extra-inv-pi: a pure diffuse white material under irradiance 1 gives
-    // 1/pi.
+}
+
+// A frame of constant tables for the kernels (materials/pbr_ibl.h takes any type with
+// FrameInputs' members): irradiance 1, no prefiltered light, (A, B) = (1, 0), no lights.
+struct ConstantFrame {
+    Profile profile = Profile::LearnOpenGL;
+    std::vector<FrameLight> lights;
+    float prefilterMaxLod = 4.f;
+    bool hasIbl() const { return true; }
+    glm::vec3 irradiance(glm::vec3) const { return glm::vec3(1.f); }
+    glm::vec3 prefiltered(glm::vec3, float) const { return glm::vec3(0.f); }
+    glm::vec2 brdfLut(float, float, bool) const { return {1.f, 0.f}; }
+};
+
+// irradiance-extra-inv-pi, in the pbr-ibl kernel: a diffuse material of albedo 0.6 (no
+// specular: s = 0) under irradiance 1 gives 0.6 / pi where the reference gives 0.6.
+TEST(MistakenBrdf, IrradianceExtraInvPiInTheKernel) {
+    ShadingPoint sp;
+    sp.n = sp.nInterp = glm::vec3(0.f, 0.f, 1.f);
+    sp.baseColor = glm::vec3(0.6f);
+    sp.metallic = 0.f;
+    sp.perceptualRoughness = 0.5f;
+    sp.specularFactor = 0.f;
+    const glm::vec3 v = glm::normalize(glm::vec3(0.3f, 0.f, 1.f));
+    const ConstantFrame frame;
+    EXPECT_NEAR(shadePbrIbl(frame, sp, v).x, 0.6f, 1e-6f);
     Mistakes mi;
     mi.set(MistakeId::IrradianceExtraInvPi);
-    const glm::vec3 c =
-        iblComposeWithMistakes(Profile::LearnOpenGL, lambert, 0.5f, glm::vec3(1.f),
-                               glm::vec3(0.f), 1.f, 0.f, 1.f, mi);
-    EXPECT_NEAR(c.x, 0.6f / 3.14159265f, 1e-6f);
+    EXPECT_NEAR(shadePbrIbl(frame, sp, v, mi).x, 0.6f / 3.14159265f, 1e-6f);
 }
 
 // shadeHypothesis with no switch is raster-equivalent's colour, bit for bit, on every
-// model and both profiles; makeShadingPoint with a Mistakes{} pointer is the reference
-// point.
+// model and both profiles: the raster-equivalent integrator's film (one sub-sample per pixel,
+// so a pixel is its sub-sample's colour) against the hypothesis at the same ray;
+// makeShadingPoint with a Mistakes{} pointer is the reference point.
 TEST(HypothesisShading, NoSwitchIsRasterEquivalentExactly) {
     Scene scene = loadScene(source("scenes/diagnose/tangent.json"));
     scene.width = scene.height = 48;
@@ -220,21 +243,25 @@ TEST(HypothesisShading, NoSwitchIsRasterEquivalentExactly) {
                                    ShadingModel::Unlit, ShadingModel::Mirror}) {
             RenderOptions o;
             o.model = model;
+            o.ssaa = 1;
+            o.quiet = true;
+            RenderStats stats;
+            Film film = RasterEquivalentIntegrator(o).render(ctx, o, stats);
+            const FrameInputs frame = frameInputs(ctx, o.inputs);
             for (int y = 0; y < camera.height(); y += 3)
                 for (int x = 0; x < camera.width(); x += 3) {
                     const Ray ray = camera.generateRay(x + 0.5f, y + 0.5f);
                     Hit hit;
                     if (!accel.intersect(ray.origin, ray.dir, ray.tmin, 1e30f, hit))
                         continue;
-                    const ShadingPoint a =
-                        makeShadingPoint(scene, hit, ray.dir, o.inputs);
+                    const ShadingPoint a = makeShadingPoint(scene, hit, ray.dir, o.inputs);
                     const ShadingPoint b =
                         makeShadingPoint(scene, hit, ray.dir, o.inputs, &none);
                     ASSERT_EQ(a.n, b.n);
                     ASSERT_EQ(a.baseColor, b.baseColor);
-                    const glm::vec3 ref =
-                        RasterEquivalentIntegrator::shadeModel(ctx, a, -ray.dir, o);
-                    const glm::vec3 hyp = shadeHypothesis(ctx, b, -ray.dir, o, none, {});
+                    const float *px = film.pixel(0, x, y);
+                    const glm::vec3 ref(px[0], px[1], px[2]);
+                    const glm::vec3 hyp = shadeHypothesis(model, frame, b, -ray.dir, none);
                     ASSERT_EQ(ref, hyp)
                         << shadingModelName(model) << " at " << x << "," << y;
                     ++shaded;

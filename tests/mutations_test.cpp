@@ -347,18 +347,18 @@ TEST(CourseProgram, PlumbCheckPasses) {
 // ---- A changed reference breaks the mutation loudly ----------------------------------------
 
 TEST(Mutations, ChangedReferenceThrowsNamingTheFile) {
-    // A copy of materials/ whose pbr-ibl.frag reads the LUT with other variable names.
+    // A copy of materials/ whose pbr-ibl kernel lost the switch of lut-axes-swapped.
     const std::string dir = test::outputDir("mutations/changed-reference");
     const fs::path materials = fs::path(dir) / "materials";
     fs::remove_all(materials);
     fs::copy(std::string(PLUMB_SOURCE_DIR) + "/materials", materials,
              fs::copy_options::recursive);
-    const fs::path frag = materials / "glsl" / "pbr-ibl.frag";
-    std::string text = readText(frag.string());
-    const std::string from = "vec2(NoV, sp.perceptualRoughness)";
+    const fs::path kernel = materials / "pbr_ibl.glsl";
+    std::string text = readText(kernel.string());
+    const std::string from = "PLUMB_MISTAKE_LUT_AXES_SWAPPED";
     ASSERT_NE(text.find(from), std::string::npos);
-    text.replace(text.find(from), from.size(), "vec2(NoV, sp.perceptualRoughness + 0.0)");
-    std::ofstream(frag, std::ios::binary) << text;
+    text.replace(text.find(from), from.size(), "PLUMB_MISTAKE_SOMETHING_ELSE");
+    std::ofstream(kernel, std::ios::binary) << text;
 
     const char *old = std::getenv("PLUMB_DATA_DIR");
     const std::string saved = old ? old : "";
@@ -367,10 +367,12 @@ TEST(Mutations, ChangedReferenceThrowsNamingTheFile) {
     ASSERT_NE(m, nullptr);
     try {
         plantMutation(*m, dir + "/planted");
-        ADD_FAILURE() << "planted lut-axes-swapped in a reference without its text";
+        ADD_FAILURE() << "planted lut-axes-swapped in a reference without its switch";
     } catch (const InputError &e) {
         EXPECT_NE(std::string(e.what()).find("pbr-ibl.frag"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("found 0 times"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("never tests PLUMB_MISTAKE_LUT_AXES_SWAPPED"),
+                  std::string::npos)
+            << e.what();
     }
     if (old)
         setenv("PLUMB_DATA_DIR", saved.c_str(), 1);

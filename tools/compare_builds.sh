@@ -11,8 +11,9 @@
 #       cmake --build --preset release --target plumb)
 #   tools/compare_builds.sh /tmp/old/build/release/plumb build/release/plumb
 #
-# Per scene: the path tracer (8 spp), raster-equivalent (pbr, both profiles' scene default),
-# the aov layers, and plumb raster with pbr-ibl and phong-normalmap. Prints one line per
+# Per scene: the path tracer (8 spp), the local integrator (4 environment samples),
+# raster-equivalent with every model (pbr, pbr without IBL, blinn-phong, mirror, unlit), the
+# aov layers, and plumb raster with every reference program. Prints one line per
 # image (same / DIFFERENT with idiff's summary) and exits 1 if any differs.
 set -euo pipefail
 if [[ $# -lt 2 ]]; then
@@ -52,10 +53,17 @@ run() {  # run NAME ARGS...: renders with both builds into $work/{old,new}/NAME.
 for scene in "$root"/scenes/*.json "$root"/scenes/*/*.json; do
     s=$(basename "$(dirname "$scene")")_$(basename "$scene" .json)
     run "$s.path" render "$scene" --spp 8
+    run "$s.local" render "$scene" --integrator local --spp 4
     run "$s.raster-equivalent" render "$scene" --integrator raster-equivalent
+    run "$s.raster-equivalent-no-ibl" render "$scene" --integrator raster-equivalent --no-ibl
+    for model in blinn-phong mirror unlit; do
+        run "$s.raster-equivalent-$model" render "$scene" --integrator raster-equivalent \
+            --model "$model"
+    done
     run "$s.aov" render "$scene" --integrator aov
-    run "$s.pbr-ibl" raster "$scene" --shader pbr-ibl
-    run "$s.phong-normalmap" raster "$scene" --shader phong-normalmap
+    for shader in pbr-ibl pbr-direct phong-normalmap mirror unlit-texture skybox; do
+        run "$s.$shader" raster "$scene" --shader "$shader"
+    done
 done
 echo "$total images compared: $([[ $different == 0 ]] && echo "all the same bit for bit" || echo "some differ")"
 exit $different

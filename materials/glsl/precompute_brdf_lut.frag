@@ -37,9 +37,14 @@ vec2 integrateBrdf(float NoV, float roughness) {
         float NoL = l.z;
         if (NoL <= 0.0 || VoH <= 0.0) continue;
         float G1v = G1_Smith(NoV, alpha);
+#ifdef PLUMB_MISTAKE_LUT_USES_K_DIRECT
+        float k = k_Direct(roughness);  // the lights' k where the environment's belongs
+#else
+        float k = k_IBL(alpha);
+#endif
         float Gvis = profile == PROFILE_GLTF
                          ? 4.0 * V_SmithGGXCorrelated(NoV, NoL, alpha) * NoL * NoV / G1v
-                         : G_Smith_Schlick(NoV, NoL, k_IBL(alpha)) / G1v;
+                         : G_Smith_Schlick(NoV, NoL, k) / G1v;
         float Fc = pow5(1.0 - min(VoH, 1.0));  // VoH may round above 1
         A += (1.0 - Fc) * Gvis;
         B += Fc * Gvis;
@@ -48,6 +53,10 @@ vec2 integrateBrdf(float NoV, float roughness) {
 }
 
 void main() {
+#ifdef PLUMB_MISTAKE_LUT_AXES_SWAPPED
+    vec2 AB = integrateBrdf(TexCoords.y, TexCoords.x);  // (A, B) at (roughness, NoV)
+#else
     vec2 AB = integrateBrdf(TexCoords.x, TexCoords.y);
+#endif
     FragColor = vec4(AB, 0.0, 1.0);
 }

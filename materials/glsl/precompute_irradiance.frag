@@ -52,6 +52,10 @@ void main() {
                 sum += textureLod(environmentMap, d, lod).rgb * NoL * omega;
                 weight += NoL * omega;
             }
+#ifdef PLUMB_MISTAKE_IRRADIANCE_MISSING_INV_PI
+    vec3 irradiance = sum;  // L cos summed, not divided by its own quadrature of pi
+#else
     vec3 irradiance = sum / weight;
+#endif
     FragColor = vec4(irradiance, 1.0);
 }

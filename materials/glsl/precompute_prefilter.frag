@@ -45,8 +45,13 @@ void main() {
         if (NoL <= 0.0) continue;
         float NoH = max(dot(n, h), 0.0);
         float pdf = max(D_GGX(NoH, alpha) / 4.0, 1e-6);  // D NoH / (4 VoH), NoH = VoH
+#ifdef PLUMB_MISTAKE_PREFILTER_WEIGHTING_WRONG
+        sum += textureLod(environmentMap, l, filteredLod(pdf, sampleCount, resolution)).rgb;
+        weight += 1.0;  // every sample weighted 1 instead of NoL
+#else
         sum += textureLod(environmentMap, l, filteredLod(pdf, sampleCount, resolution)).rgb * NoL;
         weight += NoL;
+#endif
     }
     FragColor = vec4(sum / weight, 1.0);
 }

@@ -24,7 +24,11 @@ out vec2 vUv;
 void main() {
     vec4 world = model * vec4(position, 1.0);
     vWorldPos = world.xyz;
+#ifdef PLUMB_MISTAKE_NORMAL_MATRIX_MISSING
+    vNormal = mat3(model) * normal;  // the model matrix where its inverse transpose belongs
+#else
     vNormal = normalMatrix * normal;
+#endif
     vTangent = vec4(mat3(model) * tangent.xyz, tangent.w);
     vUv = uv0;
     gl_Position = projection * view * world;

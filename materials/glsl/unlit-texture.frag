@@ -1,16 +1,16 @@
 #version 410 core
-// unlit-texture: the course's first level, the texture as it is: baseColor = factor x
-// texture (docs/CONVENTIONS.md "Shading models": `unlit`). Compared with the aov integrator's
-// baseColor layer (integrators/aov.cpp).
-#include "ggx.glsl"
-#include "fresnel.glsl"
-#include "lambert.glsl"
-#include "brdf.glsl"
-#include "shading_point.glsl"
+// The reference program of the course's unlit-texture level: the kernel of
+// materials/unlit_texture.glsl (C++ twin: materials/unlit_texture.h); compared with the aov
+// integrator's baseColor layer (integrators/aov.cpp).
+#include "unlit_texture.glsl"
+#include "output.glsl"
+
+uniform vec3 cameraPosition;
 
 layout(location = 0) out vec4 fragColor;
 
 void main() {
     ShadingPoint sp = makeShadingPoint();
-    fragColor = vec4(sp.baseColor, 1.0);
+    vec3 v = normalize(cameraPosition - sp.p);
+    fragColor = vec4(programOutput(shadeUnlitTexture(sp)), 1.0);
 }

@@ -18,13 +18,12 @@
 #include "core/progress.h"
 #include "core/warnings.h"
 #include "diagnose/hypothesis_cache.h"
+#include "diagnose/hypothesis_shading.h"
 #include "diagnose/inputs_check.h"
 #include "diagnose/precompute_findings.h"
 #include "diagnose/probes.h"
 #include "diagnose/program_reading.h"
 #include "env/ibl_tables.h"
-#include "integrators/hypothesis_shading.h"
-#include "integrators/lights.h"
 #include "raster/egl_context.h"
 #include "raster/gl_program.h"
 #include "raster/shader_contract.h"
@@ -450,8 +449,8 @@ Image Engine::shadeAll(ProbeState &ps, const Mistakes &m) {
                             ps.hasTables ? &ps.tables : nullptr};
     RenderOptions ro = reading_.options;
     if (withEmission_) ro.inputs.emission = ro.inputs.emissiveTexture = true;
-    HypothesisTables extra;
-    if (!lutKDirect_.empty()) extra.brdfLutKDirect = &lutKDirect_;
+    FrameInputs frame = frameInputs(ctx, ro.inputs);
+    if (!lutKDirect_.empty()) frame.brdfLutKDirect = &lutKDirect_;
     const bool remake = touchesShadingPoint(m) || withEmission_;
     const size_t kk = size_t(k_) * k_;
     if (!remake && ps.refPoints.empty()) {
@@ -473,7 +472,7 @@ Image Engine::shadeAll(ProbeState &ps, const Mistakes &m) {
                 const ShadingPoint sp =
                     remake ? makeShadingPoint(s, sub.hit, sub.dir, ro.inputs, &m)
                            : ps.refPoints[i * kk + j];
-                sum += shadeHypothesis(ctx, sp, -sub.dir, ro, m, extra);
+                sum += shadeHypothesis(ro.model, frame, sp, -sub.dir, m);
             }
             sum /= float(kk);
             float *p = &img.pixels[i * 3];
@@ -737,7 +736,7 @@ StereoNormals Engine::stereoNormals(const std::function<Image(ProbeState &)> &im
         };
         std::vector<Row> rows;
         for (size_t k = 0; k < set.size(); ++k) {
-            const LightSample ls = illuminate(set[k]->probe.scene.lights[0], p);
+            const LightSample ls = illuminate(frameLight(set[k]->probe.scene.lights[0]), p);
             const glm::dvec3 el = glm::dvec3(ls.l) * double(ls.E.x);
             const float *c = &images[k].pixels[i * 3];
             rows.push_back({glm::dvec4(el, 1.0), (double(c[0]) + c[1] + c[2]) / 3.0});

@@ -9,7 +9,7 @@
 //  to
 //     the reference.
 //  3. Hypotheses: every catalogue entry (materials/mistakes.h) that fits what the program
-//     reads, as a switch in the reference shading (integrators/hypothesis_shading.h),
+//     reads, as a switch in the reference kernels (diagnose/hypothesis_shading.h),
 //     plus the 47 remapped cube lookups, the texture swaps, and three continuous forms
 //     fitted by least squares (exposure in closed form, an output power and alpha = r^p
 //     by 1-D search). Each is scored by the error left between the program's image and

@@ -9,7 +9,6 @@
 #include "core/error.h"
 #include "env/ibl_tables.h"
 #include "image/color.h"
-#include "materials/blinn_phong.h"
 #include "raster/egl_context.h"
 #include "raster/gl_errors.h"
 #include "raster/gl_program.h"
@@ -148,20 +147,20 @@ class Framebuffer {
     std::unique_ptr<FragmentLoopFlags> flags_;
 };
 
-// The contract's per-frame uniforms (docs/CONTRACT.md "Shader contract").
+// The contract's per-frame uniforms (docs/CONTRACT.md "Shader contract"): the frame's
+// description (src/scene/frame_inputs.h), which the C++ kernels read too.
 void setFrameUniforms(const GlProgram &p, const Scene &scene, const Camera &camera,
                       int prefilterLevels) {
+    const FrameInputs frame = frameInputs(scene, nullptr, prefilterLevels);
     p.set("view", camera.view());
     p.set("projection", camera.projection());
     p.set("cameraPosition", camera.position());
-    p.set("profile", scene.profile == Profile::Gltf ? 1 : 0);
-    p.set("prefilterMaxLod",
-          prefilterLevels > 0 ? float(prefilterLevels - 1) : kPrefilterMaxLod);
-    p.set("ambientStrength", kBlinnPhongAmbientStrength);
-    p.set("specularStrength", kBlinnPhongSpecularStrength);
-    p.set("shininess", kBlinnPhongShininess);
-
-    setLightUniforms(p, scene.lights);
+    p.set("profile", frame.profile == Profile::Gltf ? 1 : 0);
+    p.set("prefilterMaxLod", frame.prefilterMaxLod);
+    p.set("ambientStrength", frame.ambientStrength);
+    p.set("specularStrength", frame.specularStrength);
+    p.set("shininess", frame.shininess);
+    setLightUniforms(p, frame.lights, frame.singleLight);
 }
 
 // Every active sampler gets its own unit (docs/CONTRACT.md "Shader contract"); what is bound
@@ -235,7 +234,7 @@ void setInstanceUniforms(const GlProgram &p, const Instance &inst, const Materia
     p.set("normalScale", m.normalScale);
     p.set("occlusionStrength", m.occlusionStrength);
     p.set("specularFactor", m.specularFactor);
-    p.set("emissiveFactor", m.emissiveFactor * m.emissiveStrength);
+    p.set("emissiveFactor", m.emissive());
     // OPAQUE (and BLEND, rendered as OPAQUE) never discard: alpha >= 0 is never below 0.
     p.set("alphaCutoff", m.alphaMode == AlphaMode::Mask ? m.alphaCutoff : 0.f);
     p.set("objectId", inst.objectId);
@@ -307,23 +306,22 @@ void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
 
 // The contract's light uniforms (docs/CONTRACT.md "Uniforms"): the arrays of up to
 // kMaxLights lights, and the single-light uniforms of the first point light.
-void setLightUniforms(const GlProgram &p, const std::vector<Light> &lights) {
-    // Lights: lightPositions holds the direction towards the light for directional
-    // lights; lightColors = colour x intensity (E = lightColor / d^2); unused entries are
-    // zero.
+void setLightUniforms(const GlProgram &p, const std::vector<FrameLight> &lights,
+                      int singleLight) {
+    // Unused entries are zero.
     int types[kMaxLights] = {};
     glm::vec3 positions[kMaxLights] = {}, directions[kMaxLights] = {},
               colors[kMaxLights] = {};
     float inner[kMaxLights] = {}, outer[kMaxLights] = {};
     const int count = std::min(int(lights.size()), kMaxLights);
     for (int i = 0; i < count; ++i) {
-        const Light &l = lights[size_t(i)];
+        const FrameLight &l = lights[size_t(i)];
         types[i] = int(l.type);
-        positions[i] = l.type == Light::Type::Directional ? -l.direction : l.position;
+        positions[i] = l.position;
         directions[i] = l.direction;
-        colors[i] = l.color * l.intensity;
-        inner[i] = l.innerConeAngle;
-        outer[i] = l.outerConeAngle;
+        colors[i] = l.color;
+        inner[i] = l.innerCone;
+        outer[i] = l.outerCone;
     }
     p.set("lightCount", count);
     p.setArray("lightTypes", types, kMaxLights);
@@ -332,16 +330,10 @@ void setLightUniforms(const GlProgram &p, const std::vector<Light> &lights) {
     p.setArray("lightColors", colors, kMaxLights);
     p.setArray("lightInnerCone", inner, kMaxLights);
     p.setArray("lightOuterCone", outer, kMaxLights);
-    // The single-light uniforms: the first point light.
-    glm::vec3 lightPosition(0.f), lightColor(0.f);
-    for (const Light &l : lights)
-        if (l.type == Light::Type::Point) {
-            lightPosition = l.position;
-            lightColor = l.color * l.intensity;
-            break;
-        }
-    p.set("lightPosition", lightPosition);
-    p.set("lightColor", lightColor);
+    // The single-light uniforms: black at the origin without a point light.
+    const bool single = singleLight >= 0;
+    p.set("lightPosition", single ? lights[size_t(singleLight)].position : glm::vec3(0.f));
+    p.set("lightColor", single ? lights[size_t(singleLight)].color : glm::vec3(0.f));
 }
 
 std::vector<std::string> rasterShaderNames() {

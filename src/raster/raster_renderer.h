@@ -22,6 +22,7 @@
 #include "image/image_io.h"
 #include "raster/gl_scene.h"
 #include "scene/camera.h"
+#include "scene/frame_inputs.h"
 
 namespace plumb {
 
@@ -112,7 +113,8 @@ class GlProgram;
 // lightPositions = the direction towards a directional light, lightDirections, lightColors =
 // colour x intensity, lightInnerCone, lightOuterCone; lightPosition and lightColor of the
 // first point light); uniforms the program does not declare are skipped.
-void setLightUniforms(const GlProgram &p, const std::vector<Light> &lights);
+void setLightUniforms(const GlProgram &p, const std::vector<FrameLight> &lights,
+                      int singleLight);
 
 RasterResult renderRaster(const GlContext &context, const Scene &scene,
                           const Camera &camera,

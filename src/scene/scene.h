@@ -72,6 +72,10 @@ struct Material {
     bool hasKhrSpecular = false;
     float khrSpecularFactor = 1.f;
     glm::vec3 khrSpecularColorFactor{1.f};
+
+    // The emissive factor as both renderers use it: emissiveFactor x emissiveStrength, once
+    // (the emissiveFactor uniform; the C++ shading point multiplies the texel by it).
+    glm::vec3 emissive() const { return emissiveFactor * emissiveStrength; }
 };
 
 // A mesh placed in the world. The model matrix is the node's world matrix (or the

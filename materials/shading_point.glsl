@@ -1,10 +1,16 @@
-// The surface as a fragment sees it: GLSL twin of integrators/shading_point.cpp
-// (makeShadingPoint) and of the alpha-MASK test of src/accel/embree_scene.cpp (filter).
-// Reads surface.vert's outputs and the contract's material uniforms (docs/CONTRACT.md "Shader
-// contract"); #included by the reference programs after normal_map.glsl and brdf.glsl.
+// The surface as a fragment sees it: GLSL twin of shading_point.h (the struct) and of
+// integrators/shading_point.cpp (makeShadingPoint: the material reads after GL's
+// interpolation), and of the alpha-MASK test of src/accel/embree_scene.cpp (filter). Reads
+// surface.vert's outputs and the contract's material uniforms (docs/CONTRACT.md "Shader
+// contract"). The texture and tangent-space switches of the catalogue (materials/mistakes.h)
+// sit at the lines they change, as in makeShadingPoint.
 #ifndef PLUMB_SHADING_POINT_GLSL
 #define PLUMB_SHADING_POINT_GLSL
 
+#include "ggx.glsl"
+#include "fresnel.glsl"
+#include "lambert.glsl"
+#include "brdf.glsl"
 #include "normal_map.glsl"
 
 in vec3 vWorldPos;
@@ -20,7 +26,7 @@ uniform float roughnessFactor;
 uniform float normalScale;
 uniform float occlusionStrength;
 uniform float specularFactor;
-uniform vec3 emissiveFactor;  // x KHR_materials_emissive_strength (the harness multiplies)
+uniform vec3 emissiveFactor;  // x KHR_materials_emissive_strength (Material::emissive())
 uniform float alphaCutoff;    // MASK: the cutoff; OPAQUE and BLEND: 0 (never discards)
 uniform sampler2D colorTexture;              // sRGB decoded by the harness: linear floats
 uniform sampler2D normalTexture;             // linear, OpenGL (+Y) tangent space
@@ -49,28 +55,51 @@ struct ShadingPoint {
 ShadingPoint makeShadingPoint() {
     ShadingPoint sp;
     sp.p = vWorldPos;
+#ifdef PLUMB_MISTAKE_UV_V_FLIPPED
+    sp.uv = vec2(vUv.x, 1.0 - vUv.y);
+#else
     sp.uv = vUv;
+#endif
     // GL's front face follows sign(det M) (glFrontFace, set by the harness), which is the
     // side of the object-space counter-clockwise normal carried by the normal matrix.
     sp.frontFacing = gl_FrontFacing;
 
-    // Material inputs.
+    // Material inputs. texture-units-swapped reads one role's texture in another's place.
+#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_NORMAL_AS_BASE_COLOR
+    vec4 bc = texture(normalTexture, sp.uv);
+#else
     vec4 bc = texture(colorTexture, sp.uv);
+#endif
+#ifdef PLUMB_MISTAKE_BASECOLOR_DECODED_TWICE
+    bc.rgb = pow(bc.rgb, vec3(2.2));
+#endif
     sp.baseColor = baseColorFactor.rgb * bc.rgb;
     sp.alpha = baseColorFactor.a * bc.a;
     if (sp.alpha < alphaCutoff) discard;
+#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_OCCLUSION_AS_ROUGHNESS
+    vec4 mr = texture(occlusionTexture, sp.uv);
+#else
     vec4 mr = texture(metallicRoughnessTexture, sp.uv);
+#endif
     sp.metallic = metallicFactor * mr.b;
     sp.perceptualRoughness = roughnessFactor * mr.g;
     vec4 ao = texture(occlusionTexture, sp.uv);
+#ifdef PLUMB_MISTAKE_OCCLUSION_STRENGTH_IGNORED
+    sp.occlusion = ao.r;
+#else
     sp.occlusion = 1.0 + occlusionStrength * (ao.r - 1.0);
+#endif
     vec4 em = texture(emissiveTexture, sp.uv);
     sp.emission = emissiveFactor * em.rgb;
     sp.specularFactor = specularFactor;
 
     // Shading normal: "no normal map" is the default texel (0.5, 0.5, 1), which
     // perturbNormal turns into normalize(N) exactly.
+#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_BASE_COLOR_AS_NORMAL
+    vec3 nmap = texture(colorTexture, sp.uv).rgb;
+#else
     vec3 nmap = texture(normalTexture, sp.uv).rgb;
+#endif
     sp.n = perturbNormal(nmap, normalScale, vNormal, vTangent.xyz, vTangent.w);
     sp.nInterp = normalize(vNormal);
     vec3 Tn = normalize(vTangent.xyz);
@@ -85,7 +114,7 @@ ShadingPoint makeShadingPoint() {
     return sp;
 }
 
-// C++ twin: surfaceParams(sp) (integrators/integrator.cpp).
+// C++ twin: surfaceParams(sp) (shading_point.h).
 SurfaceParams surfaceParams(ShadingPoint sp) {
     return SurfaceParams(sp.baseColor, sp.metallic, sp.perceptualRoughness, sp.specularFactor);
 }

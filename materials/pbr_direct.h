@@ -1,0 +1,41 @@
+// The course's "PBR/Lighting" level, `pbr-direct`: Cook-Torrance under punctual lights only,
+// for both profiles, plus emission (docs/CONVENTIONS.md "Shading models"):
+//   color = emission + sum over lights f(n, v, l) E NoL
+// with no occlusion on direct light (glTF 2.0 section 3.9.3). C++ twin of pbr_direct.glsl;
+// `frame` is a FrameInputs (src/scene/frame_inputs.h), `m` a Mistakes policy
+// (materials/mistakes.h). The local integrator's direct light is this kernel too.
+#pragma once
+
+#include "materials/brdf.h"
+#include "materials/half_vector.h"
+#include "materials/lights.h"
+#include "materials/shading_point.h"
+
+namespace plumb {
+
+template <class Frame, class M = NoMistakes>
+glm::vec3 shadePbrDirect(const Frame &frame, const ShadingPoint &sp, glm::vec3 v,
+                         const M &m = M()) {
+    using Id = MistakeId;
+    const SurfaceParams params = surfaceParams(sp);
+    const glm::vec3 n = sp.n;
+    const float NoV = glm::max(glm::dot(n, v), 0.f);
+    glm::vec3 color = m[Id::EmissiveMissing] ? glm::vec3(0.f) : sp.emission;
+    // f E NoL, exact; the dot products clamped at 0 (docs/CONVENTIONS.md "Below the horizon").
+    const LightKind kind = m[Id::KIblForLights] ? LightKind::Environment : LightKind::Punctual;
+    const float directAo = m[Id::OcclusionAppliedToDirect] ? sp.occlusion : 1.f;
+    for (const FrameLight &light : frame.lights) {
+        const LightSample ls = illuminate(light, sp.p, m);
+        const glm::vec3 h = halfVector(v, ls.l, n);
+        const float NoL = glm::max(glm::dot(n, ls.l), 0.f);
+        const float NoH = glm::max(glm::dot(n, h), 0.f);
+        const float VoH = glm::max(glm::dot(v, h), 0.f);
+        const float cosine = m[Id::MissingNdotL] ? 1.f : NoL;
+        color += evalBrdf(frame.profile, params, NoV, NoL, NoH, VoH, kind, m) * ls.E * cosine *
+                 directAo;
+    }
+    if (m[Id::AmbientConstantTerm]) color += glm::vec3(0.03f) * sp.baseColor * sp.occlusion;
+    return color;
+}
+
+}  // namespace plumb
