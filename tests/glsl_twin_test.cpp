@@ -2,7 +2,8 @@
 // its C++ twin, evaluated at exactly the same float inputs.
 //
 // The whole-image tests (raster_test.cpp) hold the twins together only on average (a mean
-// bound of 2e-3): a 0.5% drift planted in one GLSL term passed them. Here each function
+// bound, once 2e-3, now a few 1e-6): a 0.5% drift planted in one GLSL term passed the old
+// bound. Here each function
 // is evaluated alone on a grid of inputs (grazing angles, roughness at 0, at the delta
 // threshold and at 1, metallic 0, 1 and between, both profiles, both light kinds): a
 // fragment shader reads its point's inputs from an RGBA32F texture with texelFetch (no
@@ -35,6 +36,12 @@
 // bound is under 1e-4 (most under 4e-6) wherever the values are above the floor, except
 // the spot cone's falloff near its 0.001 guard, and each grid has points above the floor
 // (for the cone: the points inside the inner cone, where the falloff is exactly 1).
+//
+// The kernels (the course levels' shade* functions, at the end) are twins too: each is
+// called on both sides with the same ShadingPoint, view and lights (the renderer's own
+// upload); their bounds are the sums of the budgets of the terms they compose (below),
+// and a 1.001x planted on the C++ side fails each of them (checked when they were
+// written).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -50,15 +57,22 @@
 
 #include "chi2.h"  // Pcg32
 #include "gl_util.h"
-#include "integrators/lights.h"
+#include "materials/lights.h"
+#include "scene/frame_inputs.h"
 #include "materials/blinn_phong.h"
 #include "materials/brdf.h"
 #include "materials/fresnel.h"
 #include "materials/ggx.h"
 #include "materials/half_vector.h"
 #include "materials/lambert.h"
+#include "materials/mirror.h"
 #include "materials/normal_map.h"
+#include "materials/pbr_direct.h"
+#include "materials/pbr_ibl.h"
+#include "materials/phong_normalmap.h"
 #include "materials/punctual_light.h"
+#include "materials/shading_point.h"
+#include "materials/unlit_texture.h"
 #include "raster/gl_errors.h"
 #include "raster/gl_program.h"
 #include "raster/raster_renderer.h"
@@ -134,10 +148,21 @@ int targetsOf(const Twin &t) {
 
 // One triangle that covers the viewport (gl_VertexID 0..2): fragment (x, y) is pixel
 // (x, y).
+// It also writes surface.vert's outputs (unread by the twins: the kernel twins build their
+// ShadingPoint from x[], not with makeShadingPoint), so that shading_point.glsl's inputs
+// link whatever the driver counts as used.
 constexpr const char *kVertexShader = R"(#version 410 core
+out vec3 vWorldPos;
+out vec3 vNormal;
+out vec4 vTangent;
+out vec2 vUv;
 void main() {
     const vec2 corners[3] = vec2[3](vec2(-1.0, -1.0), vec2(3.0, -1.0), vec2(-1.0, 3.0));
     gl_Position = vec4(corners[gl_VertexID], 0.0, 1.0);
+    vWorldPos = vec3(0.0);
+    vNormal = vec3(0.0, 0.0, 1.0);
+    vTangent = vec4(1.0, 0.0, 0.0, 1.0);
+    vUv = vec2(0.0);
 }
 )";
 
@@ -281,7 +306,7 @@ void expectTwins(const Twin &t, const std::vector<Point> &points) {
     const size_t m = t.outputs.size();
     std::vector<Miss> misses;
     Miss worst;
-    double worstRatio = -1;
+    double worstRatio = -1, largest = 0;
     float expected[kMaxOutputs];
     for (size_t p = 0; p < points.size(); ++p) {
         std::fill(expected, expected + kMaxOutputs, 0.f);
@@ -298,15 +323,17 @@ void expectTwins(const Twin &t, const std::vector<Point> &points) {
                             ? 0
                             : std::numeric_limits<double>::infinity();
             const Miss miss{error, tol.bound, p, o, e, g};
+            largest = std::max(largest, error);
             const double ratio = error / tol.bound;
             if (ratio > worstRatio) worstRatio = ratio, worst = miss;
             if (!(error <= tol.bound)) misses.push_back(miss);
         }
     }
-    std::printf("[ twin     ] %s: %zu points, worst error %.3g (bound %.3g) at %s: %s\n",
-                t.function.c_str(), points.size(), worst.error, worst.bound,
-                describe(t, points[worst.point]).c_str(),
-                t.outputs[worst.output].c_str());
+    std::printf(
+        "[ twin     ] %s: %zu points, worst error %.3g (bound %.3g) at %s: %s; largest "
+        "error %.3g\n",
+        t.function.c_str(), points.size(), worst.error, worst.bound,
+        describe(t, points[worst.point]).c_str(), t.outputs[worst.output].c_str(), largest);
     if (misses.empty()) return;
     std::sort(misses.begin(), misses.end(), [](const Miss &a, const Miss &b) {
         return a.error / a.bound > b.error / b.bound;
@@ -1104,7 +1131,7 @@ TEST(GlslTwin, ShadeBlinnPhong) {
     expectTwins(t, points);
 }
 
-// ---- punctual_light.glsl and glsl/lights.glsl -----------------------------------------
+// ---- punctual_light.glsl and lights.glsl -----------------------------------------
 
 // GLSL leaves the precision of cos undefined (GLSL 4.10 section 4.7.1: "the trigonometric
 // functions"), and Vulkan's minimum for SPIR-V (2^-11 absolute) would hide a 0.1% drift
@@ -1226,8 +1253,8 @@ std::vector<Light> testLights() {
     return lights;
 }
 
-// illuminate (glsl/lights.glsl, the contract's light uniforms, set as raster_renderer.cpp
-// sets them) against illuminate (integrators/lights.h). x[0..2] = p, x[3] = the light.
+// illuminate (lights.glsl, the contract's light uniforms, set as raster_renderer.cpp
+// sets them) against illuminate (lights.h). x[0..2] = p, x[3] = the light.
 // Budget: l = d / sqrt(d2), sqrt and a division, 7 ULP, 8 with the dot's contraction, on
 // a unit vector (floor 1); distance: sqrt, 5 ULP; E = colour x inverseSquare (d2's dot
 // contraction 1, the division 2.5, the product 0.5, rounding 0.5: 5 ULP) x the spot's
@@ -1236,16 +1263,18 @@ std::vector<Light> testLights() {
 // value is mapped to 3.4e38, as lights.glsl documents.
 TEST(GlslTwin, Illuminate) {
     const std::vector<Light> lights = testLights();
+    int singleLight = -1;
+    const std::vector<FrameLight> uploaded = frameLights(lights, singleLight);
     Twin t;
-    t.function = "illuminate (glsl/lights.glsl)";
-    t.glslFiles = {"glsl/lights.glsl"};
+    t.function = "illuminate (lights.glsl)";
+    t.glslFiles = {"lights.glsl"};
     t.inputs = {"p.x", "p.y", "p.z", "light"};
     t.outputs = {"l.x", "l.y", "l.z", "distance", "E.r", "E.g", "E.b"};
     t.glsl =
         "LightSample s = illuminate(int(x[3]), vec3At(0));\n"
         "put(0, s.l); y[3] = s.distance; put(4, s.E);";
     t.cpp = [&](const float *x, float *y) {
-        const LightSample s = illuminate(lights[size_t(x[3])], vec3At(x, 0));
+        const LightSample s = illuminate(uploaded[size_t(x[3])], vec3At(x, 0));
         put(y, 0, s.l);
         y[3] = std::isinf(s.distance) ? 3.4e38f : s.distance;
         put(y, 4, s.E);
@@ -1264,12 +1293,529 @@ TEST(GlslTwin, Illuminate) {
     };
     // The renderer's own upload (raster_renderer.h), so that the test holds the GLSL to
     // the uniforms plumb raster gives it.
-    t.uniforms = [&](const GlProgram &p) { setLightUniforms(p, lights); };
+    t.uniforms = [&](const GlProgram &p) { setLightUniforms(p, uploaded, singleLight); };
     std::vector<float> coords;
     for (int i = 0; i < 9; ++i) coords.push_back(-2.f + 0.5f * float(i));
     std::vector<float> indices;
     for (int i = 0; i < int(lights.size()); ++i) indices.push_back(float(i));
     expectTwins(t, grid({coords, coords, coords, indices}));
+}
+
+// ---- The kernels: unlit_texture, phong_normalmap, mirror, pbr_direct, pbr_ibl ----------
+//
+// Each course level's kernel against its C++ twin, with the same ShadingPoint (every
+// field set from x[]), view and frame. The lights are uploaded by the renderer's own
+// setLightUniforms; the environment and the LUT are CONSTANT per cube face (1x1 float
+// faces, GL_NEAREST: every lookup returns a face's stored floats exactly), and the C++
+// side reads the same constants through KernelFrame, so the comparison is about the
+// kernels' arithmetic (the lookups' filtering is tested in cubemap_test and
+// raster_test). Points whose lookup direction lies within 1e-3 of a cube edge (two
+// nearly equal largest components) are left out: there a rounding may pick the other
+// face.
+//
+// x[0..2] = p, x[3..5] = n, x[6..8] = v, x[9..11] = baseColor, x[12] = metallic, x[13] =
+// perceptualRoughness, x[14] = occlusion, x[15..17] = emission, x[18] = specularFactor,
+// x[19..21] = nInterp, x[22] = profile. tangent, uv, frontFacing and alpha, which no
+// kernel reads, are set to the same constants on both sides.
+const std::vector<std::string> kKernelInputs = {
+    "p.x",        "p.y",         "p.z",         "n.x",         "n.y",
+    "n.z",        "v.x",         "v.y",         "v.z",         "baseColor.r",
+    "baseColor.g", "baseColor.b", "metallic",   "perceptualRoughness",
+    "occlusion",  "emission.r",  "emission.g",  "emission.b",  "specularFactor",
+    "nInterp.x",  "nInterp.y",   "nInterp.z",   "profile"};
+
+constexpr const char *kPointAtGlsl = R"(
+ShadingPoint pointAt() {
+    ShadingPoint sp;
+    sp.p = vec3At(0);
+    sp.nInterp = vec3At(19);
+    sp.n = vec3At(3);
+    sp.tangent = vec4(1.0, 0.0, 0.0, -1.0);
+    sp.uv = vec2(0.25, 0.75);
+    sp.frontFacing = true;
+    sp.baseColor = vec3At(9);
+    sp.alpha = 1.0;
+    sp.metallic = x[12];
+    sp.perceptualRoughness = x[13];
+    sp.occlusion = x[14];
+    sp.emission = vec3At(15);
+    sp.specularFactor = x[18];
+    return sp;
+}
+)";
+
+ShadingPoint pointAt(const float *x) {
+    ShadingPoint sp;
+    sp.p = vec3At(x, 0);
+    sp.ng = sp.nInterp = vec3At(x, 19);
+    sp.n = vec3At(x, 3);
+    sp.tangent = glm::vec4(1.f, 0.f, 0.f, -1.f);
+    sp.uv = glm::vec2(0.25f, 0.75f);
+    sp.frontFacing = true;
+    sp.baseColor = vec3At(x, 9);
+    sp.alpha = 1.f;
+    sp.metallic = x[12];
+    sp.perceptualRoughness = x[13];
+    sp.occlusion = x[14];
+    sp.emission = vec3At(x, 15);
+    sp.specularFactor = x[18];
+    return sp;
+}
+
+// The face of a direction in GL's table (+X -X +Y -Y +Z -Z: the largest |component|),
+// and how far it is from the next face: (largest - second largest) / largest.
+int cubeFace(glm::vec3 d) {
+    const glm::vec3 a = glm::abs(d);
+    const int axis = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+    return 2 * axis + (d[axis] < 0.f ? 1 : 0);
+}
+double faceMargin(glm::vec3 d) {
+    float a[3] = {std::abs(d.x), std::abs(d.y), std::abs(d.z)};
+    std::sort(a, a + 3);
+    return a[2] > 0.f ? double(a[2] - a[1]) / double(a[2]) : 0.0;
+}
+
+using Faces = std::array<glm::vec3, 6>;
+
+// The frame the C++ kernels read (the members of FrameInputs they use), with the
+// environment tables constant per face and the LUT constant.
+struct KernelFrame {
+    Profile profile = Profile::LearnOpenGL;
+    std::vector<FrameLight> lights;
+    int singleLight = -1;
+    float prefilterMaxLod = 4.f;
+    float ambientStrength = 0.15f, specularStrength = 0.35f, shininess = 24.f;
+    Faces sky{}, irr{}, pre{};
+    glm::vec2 lut{0.f};
+    glm::vec3 skybox(glm::vec3 d) const { return sky[size_t(cubeFace(d))]; }
+    glm::vec3 irradiance(glm::vec3 n) const { return irr[size_t(cubeFace(n))]; }
+    glm::vec3 prefiltered(glm::vec3 r, float) const { return pre[size_t(cubeFace(r))]; }
+    glm::vec2 brdfLut(float, float, bool) const { return lut; }
+    bool hasIbl() const { return true; }
+};
+
+// Distinct face values (so that a wrong face shows), every one a float stored exactly.
+KernelFrame kernelFrame(Profile profile) {
+    KernelFrame f;
+    f.profile = profile;
+    f.lights = frameLights(
+        [] {
+            // Two of each kind, around the points' box [-1, 1]^3 (at 2 or more from it);
+            // the spots' cones (0.2..0.6 and 0.3..0.8 rad) cut through the box.
+            std::vector<Light> l(6);
+            l[0].position = {2.5f, 3.f, 1.5f}, l[0].color = {1.f, 0.9f, 0.8f};
+            l[0].intensity = 30.f;
+            l[1].position = {-3.f, 1.f, -2.f}, l[1].color = {0.4f, 0.6f, 1.f};
+            l[1].intensity = 20.f;
+            for (int i : {2, 3}) l[size_t(i)].type = Light::Type::Directional;
+            l[2].direction = glm::normalize(glm::vec3(1.f, -2.f, -0.5f));
+            l[2].color = {0.9f, 0.8f, 0.7f}, l[2].intensity = 2.5f;
+            l[3].direction = glm::normalize(glm::vec3(-0.3f, 0.2f, -1.f));
+            l[3].intensity = 1.5f;
+            for (int i : {4, 5}) l[size_t(i)].type = Light::Type::Spot;
+            l[4].position = {0.f, 3.5f, 0.f};
+            l[4].direction = glm::normalize(glm::vec3(0.f, -1.f, 0.1f));
+            l[4].innerConeAngle = 0.2f, l[4].outerConeAngle = 0.6f, l[4].intensity = 40.f;
+            l[5].position = {3.f, -2.f, 2.f};
+            l[5].direction = glm::normalize(glm::vec3(-3.f, 2.f, -2.f));
+            l[5].innerConeAngle = 0.3f, l[5].outerConeAngle = 0.8f;
+            l[5].color = {0.3f, 0.6f, 1.f}, l[5].intensity = 25.f;
+            return l;
+        }(),
+        f.singleLight);
+    for (int i = 0; i < 6; ++i) {
+        const float k = float(i);
+        f.sky[size_t(i)] = {0.125f + 0.125f * k, 1.f - 0.125f * k, 0.5f + 0.25f * k};
+        f.irr[size_t(i)] = {0.25f + 0.0625f * k, 0.75f - 0.0625f * k, 0.375f + 0.03125f * k};
+        f.pre[size_t(i)] = {2.f - 0.25f * k, 0.5f + 0.375f * k, 1.25f};
+    }
+    f.lut = {0.71875f, 0.0546875f};  // a LUT's (A, B): A + B <= 1, B small
+    return f;
+}
+
+// The GL side of a KernelFrame's tables: 1x1 RGB32F cube faces and a 1x1 RG32F LUT,
+// GL_NEAREST, on units 1 (irradianceMap), 2 (prefilterMap), 3 (brdfLUT), 4 (skybox).
+struct KernelTextures {
+    GLuint irr = 0, pre = 0, lut = 0, sky = 0;
+    explicit KernelTextures(const KernelFrame &f) {
+        gl();
+        irr = cube(f.irr), pre = cube(f.pre), sky = cube(f.sky);
+        glGenTextures(1, &lut);
+        glBindTexture(GL_TEXTURE_2D, lut);
+        nearest(GL_TEXTURE_2D);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RG32F, 1, 1, 0, GL_RG, GL_FLOAT, &f.lut.x);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        checkGlErrors("the kernel twins' constant tables");
+    }
+    ~KernelTextures() {
+        gl();
+        const GLuint all[4] = {irr, pre, lut, sky};
+        glDeleteTextures(4, all);
+    }
+    KernelTextures(const KernelTextures &) = delete;
+    KernelTextures &operator=(const KernelTextures &) = delete;
+    static void nearest(GLenum target) {
+        glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexParameteri(target, GL_TEXTURE_BASE_LEVEL, 0);
+        glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
+        glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    }
+    static GLuint cube(const Faces &faces) {
+        GLuint t = 0;
+        glGenTextures(1, &t);
+        glBindTexture(GL_TEXTURE_CUBE_MAP, t);
+        nearest(GL_TEXTURE_CUBE_MAP);
+        glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        for (int i = 0; i < 6; ++i)
+            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + i), 0, GL_RGB32F, 1, 1, 0,
+                         GL_RGB, GL_FLOAT, &faces[size_t(i)].x);
+        glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+        return t;
+    }
+    // The uniforms of a kernel's frame: lights, profile, Blinn-Phong constants, tables.
+    void bind(const GlProgram &p, const KernelFrame &f) const {
+        setLightUniforms(p, f.lights, f.singleLight);
+        p.set("profile", int(f.profile));
+        p.set("prefilterMaxLod", f.prefilterMaxLod);
+        p.set("ambientStrength", f.ambientStrength);
+        p.set("specularStrength", f.specularStrength);
+        p.set("shininess", f.shininess);
+        const GLuint cubes[4] = {irr, pre, 0, sky};
+        for (int i = 0; i < 4; ++i) {
+            glActiveTexture(GLenum(GL_TEXTURE1 + i));
+            if (i == 2)
+                glBindTexture(GL_TEXTURE_2D, lut);
+            else
+                glBindTexture(GL_TEXTURE_CUBE_MAP, cubes[i]);
+        }
+        glActiveTexture(GL_TEXTURE0);
+        p.set("irradianceMap", 1);
+        p.set("prefilterMap", 2);
+        p.set("brdfLUT", 3);
+        p.set("skybox", 4);
+    }
+};
+
+// The shading points: n uniform on the sphere, v mostly above the horizon (one in eight
+// below, one in eight within 1e-3 of grazing), p in [-1, 1]^3, the pseudo-random
+// materials of the BRDF grids, roughness from a delta lobe to 1, occlusion 1 or random,
+// emission 0 or random, nInterp near n. Points whose n or reflect(-v, n) (or, with
+// `mirror`, reflect(-v, nInterp)) lie within 1e-3 of a cube edge are left out.
+const float kKernelRoughnesses[] = {0.f, 0.1f, 0.25f, 0.4f, 0.5f, 0.6f, 0.75f, 0.9f, 1.f};
+
+std::vector<Point> kernelPoints(Profile profile, uint64_t seed, bool mirror = false) {
+    Pcg32 rng(seed);
+    std::vector<Point> points;
+    for (int i = 0; points.size() < 2048; ++i) {
+        const glm::vec3 n = uniformUnitVector(rng);
+        glm::vec3 v = uniformUnitVector(rng);
+        if (i % 8 != 0 && glm::dot(v, n) < 0.f) v -= 2.f * glm::dot(v, n) * n;
+        if (i % 8 == 3) v = glm::normalize(v - glm::dot(v, n) * n + 1e-3f * n);
+        const glm::vec3 nInterp = glm::normalize(n + 0.3f * uniformUnitVector(rng));
+        const Material m = material(rng);
+        Point p{};
+        for (int k = 0; k < 3; ++k) {
+            p[size_t(k)] = 2.f * rng.uniform() - 1.f;
+            p[size_t(3 + k)] = n[k];
+            p[size_t(6 + k)] = v[k];
+            p[size_t(9 + k)] = m.baseColor[k];
+            p[size_t(19 + k)] = nInterp[k];
+        }
+        p[12] = m.metallic;
+        p[13] = kKernelRoughnesses[rng.next() % 9];
+        p[14] = i % 4 == 0 ? 1.f : rng.uniform();
+        for (int k = 0; k < 3; ++k) p[size_t(15 + k)] = i % 3 == 0 ? 0.f : 2.f * rng.uniform();
+        p[18] = m.specularFactor;
+        p[22] = float(int(profile));
+        const glm::vec3 nl = mirror ? nInterp : n;
+        if (faceMargin(n) < 1e-3 || faceMargin(reflectView(v, nl)) < 1e-3) continue;
+        points.push_back(p);
+    }
+    return points;
+}
+
+// ---- The kernels' budgets ----
+//
+// A kernel forms the inputs of its terms (the dot products, l, E) on each side from the
+// same floats, with the errors their own twins bound, then calls the terms. Its bound,
+// per colour channel, is an absolute error A over a scale S (Tolerance{A / S, S}):
+//   - each term's budget (as in its twin test) on the scale of its value: evalBrdf 24
+//     ULP of brdfFloor's scale, E NoL's two products 1, iblCompose 14 ULP of (irradiance
+//     + prefiltered) ao, shadeBlinnPhong powBound + 4 ULP, the sums of the kernel 1 ULP
+//     each (contractible);
+//   - the terms' response to their inputs' errors: the C++ term re-evaluated with its
+//     dot products moved by their budgets (all 81 combinations of -d, 0, +d, clamped to
+//     [0, 1] as both sides clamp), the largest change counted. The budgets d: NoV 2 ULP
+//     (n and v are the same floats: the dot's contractions); l is within 8 ULP a
+//     component (Illuminate), so NoL 2 + 8 sqrt(3); h is within 9 ULP (HalfVector) plus
+//     l's error over |v + l|, so NoH and VoH 2 + sqrt(3) (9 + 2 sqrt(3) 8 / |v + l|).
+//     This is where a sharp lobe is sensitive: D's relative slope in NoH is
+//     4 NoH (1 - alpha^2) / (NoH^2 (alpha^2 - 1) + 1), up to 4 / alpha^2 at the peak;
+//   - E: 5 ULP (point and spot: Illuminate), and the spot cone's spotBound (absolute, on
+//     the unattenuated colour / d^2), plus l's error through the cone's slope
+//     (2 x 2 scale x NoL's d); directional lights' E is the colour itself: exact.
+// The re-evaluations carry the C++ side's own rounding (a few ULP of the term), which
+// only widens the bound by that much. Where the values are above these budgets (rough
+// lobes, away from grazing) the bounds are a few 1e-6 and a 1.001x drift fails.
+struct Budget {
+    glm::dvec3 abs{0.0}, scale{0.0};
+    Tolerance at(int channel) const {
+        const double s = scale[channel], a = abs[channel];
+        if (!(s > 0)) return Tolerance{a > 0 ? a / kTinyFloor : 0.0, kTinyFloor};
+        return Tolerance{a / s, s};
+    }
+};
+
+struct DotBudgets {
+    float NoV, NoL, NoH, VoH;
+    double dV, dL, dH;
+};
+
+DotBudgets dotBudgets(glm::vec3 n, glm::vec3 v, glm::vec3 l) {
+    const glm::vec3 h = halfVector(v, l, n);
+    DotBudgets d;
+    d.NoV = glm::max(glm::dot(n, v), 0.f);
+    d.NoL = glm::max(glm::dot(n, l), 0.f);
+    d.NoH = glm::max(glm::dot(n, h), 0.f);
+    d.VoH = glm::max(glm::dot(v, h), 0.f);
+    const double sqrt3 = std::sqrt(3.0);
+    const double vl = std::max(double(glm::length(v + l)), 1e-6);
+    d.dV = ulps(2);
+    d.dL = ulps(2 + 8 * sqrt3);
+    d.dH = ulps(2) + sqrt3 * (ulps(9) + 2 * sqrt3 * ulps(8) / vl);
+    return d;
+}
+
+// The largest change of term(NoV, NoL, NoH, VoH) over the 81 moves of its inputs.
+glm::dvec3 response(const DotBudgets &d,
+                    const std::function<glm::vec3(float, float, float, float)> &term) {
+    const glm::dvec3 at = glm::dvec3(term(d.NoV, d.NoL, d.NoH, d.VoH));
+    glm::dvec3 worst(0.0);
+    auto moved = [](float x, double dx, int k) {
+        return float(std::clamp(double(x) + double(k - 1) * dx, 0.0, 1.0));
+    };
+    for (int i = 0; i < 81; ++i) {
+        const glm::dvec3 t = glm::dvec3(
+            term(moved(d.NoV, d.dV, i % 3), moved(d.NoL, d.dL, i / 3 % 3),
+                 moved(d.NoH, d.dH, i / 9 % 3), moved(d.VoH, d.dH, i / 27 % 3)));
+        worst = glm::max(worst, glm::abs(t - at));
+    }
+    return worst;
+}
+
+// E's error, per channel (see above).
+glm::dvec3 irradianceError(const FrameLight &light, const LightSample &ls, glm::vec3 p,
+                           double dL) {
+    if (light.type == LightType::Directional) return glm::dvec3(0.0);
+    glm::dvec3 e = ulps(5) * glm::abs(glm::dvec3(ls.E));
+    if (light.type == LightType::Spot) {
+        const glm::vec3 d = light.position - p;
+        const glm::dvec3 unattenuated = glm::dvec3(light.color) / double(glm::dot(d, d));
+        const double scale =
+            1.0 / std::max(0.001, std::cos(double(light.innerCone)) -
+                                      std::cos(double(light.outerCone)));
+        e += unattenuated * (spotBound(light.innerCone, light.outerCone) + 4 * scale * dL);
+    }
+    return e;
+}
+
+// pbr-direct: emission + sum over lights f E NoL.
+void addDirect(Budget &b, const KernelFrame &f, const ShadingPoint &sp, glm::vec3 v) {
+    const SurfaceParams params = surfaceParams(sp);
+    b.abs += ulps(1) * glm::dvec3(sp.emission);
+    b.scale += glm::dvec3(sp.emission);
+    for (const FrameLight &light : f.lights) {
+        const LightSample ls = illuminate(light, sp.p);
+        const DotBudgets d = dotBudgets(sp.n, v, ls.l);
+        auto term = [&](float NoV, float NoL, float NoH, float VoH) {
+            return evalBrdf(f.profile, params, NoV, NoL, NoH, VoH, LightKind::Punctual) *
+                   ls.E * NoL;
+        };
+        const glm::dvec3 c = glm::dvec3(term(d.NoV, d.NoL, d.NoH, d.VoH));
+        const BrdfTerms t = evalBrdfTerms(f.profile, params, d.NoV, d.NoL, d.NoH, d.VoH,
+                                          LightKind::Punctual);
+        glm::dvec3 termScale;
+        for (int k = 0; k < 3; ++k)
+            termScale[k] = (double(sp.baseColor[k]) * double(Fd_Lambert()) +
+                            double(sp.specularFactor) * double(t.D) * double(t.V) *
+                                std::max(double(kDielectricF0), double(sp.baseColor[k]))) *
+                           double(ls.E[k]) * double(d.NoL);
+        termScale = glm::max(termScale, c);
+        const glm::dvec3 f0 = glm::dvec3(
+            evalBrdf(f.profile, params, d.NoV, d.NoL, d.NoH, d.VoH, LightKind::Punctual));
+        b.abs += ulps(24 + 1 + 1) * termScale + response(d, term) +
+                 f0 * double(d.NoL) * irradianceError(light, ls, sp.p, d.dL);
+        b.scale += termScale;
+    }
+}
+
+// pbr-ibl's environment part: iblCompose at the constant tables.
+void addIbl(Budget &b, const KernelFrame &f, const ShadingPoint &sp, glm::vec3 v) {
+    const SurfaceParams params = surfaceParams(sp);
+    const glm::vec3 irr = f.irradiance(sp.n);
+    const glm::vec3 pre = f.prefiltered(reflectView(v, sp.n), 0.f);
+    const DotBudgets d = dotBudgets(sp.n, v, v);  // NoV and its budget
+    auto term = [&](float NoV, float, float, float) {
+        return iblCompose(f.profile, params, NoV, irr, pre, f.lut.x, f.lut.y, sp.occlusion);
+    };
+    const glm::dvec3 c = glm::dvec3(term(d.NoV, 0.f, 0.f, 0.f));
+    const double s = (double(std::max({irr.x, irr.y, irr.z})) +
+                      double(std::max({pre.x, pre.y, pre.z}))) *
+                     double(sp.occlusion);
+    const glm::dvec3 termScale = glm::max(glm::dvec3(s), c);
+    DotBudgets onlyNoV = d;
+    onlyNoV.dL = onlyNoV.dH = 0;
+    b.abs += ulps(14 + 1) * termScale + response(onlyNoV, term);
+    b.scale += termScale;
+}
+
+// phong-normalmap: shadeBlinnPhong at the single light.
+void addPhong(Budget &b, const KernelFrame &f, const ShadingPoint &sp, glm::vec3 v) {
+    const FrameLight &light = f.lights[size_t(f.singleLight)];
+    const LightSample ls = illuminate(light, sp.p);
+    const DotBudgets d = dotBudgets(sp.n, v, ls.l);
+    auto term = [&](float, float NoL, float NoH, float) {
+        return shadeBlinnPhong(sp.baseColor, NoL, NoH, ls.E, f.ambientStrength,
+                               f.specularStrength, f.shininess);
+    };
+    const glm::dvec3 c = glm::dvec3(term(0.f, d.NoL, d.NoH, 0.f));
+    const glm::dvec3 specular =
+        double(f.specularStrength) * double(Spec_BlinnPhong(d.NoH, f.shininess)) *
+        glm::dvec3(ls.E);
+    DotBudgets noNoV = d;
+    noNoV.dV = 0;
+    const glm::dvec3 e = irradianceError(light, ls, sp.p, d.dL);
+    b.abs += ulps(4) * c + powBound(d.NoH, f.shininess) * specular + response(noNoV, term) +
+             e * (glm::dvec3(sp.baseColor) * double(d.NoL) +
+                  double(f.specularStrength) * double(Spec_BlinnPhong(d.NoH, f.shininess)));
+    b.scale += c;
+}
+
+Twin kernelTwin(const std::string &function, const std::string &glslFile,
+                const std::string &call, std::function<void(const float *, float *)> cpp,
+                ToleranceAt tolerance, const KernelFrame &frame,
+                const KernelTextures &textures) {
+    Twin t;
+    t.function = function;
+    t.glslFiles = {glslFile};
+    t.inputs = kKernelInputs;
+    t.outputs = {"color.r", "color.g", "color.b"};
+    t.glslHelpers = kPointAtGlsl;
+    t.glsl = "put(0, " + call + ");";
+    t.cpp = std::move(cpp);
+    t.tolerance = std::move(tolerance);
+    t.uniforms = [&frame, &textures](const GlProgram &p) { textures.bind(p, frame); };
+    return t;
+}
+
+// unlit-texture: the base colour as it is. Budget: 0 (a copy).
+TEST(GlslTwin, ShadeUnlitTexture) {
+    const KernelFrame frame = kernelFrame(Profile::LearnOpenGL);
+    const KernelTextures textures(frame);
+    const Twin t = kernelTwin(
+        "shadeUnlitTexture (unlit_texture.glsl)", "unlit_texture.glsl",
+        "shadeUnlitTexture(pointAt())",
+        [](const float *x, float *y) { put(y, 0, shadeUnlitTexture(pointAt(x))); },
+        everywhere(0), frame, textures);
+    expectTwins(t, kernelPoints(Profile::LearnOpenGL, 21));
+}
+
+// mirror: the skybox at reflect(-v, nInterp), level 0. Budget: 0 (the lookup returns a
+// face's stored floats; points near a cube edge are left out).
+TEST(GlslTwin, ShadeMirror) {
+    const KernelFrame frame = kernelFrame(Profile::LearnOpenGL);
+    const KernelTextures textures(frame);
+    const Twin t = kernelTwin(
+        "shadeMirror (mirror.glsl)", "mirror.glsl", "shadeMirror(pointAt(), vec3At(6))",
+        [&](const float *x, float *y) {
+            put(y, 0, shadeMirror(frame, pointAt(x), vec3At(x, 6)));
+        },
+        everywhere(0), frame, textures);
+    expectTwins(t, kernelPoints(Profile::LearnOpenGL, 22, true));
+}
+
+// phong-normalmap: the single light (the first point light of six lights of three
+// kinds), ambientStrength 0.15, specularStrength 0.35, shininess 24 (not the defaults,
+// so that the uniforms are seen to be read). Budget: addPhong.
+TEST(GlslTwin, ShadePhongNormalmap) {
+    const KernelFrame frame = kernelFrame(Profile::LearnOpenGL);
+    ASSERT_EQ(frame.singleLight, 0);
+    const KernelTextures textures(frame);
+    const Twin t = kernelTwin(
+        "shadePhongNormalmap (phong_normalmap.glsl)", "phong_normalmap.glsl",
+        "shadePhongNormalmap(pointAt(), vec3At(6))",
+        [&](const float *x, float *y) {
+            put(y, 0, shadePhongNormalmap(frame, pointAt(x), vec3At(x, 6)));
+        },
+        [&](const float *x, int o) {
+            Budget b;
+            addPhong(b, frame, pointAt(x), vec3At(x, 6));
+            return b.at(o);
+        },
+        frame, textures);
+    expectTwins(t, kernelPoints(Profile::LearnOpenGL, 23));
+}
+
+// pbr-direct: emission + six lights (two point, two directional, two spot). Budget:
+// addDirect.
+void expectPbrDirectTwins(Profile profile, const std::string &name) {
+    const KernelFrame frame = kernelFrame(profile);
+    const KernelTextures textures(frame);
+    const Twin t = kernelTwin(
+        "shadePbrDirect (pbr_direct.glsl, " + name + ")", "pbr_direct.glsl",
+        "shadePbrDirect(pointAt(), vec3At(6))",
+        [&](const float *x, float *y) {
+            put(y, 0, shadePbrDirect(frame, pointAt(x), vec3At(x, 6)));
+        },
+        [&](const float *x, int o) {
+            Budget b;
+            addDirect(b, frame, pointAt(x), vec3At(x, 6));
+            return b.at(o);
+        },
+        frame, textures);
+    expectTwins(t, kernelPoints(profile, 24));
+}
+
+TEST(GlslTwin, ShadePbrDirectLearnOpenGl) {
+    expectPbrDirectTwins(Profile::LearnOpenGL, "learnopengl");
+}
+
+TEST(GlslTwin, ShadePbrDirectGltf) {
+    expectPbrDirectTwins(Profile::Gltf, "gltf");
+}
+
+// pbr-ibl: pbr-direct (as above) + iblCompose at the constant tables. Budget: addDirect
+// + addIbl, and 1 ULP for their sum.
+void expectPbrIblTwins(Profile profile, const std::string &name) {
+    const KernelFrame frame = kernelFrame(profile);
+    const KernelTextures textures(frame);
+    const Twin t = kernelTwin(
+        "shadePbrIbl (pbr_ibl.glsl, " + name + ")", "pbr_ibl.glsl",
+        "shadePbrIbl(pointAt(), vec3At(6))",
+        [&](const float *x, float *y) {
+            put(y, 0, shadePbrIbl(frame, pointAt(x), vec3At(x, 6)));
+        },
+        [&](const float *x, int o) {
+            const ShadingPoint sp = pointAt(x);
+            Budget b;
+            addDirect(b, frame, sp, vec3At(x, 6));
+            addIbl(b, frame, sp, vec3At(x, 6));
+            b.abs += ulps(1) * b.scale;
+            return b.at(o);
+        },
+        frame, textures);
+    expectTwins(t, kernelPoints(profile, 25));
+}
+
+TEST(GlslTwin, ShadePbrIblLearnOpenGl) {
+    expectPbrIblTwins(Profile::LearnOpenGL, "learnopengl");
+}
+
+TEST(GlslTwin, ShadePbrIblGltf) {
+    expectPbrIblTwins(Profile::Gltf, "gltf");
 }
 
 }  // namespace

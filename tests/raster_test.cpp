@@ -9,15 +9,17 @@
 // mirror and phong-normalmap, a loop over the same sub-sample centres calling the C++
 // twins) and compares geometry pixels (coverage A = 1 in both) by mean relative error.
 //
-// Why 0.2% is the bound for float textures: both sides evaluate the same formula on the
-// same float texels with the same filters (GL_LINEAR, seamless cubes, trilinear
-// prefilter, the clamped LUT), at the same sub-sample centres. What is left is float32
-// arithmetic: GL transforms vertices to clip space and llvmpipe snaps them to 1/256 of a
-// (sub-)pixel, so a sub-sample shades a point up to ~1e-3 pixel away from the ray's hit,
-// and shader maths rounds differently from the CPU's. Measured means are ~1e-5 (printed
-// per case): the bound leaves two orders of magnitude, yet a wrong term (a Smith k, a
-// Fresnel argument, a flipped cube face, a tangent sign) costs several percent and fails
-// it.
+// The bounds for float textures: both sides evaluate the same formula on the same float
+// texels with the same filters (GL_LINEAR, seamless cubes, trilinear prefilter, the
+// clamped LUT), at the same sub-sample centres. What is left is float32 arithmetic: GL
+// transforms vertices to clip space and llvmpipe snaps them to 1/256 of a (sub-)pixel, so
+// a sub-sample shades a point up to ~1e-3 pixel away from the ray's hit, and shader maths
+// rounds differently from the CPU's. Measured means (Mesa llvmpipe, printed per case as
+// "[ measured ]") are 1e-7 to 2.3e-6; each case's bound is about 3x its own measurement
+// (stated where it is set), so that a drift of 0.1% in one term fails, as does a wrong
+// term (a Smith k, a Fresnel argument, a flipped cube face, a tangent sign: several
+// percent). A driver whose shader maths rounds worse than llvmpipe's may need them
+// re-measured.
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -39,7 +41,8 @@
 #include "image/color.h"
 #include "image/image_io.h"
 #include "integrators/integrator.h"
-#include "integrators/lights.h"
+#include "materials/lights.h"
+#include "scene/frame_inputs.h"
 #include "materials/blinn_phong.h"
 #include "raster/egl_context.h"
 #include "raster/gl_program.h"
@@ -274,7 +277,8 @@ void sphereGridIbl(const std::string &profile) {
     o.ssaa = 3;
     const Film ref = renderCpp(scene, "raster-equivalent", o, &tables);
     const RasterResult glr = renderGl(scene, "pbr-ibl", o.ssaa, &tables);
-    const double bound = 2e-3;
+    // Measured (Mesa llvmpipe): mean 2.14e-6 (learnopengl), 2.10e-6 (gltf).
+    const double bound = 6e-6;
     EXPECT_MATCHES(
         compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry,
                 "sphere_grid_ibl_" + profile, bound),
@@ -292,10 +296,12 @@ void sphereGridIbl(const std::string &profile) {
                   .mean,
               1e-2)
         << "the other profile should differ by several percent";
-    // The background is the skybox behind the program.
+    // The background is the skybox behind the program. Measured (Mesa llvmpipe): mean
+    // 8.51e-7 (both profiles).
+    const double backgroundBound = 2.5e-6;
     EXPECT_MATCHES(compare(glr.layers[0].image, ref.layers()[0].image, Region::Background,
-                           "sphere_grid_ibl_" + profile + "_background", bound),
-                   bound, "pbr-ibl background (skybox), " + profile);
+                           "sphere_grid_ibl_" + profile + "_background", backgroundBound),
+                   backgroundBound, "pbr-ibl background (skybox), " + profile);
 }
 
 TEST(RasterVsReference, PbrIblSphereGridLearnOpenGL) {
@@ -326,7 +332,8 @@ TEST(RasterVsReference, PrefilterLodFollowsTheTablesLevelCount) {
     o.ssaa = 2;
     const Film ref = renderCpp(scene, "raster-equivalent", o, &tables);
     const RasterResult glr = renderGl(scene, "pbr-ibl", o.ssaa, &tables);
-    const double bound = 2e-3;
+    // Measured (Mesa llvmpipe): mean 2.26e-6.
+    const double bound = 6e-6;
     EXPECT_MATCHES(compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry,
                            "prefilter_levels_3", bound),
                    bound, "pbr-ibl on a 3-level prefiltered cube");
@@ -357,7 +364,8 @@ void sphereGridDirect(const std::string &profile) {
     o.inputs.diffuseIBL = o.inputs.specularIBL = false;
     const Film ref = renderCpp(scene, "raster-equivalent", o, nullptr);
     const RasterResult glr = renderGl(scene, "pbr-direct", o.ssaa, nullptr);
-    const double bound = 2e-3;
+    // Measured (Mesa llvmpipe): mean 9.85e-7 (learnopengl), 9.58e-7 (gltf).
+    const double bound = 3e-6;
     EXPECT_MATCHES(compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry,
                            name, bound),
                    bound,
@@ -524,7 +532,8 @@ TEST(RasterVsReference, NormalMappedPlaneWithMirroredUvs) {
     o.inputs.diffuseIBL = o.inputs.specularIBL = false;
     const Film ref = renderCpp(scene, "raster-equivalent", o, nullptr);
     const RasterResult glr = renderGl(scene, "pbr-direct", o.ssaa, nullptr);
-    const double bound = 2e-3;
+    // Measured (Mesa llvmpipe): mean 1.22e-6.
+    const double bound = 3.5e-6;
     EXPECT_MATCHES(compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry,
                            "normal_map_mirrored_pbr_direct", bound),
                    bound, "pbr-direct on the normal-mapped plane with mirrored UVs");
@@ -561,7 +570,7 @@ TEST(RasterVsReference, PhongNormalMapMirroredUvs) {
     const Scene scene = mirroredPlaneScene("phong_normalmap");
     const Light &light = scene.lights.at(0);
     const Film ref = renderCppLoop(scene, 3, [&](const ShadingPoint &sp, const Ray &ray) {
-        const LightSample ls = illuminate(light, sp.p);
+        const LightSample ls = illuminate(frameLight(light), sp.p);
         const glm::vec3 v = -ray.dir;
         const glm::vec3 h = glm::normalize(v + ls.l);
         const float NoL = glm::max(glm::dot(sp.n, ls.l), 0.f);
@@ -570,7 +579,8 @@ TEST(RasterVsReference, PhongNormalMapMirroredUvs) {
                                kBlinnPhongSpecularStrength, kBlinnPhongShininess);
     });
     const RasterResult glr = renderGl(scene, "phong-normalmap", 3, nullptr);
-    const double bound = 2e-3;
+    // Measured (Mesa llvmpipe): mean 9.39e-7.
+    const double bound = 3e-6;
     EXPECT_MATCHES(compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry,
                            "phong_normalmap", bound),
                    bound, "phong-normalmap on the normal-mapped plane with mirrored UVs");
@@ -597,8 +607,9 @@ TEST(RasterVsReference, MirrorSphereInFaceCodedCube) {
     });
     const RasterResult glr = renderGl(scene, "mirror", 3, nullptr);
     // Bilinear cube lookups of a face-coded cube: the same 2x2 texels on both sides; at
-    // face edges both average the same two (or three) faces. Bound as above.
-    const double bound = 2e-3;
+    // face edges both average the same two (or three) faces. Measured (Mesa llvmpipe):
+    // mean 1.1e-6.
+    const double bound = 3e-6;
     EXPECT_MATCHES(compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry,
                            "mirror_face_coded", bound),
                    bound, "mirror: a non-uniformly scaled sphere in a face-coded cube");
@@ -631,7 +642,9 @@ TEST(RasterVsReference, SkyboxFaceCodedCubeOrientation) {
         o.ssaa = 2;
         const Film ref = renderCpp(scene, "raster-equivalent", o, nullptr);
         const RasterResult glr = renderGl(scene, "skybox", o.ssaa, nullptr);
-        const double bound = 2e-3;
+        // Measured (Mesa llvmpipe): mean 1.81e-7 (px), 8.74e-8 (oblique), 1.19e-7 (up),
+        // 1.07e-7 (down).
+        const double bound = 5e-7;
         EXPECT_MATCHES(
             compare(glr.layers[0].image, ref.layers()[0].image, Region::Background,
                     std::string("skybox_") + v.name, bound),
@@ -684,7 +697,8 @@ TEST(RasterVsReference, UnlitTextureMatchesAovBaseColor) {
         1;  // the aov integrator shades pixel centres: GL at 1x shades the same points
     const Film aov = renderCpp(scene, "aov", o, nullptr);
     const RasterResult glr = renderGl(scene, "unlit-texture", 1, nullptr);
-    const double bound = 2e-3;
+    // Measured (Mesa llvmpipe): mean 1.03e-6.
+    const double bound = 3e-6;
     // The aov beauty layer is baseColor with A = coverage.
     EXPECT_MATCHES(compare(glr.layers[0].image, aov.layers()[0].image, Region::Geometry,
                            "unlit_texture", bound),
@@ -722,8 +736,9 @@ TEST(RasterVsReference, NativeTexturesWithinTheirWiderBound) {
 // 4-neighbour in either image), where a pixel centre may land on either side of an edge.
 // The scene has a non-uniform scale, a mirroring instance (det M < 0: glFrontFace CW) and
 // a double-sided plane seen from behind (N and T negated, docs/CONVENTIONS.md "Faces").
-TEST(RasterLayers, MatchTheAovIntegrator) {
-    const std::string dir = caseDir("layers");
+// Both profiles: the per-term layers differ (learnopengl writes brdf.G, gltf brdf.V).
+void layersMatchTheAovIntegrator(const std::string &profile) {
+    const std::string dir = caseDir("layers_" + profile);
     const std::string json = R"({
   "objects": [
     {"shape": "sphere", "center": [-0.7, 0.1, 0], "radius": 0.5, "rings": 64, "scale": [1.3, 0.8, 1],
@@ -735,10 +750,12 @@ TEST(RasterLayers, MatchTheAovIntegrator) {
   "lights": [{"type": "point", "position": [1.5, 2, 2.5], "intensity": 20}],
   "camera": {"position": [0.2, 0.8, 3], "target": [0, -0.1, 0], "yfovDeg": 45},
   "image": {"width": 96, "height": 72},
-  "environment": {"equirect": "ENV", "resolution": 32}
+  "environment": {"equirect": "ENV", "resolution": 32},
+  "profile": "PROFILE"
 })";
     std::string text = json;
     text.replace(text.find("ENV"), 3, studioHdr());
+    text.replace(text.find("PROFILE"), 7, profile);
     const Scene scene = loadScene(writeText(dir + "/scene.json", text));
     const IblTables tables = tablesFor(scene);
     RenderOptions o;
@@ -815,12 +832,23 @@ TEST(RasterLayers, MatchTheAovIntegrator) {
                 ++backFacing;
         }
     // The per-term layers (first light, and the tables at n and reflect(-v, n)), relative
-    // to max(1, |value|): they inherit N's float differences through dot products (D at
-    // roughness 0.2 most, measured 1.8e-4; the rest <= 2e-5), and GL filters the tables.
-    const Check terms[] = {{"brdf.D", 2e-3f},         {"brdf.G", 2e-3f},
-                           {"brdf.F", 2e-3f},         {"brdf.kD", 2e-3f},
-                           {"ibl.irradiance", 2e-3f}, {"ibl.prefiltered", 2e-3f},
-                           {"ibl.dfg", 2e-3f},        {"ibl.lod", 1e-5f}};
+    // to max(1, |value|): they inherit N's float differences through dot products, and GL
+    // filters the tables. Bounds: about 3x the largest difference measured (Mesa
+    // llvmpipe; both profiles where they share a layer): brdf.D 8.95e-5, brdf.G 2.32e-6
+    // (learnopengl), brdf.V 1.31e-5 (gltf), ibl.irradiance 5.25e-6, ibl.prefiltered
+    // 1.61e-5, ibl.dfg 2.03e-6 (learnopengl; gltf 1.61e-6). brdf.F, brdf.kD and ibl.lod
+    // measured 0 (bit for bit): 1e-6 (8 ULP of 1) for them, so that a driver rounding
+    // otherwise passes and a 0.1% drift does not.
+    const bool gltf = profile == "gltf";
+    ASSERT_EQ(scene.profile, gltf ? Profile::Gltf : Profile::LearnOpenGL);
+    const Check terms[] = {{"brdf.D", 2.5e-4f},
+                           {gltf ? "brdf.V" : "brdf.G", gltf ? 4e-5f : 7e-6f},
+                           {"brdf.F", 1e-6f},
+                           {"brdf.kD", 1e-6f},
+                           {"ibl.irradiance", 1.5e-5f},
+                           {"ibl.prefiltered", 5e-5f},
+                           {"ibl.dfg", 6e-6f},
+                           {"ibl.lod", 1e-6f}};
     for (const Check &c : terms) {
         const Image *a = findLayer(A, c.layer), *b = findLayer(B, c.layer);
         ASSERT_TRUE(a && b) << "layer " << c.layer << " missing";
@@ -847,14 +875,21 @@ TEST(RasterLayers, MatchTheAovIntegrator) {
                                 << " values differ by more than " << c.tolerance
                                 << " (relative); first at " << first;
         EXPECT_GT(nonzero, n / 4) << "layer " << c.layer << " is mostly zero";
-        std::printf("[ measured ] layer %-16s max rel. difference %.3g, %d over %g\n",
-                    c.layer, worst, bad, double(c.tolerance));
+        std::printf("[ measured ] %s layer %-16s max rel. difference %.3g, %d over %g\n",
+                    profile.c_str(), c.layer, worst, bad, double(c.tolerance));
     }
     EXPECT_GT(compared, 3000);
     // The plane's normal points down and away; the camera sees its back face: N flipped
     // up.
     EXPECT_GT(backFacing, 200) << "the double-sided plane's back face is not in view";
     std::printf("[ measured ] layers compared on %d interior pixels\n", compared);
+}
+
+TEST(RasterLayers, MatchTheAovIntegrator) {
+    layersMatchTheAovIntegrator("learnopengl");
+}
+TEST(RasterLayers, MatchTheAovIntegratorGltf) {
+    layersMatchTheAovIntegrator("gltf");
 }
 
 // ---- The GLSL preprocessor and compile errors
@@ -909,7 +944,7 @@ TEST(UserProgram, CourseExampleMatchesReference) {
     const Scene scene = mirroredPlaneScene("user_course_example");
     const Light &light = scene.lights.at(0);
     const Film ref = renderCppLoop(scene, 3, [&](const ShadingPoint &sp, const Ray &ray) {
-        const LightSample ls = illuminate(light, sp.p);
+        const LightSample ls = illuminate(frameLight(light), sp.p);
         const glm::vec3 h = glm::normalize(-ray.dir + ls.l);
         return shadeBlinnPhong(sp.baseColor, glm::max(glm::dot(sp.n, ls.l), 0.f),
                                glm::max(glm::dot(sp.n, h), 0.f), ls.E,
@@ -939,7 +974,8 @@ TEST(UserProgram, CourseExampleMatchesReference) {
                 ++unclipped;
         }
     EXPECT_GT(unclipped, 3000);
-    const double bound = 2e-3;
+    // Measured (Mesa llvmpipe): mean 9.87e-7.
+    const double bound = 3e-6;
     EXPECT_MATCHES(compare(beauty, ref.layers()[0].image, Region::Geometry,
                            "user_course_example", bound),
                    bound, "examples/course with bindings.json and gamma2.2");
