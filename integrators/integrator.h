@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "integrators/film.h"
@@ -87,6 +88,22 @@ public:
 // (x + (a + 0.5) / k, y + (b + 0.5) / k), a, b in [0, k).
 inline glm::vec2 subsampleCentre(int x, int y, int a, int b, int k) {
     return {float(x) + (float(a) + 0.5f) / float(k), float(y) + (float(b) + 0.5f) / float(k)};
+}
+
+// Calls fn(subsampleCentre(x, y, a, b, k)) for pixel (x, y)'s k x k sub-samples, row b
+// outer, column a inner, or fn(centre, j) with j = b k + a, the sub-sample's index in that
+// order. The order is part of the results: sums over sub-samples accumulate in it, and j
+// numbers random streams and buffers.
+template <class Fn>
+void forEachSubsample(int x, int y, int k, Fn &&fn) {
+    for (int b = 0; b < k; ++b)
+        for (int a = 0; a < k; ++a) {
+            const glm::vec2 f = subsampleCentre(x, y, a, b, k);
+            if constexpr (std::is_invocable_v<Fn &, glm::vec2, int>)
+                fn(f, b * k + a);
+            else
+                fn(f);
+        }
 }
 
 // The material inputs of a shading point as the BRDF functions take them.

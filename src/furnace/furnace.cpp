@@ -160,8 +160,7 @@ CurveCheck judge(const Image &beauty, const Image *variance, const Camera &camer
 
 std::vector<glm::vec2> glOffsets(int k) {
     std::vector<glm::vec2> o;
-    for (int b = 0; b < k; ++b)
-        for (int a = 0; a < k; ++a) o.push_back(subsampleCentre(0, 0, a, b, k));
+    forEachSubsample(0, 0, k, [&](glm::vec2 f) { o.push_back(f); });
     return o;
 }
 
