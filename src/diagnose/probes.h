@@ -18,7 +18,7 @@
 //                handedness, green channel and remap show as the wrong decoded tilt
 //   stereo-1..6  photometric stereo: environment black, white rough materials, one point
 //                light each, 35 degrees off the view axis at six azimuths, far (six scene
-//                radii) with E = 1 at the scene's centre; diagnosis.cpp fits
+//                radii) with E = 1 at the scene's centre; stereo_fit.cpp fits
 //                c_k = g . (E_k l_k) + a per pixel (robustly: lights below the horizon
 //                and one highlight dropped), n = g / |g| (Woodham 1980, with an ambient
 //                term for Blinn-Phong's)

@@ -1,0 +1,157 @@
+#include "diagnose/hypothesis_renders.h"
+
+#include <tbb/parallel_for.h>
+
+#include <limits>
+#include <sstream>
+
+#include "accel/embree_scene.h"
+#include "diagnose/hypotheses.h"
+#include "env/ibl_tables.h"
+#include "integrators/hypothesis_shading.h"
+
+namespace plumb::diagnose_detail {
+
+// Bump when a hypothesis render's definition changes: old cache files then miss.
+constexpr int kDiagnoseCacheVersion = 2;
+
+HypothesisRenderer::HypothesisRenderer(const Scene &scene, const Camera &camera,
+                                       const EmbreeScene &accel, const RenderOptions &options,
+                                       int k, HypothesisCache cache)
+    : scene_(scene),
+      camera_(camera),
+      accel_(accel),
+      options_(options),
+      cache_(std::move(cache)),
+      w_(camera.width()),
+      h_(camera.height()),
+      k_(k) {
+    traceSubsamples();
+    const RenderOptions &ro = options_;
+    std::ostringstream key;
+    key << "plumb-diagnose v" << kDiagnoseCacheVersion
+        << " build=" << hypothesisBuildStamp() << " scene=" << std::hex
+        << hashSceneContent(scene_) << std::dec << " size=" << w_ << "x" << h_
+        << " k=" << k_ << " model=" << shadingModelName(ro.model)
+        << " inputs=" << ro.inputs.punctualLights << ro.inputs.diffuseIBL
+        << ro.inputs.specularIBL << ro.inputs.emission << ro.inputs.baseColorTexture
+        << ro.inputs.metallicRoughnessTexture << ro.inputs.normalTexture
+        << ro.inputs.occlusionTexture << ro.inputs.emissiveTexture
+        << " ibl=" << kIblTablesVersion;
+    keyBase_ = key.str();
+
+    if (ro.model == ShadingModel::Pbr && ro.inputs.specularIBL) prepareLutKDirect();
+}
+
+void HypothesisRenderer::traceSubsamples() {
+    const size_t kk = size_t(k_) * k_;
+    subs_.resize(size_t(w_) * h_ * kk);
+    tbb::parallel_for(0, h_, [&](int y) {
+        for (int x = 0; x < w_; ++x)
+            forEachSubsample(x, y, k_, [&](glm::vec2 f, int j) {
+                const Ray ray = camera_.generateRay(f.x, f.y);
+                SubSample &s = subs_[(size_t(y) * w_ + x) * kk + j];
+                s.dir = ray.dir;
+                s.surface = accel_.intersect(ray.origin, ray.dir, ray.tmin,
+                                             std::numeric_limits<float>::infinity(), s.hit);
+                if (s.surface) s.p = ray.origin + s.hit.t * ray.dir;
+            });
+    });
+}
+
+// k-direct-under-ibl's (A, B), cached with the renders (as RGB, B = 0).
+void HypothesisRenderer::prepareLutKDirect() {
+    const int n = 128;
+    const std::string key =
+        "plumb-diagnose v" + std::to_string(kDiagnoseCacheVersion) +
+        " ibl=" + std::to_string(kIblTablesVersion) + " lut-k-direct " +
+        profileName(scene_.profile) + " " + std::to_string(n);
+    // Stored exactly: the table enters the findings' figures.
+    if (auto rgb = cache_.load(key, n, n, HypothesisCache::Stored::Exact)) {
+        lutKDirect_ = Image(n, n, 2);
+        for (size_t i = 0; i < size_t(n) * n; ++i) {
+            lutKDirect_.pixels[i * 2] = rgb->pixels[i * 3];
+            lutKDirect_.pixels[i * 2 + 1] = rgb->pixels[i * 3 + 1];
+        }
+    } else {
+        lutKDirect_ = computeBrdfLut(scene_.profile, n, true, LutSmith::KDirect);
+        Image out(n, n, 3);
+        for (size_t i = 0; i < size_t(n) * n; ++i) {
+            out.pixels[i * 3] = lutKDirect_.pixels[i * 2];
+            out.pixels[i * 3 + 1] = lutKDirect_.pixels[i * 2 + 1];
+        }
+        cache_.store(key, out, HypothesisCache::Stored::Exact);
+    }
+}
+
+// From memory, else from the disk cache (half precision, ~1e-3 relative: enough to
+// rank), else shaded.
+const Image &HypothesisRenderer::render(ProbeState &ps, const Mistakes &m, bool exact) {
+    const std::string rk = renderKey(m) + (withEmission_ ? " with-emission" : "");
+    auto it = ps.renders.find(rk);
+    if (it != ps.renders.end() && (it->second.exact || !exact)) return it->second.image;
+    // The mask is part of the key: only measured pixels are shaded.
+    const std::string key = keyBase_ + " probe=" + ps.probe.name +
+                            " mask=" + std::to_string(ps.mask.count) + " " + rk;
+    if (!exact)
+        if (auto img = cache_.load(key, w_, h_)) {
+            ++cached_;
+            return ps.renders[rk] = {std::move(*img), false}, ps.renders[rk].image;
+        }
+    Image img = shadeAll(ps, m);
+    ++computed_;
+    if (it == ps.renders.end()) cache_.store(key, img);
+    ps.renders[rk] = {std::move(img), true};
+    return ps.renders[rk].image;
+}
+
+void HypothesisRenderer::buildReferencePoints(ProbeState &ps) const {
+    if (!ps.refPoints.empty()) return;
+    const Scene &s = ps.probe.scene;
+    ps.refPoints.resize(subs_.size());
+    tbb::parallel_for(size_t(0), subs_.size(), [&](size_t i) {
+        if (subs_[i].surface)
+            ps.refPoints[i] = makeShadingPoint(s, subs_[i].hit, subs_[i].dir, options_.inputs);
+    });
+}
+
+Image HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes &m) const {
+    const Scene &s = ps.probe.scene;
+    const RenderContext ctx{s, camera_, accel_, nullptr,
+                            ps.hasTables ? &ps.tables : nullptr};
+    RenderOptions ro = options_;
+    if (withEmission_) ro.inputs.emission = ro.inputs.emissiveTexture = true;
+    HypothesisTables extra;
+    if (!lutKDirect_.empty()) extra.brdfLutKDirect = &lutKDirect_;
+    const bool remake = touchesShadingPoint(m) || withEmission_;
+    const size_t kk = size_t(k_) * k_;
+    if (!remake) buildReferencePoints(ps);
+    Image img(w_, h_, 3);
+    tbb::parallel_for(0, h_, [&](int y) {
+        for (int x = 0; x < w_; ++x) {
+            const size_t i = size_t(y) * w_ + x;
+            if (!ps.mask.on[i]) continue;  // only the measured pixels
+            glm::vec3 sum(0.f);
+            for (size_t j = 0; j < kk; ++j) {
+                const SubSample &sub = subs_[i * kk + j];
+                const ShadingPoint sp =
+                    remake ? makeShadingPoint(s, sub.hit, sub.dir, ro.inputs, &m)
+                           : ps.refPoints[i * kk + j];
+                sum += shadeHypothesis(ctx, sp, -sub.dir, ro, m, extra);
+            }
+            sum /= float(kk);
+            float *p = &img.pixels[i * 3];
+            p[0] = sum.x;
+            p[1] = sum.y;
+            p[2] = sum.z;
+        }
+    });
+    return img;
+}
+
+glm::vec3 outputView(glm::vec3 c, const Mistakes &m, float cap) {
+    if (hasOutputMistakes(m)) c = applyOutputMistakes(c, m);
+    return glm::min(c, glm::vec3(cap));
+}
+
+}  // namespace plumb::diagnose_detail
