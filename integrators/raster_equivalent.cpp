@@ -37,9 +37,7 @@ Film RasterEquivalentIntegrator::render(const RenderContext &ctx, const RenderOp
         glm::vec3 sum(0.f);
         float coverage = 0.f;
         int kept = 0;  // sub-samples whose value is finite (NaN/Inf ones are counted, dropped)
-        for (int b = 0; b < k; ++b)
-            for (int a = 0; a < k; ++a) {
-                const glm::vec2 f = subsampleCentre(x, y, a, b, k);
+        forEachSubsample(x, y, k, [&](glm::vec2 f) {
                 const Ray ray = ctx.camera.generateRay(f.x, f.y);
                 Hit hit;
                 const bool surface = ctx.accel.intersect(
@@ -52,12 +50,12 @@ Film RasterEquivalentIntegrator::render(const RenderContext &ctx, const RenderOp
                 if (!std::isfinite(c.x + c.y + c.z)) {
                     // docs/CODE_STYLE.md 7: never written.
                     nans.fetch_add(1, std::memory_order_relaxed);
-                    continue;
+                    return;
                 }
                 sum += c;
                 coverage += surface ? 1.f : 0.f;
                 ++kept;
-            }
+            });
         float *p = film.pixel(beauty, x, y);
         const float inv = kept > 0 ? 1.f / float(kept) : 0.f;  // the mean over kept sub-samples
         p[0] = sum.x * inv;
