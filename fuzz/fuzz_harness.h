@@ -17,11 +17,11 @@ int harnessRun(Outcome (*fn)(const uint8_t *, size_t), const uint8_t *data, size
 
 }  // namespace plumb::fuzz
 
-#define PLUMB_FUZZ_HARNESS(fn)                                                    \
-    extern "C" int LLVMFuzzerInitialize(int *, char ***) {                        \
-        ::plumb::fuzz::harnessInit();                                             \
-        return 0;                                                                 \
-    }                                                                             \
-    extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {     \
-        return ::plumb::fuzz::harnessRun(fn, data, size);                         \
+#define PLUMB_FUZZ_HARNESS(fn)                                                \
+    extern "C" int LLVMFuzzerInitialize(int *, char ***) {                    \
+        ::plumb::fuzz::harnessInit();                                         \
+        return 0;                                                             \
+    }                                                                         \
+    extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) { \
+        return ::plumb::fuzz::harnessRun(fn, data, size);                     \
     }

@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -72,10 +72,8 @@ bool declineScene(const nlohmann::json &j) {
     if (!j.is_object()) return false;
     for (auto it = j.begin(); it != j.end(); ++it) {
         if (it.key().find('/') != std::string::npos) return true;
-        const bool size =
-            it.key() == "rings" || it.key() == "cells" || it.key() == "resolution";
-        if (size && it.value().is_number() && !(it.value().get<double>() <= 256.0))
-            return true;
+        const bool size = it.key() == "rings" || it.key() == "cells" || it.key() == "resolution";
+        if (size && it.value().is_number() && !(it.value().get<double>() <= 256.0)) return true;
         if (declineScene(it.value())) return true;
     }
     return false;
@@ -127,7 +125,9 @@ void checkMessage(const InputError &e) {
     if (e.message().empty()) harnessBug("InputError with an empty message");
 }
 
-bool finite(float x) { return std::isfinite(x); }
+bool finite(float x) {
+    return std::isfinite(x);
+}
 template <int N>
 bool finite(const glm::vec<N, float> &v) {
     for (int i = 0; i < N; ++i)
@@ -164,8 +164,7 @@ void checkScene(const Scene &scene) {
             if (!finite(m.positions[v])) bad(name + "non-finite position");
             if (!finite(m.normals[v])) bad(name + "non-finite normal");
             if (!finite(m.tangents[v])) bad(name + "non-finite tangent");
-            if (m.tangents[v].w != 1.f && m.tangents[v].w != -1.f)
-                bad(name + "tangent w not +-1");
+            if (m.tangents[v].w != 1.f && m.tangents[v].w != -1.f) bad(name + "tangent w not +-1");
             if (!finite(m.uv0[v])) bad(name + "non-finite uv");
         }
     }
@@ -174,9 +173,8 @@ void checkScene(const Scene &scene) {
             !validTexture(m.normalTexture) || !validTexture(m.occlusionTexture) ||
             !validTexture(m.emissiveTexture))
             bad("material '" + m.name + "': texture out of range");
-        if (!finite(m.baseColorFactor) || !finite(m.emissiveFactor) ||
-            !finite(m.metallicFactor) || !finite(m.roughnessFactor) ||
-            !finite(m.normalScale) || !finite(m.occlusionStrength) ||
+        if (!finite(m.baseColorFactor) || !finite(m.emissiveFactor) || !finite(m.metallicFactor) ||
+            !finite(m.roughnessFactor) || !finite(m.normalScale) || !finite(m.occlusionStrength) ||
             !finite(m.emissiveStrength) || !finite(m.specularFactor) || !finite(m.alphaCutoff))
             bad("material '" + m.name + "': non-finite factor");
     }

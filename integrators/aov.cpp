@@ -9,8 +9,8 @@
 #include "core/progress.h"
 #include "env/ibl_tables.h"
 #include "materials/environment_lookup.h"
-#include "materials/lights.h"
 #include "materials/half_vector.h"
+#include "materials/lights.h"
 
 namespace plumb {
 
@@ -97,10 +97,10 @@ Film AovIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
         if (!frame.lights.empty()) {
             const LightSample ls = illuminate(frame.lights[0], sp.p);
             const glm::vec3 hv = halfVector(v, ls.l, n);
-            const BrdfTerms t = evalBrdfTerms(
-                scene.profile, params, NoV, glm::max(glm::dot(n, ls.l), 0.f),
-                glm::max(glm::dot(n, hv), 0.f), glm::max(glm::dot(v, hv), 0.f),
-                LightKind::Punctual);
+            const BrdfTerms t =
+                evalBrdfTerms(scene.profile, params, NoV, glm::max(glm::dot(n, ls.l), 0.f),
+                              glm::max(glm::dot(n, hv), 0.f), glm::max(glm::dot(v, hv), 0.f),
+                              LightKind::Punctual);
             put(D, x, y, {t.D});
             put(GV, x, y, {gltf ? t.V : t.G});
             put(F, x, y, {t.F.r, t.F.g, t.F.b});

@@ -19,7 +19,7 @@
 namespace plumb {
 
 class AovIntegrator : public Integrator {
-public:
+  public:
     explicit AovIntegrator(const RenderOptions &) {}
     std::string toString() const override {
         return "aov (pixel centres, the layers of docs/CONVENTIONS.md)";

@@ -17,7 +17,7 @@ struct Crop {
 };
 
 class Film {
-public:
+  public:
     Film(int width, int height) : width_(width), height_(height) {}
     // Adds a layer named as it appears in the EXR ("" for beauty) and returns its index.
     int addLayer(const std::string &name, std::vector<std::string> channels);
@@ -26,7 +26,7 @@ public:
     int width() const { return width_; }
     int height() const { return height_; }
 
-private:
+  private:
     int width_, height_;
     std::vector<ExrLayer> layers_;
 };

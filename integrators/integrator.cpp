@@ -19,16 +19,20 @@ FrameInputs frameInputs(const RenderContext &ctx, const ShadeInputs &inputs) {
 
 const char *shadingModelName(ShadingModel m) {
     switch (m) {
-        case ShadingModel::BlinnPhong: return "blinn-phong";
-        case ShadingModel::Unlit: return "unlit";
-        case ShadingModel::Mirror: return "mirror";
-        default: return "pbr";
+        case ShadingModel::BlinnPhong:
+            return "blinn-phong";
+        case ShadingModel::Unlit:
+            return "unlit";
+        case ShadingModel::Mirror:
+            return "mirror";
+        default:
+            return "pbr";
     }
 }
 
 std::optional<ShadingModel> parseShadingModel(const std::string &name) {
-    for (ShadingModel m : {ShadingModel::Pbr, ShadingModel::BlinnPhong, ShadingModel::Unlit,
-                           ShadingModel::Mirror})
+    for (ShadingModel m :
+         {ShadingModel::Pbr, ShadingModel::BlinnPhong, ShadingModel::Unlit, ShadingModel::Mirror})
         if (name == shadingModelName(m)) return m;
     return std::nullopt;
 }
@@ -37,18 +41,18 @@ namespace {
 
 // The fields of ShadeInputs by their names, in shadeInputNames() order.
 bool ShadeInputs::*const kInputFields[] = {
-    &ShadeInputs::punctualLights,     &ShadeInputs::diffuseIBL,
-    &ShadeInputs::specularIBL,        &ShadeInputs::emission,
-    &ShadeInputs::baseColorTexture,   &ShadeInputs::metallicRoughnessTexture,
-    &ShadeInputs::normalTexture,      &ShadeInputs::occlusionTexture,
+    &ShadeInputs::punctualLights,   &ShadeInputs::diffuseIBL,
+    &ShadeInputs::specularIBL,      &ShadeInputs::emission,
+    &ShadeInputs::baseColorTexture, &ShadeInputs::metallicRoughnessTexture,
+    &ShadeInputs::normalTexture,    &ShadeInputs::occlusionTexture,
     &ShadeInputs::emissiveTexture};
 
 }  // namespace
 
 std::vector<std::string> shadeInputNames() {
-    return {"lights",        "diffuse-ibl",       "specular-ibl",
-            "emission",      "colorTexture",      "metallicRoughnessTexture",
-            "normalTexture", "occlusionTexture",  "emissiveTexture"};
+    return {"lights",        "diffuse-ibl",      "specular-ibl",
+            "emission",      "colorTexture",     "metallicRoughnessTexture",
+            "normalTexture", "occlusionTexture", "emissiveTexture"};
 }
 
 std::string formatShadeInputs(const ShadeInputs &in) {
@@ -73,8 +77,8 @@ ShadeInputs parseShadeInputs(const std::string &list, const std::string &what) {
         if (it == names.end()) {
             std::string known;
             for (const std::string &n : names) known += (known.empty() ? "" : ", ") + n;
-            throw InputError(what, "unknown input '" + name + "' (known: all, none, " + known +
-                                       ")");
+            throw InputError(what,
+                             "unknown input '" + name + "' (known: all, none, " + known + ")");
         }
         in.*kInputFields[it - names.begin()] = true;
         start = end + 1;

@@ -18,8 +18,8 @@
 #include "integrators/shading_point.h"
 #include "materials/brdf.h"
 #include "materials/programs.h"
-#include "scene/frame_inputs.h"
 #include "scene/camera.h"
+#include "scene/frame_inputs.h"
 
 namespace plumb {
 
@@ -43,21 +43,21 @@ std::string formatShadeInputs(const ShadeInputs &in);
 ShadeInputs parseShadeInputs(const std::string &list, const std::string &what);
 
 struct RenderOptions {
-    int spp = 64;           // path: samples per pixel; local: environment samples per sub-sample
+    int spp = 64;  // path: samples per pixel; local: environment samples per sub-sample
     uint64_t seed = 0;
-    int maxDepth = 8;       // path: bounces (1 = direct light only)
-    int ssaa = 4;           // comparison integrators: k for GL's k x k sub-samples
+    int maxDepth = 8;  // path: bounces (1 = direct light only)
+    int ssaa = 4;      // comparison integrators: k for GL's k x k sub-samples
     Crop crop;
-    ShadeInputs inputs;     // what shading uses (comparison integrators)
+    ShadeInputs inputs;                      // what shading uses (comparison integrators)
     ShadingModel model = ShadingModel::Pbr;  // raster-equivalent's model
     bool quiet = false;
 };
 
 struct RenderStats {
     double seconds = 0;
-    uint64_t cameraSamples = 0;   // one per camera path, background hits included
-    uint64_t rays = 0;            // closest-hit + shadow rays
-    uint64_t nanSamples = 0;      // NaN or Inf samples, dropped (never written)
+    uint64_t cameraSamples = 0;  // one per camera path, background hits included
+    uint64_t rays = 0;           // closest-hit + shadow rays
+    uint64_t nanSamples = 0;     // NaN or Inf samples, dropped (never written)
 };
 
 // What an integrator reads. tables and envSampler are built by the caller when the
@@ -71,7 +71,7 @@ struct RenderContext {
 };
 
 class Integrator {
-public:
+  public:
     virtual ~Integrator() = default;
     // One line: name and settings (docs/CODE_STYLE.md 11).
     virtual std::string toString() const = 0;

@@ -22,7 +22,9 @@ std::string LocalIntegrator::toString() const {
 
 namespace {
 
-bool finite(glm::dvec3 c) { return std::isfinite(c.x + c.y + c.z); }
+bool finite(glm::dvec3 c) {
+    return std::isfinite(c.x + c.y + c.z);
+}
 
 // One pixel's kept sub-samples, summed.
 struct PixelSum {
@@ -40,14 +42,14 @@ struct EnvEstimate {
 // f for environment light, restricted to the lobes whose table the program reads:
 // f = kD baseColor / pi (irradianceMap) + F D V (prefilterMap), the split of brdf.h's
 // BrdfTerms.
-glm::vec3 environmentBrdf(Profile profile, const SurfaceParams &params, glm::vec3 n,
-                          glm::vec3 v, glm::vec3 l, const ShadeInputs &inputs) {
+glm::vec3 environmentBrdf(Profile profile, const SurfaceParams &params, glm::vec3 n, glm::vec3 v,
+                          glm::vec3 l, const ShadeInputs &inputs) {
     if (inputs.diffuseIBL && inputs.specularIBL)
         return evalBrdf(profile, params, n, v, l, LightKind::Environment);
     const glm::vec3 hv = halfVector(v, l, n);
-    const BrdfTerms t = evalBrdfTerms(
-        profile, params, glm::max(glm::dot(n, v), 0.f), glm::max(glm::dot(n, l), 0.f),
-        glm::max(glm::dot(n, hv), 0.f), glm::max(glm::dot(v, hv), 0.f), LightKind::Environment);
+    const BrdfTerms t = evalBrdfTerms(profile, params, glm::max(glm::dot(n, v), 0.f),
+                                      glm::max(glm::dot(n, l), 0.f), glm::max(glm::dot(n, hv), 0.f),
+                                      glm::max(glm::dot(v, hv), 0.f), LightKind::Environment);
     return inputs.diffuseIBL ? t.kD * params.baseColor * Fd_Lambert() : t.F * t.D * t.V;
 }
 
@@ -96,13 +98,11 @@ struct SubsampleShader {
     void drop() const { nans.fetch_add(1, std::memory_order_relaxed); }
 
     // The mirror's delta lobe, exactly.
-    glm::dvec3 deltaLobe(const ShadingPoint &sp, const SurfaceParams &params,
-                         glm::vec3 v) const {
+    glm::dvec3 deltaLobe(const ShadingPoint &sp, const SurfaceParams &params, glm::vec3 v) const {
         const glm::vec3 n = sp.n;
         const float NoV = glm::max(glm::dot(n, v), 0.f);
         return glm::dvec3(deltaLobeWeight(ctx.scene.profile, params, NoV) *
-                          ctx.scene.environment.radiance(reflectView(v, n)) *
-                          sp.occlusion);
+                          ctx.scene.environment.radiance(reflectView(v, n)) * sp.occlusion);
     }
 
     // The environment integral by MIS: one environment and one BRDF sample per iteration
@@ -162,9 +162,8 @@ Film LocalIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
     forEachPixel(w, h, crop, progress, [&](int x, int y) {
         PixelSum px;
         const uint64_t firstStream = (uint64_t(y) * w + x) * uint64_t(k * k);
-        forEachSubsample(x, y, k, [&](glm::vec2 f, int j) {
-            shader.add(f, firstStream + uint64_t(j), px);
-        });
+        forEachSubsample(x, y, k,
+                         [&](glm::vec2 f, int j) { shader.add(f, firstStream + uint64_t(j), px); });
         // The mean over the kept sub-samples.
         const double inv = px.kept > 0 ? 1.0 / double(px.kept) : 0.0;
         float *p = film.pixel(beauty, x, y);

@@ -14,14 +14,14 @@
 namespace plumb {
 
 class LocalIntegrator : public Integrator {
-public:
+  public:
     explicit LocalIntegrator(const RenderOptions &o) : spp_(o.spp), ssaa_(o.ssaa) {}
     std::string toString() const override;
     bool needsEnvSampler() const override { return true; }
     Film render(const RenderContext &ctx, const RenderOptions &options,
                 RenderStats &stats) const override;
 
-private:
+  private:
     int spp_, ssaa_;
 };
 

@@ -8,8 +8,8 @@
 #include "core/progress.h"
 #include "core/rng.h"
 #include "env/env_sampling.h"
-#include "materials/lights.h"
 #include "materials/brdf.h"
+#include "materials/lights.h"
 #include "materials/sampling.h"
 
 namespace plumb {
@@ -17,7 +17,9 @@ namespace plumb {
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-float maxComponent(glm::vec3 v) { return std::max(v.x, std::max(v.y, v.z)); }
+float maxComponent(glm::vec3 v) {
+    return std::max(v.x, std::max(v.y, v.z));
+}
 
 // The path tracer computes occlusion itself and never reads ShadingPoint::occlusion: skip
 // that texture's lookup (one of five bilinear reads per hit).

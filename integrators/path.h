@@ -12,7 +12,7 @@
 namespace plumb {
 
 class PathIntegrator : public Integrator {
-public:
+  public:
     explicit PathIntegrator(const RenderOptions &o) : spp_(o.spp), maxDepth_(o.maxDepth) {}
     std::string toString() const override;
     bool needsEnvSampler() const override { return true; }
@@ -22,10 +22,10 @@ public:
     // The radiance along one camera ray (exposed for tests); `hitGeometry` tells whether
     // the camera ray hit a surface.
     // `frame`: frameInputs(ctx, all inputs), made once per render (its lights).
-    glm::vec3 Li(const RenderContext &ctx, const FrameInputs &frame, const Ray &ray,
-                 class Rng &rng, bool &hitGeometry) const;
+    glm::vec3 Li(const RenderContext &ctx, const FrameInputs &frame, const Ray &ray, class Rng &rng,
+                 bool &hitGeometry) const;
 
-private:
+  private:
     int spp_, maxDepth_;
 };
 

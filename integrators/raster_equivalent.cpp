@@ -13,10 +13,9 @@ namespace plumb {
 std::string RasterEquivalentIntegrator::toString() const {
     const char *what = model_ == ShadingModel::Pbr
                            ? "split-sum IBL on the shared tables, exact punctual lights"
-                       : model_ == ShadingModel::BlinnPhong
-                           ? "Blinn-Phong, the first point light"
-                       : model_ == ShadingModel::Mirror ? "the environment at level 0"
-                                                        : "the base colour";
+                       : model_ == ShadingModel::BlinnPhong ? "Blinn-Phong, the first point light"
+                       : model_ == ShadingModel::Mirror     ? "the environment at level 0"
+                                                            : "the base colour";
     return "raster-equivalent (" + std::string(shadingModelName(model_)) + ", " +
            std::to_string(ssaa_) + "x" + std::to_string(ssaa_) + " sub-samples, " + what + ")";
 }
@@ -38,24 +37,24 @@ Film RasterEquivalentIntegrator::render(const RenderContext &ctx, const RenderOp
         float coverage = 0.f;
         int kept = 0;  // sub-samples whose value is finite (NaN/Inf ones are counted, dropped)
         forEachSubsample(x, y, k, [&](glm::vec2 f) {
-                const Ray ray = ctx.camera.generateRay(f.x, f.y);
-                Hit hit;
-                const bool surface = ctx.accel.intersect(
-                    ray.origin, ray.dir, ray.tmin, std::numeric_limits<float>::infinity(), hit);
-                const glm::vec3 c =
-                    surface ? shadeProgram(o.model, frame,
-                                           makeShadingPoint(ctx.scene, hit, ray.dir, o.inputs),
-                                           -ray.dir)
-                            : frame.skybox(ray.dir);
-                if (!std::isfinite(c.x + c.y + c.z)) {
-                    // docs/CODE_STYLE.md 7: never written.
-                    nans.fetch_add(1, std::memory_order_relaxed);
-                    return;
-                }
-                sum += c;
-                coverage += surface ? 1.f : 0.f;
-                ++kept;
-            });
+            const Ray ray = ctx.camera.generateRay(f.x, f.y);
+            Hit hit;
+            const bool surface = ctx.accel.intersect(ray.origin, ray.dir, ray.tmin,
+                                                     std::numeric_limits<float>::infinity(), hit);
+            const glm::vec3 c =
+                surface
+                    ? shadeProgram(o.model, frame,
+                                   makeShadingPoint(ctx.scene, hit, ray.dir, o.inputs), -ray.dir)
+                    : frame.skybox(ray.dir);
+            if (!std::isfinite(c.x + c.y + c.z)) {
+                // docs/CODE_STYLE.md 7: never written.
+                nans.fetch_add(1, std::memory_order_relaxed);
+                return;
+            }
+            sum += c;
+            coverage += surface ? 1.f : 0.f;
+            ++kept;
+        });
         float *p = film.pixel(beauty, x, y);
         const float inv = kept > 0 ? 1.f / float(kept) : 0.f;  // the mean over kept sub-samples
         p[0] = sum.x * inv;

@@ -16,14 +16,14 @@
 namespace plumb {
 
 class RasterEquivalentIntegrator : public Integrator {
-public:
+  public:
     explicit RasterEquivalentIntegrator(const RenderOptions &o) : ssaa_(o.ssaa), model_(o.model) {}
     std::string toString() const override;
     bool needsIblTables() const override { return true; }
     Film render(const RenderContext &ctx, const RenderOptions &options,
                 RenderStats &stats) const override;
 
-private:
+  private:
     int ssaa_;
     ShadingModel model_;
 };

@@ -65,8 +65,7 @@ ShadingPoint makeShadingPointWith(const Scene &scene, const Hit &hit, glm::vec3 
     glm::vec4 bc = swap == TextureSwap::NormalAsBaseColor
                        ? texel(scene, mat.normalTexture, in.normalTexture, sp.uv, kFlatNormalTexel)
                        : texel(scene, mat.baseColorTexture, in.baseColorTexture, sp.uv);
-    if (m[M::BasecolorDecodedTwice])
-        bc = glm::vec4(glm::pow(glm::vec3(bc), glm::vec3(2.2f)), bc.a);
+    if (m[M::BasecolorDecodedTwice]) bc = glm::vec4(glm::pow(glm::vec3(bc), glm::vec3(2.2f)), bc.a);
     sp.baseColor = glm::vec3(mat.baseColorFactor) * glm::vec3(bc);
     sp.alpha = mat.baseColorFactor.a * bc.a;
     const glm::vec4 mr =
@@ -76,8 +75,8 @@ ShadingPoint makeShadingPointWith(const Scene &scene, const Hit &hit, glm::vec3 
     sp.metallic = mat.metallicFactor * mr.b;
     sp.perceptualRoughness = mat.roughnessFactor * mr.g;
     const glm::vec4 ao = texel(scene, mat.occlusionTexture, in.occlusionTexture, sp.uv);
-    sp.occlusion = m[M::OcclusionStrengthIgnored] ? ao.r
-                                                  : 1.f + mat.occlusionStrength * (ao.r - 1.f);
+    sp.occlusion =
+        m[M::OcclusionStrengthIgnored] ? ao.r : 1.f + mat.occlusionStrength * (ao.r - 1.f);
     const glm::vec4 em = texel(scene, mat.emissiveTexture, in.emissiveTexture, sp.uv);
     sp.emission = in.emission ? mat.emissive() * glm::vec3(em) : glm::vec3(0.f);
     sp.specularFactor = mat.specularFactor;

@@ -19,7 +19,6 @@ namespace plumb {
 // `mistakes` (the diagnosis's hypotheses, materials/mistakes.h) switches on the catalogue's
 // texture and tangent-space mistakes; null is the reference.
 ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, glm::vec3 dir,
-                              const ShadeInputs &inputs = {},
-                              const Mistakes *mistakes = nullptr);
+                              const ShadeInputs &inputs = {}, const Mistakes *mistakes = nullptr);
 
 }  // namespace plumb

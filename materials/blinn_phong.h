@@ -21,13 +21,14 @@ inline constexpr float kBlinnPhongShininess = 32.f;
 // Blinn 1977, "Models of Light Reflection for Computer Synthesized Pictures" (the half-vector
 // lobe cos^n of the angle between n and h); LearnOpenGL "Advanced Lighting".
 // Precondition (both twins): shininess > 0 (GLSL's pow(0, y) is undefined for y <= 0).
-inline float Spec_BlinnPhong(float NoH, float shininess) { return glm::pow(NoH, shininess); }
+inline float Spec_BlinnPhong(float NoH, float shininess) {
+    return glm::pow(NoH, shininess);
+}
 
 // LearnOpenGL "Normal Mapping" (the phong-normalmap level): ambient + Lambert + Blinn-Phong,
 // color = albedo (ambientStrength + NoL E) + specularStrength pow(NoH, shininess) E.
 inline glm::vec3 shadeBlinnPhong(glm::vec3 albedo, float NoL, float NoH, glm::vec3 E,
-                                 float ambientStrength, float specularStrength,
-                                 float shininess) {
+                                 float ambientStrength, float specularStrength, float shininess) {
     return albedo * (ambientStrength + NoL * E) +
            specularStrength * Spec_BlinnPhong(NoH, shininess) * E;
 }

@@ -301,13 +301,10 @@ vec3 iblCompose_Gltf(SurfaceParams p, float NoV, vec3 irradiance,
     vec3 metal = p.specularFactor *
                  (F_SchlickRoughness(metalF0(p.baseColor), NoV, r) * A + B) *
                  prefiltered;
-#if defined(PLUMB_MISTAKE_IBL_DIFFUSE_MISSING_KD) || defined(PLUMB_MISTAKE_KD_MISSING_ONE_MINUS_METALLIC)
-#ifdef PLUMB_MISTAKE_IBL_DIFFUSE_MISSING_KD
-    float kD = 1.0;
-#else
-    float kD = 1.0 - Ed;
-#endif
-    return (kD * irradiance * p.baseColor + mix(Ed * prefiltered, metal, p.metallic)) *
+#if defined(PLUMB_MISTAKE_IBL_DIFFUSE_MISSING_KD)
+    return (irradiance * p.baseColor + mix(Ed * prefiltered, metal, p.metallic)) * ao;
+#elif defined(PLUMB_MISTAKE_KD_MISSING_ONE_MINUS_METALLIC)
+    return ((1.0 - Ed) * irradiance * p.baseColor + mix(Ed * prefiltered, metal, p.metallic)) *
            ao;
 #else
     vec3 dielectric = (1.0 - Ed) * irradiance * p.baseColor + Ed * prefiltered;

@@ -103,9 +103,8 @@ float diffuseInvPi(const M &m = M()) {
 // docs/CONVENTIONS.md "Shading models" (learnopengl): k_Direct for punctual lights, k_IBL for the
 // environment and all indirect light.
 inline float k_LearnOpenGL(float perceptualRoughness, LightKind kind) {
-    return kind == LightKind::Punctual
-               ? k_Direct(perceptualRoughness)
-               : k_IBL(alphaFromRoughness(perceptualRoughness));
+    return kind == LightKind::Punctual ? k_Direct(perceptualRoughness)
+                                       : k_IBL(alphaFromRoughness(perceptualRoughness));
 }
 
 // ---- The BRDF -----------------------------------------------------------------------------
@@ -117,15 +116,14 @@ inline float k_LearnOpenGL(float perceptualRoughness, LightKind kind) {
 // (G1(x) / x = 1 / (x (1 - k) + k)), F = F_Schlick(F0_Metallic, VoH). A delta lobe
 // contributes its diffuse part only (see the file comment).
 template <class M = NoMistakes>
-glm::vec3 evalBrdf_LearnOpenGL(const SurfaceParams &p, float NoV, float NoL, float NoH,
-                               float VoH, float k, const M &m = M()) {
+glm::vec3 evalBrdf_LearnOpenGL(const SurfaceParams &p, float NoV, float NoL, float NoH, float VoH,
+                               float k, const M &m = M()) {
     using Id = MistakeId;
     const float s = p.specularFactor;
     const float cosF = m[Id::FresnelUsesNdotV] ? NoV : VoH;
     const glm::vec3 F = F_Schlick(F0_Metallic(p.baseColor, p.metallic, m), cosF);
     const float kdMetal = m[Id::KdMissingOneMinusMetallic] ? 1.f : 1.f - p.metallic;
-    const glm::vec3 diffuse = (glm::vec3(1.f) - s * F) * kdMetal * p.baseColor *
-                              diffuseInvPi(m);
+    const glm::vec3 diffuse = (glm::vec3(1.f) - s * F) * kdMetal * p.baseColor * diffuseInvPi(m);
     if (isDeltaLobe(p.perceptualRoughness)) return diffuse;
     const float alpha = lobeAlpha(p.perceptualRoughness, m);
     const float D = D_GGX(NoH, alpha);
@@ -165,8 +163,8 @@ template <class M = NoMistakes>
 glm::vec3 evalBrdf(Profile profile, const SurfaceParams &p, float NoV, float NoL, float NoH,
                    float VoH, LightKind kind, const M &m = M()) {
     if (profile == Profile::Gltf) return evalBrdf_Gltf(p, NoV, NoL, NoH, VoH, m);
-    return evalBrdf_LearnOpenGL(p, NoV, NoL, NoH, VoH,
-                                k_LearnOpenGL(p.perceptualRoughness, kind), m);
+    return evalBrdf_LearnOpenGL(p, NoV, NoL, NoH, VoH, k_LearnOpenGL(p.perceptualRoughness, kind),
+                                m);
 }
 
 // The same f from directions (C++ only: the GLSL programs form their dot products inline).
@@ -205,8 +203,8 @@ struct BrdfTerms {
 
 // docs/CONVENTIONS.md "Layers both renderers write": the terms of f, as the learnopengl
 // profile composes them (LearnOpenGL "PBR/Lighting": kS = F, kD = (1 - kS)(1 - metallic)).
-inline BrdfTerms evalBrdfTerms_LearnOpenGL(const SurfaceParams &p, float NoV, float NoL,
-                                           float NoH, float VoH, float k) {
+inline BrdfTerms evalBrdfTerms_LearnOpenGL(const SurfaceParams &p, float NoV, float NoL, float NoH,
+                                           float VoH, float k) {
     BrdfTerms t;
     t.F = p.specularFactor * F_Schlick(F0_Metallic(p.baseColor, p.metallic), VoH);
     t.kD = (glm::vec3(1.f) - t.F) * (1.f - p.metallic);
@@ -297,8 +295,8 @@ glm::vec3 iblCompose_LearnOpenGL(const SurfaceParams &p, float NoV, glm::vec3 ir
                                  const M &m = M()) {
     using Id = MistakeId;
     const float s = p.specularFactor;
-    const glm::vec3 Fr = F_SchlickRoughness(F0_Metallic(p.baseColor, p.metallic, m), NoV,
-                                            p.perceptualRoughness);
+    const glm::vec3 Fr =
+        F_SchlickRoughness(F0_Metallic(p.baseColor, p.metallic, m), NoV, p.perceptualRoughness);
     const float kdMetal = m[Id::KdMissingOneMinusMetallic] ? 1.f : 1.f - p.metallic;
     const glm::vec3 kD =
         m[Id::IblDiffuseMissingKd] ? glm::vec3(1.f) : (glm::vec3(1.f) - s * Fr) * kdMetal;
@@ -319,11 +317,12 @@ glm::vec3 iblCompose_Gltf(const SurfaceParams &p, float NoV, glm::vec3 irradianc
     const glm::vec3 metal = p.specularFactor *
                             (F_SchlickRoughness(metalF0(p.baseColor, m), NoV, r) * A + B) *
                             prefiltered;
-    if (m[Id::IblDiffuseMissingKd] || m[Id::KdMissingOneMinusMetallic]) {
-        const float kD = m[Id::IblDiffuseMissingKd] ? 1.f : 1.f - Ed;
-        return (kD * irradiance * p.baseColor + glm::mix(Ed * prefiltered, metal, p.metallic)) *
+    if (m[Id::IblDiffuseMissingKd])
+        return (irradiance * p.baseColor + glm::mix(Ed * prefiltered, metal, p.metallic)) * ao;
+    if (m[Id::KdMissingOneMinusMetallic])
+        return ((1.f - Ed) * irradiance * p.baseColor +
+                glm::mix(Ed * prefiltered, metal, p.metallic)) *
                ao;
-    }
     const glm::vec3 dielectric = (1.f - Ed) * irradiance * p.baseColor + Ed * prefiltered;
     return glm::mix(dielectric, metal, p.metallic) * ao;
 }

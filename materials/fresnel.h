@@ -26,7 +26,9 @@ inline glm::vec3 F_Schlick(glm::vec3 f0, float VoH) {
 
 // Schlick 1994, "An Inexpensive BRDF Model for Physically-based Rendering", eq. 15
 // (scalar F0: the glTF dielectric's 0.04).
-inline float F_Schlick(float f0, float VoH) { return f0 + (1.f - f0) * pow5(1.f - VoH); }
+inline float F_Schlick(float f0, float VoH) {
+    return f0 + (1.f - f0) * pow5(1.f - VoH);
+}
 
 // Lagarde 2011, "Adopting a physically based shading model" (blog, Schlick with roughness);
 // LearnOpenGL "Diffuse irradiance" (fresnelSchlickRoughness): the Fresnel of the split-sum IBL,

@@ -32,8 +32,8 @@ float alphaFromRoughness(float perceptualRoughness) {
 // Trowbridge and Reitz 1975. D = alpha2 / (pi (NoH^2 (alpha2 - 1) + 1)^2), here with the
 // denominator's base written NoH^2 alpha2 + (1 - NoH^2): the same number, but it stays
 // alpha2 (not 0) at NoH = 1 where alpha2 - 1 rounds to -1 in float (alpha2 < 2^-25,
-// roughness < ~0.013) and the textbook form returns inf. alpha = 0 (a mirror) is a delta: the caller
-// checks isDeltaLobe() first (brdf.glsl).
+// roughness < ~0.013) and the textbook form returns inf. alpha = 0 (a mirror) is a delta:
+// the caller checks isDeltaLobe() first (brdf.glsl).
 float D_GGX(float NoH, float alpha) {
     float alpha2 = alpha * alpha;
     float NoH2 = NoH * NoH;

@@ -32,8 +32,8 @@ inline T alphaFromRoughness(T perceptualRoughness) {
 // Trowbridge and Reitz 1975. D = alpha2 / (pi (NoH^2 (alpha2 - 1) + 1)^2), here with the
 // denominator's base written NoH^2 alpha2 + (1 - NoH^2): the same number, but it stays
 // alpha2 (not 0) at NoH = 1 where alpha2 - 1 rounds to -1 in float (alpha2 < 2^-25,
-// roughness < ~0.013) and the textbook form returns inf. alpha = 0 (a mirror) is a delta: the caller
-// checks isDeltaLobe() first (brdf.h).
+// roughness < ~0.013) and the textbook form returns inf. alpha = 0 (a mirror) is a delta: the
+// caller checks isDeltaLobe() first (brdf.h).
 inline float D_GGX(float NoH, float alpha) {
     const float alpha2 = alpha * alpha;
     const float NoH2 = NoH * NoH;
@@ -43,7 +43,9 @@ inline float D_GGX(float NoH, float alpha) {
 
 // Schlick 1994, "An Inexpensive BRDF Model for Physically-based Rendering"; Karis 2013, "Real
 // Shading in Unreal Engine 4" (Schlick-GGX): G1(NoX) = NoX / (NoX (1 - k) + k).
-inline float G_SchlickGGX(float NoX, float k) { return NoX / (NoX * (1.f - k) + k); }
+inline float G_SchlickGGX(float NoX, float k) {
+    return NoX / (NoX * (1.f - k) + k);
+}
 
 // Karis 2013, "Real Shading in Unreal Engine 4"; LearnOpenGL "PBR/Theory": the Schlick-GGX k
 // of punctual lights, k = (r + 1)^2 / 8 (Disney's roughness remapping, Burley 2012).
@@ -54,7 +56,9 @@ inline float k_Direct(float perceptualRoughness) {
 
 // Karis 2013, "Real Shading in Unreal Engine 4"; LearnOpenGL "Specular IBL": the Schlick-GGX k
 // of image-based (and in plumb all indirect) light, k = alpha / 2.
-inline float k_IBL(float alpha) { return alpha / 2.f; }
+inline float k_IBL(float alpha) {
+    return alpha / 2.f;
+}
 
 // Smith 1967 separable form with Schlick-GGX G1 (Karis 2013, "Real Shading in Unreal
 // Engine 4"): G = G1(NoV) G1(NoL), the learnopengl profile's G.

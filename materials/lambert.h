@@ -9,6 +9,8 @@ namespace plumb {
 // Lambert 1760, "Photometria": the diffuse BRDF of an ideal matte surface is albedo / pi;
 // this returns the 1 / pi factor (Filament's Fd_Lambert), multiplied by the diffuse colour by
 // the caller.
-inline float Fd_Lambert() { return glm::one_over_pi<float>(); }
+inline float Fd_Lambert() {
+    return glm::one_over_pi<float>();
+}
 
 }  // namespace plumb

@@ -19,16 +19,16 @@ enum class LightType { Point = 0, Directional = 1, Spot = 2 };
 // (src/scene/frame_inputs.cpp).
 struct FrameLight {
     LightType type = LightType::Point;
-    glm::vec3 position{0.f};   // directional: the unit direction towards the light
-    glm::vec3 direction{0.f};  // spot axis: the direction the light travels
-    glm::vec3 color{0.f};      // colour x intensity: E = color / d^2
+    glm::vec3 position{0.f};                 // directional: the unit direction towards the light
+    glm::vec3 direction{0.f};                // spot axis: the direction the light travels
+    glm::vec3 color{0.f};                    // colour x intensity: E = color / d^2
     float innerCone = 0.f, outerCone = 0.f;  // spot cone angles, radians
 };
 
 struct LightSample {
-    glm::vec3 l;      // unit, from the point towards the light
-    float distance;   // to the light (infinity for directional lights)
-    glm::vec3 E;      // irradiance normal to l: colour x intensity x falloff
+    glm::vec3 l;     // unit, from the point towards the light
+    float distance;  // to the light (infinity for directional lights)
+    glm::vec3 E;     // irradiance normal to l: colour x intensity x falloff
 };
 
 // GLSL twin: illuminateLight(type, position, direction, color, inner, outer, p), which

@@ -14,20 +14,20 @@ using M = MistakeId;
 const std::vector<MistakeInfo> kCatalogue = {
     {M::RoughnessNotSquared, "roughness-not-squared", S::Brdf,
      "alpha = roughness in D_GGX (and in gltf's V_SmithGGXCorrelated)",
-     "alpha = roughness * roughness; Schlick-GGX's k, the LUT and the prefilter lod take roughness"},
+     "alpha = roughness * roughness; Schlick-GGX's k, the LUT and the prefilter lod take "
+     "roughness"},
     {M::RoughnessSquaredTwice, "roughness-squared-twice", S::Brdf,
-     "alpha = roughness^4 in D_GGX (and gltf's V): roughness squared before a function that squares "
+     "alpha = roughness^4 in D_GGX (and gltf's V): roughness squared before a function that "
+     "squares "
      "it again",
      "alpha = roughness * roughness, once"},
     {M::KDirectUnderIbl, "k-direct-under-ibl", S::Brdf,
      "the specular IBL's scale and bias (A, B) integrated with Schlick-GGX k = (r + 1)^2 / 8",
      "k = alpha / 2 for the environment (Karis 2013; the harness's brdfLUT)"},
-    {M::KIblForLights, "k-ibl-for-lights", S::Brdf,
-     "Schlick-GGX k = alpha / 2 for punctual lights",
+    {M::KIblForLights, "k-ibl-for-lights", S::Brdf, "Schlick-GGX k = alpha / 2 for punctual lights",
      "k = (roughness + 1)^2 / 8 for punctual lights (LearnOpenGL, Karis 2013)"},
     {M::DiffuseMissingInvPi, "diffuse-missing-inv-pi", S::Brdf,
-     "punctual lights' diffuse lobe kD * albedo, without the 1 / pi",
-     "kD * albedo / pi"},
+     "punctual lights' diffuse lobe kD * albedo, without the 1 / pi", "kD * albedo / pi"},
     {M::MissingNdotL, "missing-ndotl", S::Brdf,
      "a punctual light adds f * radiance, without the cosine NdotL (lights below the horizon "
      "then add f at NdotL = 0 too)",
@@ -48,8 +48,8 @@ const std::vector<MistakeInfo> kCatalogue = {
     {M::AmbientConstantTerm, "ambient-constant-term", S::Brdf,
      "color += vec3(0.03) * albedo * ao (LearnOpenGL's placeholder ambient)",
      "no constant ambient: the environment is the ambient light"},
-    {M::EmissiveMissing, "emissive-missing", S::Brdf,
-     "emission not added", "color += emissiveFactor * emissiveTexture"},
+    {M::EmissiveMissing, "emissive-missing", S::Brdf, "emission not added",
+     "color += emissiveFactor * emissiveTexture"},
     {M::OcclusionAppliedToDirect, "occlusion-applied-to-direct", S::Brdf,
      "punctual lights' contribution multiplied by ao",
      "ao multiplies the environment terms only (glTF 2.0 section 3.9.5)"},
@@ -66,8 +66,7 @@ const std::vector<MistakeInfo> kCatalogue = {
     {M::IblDiffuseMissingKd, "ibl-diffuse-missing-kd", S::IblUse,
      "diffuse IBL = irradiance * albedo, not weighted by kD",
      "diffuse = kD * irradiance * albedo, kD = (1 - F_SchlickRoughness) * (1 - metallic)"},
-    {M::LutAxesSwapped, "lut-axes-swapped", S::IblUse,
-     "texture(brdfLUT, vec2(roughness, NdotV))",
+    {M::LutAxesSwapped, "lut-axes-swapped", S::IblUse, "texture(brdfLUT, vec2(roughness, NdotV))",
      "texture(brdfLUT, vec2(NdotV, roughness))"},
     {M::PrefilterLodMapping, "prefilter-lod-mapping", S::IblUse,
      "textureLod(prefilterMap, R, roughness): the lod not scaled by MAX_REFLECTION_LOD",
@@ -86,8 +85,7 @@ const std::vector<MistakeInfo> kCatalogue = {
      "the normal map's green channel inverted (1 - g: a DirectX-convention map)",
      "OpenGL (+Y) tangent space as glTF specifies: the texel as is"},
     {M::TangentHandednessIgnored, "tangent-handedness-ignored", S::TangentSpace,
-     "B = cross(N, T), the tangent's w ignored",
-     "B = tangent.w * cross(N, T)"},
+     "B = cross(N, T), the tangent's w ignored", "B = tangent.w * cross(N, T)"},
     {M::NormalMapNotRemapped, "normal-map-not-remapped", S::TangentSpace,
      "the texel used as the tangent-space normal, without * 2 - 1",
      "n_ts = normalize(texel * 2 - 1)"},
@@ -97,8 +95,7 @@ const std::vector<MistakeInfo> kCatalogue = {
     {M::TbnNotOrthogonalized, "tbn-not-orthogonalized", S::TangentSpace,
      "T = normalize(T), not re-orthogonalised against N",
      "T = normalize(T - N * dot(N, T)) (Gram-Schmidt)"},
-    {M::UvVFlipped, "uv-v-flipped", S::TangentSpace,
-     "textures sampled at vec2(uv.x, 1 - uv.y)",
+    {M::UvVFlipped, "uv-v-flipped", S::TangentSpace, "textures sampled at vec2(uv.x, 1 - uv.y)",
      "glTF uv as given (plumb uploads them unflipped)"},
 
     {M::DoubleGamma, "double-gamma", S::Output,
@@ -144,16 +141,19 @@ const std::vector<MistakeInfo> kCatalogue = {
      "does not undo)",
      "the encoding --output-encoding declares, nothing more"},
 
-    {M::UnusedInput, "unused-input", S::Input,
-     "a scene input the program does not read",
+    {M::UnusedInput, "unused-input", S::Input, "a scene input the program does not read",
      "read it, or leave it out of the scene"},
 };
 
 }  // namespace
 
-const std::vector<MistakeInfo> &mistakeCatalogue() { return kCatalogue; }
+const std::vector<MistakeInfo> &mistakeCatalogue() {
+    return kCatalogue;
+}
 
-const MistakeInfo &mistakeInfo(MistakeId id) { return kCatalogue[size_t(id)]; }
+const MistakeInfo &mistakeInfo(MistakeId id) {
+    return kCatalogue[size_t(id)];
+}
 
 const MistakeInfo *findMistake(const std::string &name, bool precompute) {
     const MistakeInfo *found = nullptr;
@@ -166,12 +166,18 @@ const MistakeInfo *findMistake(const std::string &name, bool precompute) {
 
 const char *mistakeStageName(MistakeStage s) {
     switch (s) {
-        case S::Brdf: return "BRDF";
-        case S::IblUse: return "IBL use";
-        case S::TangentSpace: return "tangent space";
-        case S::Output: return "colour and output";
-        case S::Precompute: return "precomputation";
-        case S::Input: return "inputs";
+        case S::Brdf:
+            return "BRDF";
+        case S::IblUse:
+            return "IBL use";
+        case S::TangentSpace:
+            return "tangent space";
+        case S::Output:
+            return "colour and output";
+        case S::Precompute:
+            return "precomputation";
+        case S::Input:
+            return "inputs";
     }
     return "?";
 }

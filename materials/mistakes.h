@@ -17,53 +17,53 @@ namespace plumb {
 
 enum class MistakeId {
     // ---- BRDF (materials/brdf.h, pbr_direct.h, lights.h) -------------------------------
-    RoughnessNotSquared,        // roughness-not-squared
-    RoughnessSquaredTwice,      // roughness-squared-twice
-    KDirectUnderIbl,            // k-direct-under-ibl
-    KIblForLights,              // k-ibl-for-lights
-    DiffuseMissingInvPi,        // diffuse-missing-inv-pi
-    MissingNdotL,               // missing-ndotl
-    FresnelUsesNdotV,           // fresnel-uses-ndotv
-    F0NotMixedByMetallic,       // f0-not-mixed-by-metallic
-    KdMissingOneMinusMetallic,  // kd-missing-one-minus-metallic
-    SpecularMissing4NdotVNdotL, // specular-missing-4-ndotv-ndotl
-    AmbientConstantTerm,        // ambient-constant-term
-    EmissiveMissing,            // emissive-missing
-    OcclusionAppliedToDirect,   // occlusion-applied-to-direct
-    OcclusionStrengthIgnored,   // occlusion-strength-ignored
-    LightAttenuationMissing,    // light-attenuation-missing
-    LightDirectionFlipped,      // light-direction-flipped
+    RoughnessNotSquared,         // roughness-not-squared
+    RoughnessSquaredTwice,       // roughness-squared-twice
+    KDirectUnderIbl,             // k-direct-under-ibl
+    KIblForLights,               // k-ibl-for-lights
+    DiffuseMissingInvPi,         // diffuse-missing-inv-pi
+    MissingNdotL,                // missing-ndotl
+    FresnelUsesNdotV,            // fresnel-uses-ndotv
+    F0NotMixedByMetallic,        // f0-not-mixed-by-metallic
+    KdMissingOneMinusMetallic,   // kd-missing-one-minus-metallic
+    SpecularMissing4NdotVNdotL,  // specular-missing-4-ndotv-ndotl
+    AmbientConstantTerm,         // ambient-constant-term
+    EmissiveMissing,             // emissive-missing
+    OcclusionAppliedToDirect,    // occlusion-applied-to-direct
+    OcclusionStrengthIgnored,    // occlusion-strength-ignored
+    LightAttenuationMissing,     // light-attenuation-missing
+    LightDirectionFlipped,       // light-direction-flipped
     // ---- IBL use (materials/pbr_ibl.h, environment_lookup.h, brdf.h) ----------------------
-    IblDiffuseMissingKd,        // ibl-diffuse-missing-kd
-    LutAxesSwapped,             // lut-axes-swapped (the lookup; the precompute has its own form)
-    PrefilterLodMapping,        // prefilter-lod-mapping
-    IrradianceExtraInvPi,       // irradiance-extra-inv-pi
-    ReflectWrongIncident,       // reflect-wrong-incident
-    CubemapLookupRemapped,      // cubemap-lookup-remapped (Mistakes::cubePermutation)
+    IblDiffuseMissingKd,    // ibl-diffuse-missing-kd
+    LutAxesSwapped,         // lut-axes-swapped (the lookup; the precompute has its own form)
+    PrefilterLodMapping,    // prefilter-lod-mapping
+    IrradianceExtraInvPi,   // irradiance-extra-inv-pi
+    ReflectWrongIncident,   // reflect-wrong-incident
+    CubemapLookupRemapped,  // cubemap-lookup-remapped (Mistakes::cubePermutation)
     // ---- Tangent space (materials/normal_map.h, integrators/shading_point.cpp) -------------
-    NormalGreenFlipped,         // normal-green-flipped
-    TangentHandednessIgnored,   // tangent-handedness-ignored
-    NormalMapNotRemapped,       // normal-map-not-remapped
-    NormalMatrixMissing,        // normal-matrix-missing
-    TbnNotOrthogonalized,       // tbn-not-orthogonalized
-    UvVFlipped,                 // uv-v-flipped
+    NormalGreenFlipped,        // normal-green-flipped
+    TangentHandednessIgnored,  // tangent-handedness-ignored
+    NormalMapNotRemapped,      // normal-map-not-remapped
+    NormalMatrixMissing,       // normal-matrix-missing
+    TbnNotOrthogonalized,      // tbn-not-orthogonalized
+    UvVFlipped,                // uv-v-flipped
     // ---- Colour and output ------------------------------------------------------------------
-    DoubleGamma,                // double-gamma
-    Gamma22VsSrgb,              // gamma-2.2-vs-srgb
-    TonemapNotDisabled,         // tonemap-not-disabled
-    BasecolorDecodedTwice,      // basecolor-decoded-twice
-    TextureUnitsSwapped,        // texture-units-swapped (Mistakes::textureSwap)
+    DoubleGamma,            // double-gamma
+    Gamma22VsSrgb,          // gamma-2.2-vs-srgb
+    TonemapNotDisabled,     // tonemap-not-disabled
+    BasecolorDecodedTwice,  // basecolor-decoded-twice
+    TextureUnitsSwapped,    // texture-units-swapped (Mistakes::textureSwap)
     // ---- The user's precomputation shaders, table against table ----------------------------
-    IrradianceMissingInvPi,     // irradiance-missing-inv-pi
-    PrefilterWeightingWrong,    // prefilter-weighting-wrong
-    LutUsesKDirect,             // lut-uses-k-direct
-    LutAxesSwappedPrecompute,   // lut-axes-swapped, in the --brdf-lut shader
+    IrradianceMissingInvPi,    // irradiance-missing-inv-pi
+    PrefilterWeightingWrong,   // prefilter-weighting-wrong
+    LutUsesKDirect,            // lut-uses-k-direct
+    LutAxesSwappedPrecompute,  // lut-axes-swapped, in the --brdf-lut shader
     // ---- Continuous fits (least squares; docs/DIAGNOSIS.md "Diagnosis") ------------------------
-    EffectiveAlpha,             // effective-alpha (Mistakes::alphaPower)
-    ExposureScale,              // exposure-scale (Mistakes::exposure)
-    OutputGamma,                // output-gamma (Mistakes::outputPower)
+    EffectiveAlpha,  // effective-alpha (Mistakes::alphaPower)
+    ExposureScale,   // exposure-scale (Mistakes::exposure)
+    OutputGamma,     // output-gamma (Mistakes::outputPower)
     // ---- Inputs (diagnosis stage 1) ---------------------------------------------------------
-    UnusedInput,                // unused-input
+    UnusedInput,  // unused-input
     Count
 };
 
@@ -71,10 +71,10 @@ enum class MistakeStage { Brdf, IblUse, TangentSpace, Output, Precompute, Input 
 
 struct MistakeInfo {
     MistakeId id;
-    const char *name;     // the stable id: "k-direct-under-ibl"
+    const char *name;  // the stable id: "k-direct-under-ibl"
     MistakeStage stage;
-    const char *wrong;    // the wrong code, as a user writes it
-    const char *right;    // what plumb's reference does instead
+    const char *wrong;  // the wrong code, as a user writes it
+    const char *right;  // what plumb's reference does instead
 };
 
 // Every entry, in MistakeId order.
@@ -104,22 +104,22 @@ std::string cubePermutationGlsl(int p, const std::string &d);
 // texture is read in place of the base colour, or the normal map's.
 enum class TextureSwap {
     None,
-    NormalAsBaseColor,      // texture(normalTexture) where texture(colorTexture) belongs
-    BaseColorAsNormal,      // texture(colorTexture) where texture(normalTexture) belongs
-    OcclusionAsRoughness,   // texture(occlusionTexture) where metallicRoughness belongs
+    NormalAsBaseColor,     // texture(normalTexture) where texture(colorTexture) belongs
+    BaseColorAsNormal,     // texture(colorTexture) where texture(normalTexture) belongs
+    OcclusionAsRoughness,  // texture(occlusionTexture) where metallicRoughness belongs
 };
 
 // The switches, all off by default: the reference shading with `Mistakes{}` is the
 // reference, bit for bit (tests/diagnose_test.cpp checks it).
 struct Mistakes {
     bool on[int(MistakeId::Count)] = {};
-    int cubePermutation = 0;          // CubemapLookupRemapped: applied to every cube lookup
+    int cubePermutation = 0;  // CubemapLookupRemapped: applied to every cube lookup
     TextureSwap textureSwap = TextureSwap::None;
 
     // Continuous forms (fitted by least squares, docs/DIAGNOSIS.md "Diagnosis"):
-    float alphaPower = 2.f;    // alpha = roughness^alphaPower in D (and gltf's V); 2 is right
-    float exposure = 1.f;      // the program's output is exposure x the reference
-    float outputPower = 1.f;   // ... raised to this power (1 / 2.2: an extra gamma encode)
+    float alphaPower = 2.f;   // alpha = roughness^alphaPower in D (and gltf's V); 2 is right
+    float exposure = 1.f;     // the program's output is exposure x the reference
+    float outputPower = 1.f;  // ... raised to this power (1 / 2.2: an extra gamma encode)
 
     bool operator[](MistakeId id) const { return on[int(id)]; }
     Mistakes &set(MistakeId id, bool v = true) {

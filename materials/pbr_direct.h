@@ -31,8 +31,8 @@ glm::vec3 shadePbrDirect(const Frame &frame, const ShadingPoint &sp, glm::vec3 v
         const float NoH = glm::max(glm::dot(n, h), 0.f);
         const float VoH = glm::max(glm::dot(v, h), 0.f);
         const float cosine = m[Id::MissingNdotL] ? 1.f : NoL;
-        color += evalBrdf(frame.profile, params, NoV, NoL, NoH, VoH, kind, m) * ls.E * cosine *
-                 directAo;
+        color +=
+            evalBrdf(frame.profile, params, NoV, NoL, NoH, VoH, kind, m) * ls.E * cosine * directAo;
     }
     if (m[Id::AmbientConstantTerm]) color += glm::vec3(0.03f) * sp.baseColor * sp.occlusion;
     return color;

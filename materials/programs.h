@@ -24,8 +24,8 @@ enum class ShadingModel { Pbr, BlinnPhong, Unlit, Mirror };
 
 // The colour the program of `model` computes at `sp`, seen from `v`.
 template <class Frame, class M = NoMistakes>
-glm::vec3 shadeProgram(ShadingModel model, const Frame &frame, const ShadingPoint &sp,
-                       glm::vec3 v, const M &m = M()) {
+glm::vec3 shadeProgram(ShadingModel model, const Frame &frame, const ShadingPoint &sp, glm::vec3 v,
+                       const M &m = M()) {
     switch (model) {
         case ShadingModel::Unlit:
             return shadeUnlitTexture(sp);

@@ -23,6 +23,8 @@ inline float spotAttenuation(glm::vec3 spotAxis, glm::vec3 l, float innerConeAng
 }
 
 // Inverse-square falloff of a point or spot light at distance^2 d2: E = I / d^2.
-inline float inverseSquare(float d2) { return 1.f / d2; }
+inline float inverseSquare(float d2) {
+    return 1.f / d2;
+}
 
 }  // namespace plumb

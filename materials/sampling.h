@@ -116,8 +116,8 @@ inline glm::vec3 sampleGgxVndf(glm::vec3 vLocal, float alpha, glm::vec2 u) {
     const glm::vec3 vh = glm::normalize(glm::vec3(alpha * vLocal.x, alpha * vLocal.y, vLocal.z));
     // An orthonormal basis (T1, T2, vh); T1 is horizontal. At vh = z any T1 will do.
     const float lensq = vh.x * vh.x + vh.y * vh.y;
-    const glm::vec3 T1 = lensq > 0.f ? glm::vec3(-vh.y, vh.x, 0.f) / std::sqrt(lensq)
-                                     : glm::vec3(1.f, 0.f, 0.f);
+    const glm::vec3 T1 =
+        lensq > 0.f ? glm::vec3(-vh.y, vh.x, 0.f) / std::sqrt(lensq) : glm::vec3(1.f, 0.f, 0.f);
     const glm::vec3 T2 = glm::cross(vh, T1);
     // 2. A uniform point of the unit disk (polar map: the density must be uniform, the
     //    distortion does not matter), then the visible-half squash along T2.
@@ -160,7 +160,6 @@ inline float pdfGgxReflection(glm::vec3 vLocal, glm::vec3 lLocal, float alpha) {
 
 // ---- The mixture of the two lobes -------------------------------------------------------------
 
-
 // The probability of sampling the specular lobe (the diffuse lobe gets the rest), from an
 // estimate of each lobe's albedo: the terms of brdf.h at VoH = NoV (the centre of the specular
 // lobe, where l = reflect(-v, n)),
@@ -174,9 +173,7 @@ inline float pdfGgxReflection(glm::vec3 vLocal, glm::vec3 lLocal, float alpha) {
 //    and NoV <= 0 (the VNDF needs v above the horizon; f's specular part at NoV = 0 is left
 //    to light and environment sampling, which have it in their support, through MIS).
 inline float specularSamplingProbability(Profile profile, const SurfaceParams &p, float NoV) {
-    const bool noSpecular =
-        NoV <= 0.f ||
-        p.specularFactor <= 0.f;
+    const bool noSpecular = NoV <= 0.f || p.specularFactor <= 0.f;
     const bool noDiffuse = p.metallic >= 1.f || luminance(p.baseColor) <= 0.f;
     if (noSpecular) return 0.f;
     if (noDiffuse) return 1.f;

@@ -25,11 +25,11 @@ struct ShadeInputs {
 };
 
 struct ShadingPoint {
-    glm::vec3 p;            // world position
-    glm::vec3 ng;           // unit geometric normal, on the side the ray came from
-    glm::vec3 nInterp;      // unit interpolated vertex normal (flipped on back faces)
-    glm::vec3 n;            // unit shading normal (normal-mapped, flipped on back faces)
-    glm::vec4 tangent;      // unit interpolated tangent (flipped on back faces), w
+    glm::vec3 p;        // world position
+    glm::vec3 ng;       // unit geometric normal, on the side the ray came from
+    glm::vec3 nInterp;  // unit interpolated vertex normal (flipped on back faces)
+    glm::vec3 n;        // unit shading normal (normal-mapped, flipped on back faces)
+    glm::vec4 tangent;  // unit interpolated tangent (flipped on back faces), w
     glm::vec2 uv;
     bool frontFacing = true;
     int instance = -1, mesh = -1, material = -1, objectId = -1;
@@ -39,8 +39,8 @@ struct ShadingPoint {
     float alpha = 1.f;
     float metallic = 1.f;
     float perceptualRoughness = 1.f;
-    float occlusion = 1.f;     // 1 + strength (texel.r - 1)
-    glm::vec3 emission{0.f};   // factor x texture x emissive strength
+    float occlusion = 1.f;    // 1 + strength (texel.r - 1)
+    glm::vec3 emission{0.f};  // factor x texture x emissive strength
     float specularFactor = 1.f;
 };
 

@@ -6,6 +6,8 @@
 
 namespace plumb {
 
-inline glm::vec3 shadeUnlitTexture(const ShadingPoint &sp) { return sp.baseColor; }
+inline glm::vec3 shadeUnlitTexture(const ShadingPoint &sp) {
+    return sp.baseColor;
+}
 
 }  // namespace plumb

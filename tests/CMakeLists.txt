@@ -169,3 +169,8 @@ get_property(plumb_test_targets GLOBAL PROPERTY PLUMB_TEST_TARGETS)
 foreach(t IN LISTS plumb_test_targets)
   plumb_write_test_labels(${t})
 endforeach()
+
+# Formatting (docs/CODE_STYLE.md): every C++ source as clang-format writes it at 100 columns.
+add_test(NAME Format.SourcesAreClangFormatted
+         COMMAND ${CMAKE_SOURCE_DIR}/tools/check_format.sh)
+set_tests_properties(Format.SourcesAreClangFormatted PROPERTIES LABELS "unit;format" TIMEOUT 300)

@@ -11,11 +11,11 @@
 #include <memory>
 
 #include "accel/embree_scene.h"
+#include "cube_util.h"
 #include "env/ibl_tables.h"
 #include "integrators/integrator.h"
-#include "scene/procedural.h"
-#include "cube_util.h"
 #include "render_util.h"
+#include "scene/procedural.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -124,8 +124,8 @@ TEST(Accel, OffsetRayOriginAvoidsSelfIntersection) {
     const glm::vec3 t = glm::normalize(glm::mat3(model) * glm::vec3(1, 0, 0));
     int selfHits = 0, tries = 0;
     for (int i = 0; i < 400; ++i) {
-        const glm::vec3 from = glm::vec3(model * glm::vec4(0.37f * (i % 20) - 3.f, 5.f,
-                                                           0.29f * (i / 20) - 3.f, 1.f));
+        const glm::vec3 from =
+            glm::vec3(model * glm::vec4(0.37f * (i % 20) - 3.f, 5.f, 0.29f * (i / 20) - 3.f, 1.f));
         Hit hit;
         if (!accel.intersect(from, -n, 0.f, kInf, hit)) continue;
         const glm::vec3 p = from - n * hit.t;

@@ -35,8 +35,8 @@ using json = nlohmann::json;
 constexpr const char *kExecFailed = "bad_input_test: cannot run plumb: ";
 
 struct Run {
-    int code = -1;      // exit code, 128 + signal, or -1 when it hung
-    std::string err;    // stderr
+    int code = -1;    // exit code, 128 + signal, or -1 when it hung
+    std::string err;  // stderr
 };
 
 std::string slurp(const std::string &path) {
@@ -115,8 +115,8 @@ std::string joined(const std::vector<std::string> &args) {
 // Writes the category's cases (make_bad_inputs.py) and returns its manifest.
 json makeCases(const std::string &category) {
     const std::string root = test::outputDir("bad_inputs");
-    const std::string cmd = std::string(PLUMB_PYTHON) + " " + PLUMB_BAD_INPUTS_SCRIPT + " " +
-                            root + " --category " + category + " >/dev/null";
+    const std::string cmd = std::string(PLUMB_PYTHON) + " " + PLUMB_BAD_INPUTS_SCRIPT + " " + root +
+                            " --category " + category + " >/dev/null";
     const int status = std::system(cmd.c_str());
     if (status != 0) {
         ADD_FAILURE() << "make_bad_inputs.py failed (" << status << "): " << cmd;
@@ -162,9 +162,9 @@ void runCategory(const std::string &category) {
             continue;
         }
         if (control) {
-            EXPECT_EQ(r.code, expected) << what << ": a control case (valid input) must work; "
-                                        << "expected exit " << expected << ", seen " << r.code
-                                        << "; stderr: " << r.err;
+            EXPECT_EQ(r.code, expected)
+                << what << ": a control case (valid input) must work; "
+                << "expected exit " << expected << ", seen " << r.code << "; stderr: " << r.err;
             continue;
         }
         ++checked;
@@ -207,14 +207,30 @@ void runCategory(const std::string &category) {
     fs::remove(errFile);
 }
 
-TEST(BadInput, Scene) { runCategory("scene"); }
-TEST(BadInput, Gltf) { runCategory("gltf"); }
-TEST(BadInput, Image) { runCategory("image"); }
-TEST(BadInput, Environment) { runCategory("env"); }
-TEST(BadInput, Glsl) { runCategory("glsl"); }
-TEST(BadInput, Bindings) { runCategory("bindings"); }
-TEST(BadInput, Compare) { runCategory("compare"); }
-TEST(BadInput, Output) { runCategory("output"); }
+TEST(BadInput, Scene) {
+    runCategory("scene");
+}
+TEST(BadInput, Gltf) {
+    runCategory("gltf");
+}
+TEST(BadInput, Image) {
+    runCategory("image");
+}
+TEST(BadInput, Environment) {
+    runCategory("env");
+}
+TEST(BadInput, Glsl) {
+    runCategory("glsl");
+}
+TEST(BadInput, Bindings) {
+    runCategory("bindings");
+}
+TEST(BadInput, Compare) {
+    runCategory("compare");
+}
+TEST(BadInput, Output) {
+    runCategory("output");
+}
 
 }  // namespace
 }  // namespace plumb

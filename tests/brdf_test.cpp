@@ -32,7 +32,9 @@ std::string describe(Profile profile, const SurfaceParams &p) {
     return s.str();
 }
 
-const char *kindName(LightKind k) { return k == LightKind::Punctual ? "punctual" : "environment"; }
+const char *kindName(LightKind k) {
+    return k == LightKind::Punctual ? "punctual" : "environment";
+}
 
 glm::vec3 uniformHemisphere(Pcg32 &rng, float minCos) {
     const float z = minCos + (1 - minCos) * rng.uniform();
@@ -56,7 +58,9 @@ glm::dvec3 designF0(const SurfaceParams &p) {
     return glm::mix(glm::dvec3(0.04), glm::dvec3(p.baseColor), double(p.metallic));
 }
 
-double pow5d(double x) { return x * x * x * x * x; }
+double pow5d(double x) {
+    return x * x * x * x * x;
+}
 
 double designD(double NoH, double alpha) {
     const double a2 = alpha * alpha;
@@ -123,8 +127,8 @@ TEST(Brdf, MatchesDesignFormulas) {
         for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
             for (LightKind kind : {LightKind::Punctual, LightKind::Environment}) {
                 std::ostringstream what;
-                what << describe(profile, p) << ", " << kindName(kind) << ", NoV " << NoV
-                     << " NoL " << NoL << " NoH " << NoH << " VoH " << VoH;
+                what << describe(profile, p) << ", " << kindName(kind) << ", NoV " << NoV << " NoL "
+                     << NoL << " NoH " << NoH << " VoH " << VoH;
                 expectClose(designBrdf(profile, p, NoV, NoL, NoH, VoH, kind),
                             evalBrdf(profile, p, NoV, NoL, NoH, VoH, kind), 2e-4, what.str());
                 // The directions overload computes the same dot products.
@@ -146,8 +150,7 @@ TEST(Brdf, TermsComposeToBrdf) {
         for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
             for (LightKind kind : {LightKind::Punctual, LightKind::Environment}) {
                 const BrdfTerms t = evalBrdfTerms(profile, p, NoV, NoL, NoH, VoH, kind);
-                const glm::vec3 composed =
-                    t.kD * p.baseColor / float(kPi) + t.F * t.D * t.V;
+                const glm::vec3 composed = t.kD * p.baseColor / float(kPi) + t.F * t.D * t.V;
                 const std::string what = describe(profile, p) + ", " + kindName(kind);
                 expectClose(glm::dvec3(evalBrdf(profile, p, NoV, NoL, NoH, VoH, kind)), composed,
                             1e-5, what);
@@ -236,7 +239,9 @@ Estimate albedoMC(Profile profile, const SurfaceParams &p, float mu, LightKind k
 
 // The F0 = 1 metal of the tables: F = 1 in both profiles (learnopengl F0 = baseColor = 1; gltf
 // Fm = 1), no diffuse lobe.
-SurfaceParams whiteMetal(float roughness) { return SurfaceParams{glm::vec3(1.f), 1.f, roughness, 1.f}; }
+SurfaceParams whiteMetal(float roughness) {
+    return SurfaceParams{glm::vec3(1.f), 1.f, roughness, 1.f};
+}
 
 // A CSV of tests/data: '#' comments, one header line of names, then numbers.
 struct Table {
@@ -323,15 +328,17 @@ TEST(Brdf, AlbedoAnchors) {
     EXPECT_NEAR(lookup(gl, 0.5, 0.75), 0.663, 5e-4);
     EXPECT_NEAR(lookup(lo, 0.5, 0.75), 0.580, 5e-4);
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
-        const Estimate e = albedoMC(profile, whiteMetal(1.f), 1.f, LightKind::Environment, 200000, 5);
+        const Estimate e =
+            albedoMC(profile, whiteMetal(1.f), 1.f, LightKind::Environment, 200000, 5);
         EXPECT_NEAR(e.mean, 1 - std::log(2.0), 5 * e.sigma + 3e-4)
             << profileName(profile) << ": Monte Carlo " << e.mean << " +- " << e.sigma;
     }
     // The two profiles' tables are told apart by the estimate (the test has the power to see
     // a wrong G): gltf's Monte Carlo is far from learnopengl's table and vice versa.
-    const Estimate g = albedoMC(Profile::Gltf, whiteMetal(0.75f), 0.5f, LightKind::Environment, 200000, 6);
-    const Estimate l = albedoMC(Profile::LearnOpenGL, whiteMetal(0.75f), 0.5f, LightKind::Environment,
-                                200000, 7);
+    const Estimate g =
+        albedoMC(Profile::Gltf, whiteMetal(0.75f), 0.5f, LightKind::Environment, 200000, 6);
+    const Estimate l =
+        albedoMC(Profile::LearnOpenGL, whiteMetal(0.75f), 0.5f, LightKind::Environment, 200000, 7);
     EXPECT_NEAR(g.mean, lookup(gl, 0.5, 0.75), 5 * g.sigma + 3e-4);
     EXPECT_NEAR(l.mean, lookup(lo, 0.5, 0.75), 5 * l.sigma + 3e-4);
     EXPECT_GT(std::abs(g.mean - lookup(lo, 0.5, 0.75)), 20 * g.sigma);
@@ -368,9 +375,11 @@ TEST(Brdf, LutMatchesMonteCarlo) {
             const std::string what = std::string(profileName(profile)) + " texel (" +
                                      std::to_string(i) + ", " + std::to_string(j) + ")";
             EXPECT_NEAR(a.mean, (*row)[ca], 5 * a.sigma + 5e-4)
-                << what << " A: table " << (*row)[ca] << ", Monte Carlo " << a.mean << " +- " << a.sigma;
+                << what << " A: table " << (*row)[ca] << ", Monte Carlo " << a.mean << " +- "
+                << a.sigma;
             EXPECT_NEAR(b.mean, (*row)[cb], 5 * b.sigma + 5e-4)
-                << what << " B: table " << (*row)[cb] << ", Monte Carlo " << b.mean << " +- " << b.sigma;
+                << what << " B: table " << (*row)[cb] << ", Monte Carlo " << b.mean << " +- "
+                << b.sigma;
         }
     }
 }
@@ -419,8 +428,8 @@ TEST(Brdf, DielectricGainsEnergyAtGrazing) {
         const Estimate e = albedoMC(profile, mirror, 0.05f, LightKind::Environment, 40000, 17);
         // F_Schlick(0.04, 0.05) by hand, not through fresnel.h: 0.04 + 0.96 x 0.95^5.
         const double expectedSpecular = 0.04 + 0.96 * std::pow(0.95, 5);
-        EXPECT_GT(e.mean, 1 + expectedSpecular * 0.8) << describe(profile, mirror)
-                                                      << ": albedo " << e.mean << " +- " << e.sigma;
+        EXPECT_GT(e.mean, 1 + expectedSpecular * 0.8)
+            << describe(profile, mirror) << ": albedo " << e.mean << " +- " << e.sigma;
         const SurfaceParams rough{glm::vec3(1.f), 0.f, 0.3f, 1.f};
         const Estimate g = albedoMC(profile, rough, 0.05f, LightKind::Environment, 40000, 18);
         EXPECT_GT(g.mean, 1.1) << describe(profile, rough) << ": albedo " << g.mean << " +- "

@@ -20,8 +20,8 @@ std::vector<Case> cases() {
     a.yfov = glm::radians(40.f);
     out.push_back({"origin square", a, 64, 64});
     CameraDesc b;
-    b.cameraToWorld = glm::inverse(glm::lookAt(glm::vec3(3, 2, 5), glm::vec3(0.2f, -0.1f, 0),
-                                               glm::vec3(0, 1, 0)));
+    b.cameraToWorld = glm::inverse(
+        glm::lookAt(glm::vec3(3, 2, 5), glm::vec3(0.2f, -0.1f, 0), glm::vec3(0, 1, 0)));
     b.yfov = glm::radians(65.f);
     b.znear = 0.05f;
     b.zfar = 40.f;
@@ -52,9 +52,8 @@ TEST(Camera, ProjectionMatchesRays) {
             glm::vec2 p = cam.project(pw);
             worst = std::max<double>(worst, glm::length(p - glm::vec2(px, py)));
         }
-        EXPECT_LT(worst, 1e-4)
-            << k.name << ": the GL projection of points on a pixel's ray lands " << worst
-            << " pixels away from that pixel (expected < 1e-4 px)";
+        EXPECT_LT(worst, 1e-4) << k.name << ": the GL projection of points on a pixel's ray lands "
+                               << worst << " pixels away from that pixel (expected < 1e-4 px)";
     }
 }
 
@@ -112,8 +111,7 @@ TEST(Camera, FramingFitsBounds) {
                 << "), outside the image";
             float z = cam.viewDepth(p);
             EXPECT_TRUE(z > cam.znear() && z < cam.zfar())
-                << "corner depth " << z << " outside [" << cam.znear() << ", " << cam.zfar()
-                << "]";
+                << "corner depth " << z << " outside [" << cam.znear() << ", " << cam.zfar() << "]";
         }
     }
 }

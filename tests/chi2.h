@@ -42,7 +42,7 @@ namespace plumb::test {
 // PCG32 (O'Neill 2014, "PCG: A Family of Simple Fast Space-Efficient Statistically Good
 // Algorithms for Random Number Generation", pcg32 XSH RR): deterministic across platforms.
 class Pcg32 {
-public:
+  public:
     explicit Pcg32(uint64_t seed = 1, uint64_t stream = 0x853c49e6748fea9bULL)
         : inc_((stream << 1u) | 1u) {
         next();
@@ -63,7 +63,7 @@ public:
         return glm::vec2(a, uniform());
     }
 
-private:
+  private:
     uint64_t state_ = 0;
     uint64_t inc_;
 };
@@ -108,15 +108,15 @@ inline double chi2PValue(double chi2, int dof) {
 }
 
 struct Chi2Options {
-    int cosThetaBins = 64;     // cells in cos theta over [-1, 1] (even: theta = 90 deg an edge)
-    int phiBins = 128;         // cells in phi over [0, 2 pi) (a multiple of 4: quadrant edges)
+    int cosThetaBins = 64;  // cells in cos theta over [-1, 1] (even: theta = 90 deg an edge)
+    int phiBins = 128;      // cells in phi over [0, 2 pi) (a multiple of 4: quadrant edges)
     int64_t samples = 1000000;
-    int simpsonIntervals = 4;  // per cell and axis (even)
+    int simpsonIntervals = 4;           // per cell and axis (even)
     double quadratureTolerance = 1e-8;  // absolute, per refined sub-rectangle (of probability)
     int maxRefinement = 8;              // levels of 2 x 2 splits of a cell
     double minExpected = 5;
     double significance = 0.01;
-    int numTests = 1;          // how many chi-square tests the suite runs (Sidak)
+    int numTests = 1;  // how many chi-square tests the suite runs (Sidak)
     uint64_t seed = 1;
     // The binning frame: columns are its x, y and z (the pole) axes in the sampler's space.
     glm::dmat3 frame{1.0};
@@ -166,10 +166,9 @@ inline double simpsonRect(const Chi2Pdf &pdf, const glm::dmat3 &frame, double z0
 inline double adaptiveRect(const Chi2Pdf &pdf, const glm::dmat3 &frame, double z0, double z1,
                            double p0, double p1, int m, double whole, double tol, int depth) {
     const double zm = 0.5 * (z0 + z1), pm = 0.5 * (p0 + p1);
-    const double q[4] = {simpsonRect(pdf, frame, z0, zm, p0, pm, m),
-                         simpsonRect(pdf, frame, zm, z1, p0, pm, m),
-                         simpsonRect(pdf, frame, z0, zm, pm, p1, m),
-                         simpsonRect(pdf, frame, zm, z1, pm, p1, m)};
+    const double q[4] = {
+        simpsonRect(pdf, frame, z0, zm, p0, pm, m), simpsonRect(pdf, frame, zm, z1, p0, pm, m),
+        simpsonRect(pdf, frame, z0, zm, pm, p1, m), simpsonRect(pdf, frame, zm, z1, pm, p1, m)};
     const double sum = q[0] + q[1] + q[2] + q[3];
     if (depth <= 0 || std::abs(sum - whole) <= tol) return sum;
     return adaptiveRect(pdf, frame, z0, zm, p0, pm, m, q[0], tol, depth - 1) +
@@ -236,21 +235,20 @@ inline Chi2Result chi2Test(const std::string &description, const Chi2Sampler &sa
     auto cellName = [&](int c) {
         std::ostringstream s;
         const int ic = c / np, ip = c % np;
-        s << "cos theta [" << -1 + dz * ic << ", " << -1 + dz * (ic + 1) << "), phi ["
-          << dphi * ip << ", " << dphi * (ip + 1) << ")";
+        s << "cos theta [" << -1 + dz * ic << ", " << -1 + dz * (ic + 1) << "), phi [" << dphi * ip
+          << ", " << dphi * (ip + 1) << ")";
         return s.str();
     };
     std::ostringstream msg;
     msg << "chi-square test of " << description << ": " << opt.samples << " samples ("
         << res.validSamples << " valid), " << nc << " x " << np
-        << " cells, int pdf = " << res.pdfIntegral
-        << " vs valid fraction " << static_cast<double>(res.validSamples) / opt.samples;
+        << " cells, int pdf = " << res.pdfIntegral << " vs valid fraction "
+        << static_cast<double>(res.validSamples) / opt.samples;
 
     // 4. Pool the cells of low expected count; catch samples where none are expected.
     std::vector<int> order(cells);
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return expected[a] < expected[b]; });
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return expected[a] < expected[b]; });
     double pooledObs = 0, pooledExp = 0, chi2 = 0;
     int dof = 0;
     for (int c : order) {
@@ -262,7 +260,8 @@ inline Chi2Result chi2Test(const std::string &description, const Chi2Sampler &sa
                 return res;
             }
             pooledObs += observed[c];  // a few strays: pooled, the pool's chi2 judges them
-        } else if (expected[c] < opt.minExpected || (pooledExp > 0 && pooledExp < opt.minExpected)) {
+        } else if (expected[c] < opt.minExpected ||
+                   (pooledExp > 0 && pooledExp < opt.minExpected)) {
             pooledObs += observed[c];
             pooledExp += expected[c];
         } else {
@@ -292,9 +291,9 @@ inline Chi2Result chi2Test(const std::string &description, const Chi2Sampler &sa
     std::vector<int> worst(cells);
     std::iota(worst.begin(), worst.end(), 0);
     auto contribution = [&](int c) {
-        return expected[c] > 0 ? (observed[c] - expected[c]) * (observed[c] - expected[c]) /
-                                     expected[c]
-                               : observed[c];
+        return expected[c] > 0
+                   ? (observed[c] - expected[c]) * (observed[c] - expected[c]) / expected[c]
+                   : observed[c];
     };
     std::partial_sort(worst.begin(), worst.begin() + std::min(cells, 5), worst.end(),
                       [&](int a, int b) { return contribution(a) > contribution(b); });

@@ -60,8 +60,8 @@ void expectBadInput(const std::string &what, const std::string &args,
                     const std::vector<std::string> &needles, const std::string &output = "") {
     if (!output.empty()) fs::remove(output);
     const Result r = plumb(args);
-    EXPECT_EQ(r.code, 2) << what << ": expected exit code 2, got " << r.code << "; stderr: "
-                         << r.err;
+    EXPECT_EQ(r.code, 2) << what << ": expected exit code 2, got " << r.code
+                         << "; stderr: " << r.err;
     const size_t lines = std::count(r.err.begin(), r.err.end(), '\n');
     EXPECT_EQ(lines, 1u) << what << ": expected one line on stderr, got:\n" << r.err;
     for (const std::string &n : needles)
@@ -77,7 +77,8 @@ std::string base64(const std::string &bytes) {
     std::string out;
     size_t i = 0;
     for (; i + 2 < bytes.size(); i += 3) {
-        uint32_t v = (uint8_t(bytes[i]) << 16) | (uint8_t(bytes[i + 1]) << 8) | uint8_t(bytes[i + 2]);
+        uint32_t v =
+            (uint8_t(bytes[i]) << 16) | (uint8_t(bytes[i + 1]) << 8) | uint8_t(bytes[i + 2]);
         for (int k = 3; k >= 0; --k) out += t[(v >> (6 * k)) & 63];
     }
     if (i + 1 == bytes.size()) {
@@ -104,10 +105,16 @@ std::string triangleGltf(const std::array<float, 9> &p) {
         {"scenes", {{{"nodes", {0}}}}},
         {"nodes", {{{"mesh", 0}}}},
         {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
-        {"buffers", {{{"byteLength", 36}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}}},
+        {"buffers",
+         {{{"byteLength", 36}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}}},
         {"bufferViews", {{{"buffer", 0}, {"byteLength", 36}}}},
-        {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"},
-                        {"min", {0, 0, 0}}, {"max", {1, 1, 0}}}}}};
+        {"accessors",
+         {{{"bufferView", 0},
+           {"componentType", 5126},
+           {"count", 3},
+           {"type", "VEC3"},
+           {"min", {0, 0, 0}},
+           {"max", {1, 1, 0}}}}}};
     return j.dump();
 }
 
@@ -153,7 +160,8 @@ TEST(Cli, InfoOnBoxTexturedMatchesItsJson) {
 }
 
 TEST(Cli, InfoOnBundledDefaultScene) {
-    Result r = plumb("info --json " + std::string(PLUMB_SOURCE_DIR) + "/scenes/default/default.json");
+    Result r =
+        plumb("info --json " + std::string(PLUMB_SOURCE_DIR) + "/scenes/default/default.json");
     ASSERT_EQ(r.code, 0) << r.err;
     nlohmann::json info = nlohmann::json::parse(r.out);
     EXPECT_EQ(info["instances"].get<int>(), 4);
@@ -165,7 +173,8 @@ TEST(Cli, BadInputGivesOneLineAndExitTwo) {
     const std::string dir = test::outputDir("cli");
     const std::string out = dir + "/should_not_exist.exr";
     // A scene key typo.
-    std::string typo = write("typo.json", R"({"objects": [{"shape": "sphere"}], "enviroment": {}})");
+    std::string typo =
+        write("typo.json", R"({"objects": [{"shape": "sphere"}], "enviroment": {}})");
     expectBadInput("key typo", "info " + typo, {typo, "unknown key 'enviroment'"});
     // Malformed JSON.
     std::string bad = write("malformed.json", "{\"objects\": [}");
@@ -177,8 +186,9 @@ TEST(Cli, BadInputGivesOneLineAndExitTwo) {
     // A missing scene file.
     expectBadInput("missing scene", "info " + dir + "/nope.json", {"nope.json", "not found"});
     // A missing texture.
-    std::string tex = write("missing_tex.json",
-                            R"({"objects": [{"shape": "plane", "material": {"normalTexture": "gone.png"}}]})");
+    std::string tex =
+        write("missing_tex.json",
+              R"({"objects": [{"shape": "plane", "material": {"normalTexture": "gone.png"}}]})");
     expectBadInput("missing texture", "info " + tex, {tex, "gone.png"});
     // Mismatched cubemap faces: five 8x8 faces and one 4x4.
     std::vector<std::string> faces;
@@ -219,16 +229,18 @@ TEST(Cli, RenderIsDeterministicAcrossThreadCounts) {
         "lights": [{"type": "point", "position": [2, 3, 2], "intensity": 10}],
         "image": {"width": 24, "height": 16}})");
     const std::string dir = test::outputDir("cli");
-    Result a = plumb("--quiet render " + scene + " -o " + dir + "/t1.exr --spp 4 --seed 3 --threads 1");
+    Result a =
+        plumb("--quiet render " + scene + " -o " + dir + "/t1.exr --spp 4 --seed 3 --threads 1");
     ASSERT_EQ(a.code, 0) << a.err;
-    Result b = plumb("--quiet render " + scene + " -o " + dir + "/t2.exr --spp 4 --seed 3 --threads 2");
+    Result b =
+        plumb("--quiet render " + scene + " -o " + dir + "/t2.exr --spp 4 --seed 3 --threads 2");
     ASSERT_EQ(b.code, 0) << b.err;
     auto la = readExrLayers(dir + "/t1.exr"), lb = readExrLayers(dir + "/t2.exr");
     ASSERT_EQ(la.size(), lb.size());
     for (size_t i = 0; i < la.size(); ++i)
         EXPECT_EQ(la[i].image.pixels, lb[i].image.pixels)
-            << "layer '" << la[i].name << "' differs between --threads 1 and 2 (see "
-            << dir << "/t1.exr, t2.exr)";
+            << "layer '" << la[i].name << "' differs between --threads 1 and 2 (see " << dir
+            << "/t1.exr, t2.exr)";
     Result c = plumb("--quiet render " + scene + " -o " + dir + "/t3.exr --spp 4 --seed 4");
     ASSERT_EQ(c.code, 0) << c.err;
     EXPECT_NE(readExrLayers(dir + "/t3.exr")[0].image.pixels, la[0].image.pixels)
@@ -250,8 +262,8 @@ TEST(Cli, CheckPassesTheReferenceAndFailsAPlantedBug) {
     const std::string scene = src + "/scenes/normal_map_plane.json";
     const std::string small = " --width 64 --height 40 --ssaa 2 --no-path";
     // The reference program against the reference formula: pass, with a report.
-    Result r = plumb("--quiet check " + scene + " -o " + dir + "/check_ref" + small +
-                     " --json " + dir + "/check_ref.json");
+    Result r = plumb("--quiet check " + scene + " -o " + dir + "/check_ref" + small + " --json " +
+                     dir + "/check_ref.json");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(fs::exists(dir + "/check_ref/index.html"));
     nlohmann::json j = nlohmann::json::parse(std::ifstream(dir + "/check_ref.json"));
@@ -270,8 +282,8 @@ TEST(Cli, CheckPassesTheReferenceAndFailsAPlantedBug) {
     ASSERT_NE(frag.find(line), std::string::npos) << "the example changed: update this test";
     frag.replace(frag.find(line), 0, "    normal.y = -normal.y;  // planted bug\n");
     const std::string bad = write("normal_mapping_green_flipped.frag", frag);
-    r = plumb("--quiet check " + scene + " -o " + dir + "/check_bug" + small + user +
-              " --frag " + bad);
+    r = plumb("--quiet check " + scene + " -o " + dir + "/check_bug" + small + user + " --frag " +
+              bad);
     EXPECT_EQ(r.code, 1) << "a flipped green channel must fail the check (see " << dir
                          << "/check_bug/index.html); stderr: " << r.err;
 }
@@ -392,14 +404,14 @@ TEST(Cli, CheckFailsNanAndEmptyPrograms) {
     const std::string nanFrag =
         edited("normal_mapping.frag", "FragColor = vec4(pow(result, vec3(1.0 / 2.2)), 1.0);",
                "FragColor = vec4(result, 1.0) * (0.0 / 0.0);", "nan.frag");
-    const std::string offscreen =
-        edited("normal_mapping.vert", "gl_Position = projection * view * vec4(vs_out.FragPos, 1.0);",
-               "gl_Position = vec4(5.0, 5.0, 0.0, 1.0);", "offscreen.vert");
+    const std::string offscreen = edited(
+        "normal_mapping.vert", "gl_Position = projection * view * vec4(vs_out.FragPos, 1.0);",
+        "gl_Position = vec4(5.0, 5.0, 0.0, 1.0);", "offscreen.vert");
     const std::string scene = src + "/scenes/normal_map_plane.json";
     const std::string common = " --width 48 --height 32 --ssaa 2 --no-path --bindings " + course +
                                "bindings.json --output-encoding gamma2.2";
-    Result r = plumb("--quiet check " + scene + " -o " + dir + "/check_nan" + common +
-                     " --vert " + course + "normal_mapping.vert --frag " + nanFrag);
+    Result r = plumb("--quiet check " + scene + " -o " + dir + "/check_nan" + common + " --vert " +
+                     course + "normal_mapping.vert --frag " + nanFrag);
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_NE(r.err.find("all.nonFinite"), std::string::npos) << r.err;
     EXPECT_TRUE(fs::exists(dir + "/check_nan/index.html"));
@@ -441,8 +453,10 @@ TEST(Cli, CheckJudgesTheSkyboxOnEveryPixel) {
             o["material"][k] = src + "/scenes/" + o["material"][k].get<std::string>();
     const std::string brighterScene = write("skybox_brighter.json", brighter.dump());
     const std::string sky = dir + "/check_skybox/raster.exr";
-    r = plumb("--quiet render " + brighterScene + " --integrator raster-equivalent --model unlit "
-              "--no-objects -o " + dir + "/skybox_brighter.exr" + small);
+    r = plumb("--quiet render " + brighterScene +
+              " --integrator raster-equivalent --model unlit "
+              "--no-objects -o " +
+              dir + "/skybox_brighter.exr" + small);
     ASSERT_EQ(r.code, 0) << r.err;
     r = plumb("--quiet compare " + sky + " " + dir + "/skybox_brighter.exr -o " + dir +
               "/skybox_brighter_report");

@@ -295,8 +295,7 @@ TEST(Noise, NoFalseAlarmOnTwoRealisations) {
     const Image base = smoothBase(w, h), var(w, h, 3, sigma * sigma);
     const std::vector<uint8_t> valid(size_t(w) * h, 1);
     for (uint32_t seed = 1; seed <= 5; ++seed) {
-        const Image r = addNoise(base, sigma, 2 * seed),
-                    t = addNoise(base, sigma, 2 * seed + 1);
+        const Image r = addNoise(base, sigma, 2 * seed), t = addNoise(base, sigma, 2 * seed + 1);
         const NoiseTest nt = zTest(t, r, var, &var, valid);
         EXPECT_EQ(nt.tests, size_t(w) * h * 3);
         EXPECT_EQ(nt.rejected, 0u) << "seed " << seed << ": a false alarm at alpha 0.01";
@@ -312,8 +311,7 @@ TEST(Noise, AlarmOnTwoPercentShift) {
     const std::vector<uint8_t> valid(size_t(w) * h, 1);
     const Image r = addNoise(base, sigma, 21), t = addNoise(base, sigma, 22, 1.02f);
     const NoiseTest nt = zTest(t, r, var, &var, valid);
-    EXPECT_GT(significantShare(nt, valid), 0.5)
-        << "rejected " << nt.rejected << " of " << nt.tests;
+    EXPECT_GT(significantShare(nt, valid), 0.5) << "rejected " << nt.rejected << " of " << nt.tests;
 }
 
 // ---- colour maps
@@ -366,8 +364,7 @@ TEST(Colormap, MapHasBarAndScaleDigits) {
     size_t black = 0;
     for (int y = 20; y < im.height; ++y)
         for (int x = 0; x < im.width; ++x)
-            black +=
-                im.at(x, y)[0] == 0.f && im.at(x, y)[1] == 0.f && im.at(x, y)[2] == 0.f;
+            black += im.at(x, y)[0] == 0.f && im.at(x, y)[1] == 0.f && im.at(x, y)[2] == 0.f;
     EXPECT_GT(black, 20u);
     const float *left = im.at(7, 26), *right = im.at(im.width - 8, 26);
     EXPECT_GT(left[2], left[0]);
@@ -390,8 +387,8 @@ CliRun plumb(const std::string &args) {
     static int call = 0;
     const std::string tag = std::to_string(getpid()) + "-" + std::to_string(call++);
     const std::string out = dir + "/stdout-" + tag + ".txt", err = dir + "/stderr-" + tag + ".txt";
-    const int status = std::system(
-        (std::string(PLUMB_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
+    const int status =
+        std::system((std::string(PLUMB_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
     auto slurp = [](const std::string &p) {
         std::ifstream in(p);
         std::stringstream s;
@@ -464,8 +461,7 @@ TEST(CompareCli, IdenticalImagesPassWithJson) {
     std::ifstream in(json);
     const nlohmann::json j = nlohmann::json::parse(in);
     EXPECT_EQ(j["pass"], true);
-    for (const char *region :
-         {"all", "geometry", "interior", "background", "silhouette"}) {
+    for (const char *region : {"all", "geometry", "interior", "background", "silhouette"}) {
         ASSERT_TRUE(j["regions"].contains(region)) << region;
         for (const char *k : {"mae", "rmse", "relmse", "psnr", "ssim", "flip", "max"})
             EXPECT_TRUE(j["regions"][region].contains(k)) << region << "." << k;
@@ -474,8 +470,8 @@ TEST(CompareCli, IdenticalImagesPassWithJson) {
     EXPECT_NEAR(j["regions"]["all"]["ssim"].get<double>(), 1.0, 1e-6);
     EXPECT_TRUE(j["layers"].contains("depth"));
     EXPECT_EQ(j["settings"]["reference"]["integrator"], "test same_a.exr");
-    for (const char *f : {"index.html", "test.png", "reference.png", "error_signed.png",
-                          "error_magnitude.png"})
+    for (const char *f :
+         {"index.html", "test.png", "reference.png", "error_signed.png", "error_magnitude.png"})
         EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
 }
 
@@ -506,8 +502,8 @@ TEST(CompareCli, FlipFiguresAndThresholds) {
     EXPECT_GT(flipLdr, 0.01);
     EXPECT_EQ(j["regions"]["background"]["flipLdr"].get<double>() < flipLdr, true)
         << "the background did not change";
-    r = plumb("compare " + b + " " + a + " -o " + dir + " --threshold geometry.flip=" +
-              std::to_string(flip / 2) + " --quiet");
+    r = plumb("compare " + b + " " + a + " -o " + dir +
+              " --threshold geometry.flip=" + std::to_string(flip / 2) + " --quiet");
     EXPECT_EQ(r.code, 1) << r.err;
     const std::string page = [&] {
         std::ifstream in(dir + "/index.html");
@@ -522,12 +518,14 @@ TEST(CompareCli, FlipFiguresAndThresholds) {
 TEST(CompareCli, LayersHaveFiguresPerRegion) {
     const std::string a = writeScene("layers_a.exr", 1.f), dir = test::outputDir("compare/layers");
     const std::string json = dir + "/figures.json";
-    const CliRun r = plumb("compare " + a + " " + a + " -o " + dir + " --json " + json + " --quiet");
+    const CliRun r =
+        plumb("compare " + a + " " + a + " -o " + dir + " --json " + json + " --quiet");
     ASSERT_EQ(r.code, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(std::ifstream(json));
     const nlohmann::json &depth = j["layers"]["depth"];
     ASSERT_TRUE(depth.contains("regions"));
-    for (const char *region : {"all", "background", "geometry", "interior", "silhouette", "object:0"}) {
+    for (const char *region :
+         {"all", "background", "geometry", "interior", "silhouette", "object:0"}) {
         ASSERT_TRUE(depth["regions"].contains(region)) << region;
         EXPECT_TRUE(depth["regions"][region]["channels"].contains("Z")) << region;
     }
@@ -550,8 +548,8 @@ TEST(CompareCli, BackFacesLeftOutForProgramsWithoutFrontFacing) {
     } cases[] = {{"false", 0, true}, {"true", 1, false}, {"", 1, false}};
     for (const Case &c : cases) {
         const std::string test = writeBackfaceScene("bf_test_" + c.reads + ".exr", 2.f, c.reads);
-        const CliRun r = plumb("compare " + test + " " + ref + " -o " + dir + " --json " +
-                               json + " --threshold geometry.relmse=0.01");
+        const CliRun r = plumb("compare " + test + " " + ref + " -o " + dir + " --json " + json +
+                               " --threshold geometry.relmse=0.01");
         EXPECT_EQ(r.code, c.code) << "readsFrontFacing '" << c.reads << "': " << r.out << r.err;
         const nlohmann::json j = nlohmann::json::parse(std::ifstream(json));
         EXPECT_EQ(j["backfaces"]["excluded"], c.excluded) << c.reads;
@@ -574,11 +572,9 @@ TEST(CompareCli, PastThresholdExitsOne) {
     EXPECT_EQ(r.code, 1) << r.out << r.err;
     EXPECT_EQ(r.out, "") << "--quiet prints no table";
     // A loose threshold makes it pass; a region-qualified one is honoured.
-    r = plumb("compare " + b + " " + a + " -o " + dir +
-              " --threshold interior.relmse=10 --quiet");
+    r = plumb("compare " + b + " " + a + " -o " + dir + " --threshold interior.relmse=10 --quiet");
     EXPECT_EQ(r.code, 0) << r.err;
-    r = plumb("compare " + b + " " + a + " -o " + dir +
-              " --threshold all.ssim=0.9999 --quiet");
+    r = plumb("compare " + b + " " + a + " -o " + dir + " --threshold all.ssim=0.9999 --quiet");
     EXPECT_EQ(r.code, 1) << r.err;
 }
 
@@ -596,8 +592,7 @@ TEST(CompareCli, BadInputExitsTwoWithOneLine) {
         {"missing file", "compare " + a + " /nonexistent/ref.exr -o " + dir,
          "/nonexistent/ref.exr"},
         {"missing beauty", "compare " + noBeauty + " " + a + " -o " + dir, noBeauty},
-        {"bad threshold", "compare " + a + " " + a + " -o " + dir + " --threshold nope=1",
-         "nope"},
+        {"bad threshold", "compare " + a + " " + a + " -o " + dir + " --threshold nope=1", "nope"},
     };
     for (const Case &c : cases) {
         const CliRun r = plumb(c.args);
@@ -744,20 +739,18 @@ TEST(CompareVerdict, CoverageIsCountedPerSubsample) {
     j = readJson(dir + "/figures.json");
     // writeScene's object: |x - 16| < 8 and |y - 12| < 6, 15 x 11 pixels.
     EXPECT_EQ(j["regions"]["all"]["coverageFailed"], 15 * 11);
-    EXPECT_EQ(j["regions"]["object:0"]["coverageFailed"],
-              j["regions"]["object:0"]["pixels"]);
+    EXPECT_EQ(j["regions"]["object:0"]["coverageFailed"], j["regions"]["object:0"]["pixels"]);
 }
 
 // Two objects: a large one and a small one (1% of the image). An error confined to the
 // small one passes every whole-image bound but fails its object's.
 TEST(CompareVerdict, ErrorOnOneSmallObjectFails) {
-    const std::string ref = edited(writeScene("v_obj_src.exr", 1.f, 64, 48), "v_obj_ref.exr",
-                                   [](auto &layers, auto &) {
-                                       // objectId 1 on a 6 x 5 block inside the object
-                                       for (int y = 20; y < 25; ++y)
-                                           for (int x = 30; x < 36; ++x)
-                                               layers[2].image.at(x, y)[0] = 1.f;
-                                   });
+    const std::string ref =
+        edited(writeScene("v_obj_src.exr", 1.f, 64, 48), "v_obj_ref.exr", [](auto &layers, auto &) {
+            // objectId 1 on a 6 x 5 block inside the object
+            for (int y = 20; y < 25; ++y)
+                for (int x = 30; x < 36; ++x) layers[2].image.at(x, y)[0] = 1.f;
+        });
     const std::string test = edited(ref, "v_obj_test.exr", [](auto &layers, auto &) {
         for (int y = 20; y < 25; ++y)
             for (int x = 30; x < 36; ++x)
@@ -791,8 +784,8 @@ TEST(CompareVerdict, NonFiniteReferenceCannotBeJudged) {
 TEST(CompareVerdict, PerObjectBoundWithoutIdsCannotBeJudged) {
     const std::string a = edited(writeScene("v_noid_src.exr", 1.f), "v_noid.exr",
                                  [](auto &layers, auto &) { layers.pop_back(); });
-    CliRun r = compareRun(a, a, test::outputDir("compare/v_noid"),
-                          "--threshold object:*.rell1=0.01");
+    CliRun r =
+        compareRun(a, a, test::outputDir("compare/v_noid"), "--threshold object:*.rell1=0.01");
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("no objectId layer"), std::string::npos) << r.err;
     // The defaults judge objects only where the reference has them.
@@ -905,16 +898,16 @@ TEST(CompareReport, OpensInHeadlessChromium) {
     const std::string shot = dir + "/screenshot.png", profile = dir + "/chromium-profile";
     fs::remove(shot);
     fs::remove_all(profile);
-    const std::string cmd =
-        "timeout 90 " + chromium +
-        " --headless --no-sandbox --disable-gpu --disable-quic "
-        "--no-first-run --disable-background-networking "
-        "--disable-component-update --disable-sync --user-data-dir=" +
-        profile + " --screenshot=" + shot + " --window-size=1200,900 file://" +
-        fs::absolute(dir).string() + "/index.html >" + dir + "/chromium.log 2>&1";
+    const std::string cmd = "timeout 90 " + chromium +
+                            " --headless --no-sandbox --disable-gpu --disable-quic "
+                            "--no-first-run --disable-background-networking "
+                            "--disable-component-update --disable-sync --user-data-dir=" +
+                            profile + " --screenshot=" + shot + " --window-size=1200,900 file://" +
+                            fs::absolute(dir).string() + "/index.html >" + dir +
+                            "/chromium.log 2>&1";
     const int status = std::system(cmd.c_str());
-    ASSERT_TRUE(fs::exists(shot)) << "chromium wrote no screenshot (status " << status
-                                  << "); see " << dir << "/chromium.log";
+    ASSERT_TRUE(fs::exists(shot)) << "chromium wrote no screenshot (status " << status << "); see "
+                                  << dir << "/chromium.log";
     const Image im = readImage(shot);
     double sum = 0, sum2 = 0;
     size_t nonWhite = 0, n = 0;

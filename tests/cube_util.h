@@ -27,11 +27,9 @@ inline Cubemap cubeFromTexels(int size, const std::function<glm::vec3(int, int, 
 }
 
 // The same with each texel = radiance(its centre direction).
-inline Cubemap cubeFromDirections(int size,
-                                  const std::function<glm::vec3(glm::vec3)> &radiance) {
-    return cubeFromTexels(size, [&](int f, int x, int y) {
-        return radiance(cubeTexelDirection(f, x, y, size));
-    });
+inline Cubemap cubeFromDirections(int size, const std::function<glm::vec3(glm::vec3)> &radiance) {
+    return cubeFromTexels(
+        size, [&](int f, int x, int y) { return radiance(cubeTexelDirection(f, x, y, size)); });
 }
 
 // An environment of kind Cubemap holding `cube` (with `mips`, its box-filtered chain).

@@ -12,18 +12,19 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "cube_util.h"
 #include "env/cubemap.h"
 #include "env/env_loader.h"
 #include "image/color.h"
 #include "image/image_io.h"
-#include "cube_util.h"
 #include "test_util.h"
 
 namespace plumb {
 namespace {
 
 std::string str(glm::vec3 v) {
-    return "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")";
+    return "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) +
+           ")";
 }
 
 // A cube of `n` texels per side, every texel from f(face, x, y).
@@ -44,15 +45,15 @@ TEST(Cubemap, MatchesGlSpecTable) {
     };
     const Row table[] = {
         {{1, 0, 0}, PosX, 0.5f, 0.5f},
-        {{1, 0.5f, 0.25f}, PosX, 0.375f, 0.25f},     // sc = -0.25, tc = -0.5
-        {{-1, 0.5f, 0.25f}, NegX, 0.625f, 0.25f},    // sc = +0.25, tc = -0.5
-        {{0.25f, 1, 0.5f}, PosY, 0.625f, 0.75f},     // sc = +0.25, tc = +0.5
-        {{0.25f, -1, 0.5f}, NegY, 0.625f, 0.25f},    // sc = +0.25, tc = -0.5
-        {{0.25f, 0.5f, 1}, PosZ, 0.625f, 0.25f},     // sc = +0.25, tc = -0.5
-        {{0.25f, 0.5f, -1}, NegZ, 0.375f, 0.25f},    // sc = -0.25, tc = -0.5
-        {{4, 2, 1}, PosX, 0.375f, 0.25f},            // |ma| = 4 divides
-        {{-2, -1, -0.5f}, NegX, 0.375f, 0.75f},      // sc = -0.25, tc = +0.5
-        {{0.5f, -0.25f, -2}, NegZ, 0.375f, 0.5625f}, // sc = -0.25, tc = +0.125
+        {{1, 0.5f, 0.25f}, PosX, 0.375f, 0.25f},      // sc = -0.25, tc = -0.5
+        {{-1, 0.5f, 0.25f}, NegX, 0.625f, 0.25f},     // sc = +0.25, tc = -0.5
+        {{0.25f, 1, 0.5f}, PosY, 0.625f, 0.75f},      // sc = +0.25, tc = +0.5
+        {{0.25f, -1, 0.5f}, NegY, 0.625f, 0.25f},     // sc = +0.25, tc = -0.5
+        {{0.25f, 0.5f, 1}, PosZ, 0.625f, 0.25f},      // sc = +0.25, tc = -0.5
+        {{0.25f, 0.5f, -1}, NegZ, 0.375f, 0.25f},     // sc = -0.25, tc = -0.5
+        {{4, 2, 1}, PosX, 0.375f, 0.25f},             // |ma| = 4 divides
+        {{-2, -1, -0.5f}, NegX, 0.375f, 0.75f},       // sc = -0.25, tc = +0.5
+        {{0.5f, -0.25f, -2}, NegZ, 0.375f, 0.5625f},  // sc = -0.25, tc = +0.125
         {{0, 0, -2}, NegZ, 0.5f, 0.5f},
         {{0, -3, 0}, NegY, 0.5f, 0.5f},
         // Near edges: t = (1 - 0.999)/2 etc.
@@ -76,12 +77,12 @@ TEST(Cubemap, MatchesGlSpecTable) {
         EXPECT_NEAR(c.t, row.t, 1e-6f) << "dir " << str(row.dir) << " face " << row.face;
         // cubeDirection inverts it, with the major axis at +-1.
         const glm::vec3 back = cubeDirection(row.face, row.s, row.t);
-        const glm::vec3 expected = row.dir / std::max({std::abs(row.dir.x), std::abs(row.dir.y),
-                                                       std::abs(row.dir.z)});
+        const glm::vec3 expected =
+            row.dir / std::max({std::abs(row.dir.x), std::abs(row.dir.y), std::abs(row.dir.z)});
         for (int k = 0; k < 3; ++k)
             EXPECT_NEAR(back[k], expected[k], 1e-5f)
-                << "cubeDirection(" << row.face << ", " << row.s << ", " << row.t << ") = "
-                << str(back) << ", expected " << str(expected);
+                << "cubeDirection(" << row.face << ", " << row.s << ", " << row.t
+                << ") = " << str(back) << ", expected " << str(expected);
     }
 
     // Row 0 of each face image is t = 0: the +-X and +-Z faces' top rows look up (+Y); the
@@ -100,7 +101,8 @@ TEST(Cubemap, MatchesGlSpecTable) {
     // A direction-coded cube (each texel stores its own centre direction): sampling at a
     // texel centre returns that texel, exactly through the unnormalised centre direction
     // (s, t and the bilinear weights are then exact), to float rounding through the unit one.
-    const Cubemap coded = makeCube(n, [&](int f, int x, int y) { return cubeTexelDirection(f, x, y, n); });
+    const Cubemap coded =
+        makeCube(n, [&](int f, int x, int y) { return cubeTexelDirection(f, x, y, n); });
     for (int face = 0; face < 6; ++face)
         for (int y = 0; y < n; ++y)
             for (int x = 0; x < n; ++x) {
@@ -111,11 +113,11 @@ TEST(Cubemap, MatchesGlSpecTable) {
                                        << "): sampled " << str(exact) << ", stored " << str(want);
                 const glm::vec3 unit = coded.sampleBilinear(want);
                 EXPECT_LT(glm::length(unit - want), 1e-6f)
-                    << "face " << face << " texel (" << x << ", " << y << "): sampled "
-                    << str(unit) << ", stored " << str(want);
-                EXPECT_EQ(coded.texel(face, 0, x, y), glm::vec3(coded.face(face).at(x, y)[0],
-                                                                coded.face(face).at(x, y)[1],
-                                                                coded.face(face).at(x, y)[2]));
+                    << "face " << face << " texel (" << x << ", " << y << "): sampled " << str(unit)
+                    << ", stored " << str(want);
+                EXPECT_EQ(coded.texel(face, 0, x, y),
+                          glm::vec3(coded.face(face).at(x, y)[0], coded.face(face).at(x, y)[1],
+                                    coded.face(face).at(x, y)[2]));
             }
 }
 
@@ -123,14 +125,15 @@ TEST(Cubemap, MatchesGlSpecTable) {
 // nearest to it: checked against brute force over all texel centres of the cube.
 TEST(Cubemap, SeamlessTexelIsNearestNeighbourTexel) {
     for (int n : {1, 2, 3, 8}) {
-        const Cubemap coded = makeCube(n, [&](int f, int x, int y) { return cubeTexelDirection(f, x, y, n); });
+        const Cubemap coded =
+            makeCube(n, [&](int f, int x, int y) { return cubeTexelDirection(f, x, y, n); });
         for (int face = 0; face < 6; ++face)
             for (int i = 0; i < n; ++i)
-                for (glm::ivec2 xy : {glm::ivec2(-1, i), glm::ivec2(n, i), glm::ivec2(i, -1),
-                                      glm::ivec2(i, n)}) {
+                for (glm::ivec2 xy :
+                     {glm::ivec2(-1, i), glm::ivec2(n, i), glm::ivec2(i, -1), glm::ivec2(i, n)}) {
                     // The outside texel's centre on the face's extended plane.
-                    const glm::vec3 p = glm::normalize(
-                        cubeDirection(face, (xy.x + 0.5f) / n, (xy.y + 0.5f) / n));
+                    const glm::vec3 p =
+                        glm::normalize(cubeDirection(face, (xy.x + 0.5f) / n, (xy.y + 0.5f) / n));
                     glm::vec3 best(0.f);
                     float bestDot = -2.f;
                     for (int f = 0; f < 6; ++f) {
@@ -185,11 +188,12 @@ TEST(Cubemap, CornerAverages) {
                     const float want = (kFaceValue[fx] + kFaceValue[fy] + kFaceValue[fz]) / 3;
                     const glm::vec3 d(sx, sy, sz);
                     EXPECT_NEAR(cube.sampleBilinear(d).x, want, 1e-5f * want)
-                        << "n " << n << " corner " << str(d) << ": expected the average "
-                        << want << " of faces " << fx << ", " << fy << ", " << fz;
+                        << "n " << n << " corner " << str(d) << ": expected the average " << want
+                        << " of faces " << fx << ", " << fy << ", " << fz;
                 }
         if (n == 8) {
-            EXPECT_FLOAT_EQ(cube.sampleBilinear({1, 1, 1}).x, 3.f) << "docs/CONVENTIONS.md \"Cubemaps\": faces 1, 2, 6";
+            EXPECT_FLOAT_EQ(cube.sampleBilinear({1, 1, 1}).x, 3.f)
+                << "docs/CONVENTIONS.md \"Cubemaps\": faces 1, 2, 6";
         }
     }
 }
@@ -198,8 +202,11 @@ TEST(Cubemap, CornerAverages) {
 // sides of a seam, a hair apart, agree to far better than one texel's change.
 TEST(Cubemap, BilinearContinuousAcrossEdges) {
     const int n = 16;
-    auto f = [](glm::vec3 d) { return glm::vec3(0.5f + 0.3f * d.x + 0.2f * d.y * d.z, d.y * d.y, 1 + d.z); };
-    const Cubemap cube = makeCube(n, [&](int face, int x, int y) { return f(cubeTexelDirection(face, x, y, n)); });
+    auto f = [](glm::vec3 d) {
+        return glm::vec3(0.5f + 0.3f * d.x + 0.2f * d.y * d.z, d.y * d.y, 1 + d.z);
+    };
+    const Cubemap cube =
+        makeCube(n, [&](int face, int x, int y) { return f(cubeTexelDirection(face, x, y, n)); });
     const float eps = 1e-4f;
     int checked = 0;
     for (int a = 0; a < 3; ++a)
@@ -211,7 +218,8 @@ TEST(Cubemap, BilinearContinuousAcrossEdges) {
                         glm::vec3 onA(0.f), onB(0.f);  // just inside face a, just inside face b
                         onA[a] = sa, onA[b] = sb * (1 - eps), onA[c] = along;
                         onB[a] = sa * (1 - eps), onB[b] = sb, onB[c] = along;
-                        const glm::vec3 va = cube.sampleBilinear(onA), vb = cube.sampleBilinear(onB);
+                        const glm::vec3 va = cube.sampleBilinear(onA),
+                                        vb = cube.sampleBilinear(onB);
                         EXPECT_LT(glm::length(va - vb), 1e-3f)
                             << "seam between axes " << a << " and " << b << " at along " << along
                             << ": " << str(va) << " vs " << str(vb);
@@ -234,11 +242,11 @@ TEST(Cubemap, MipChainBoxAverages) {
         for (int face = 0; face < 6; ++face)
             for (int y = 0; y < m; ++y)
                 for (int x = 0; x < m; ++x) {
-                    const glm::vec3 want =
-                        (cube.texel(face, level - 1, 2 * x, 2 * y) +
-                         cube.texel(face, level - 1, 2 * x + 1, 2 * y) +
-                         cube.texel(face, level - 1, 2 * x, 2 * y + 1) +
-                         cube.texel(face, level - 1, 2 * x + 1, 2 * y + 1)) / 4.f;
+                    const glm::vec3 want = (cube.texel(face, level - 1, 2 * x, 2 * y) +
+                                            cube.texel(face, level - 1, 2 * x + 1, 2 * y) +
+                                            cube.texel(face, level - 1, 2 * x, 2 * y + 1) +
+                                            cube.texel(face, level - 1, 2 * x + 1, 2 * y + 1)) /
+                                           4.f;
                     const glm::vec3 seen = cube.texel(face, level, x, y);
                     EXPECT_LT(glm::length(seen - want), 1e-6f)
                         << "level " << level << " face " << face << " texel (" << x << ", " << y
@@ -272,9 +280,14 @@ TEST(Cubemap, TrilinearBlendsLevels) {
     struct Case {
         float lod, want;
     };
-    const Case cases[] = {{0.f, 1.f},     {0.25f, 0.75f * 1 + 0.25f * 10}, {1.f, 10.f},
-                          {1.5f, 55.f},   {2.9f, 0.1f * 100 + 0.9f * 1000}, {3.f, 1000.f},
-                          {7.f, 1000.f},  {-2.f, 1.f}};
+    const Case cases[] = {{0.f, 1.f},
+                          {0.25f, 0.75f * 1 + 0.25f * 10},
+                          {1.f, 10.f},
+                          {1.5f, 55.f},
+                          {2.9f, 0.1f * 100 + 0.9f * 1000},
+                          {3.f, 1000.f},
+                          {7.f, 1000.f},
+                          {-2.f, 1.f}};
     for (const Case &c : cases)
         EXPECT_NEAR(cube.sampleTrilinear(d, c.lod).x, c.want, 1e-4f * c.want) << "lod " << c.lod;
 }
@@ -303,8 +316,9 @@ const char *const kFaceNames[6] = {"right", "left", "top", "bottom", "front", "b
 
 // Six small faces written as files: face f, texel (x, y) holds the 8-bit value
 // 16 f + 2 x + 3 y + 1 (distinct per face and texel, so orientation errors show).
-std::array<std::string, 6> writeFaces(const std::string &name, int n, const std::string &ext = ".png",
-                                      int oddFace = -1, int oddW = 0, int oddH = 0) {
+std::array<std::string, 6> writeFaces(const std::string &name, int n,
+                                      const std::string &ext = ".png", int oddFace = -1,
+                                      int oddW = 0, int oddH = 0) {
     const std::string dir = test::outputDir(name);
     std::array<std::string, 6> files;
     for (int f = 0; f < 6; ++f) {
@@ -312,7 +326,8 @@ std::array<std::string, 6> writeFaces(const std::string &name, int n, const std:
         Image img(w, h, 3);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
-                for (int k = 0; k < 3; ++k) img.at(x, y)[k] = float(16 * f + 2 * x + 3 * y + 1 + k) / 255.f;
+                for (int k = 0; k < 3; ++k)
+                    img.at(x, y)[k] = float(16 * f + 2 * x + 3 * y + 1 + k) / 255.f;
         files[f] = dir + "/" + kFaceNames[f] + ext;
         if (ext == ".exr")
             writeImageFloat(files[f], img);
@@ -362,7 +377,8 @@ TEST(Env, CubeResolutionResamples) {
                 const glm::vec3 want = (full.cubemap->texel(f, 0, 2 * x, 2 * y) +
                                         full.cubemap->texel(f, 0, 2 * x + 1, 2 * y) +
                                         full.cubemap->texel(f, 0, 2 * x, 2 * y + 1) +
-                                        full.cubemap->texel(f, 0, 2 * x + 1, 2 * y + 1)) / 4.f;
+                                        full.cubemap->texel(f, 0, 2 * x + 1, 2 * y + 1)) /
+                                       4.f;
                 EXPECT_LT(glm::length(half.cubemap->texel(f, 0, x, y) - want), 1e-6f)
                     << kFaceNames[f] << " texel (" << x << ", " << y << ")";
             }
@@ -378,7 +394,8 @@ TEST(Env, CubeResolutionResamples) {
                     const glm::vec3 d = cubeTexelDirection(f, x, y, size);
                     const glm::vec3 want = full.cubemap->sampleBilinear(d, level);
                     EXPECT_LT(glm::length(r.cubemap->texel(f, 0, x, y) - want), 1e-5f)
-                        << "size " << size << " " << kFaceNames[f] << " texel (" << x << ", " << y << ")";
+                        << "size " << size << " " << kFaceNames[f] << " texel (" << x << ", " << y
+                        << ")";
                 }
     }
 }
@@ -398,12 +415,14 @@ void expectInputError(const std::array<std::string, 6> &files, const std::string
 }
 
 TEST(Env, MismatchedFaceSizesNameTheFace) {
-    const std::array<std::string, 6> files = writeFaces("env_faces_mismatch", 8, ".png", NegY, 16, 16);
+    const std::array<std::string, 6> files =
+        writeFaces("env_faces_mismatch", 8, ".png", NegY, 16, 16);
     expectInputError(files, files[NegY], {"16x16", "8x8", files[0]});
 }
 
 TEST(Env, NonSquareFaceNamesTheFace) {
-    const std::array<std::string, 6> files = writeFaces("env_faces_nonsquare", 8, ".png", PosZ, 8, 4);
+    const std::array<std::string, 6> files =
+        writeFaces("env_faces_nonsquare", 8, ".png", PosZ, 8, 4);
     expectInputError(files, files[PosZ], {"8x4", "square"});
 }
 
@@ -438,12 +457,14 @@ TEST(Env, YokohamaLoadsDecoded) {
         ASSERT_EQ(spec.format, OIIO::TypeDesc::UINT8);
         std::vector<unsigned char> raw(size_t(spec.width) * spec.height * spec.nchannels);
         ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, raw.data()));
-        for (glm::ivec2 t : {glm::ivec2(0, 0), glm::ivec2(10, 3), glm::ivec2(63, 40), glm::ivec2(31, 63)}) {
+        for (glm::ivec2 t :
+             {glm::ivec2(0, 0), glm::ivec2(10, 3), glm::ivec2(63, 40), glm::ivec2(31, 63)}) {
             glm::dvec3 sum(0.0);
             for (int y = t.y * block; y < (t.y + 1) * block; ++y)
                 for (int x = t.x * block; x < (t.x + 1) * block; ++x)
                     for (int k = 0; k < 3; ++k)
-                        sum[k] += srgbToLinear(raw[(size_t(y) * spec.width + x) * spec.nchannels + k] / 255.f);
+                        sum[k] += srgbToLinear(
+                            raw[(size_t(y) * spec.width + x) * spec.nchannels + k] / 255.f);
             const glm::dvec3 want = sum / double(block * block);
             const glm::vec3 seen = env.cubemap->texel(f, 0, t.x, t.y);
             for (int k = 0; k < 3; ++k)

@@ -16,8 +16,8 @@
 
 #include "accel/embree_scene.h"
 #include "core/error.h"
-#include "raster/gl_errors.h"
 #include "gl_util.h"
+#include "raster/gl_errors.h"
 #include "test_util.h"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -100,8 +100,7 @@ TEST(DeviceErrors, EmbreeOutOfMemoryEndsRender) {
 })";
     const std::string out = dir + "/out.exr";
     expectDeviceOutOfMemory("-q render " + dir + "/scene.json -o " + out + " --spp 1", out,
-                            {1100000, 1000000, 1200000, 950000, 1300000}, "Embree error",
-                            dir);
+                            {1100000, 1000000, 1200000, 950000, 1300000}, "Embree error", dir);
 }
 
 TEST(DeviceErrors, EmbreeErrorsAreRecordedAndThrown) {
@@ -154,9 +153,9 @@ TEST(DeviceErrors, GlOutOfMemoryEndsRaster) {
 })";
     const std::string out = dir + "/out.exr";
     // 8192^2 sub-samples: 1 GB of RGBA32F beauty target.
-    expectDeviceOutOfMemory("-q raster " + dir + "/scene.json -o " + out +
-                                " --shader unlit-texture --ssaa 4",
-                            out, {1500000, 1200000, 2000000}, "GL_OUT_OF_MEMORY", dir);
+    expectDeviceOutOfMemory(
+        "-q raster " + dir + "/scene.json -o " + out + " --shader unlit-texture --ssaa 4", out,
+        {1500000, 1200000, 2000000}, "GL_OUT_OF_MEMORY", dir);
 }
 
 }  // namespace

@@ -13,9 +13,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -63,8 +63,7 @@ TEST(Catalogue, EntriesInIdOrderWithUniqueNames) {
     std::set<std::pair<std::string, bool>> names;
     for (size_t i = 0; i < c.size(); ++i) {
         EXPECT_EQ(int(c[i].id), int(i)) << c[i].name << " is out of MistakeId order";
-        EXPECT_TRUE(
-            names.insert({c[i].name, c[i].stage == MistakeStage::Precompute}).second)
+        EXPECT_TRUE(names.insert({c[i].name, c[i].stage == MistakeStage::Precompute}).second)
             << c[i].name << " appears twice in one stage";
         EXPECT_GT(std::string(c[i].wrong).size(), 10u) << c[i].name;
     }
@@ -95,8 +94,8 @@ TEST(Catalogue, CubePermutationsAreTheSignedAxisPermutations) {
         images.insert({o.x, o.y, o.z});
         std::string expect = "vec3(";
         for (int i = 0; i < 3; ++i)
-            expect += std::string(i ? ", " : "") + (a.sign[i] < 0 ? "-" : "") + "d." +
-                      "xyz"[a.axis[i]];
+            expect +=
+                std::string(i ? ", " : "") + (a.sign[i] < 0 ? "-" : "") + "d." + "xyz"[a.axis[i]];
         EXPECT_EQ(cubePermutationGlsl(p, "d"), expect + ")");
     }
     EXPECT_EQ(images.size(), 48u);
@@ -150,8 +149,8 @@ TEST(MistakenBrdf, SwitchesComputeTheWrongCode) {
     Mistakes m;
     m.set(MistakeId::DiffuseMissingInvPi);
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
-        const glm::vec3 f = evalBrdf(profile, lambert, 0.5f, 0.7f, 0.9f, 0.8f,
-                                                 LightKind::Punctual, m);
+        const glm::vec3 f =
+            evalBrdf(profile, lambert, 0.5f, 0.7f, 0.9f, 0.8f, LightKind::Punctual, m);
         EXPECT_NEAR(f.x, 0.6f, 1e-6f) << profileName(profile);
     }
     // specular-missing-4-ndotv-ndotl: the specular lobe times 4 NoV NoL.
@@ -163,11 +162,8 @@ TEST(MistakenBrdf, SwitchesComputeTheWrongCode) {
     Mistakes m4;
     m4.set(MistakeId::SpecularMissing4NdotVNdotL);
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
-        const float ref =
-            evalBrdf(profile, metal, NoV, NoL, NoH, VoH, LightKind::Punctual).x;
-        const float wrong = evalBrdf(profile, metal, NoV, NoL, NoH, VoH,
-                                                 LightKind::Punctual, m4)
-                                .x;
+        const float ref = evalBrdf(profile, metal, NoV, NoL, NoH, VoH, LightKind::Punctual).x;
+        const float wrong = evalBrdf(profile, metal, NoV, NoL, NoH, VoH, LightKind::Punctual, m4).x;
         EXPECT_NEAR(wrong / ref, 4.f * NoV * NoL, 1e-5f) << profileName(profile);
     }
     // roughness-not-squared: D at alpha = r, i.e. the reference at roughness sqrt(r) as
@@ -183,8 +179,7 @@ TEST(MistakenBrdf, SwitchesComputeTheWrongCode) {
     mf.set(MistakeId::FresnelUsesNdotV);
     EXPECT_EQ(
         evalBrdf(Profile::LearnOpenGL, metal, 0.6f, 0.6f, 1.f, 0.6f, LightKind::Punctual),
-        evalBrdf(Profile::LearnOpenGL, metal, 0.6f, 0.6f, 1.f, 0.6f,
-                             LightKind::Punctual, mf));
+        evalBrdf(Profile::LearnOpenGL, metal, 0.6f, 0.6f, 1.f, 0.6f, LightKind::Punctual, mf));
 }
 
 // A frame of constant tables for the kernels (materials/pbr_ibl.h takes any type with
@@ -239,8 +234,8 @@ TEST(HypothesisShading, NoSwitchIsRasterEquivalentExactly) {
         const RenderContext ctx{scene, camera, accel, nullptr, &tables};
         const Mistakes none;
         int shaded = 0;
-        for (ShadingModel model : {ShadingModel::Pbr, ShadingModel::BlinnPhong,
-                                   ShadingModel::Unlit, ShadingModel::Mirror}) {
+        for (ShadingModel model : {ShadingModel::Pbr, ShadingModel::BlinnPhong, ShadingModel::Unlit,
+                                   ShadingModel::Mirror}) {
             RenderOptions o;
             o.model = model;
             o.ssaa = 1;
@@ -252,18 +247,15 @@ TEST(HypothesisShading, NoSwitchIsRasterEquivalentExactly) {
                 for (int x = 0; x < camera.width(); x += 3) {
                     const Ray ray = camera.generateRay(x + 0.5f, y + 0.5f);
                     Hit hit;
-                    if (!accel.intersect(ray.origin, ray.dir, ray.tmin, 1e30f, hit))
-                        continue;
+                    if (!accel.intersect(ray.origin, ray.dir, ray.tmin, 1e30f, hit)) continue;
                     const ShadingPoint a = makeShadingPoint(scene, hit, ray.dir, o.inputs);
-                    const ShadingPoint b =
-                        makeShadingPoint(scene, hit, ray.dir, o.inputs, &none);
+                    const ShadingPoint b = makeShadingPoint(scene, hit, ray.dir, o.inputs, &none);
                     ASSERT_EQ(a.n, b.n);
                     ASSERT_EQ(a.baseColor, b.baseColor);
                     const float *px = film.pixel(0, x, y);
                     const glm::vec3 ref(px[0], px[1], px[2]);
                     const glm::vec3 hyp = shadeHypothesis(model, frame, b, -ray.dir, none);
-                    ASSERT_EQ(ref, hyp)
-                        << shadingModelName(model) << " at " << x << "," << y;
+                    ASSERT_EQ(ref, hyp) << shadingModelName(model) << " at " << x << "," << y;
                     ++shaded;
                 }
         }
@@ -281,8 +273,7 @@ TEST(HypothesisCache, RoundTripKeepsRelativePrecision) {
     const HypothesisCache cache(true, dir);
     Image img(6, 4, 3);
     for (size_t i = 0; i < img.pixels.size(); ++i)
-        img.pixels[i] =
-            float((i % 2 ? -1.0 : 1.0) * std::pow(10.0, -9.0 + 13.0 * i / 71.0));
+        img.pixels[i] = float((i % 2 ? -1.0 : 1.0) * std::pow(10.0, -9.0 + 13.0 * i / 71.0));
     const std::string key = "test key " + std::to_string(getpid());
     cache.store(key, img);
     const auto back = cache.load(key, 6, 4);
@@ -314,8 +305,8 @@ DiagnoseOptions testOptions() {
 
 std::string describe(const Diagnosis &d) {
     std::ostringstream s;
-    s << "error before " << d.errorBefore << " (worst probe " << d.errorWorst
-      << ", budget " << d.budget << "); ranking:";
+    s << "error before " << d.errorBefore << " (worst probe " << d.errorWorst << ", budget "
+      << d.budget << "); ranking:";
     for (const HypothesisScore &h : d.ranking)
         s << " " << h.id << "[" << h.detail << "]=" << h.error;
     s << "; findings:";
@@ -360,8 +351,7 @@ TEST(Diagnose, ReferenceProgramsGiveNoFinding) {
                 Warnings w;
                 const Diagnosis d = diagnose(gl(), scene, o, w);
                 EXPECT_TRUE(d.match()) << shader << " on " << rel << ": " << describe(d);
-                EXPECT_EQ(firstBug(d), nullptr)
-                    << shader << " on " << rel << ": " << describe(d);
+                EXPECT_EQ(firstBug(d), nullptr) << shader << " on " << rel << ": " << describe(d);
                 EXPECT_TRUE(d.inputFindings.empty())
                     << shader << " on " << rel << ": " << d.inputFindings[0].evidence;
             }
@@ -371,8 +361,7 @@ TEST(Diagnose, ReferenceProgramsGiveNoFinding) {
 // GL's own filtering of native 8-bit textures is not taken for a bug either (the default
 // budget for native textures, defaultBudget).
 TEST(Diagnose, NativeTexturesGiveNoFinding) {
-    for (const std::string rel :
-         {"scenes/default/default.json", "scenes/diagnose/tangent.json"}) {
+    for (const std::string rel : {"scenes/default/default.json", "scenes/diagnose/tangent.json"}) {
         Scene scene = smallScene(rel, 96);
         DiagnoseOptions o = testOptions();
         o.raster.shader = "pbr-ibl";
@@ -398,8 +387,8 @@ std::string diagnoseMutations(const std::string &name, Profile profile,
     int right = 0, total = 0;
     for (const Mutation *mp : list) {
         const Mutation &m = *mp;
-        const std::string tag = m.id + (m.precompute ? "-precompute" : "") +
-                                (m.variant.empty() ? "" : "-" + m.variant);
+        const std::string tag =
+            m.id + (m.precompute ? "-precompute" : "") + (m.variant.empty() ? "" : "-" + m.variant);
         const PlantedProgram p = plantMutation(m, dir + "/" + tag);
         Scene scene = smallScene(m.scene, 64);
         scene.profile = profile;
@@ -422,14 +411,14 @@ std::string diagnoseMutations(const std::string &name, Profile profile,
         right += got == m.id;
         EXPECT_EQ(got, m.id) << "planted " << tag << " on " << m.scene << " ("
                              << profileName(profile) << "): " << describe(d);
-        table << "| " << m.id << (m.precompute ? " (precompute)" : "") << " | "
-              << m.variant << " | " << fs::path(m.scene).filename().string() << " | "
-              << got << " | " << (f ? f->errorBefore : d.errorBefore) << " | "
-              << (f ? f->errorAfter : 0.0) << " | " << runnerUp(d, got) << " |\n";
+        table << "| " << m.id << (m.precompute ? " (precompute)" : "") << " | " << m.variant
+              << " | " << fs::path(m.scene).filename().string() << " | " << got << " | "
+              << (f ? f->errorBefore : d.errorBefore) << " | " << (f ? f->errorAfter : 0.0) << " | "
+              << runnerUp(d, got) << " |\n";
     }
     table << "\n"
-          << right << " of " << total << " mutations diagnosed first ("
-          << profileName(profile) << " profile).\n";
+          << right << " of " << total << " mutations diagnosed first (" << profileName(profile)
+          << " profile).\n";
     std::ofstream(dir + "/confusion.md") << table.str();
     return table.str();
 }
@@ -469,8 +458,8 @@ struct CliRun {
 CliRun plumbCli(const std::string &args, const std::string &tag) {
     const std::string dir = test::outputDir("diagnose-cli");
     const std::string out = dir + "/" + tag + ".out", err = dir + "/" + tag + ".err";
-    const int status = std::system(
-        (std::string(PLUMB_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
+    const int status =
+        std::system((std::string(PLUMB_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
     CliRun r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     auto slurp = [](const std::string &p) {
@@ -496,20 +485,18 @@ TEST(DiagnoseCli, CourseProgramWithPlantedBug) {
     std::string frag = readText(source("examples/course/pbr_ibl.frag"));
     const std::string right = "vec2(max(dot(N, V), 0.0), roughness)";
     const size_t at = frag.find(right);
-    ASSERT_NE(at, std::string::npos)
-        << "examples/course/pbr_ibl.frag changed: update the test";
+    ASSERT_NE(at, std::string::npos) << "examples/course/pbr_ibl.frag changed: update the test";
     frag.replace(at, right.size(), "vec2(roughness, max(dot(N, V), 0.0))");
     const std::string fragPath = dir + "/pbr_ibl_bug.frag";
     std::ofstream(fragPath) << frag;
     const std::string json = dir + "/diagnosis.json";
     fs::remove(json);
-    const CliRun r =
-        plumbCli("diagnose " + source("scenes/diagnose/materials.json") + " --vert " +
-                     source("examples/course/pbr_ibl.vert") + " --frag " + fragPath +
-                     " --bindings " + source("examples/course/pbr_bindings.json") +
-                     " --output-encoding reinhard-gamma2.2 --width 64 --quiet -o " + dir +
-                     "/report --json " + json,
-                 "course");
+    const CliRun r = plumbCli("diagnose " + source("scenes/diagnose/materials.json") + " --vert " +
+                                  source("examples/course/pbr_ibl.vert") + " --frag " + fragPath +
+                                  " --bindings " + source("examples/course/pbr_bindings.json") +
+                                  " --output-encoding reinhard-gamma2.2 --width 64 --quiet -o " +
+                                  dir + "/report --json " + json,
+                              "course");
     EXPECT_EQ(r.code, 1) << "a bug is exit 1; stdout: " << r.out << " stderr: " << r.err;
     ASSERT_TRUE(fs::exists(json)) << r.err;
     const nlohmann::json j = nlohmann::json::parse(readText(json));
@@ -521,14 +508,13 @@ TEST(DiagnoseCli, CourseProgramWithPlantedBug) {
     EXPECT_TRUE(fs::exists(dir + "/report/index.html"));
 
     // The same program without the bug: no finding, exit 0.
-    const CliRun ok =
-        plumbCli("diagnose " + source("scenes/diagnose/materials.json") + " --vert " +
-                     source("examples/course/pbr_ibl.vert") + " --frag " +
-                     source("examples/course/pbr_ibl.frag") + " --bindings " +
-                     source("examples/course/pbr_bindings.json") +
-                     " --output-encoding reinhard-gamma2.2 --width 64 --quiet -o " + dir +
-                     "/report-ok",
-                 "course-ok");
+    const CliRun ok = plumbCli("diagnose " + source("scenes/diagnose/materials.json") + " --vert " +
+                                   source("examples/course/pbr_ibl.vert") + " --frag " +
+                                   source("examples/course/pbr_ibl.frag") + " --bindings " +
+                                   source("examples/course/pbr_bindings.json") +
+                                   " --output-encoding reinhard-gamma2.2 --width 64 --quiet -o " +
+                                   dir + "/report-ok",
+                               "course-ok");
     EXPECT_EQ(ok.code, 0) << ok.out << ok.err;
 }
 
@@ -545,15 +531,13 @@ TEST(DiagnoseCli, CourseNormalMappingLevel) {
     frag.replace(at, right.size(), "vec3(1.0, -1.0, 1.0) * (" + right + ")");
     const std::string fragPath = dir + "/normal_mapping_dx.frag";
     std::ofstream(fragPath) << frag;
-    const std::string common =
-        "diagnose " + source("scenes/normal_map_plane.json") + " --vert " +
-        source("examples/course/normal_mapping.vert") + " --bindings " +
-        source("examples/course/bindings.json") + " --width 64 --quiet";
+    const std::string common = "diagnose " + source("scenes/normal_map_plane.json") + " --vert " +
+                               source("examples/course/normal_mapping.vert") + " --bindings " +
+                               source("examples/course/bindings.json") + " --width 64 --quiet";
     const std::string json = dir + "/flipped.json";
-    const CliRun r =
-        plumbCli(common + " --frag " + fragPath + " --output-encoding gamma2.2 -o " +
-                     dir + "/flipped --json " + json,
-                 "course-nm");
+    const CliRun r = plumbCli(common + " --frag " + fragPath + " --output-encoding gamma2.2 -o " +
+                                  dir + "/flipped --json " + json,
+                              "course-nm");
     EXPECT_EQ(r.code, 1) << r.out << r.err;
     ASSERT_TRUE(fs::exists(json)) << r.err;
     const nlohmann::json j = nlohmann::json::parse(readText(json));
@@ -562,10 +546,9 @@ TEST(DiagnoseCli, CourseNormalMappingLevel) {
     EXPECT_EQ(j["model"], "blinn-phong");
 
     const std::string json2 = dir + "/gamma.json";
-    const CliRun g =
-        plumbCli(common + " --frag " + source("examples/course/normal_mapping.frag") +
-                     " -o " + dir + "/gamma --json " + json2,
-                 "course-nm-gamma");
+    const CliRun g = plumbCli(common + " --frag " + source("examples/course/normal_mapping.frag") +
+                                  " -o " + dir + "/gamma --json " + json2,
+                              "course-nm-gamma");
     EXPECT_EQ(g.code, 1) << g.out << g.err;
     ASSERT_TRUE(fs::exists(json2)) << g.err;
     const nlohmann::json k = nlohmann::json::parse(readText(json2));
@@ -614,13 +597,13 @@ TEST(ProgramReading, CourseProgramsReadTheirLevel) {
 // passes without --model, and says which inputs the reference left out.
 TEST(CheckCli, UserProgramIsHeldToWhatItReads) {
     const std::string dir = test::outputDir("check-course-nm");
-    const CliRun r = plumbCli(
-        "check " + source("scenes/normal_map_plane.json") + " --vert " +
-            source("examples/course/normal_mapping.vert") + " --frag " +
-            source("examples/course/normal_mapping.frag") + " --bindings " +
-            source("examples/course/bindings.json") +
-            " --output-encoding gamma2.2 --width 64 --height 48 " + "--no-path -o " + dir,
-        "check-course");
+    const CliRun r =
+        plumbCli("check " + source("scenes/normal_map_plane.json") + " --vert " +
+                     source("examples/course/normal_mapping.vert") + " --frag " +
+                     source("examples/course/normal_mapping.frag") + " --bindings " +
+                     source("examples/course/bindings.json") +
+                     " --output-encoding gamma2.2 --width 64 --height 48 " + "--no-path -o " + dir,
+                 "check-course");
     EXPECT_EQ(r.code, 0) << r.out << r.err;
     EXPECT_NE(r.err.find("implements blinn-phong"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("leaves out what it does not read"), std::string::npos) << r.err;
@@ -637,28 +620,26 @@ TEST(CheckCli, IgnoredSceneEmissionFailsUnlessDeclared) {
     EXPECT_EQ(r.code, 1) << "a program without the scene's emission must fail (see " << dir
                          << "/ignored/index.html): " << r.err;
     EXPECT_NE(r.err.find("does not read emission"), std::string::npos) << r.err;
-    r = plumbCli(common + " --inputs lights,diffuse-ibl,specular-ibl,colorTexture,"
-                          "metallicRoughnessTexture,normalTexture,occlusionTexture -o " +
+    r = plumbCli(common +
+                     " --inputs lights,diffuse-ibl,specular-ibl,colorTexture,"
+                     "metallicRoughnessTexture,normalTexture,occlusionTexture -o " +
                      dir + "/declared",
                  "emission-declared");
-    EXPECT_EQ(r.code, 0) << "with emission declared out, the program is its own formula: "
-                         << r.err;
+    EXPECT_EQ(r.code, 0) << "with emission declared out, the program is its own formula: " << r.err;
 }
 
 // GLSL that does not compile: one line naming the file, exit 2, no JSON written.
 TEST(DiagnoseCli, ProgramThatDoesNotCompile) {
     const std::string dir = test::outputDir("diagnose-bad");
     const std::string frag = dir + "/broken.frag";
-    std::ofstream(frag)
-        << "#version 410 core\nout vec4 c;\nvoid main() { c = vec4(1.0) }\n";
+    std::ofstream(frag) << "#version 410 core\nout vec4 c;\nvoid main() { c = vec4(1.0) }\n";
     const std::string json = dir + "/d.json";
     fs::remove(json);
     fs::remove_all(dir + "/report");
-    const CliRun r =
-        plumbCli("diagnose " + source("scenes/diagnose/materials.json") + " --vert " +
-                     source("materials/glsl/surface.vert") + " --frag " + frag +
-                     " --width 32 --quiet -o " + dir + "/report --json " + json,
-                 "broken");
+    const CliRun r = plumbCli("diagnose " + source("scenes/diagnose/materials.json") + " --vert " +
+                                  source("materials/glsl/surface.vert") + " --frag " + frag +
+                                  " --width 32 --quiet -o " + dir + "/report --json " + json,
+                              "broken");
     EXPECT_EQ(r.code, 2) << r.out << r.err;
     // One error line (the compiler's log follows it, mapped to the file and line).
     size_t errors = 0;
@@ -703,8 +684,8 @@ CliRun diagnoseCourse(const std::string &vert, const std::string &frag, const st
     return plumbCli("diagnose " + source("scenes/normal_map_plane.json") + " --vert " + vert +
                         " --frag " + frag + " --bindings " +
                         source("examples/course/bindings.json") +
-                        " --output-encoding gamma2.2 --width 48 --quiet -o " + dir +
-                        " --json " + dir + "/d.json",
+                        " --output-encoding gamma2.2 --width 48 --quiet -o " + dir + " --json " +
+                        dir + "/d.json",
                     tag);
 }
 
@@ -734,12 +715,12 @@ TEST(DiagnoseVerdict, NanProgramDoesNotMatch) {
 
 // A vertex shader that puts everything off screen: coverage fails on every probe.
 TEST(DiagnoseVerdict, ProgramThatDrawsNothingDoesNotMatch) {
-    const std::string vert = verdict::editedCopy(
-        "examples/course/normal_mapping.vert",
-        "gl_Position = projection * view * vec4(vs_out.FragPos, 1.0);",
-        "gl_Position = vec4(5.0, 5.0, 0.0, 1.0);", "offscreen.vert");
-    const CliRun r = verdict::diagnoseCourse(
-        vert, source("examples/course/normal_mapping.frag"), "nothing");
+    const std::string vert =
+        verdict::editedCopy("examples/course/normal_mapping.vert",
+                            "gl_Position = projection * view * vec4(vs_out.FragPos, 1.0);",
+                            "gl_Position = vec4(5.0, 5.0, 0.0, 1.0);", "offscreen.vert");
+    const CliRun r =
+        verdict::diagnoseCourse(vert, source("examples/course/normal_mapping.frag"), "nothing");
     EXPECT_EQ(r.code, 1) << r.out << r.err;
     EXPECT_NE(r.out.find("its coverage differs"), std::string::npos) << r.out;
     EXPECT_EQ(verdict::diagnosisJson("nothing")["match"], false);
@@ -800,8 +781,10 @@ TEST(DiagnoseVerdict, FiguresDoNotDependOnTheCache) {
         std::string value;
         bool had;
         ~Restore() {
-            if (had) setenv("PLUMB_CACHE_DIR", value.c_str(), 1);
-            else unsetenv("PLUMB_CACHE_DIR");
+            if (had)
+                setenv("PLUMB_CACHE_DIR", value.c_str(), 1);
+            else
+                unsetenv("PLUMB_CACHE_DIR");
         }
     } restore{previous, old != nullptr};
     std::vector<nlohmann::json> runs;
@@ -809,8 +792,8 @@ TEST(DiagnoseVerdict, FiguresDoNotDependOnTheCache) {
         const std::string json = dir + "/" + mode + ".json";
         const CliRun r = plumbCli(
             "diagnose " + source("scenes/default/default.json") +
-                " --shader pbr-ibl --plant k-direct-under-ibl --width 48 --quiet -o " + dir +
-                "/" + mode + " --json " + json + (mode == "nocache" ? " --no-cache" : ""),
+                " --shader pbr-ibl --plant k-direct-under-ibl --width 48 --quiet -o " + dir + "/" +
+                mode + " --json " + json + (mode == "nocache" ? " --no-cache" : ""),
             "cache-" + mode);
         ASSERT_EQ(r.code, 1) << mode << ": " << r.out << r.err;
         nlohmann::json j = nlohmann::json::parse(readText(json));

@@ -63,19 +63,23 @@ TEST(EnvSampling, ChiSquare) {
     }
     // The two constant-environment strategies.
     const test::Chi2Result u = test::chi2Test(
-        "uniform sphere", [](test::Pcg32 &rng) -> std::optional<glm::vec3> {
+        "uniform sphere",
+        [](test::Pcg32 &rng) -> std::optional<glm::vec3> {
             return EnvSampler::sampleUniformSphere(rng.uniform2()).dir;
         },
-        [](const glm::vec3 &) { return double(EnvSampler::pdfUniformSphere()); }, chi2Options(numTests));
+        [](const glm::vec3 &) { return double(EnvSampler::pdfUniformSphere()); },
+        chi2Options(numTests));
     EXPECT_TRUE(u.passed) << u.message;
     const glm::vec3 n = glm::normalize(glm::vec3(0.3f, -0.5f, 0.8f));
     const test::Chi2Result c = test::chi2Test(
-        "cosine about n", [&](test::Pcg32 &rng) -> std::optional<glm::vec3> {
+        "cosine about n",
+        [&](test::Pcg32 &rng) -> std::optional<glm::vec3> {
             const EnvSample s = EnvSampler::sampleCosine(n, rng.uniform2());
             if (!s.valid()) return std::nullopt;
             return s.dir;
         },
-        [&](const glm::vec3 &d) { return double(EnvSampler::pdfCosine(n, d)); }, chi2Options(numTests));
+        [&](const glm::vec3 &d) { return double(EnvSampler::pdfCosine(n, d)); },
+        chi2Options(numTests));
     EXPECT_TRUE(c.passed) << c.message;
 }
 
@@ -88,11 +92,12 @@ TEST(EnvSampling, PdfIntegratesToOne) {
         opt.simpsonIntervals = 4;
         opt.quadratureTolerance = 1e-8;
         opt.maxRefinement = 4;
-        const double integral =
-            test::integratePdfOverSphere([&](const glm::vec3 &d) { return double(sampler.pdf(d)); }, opt);
+        const double integral = test::integratePdfOverSphere(
+            [&](const glm::vec3 &d) { return double(sampler.pdf(d)); }, opt);
         std::cout << "[ measured ] " << n << "^2 faces: int pdf dw = " << integral << "\n";
-        EXPECT_NEAR(integral, 1.0, 1e-3) << n << "^2 faces: int pdf over the sphere (in (cos theta, "
-                                         << "phi), independent of the cube's parametrisation)";
+        EXPECT_NEAR(integral, 1.0, 1e-3)
+            << n << "^2 faces: int pdf over the sphere (in (cos theta, "
+            << "phi), independent of the cube's parametrisation)";
     }
 }
 
@@ -138,11 +143,12 @@ TEST(EnvSampling, SupportCoversBilinearRadiance) {
         int face, x, y;
     };
     // One lit texel at a time: inside, on an edge, at each corner of a face, for a few faces.
-    std::vector<Lit> lits = {{PosZ, 3, 4}, {PosY, 0, 5}, {NegX, 7, 2}, {PosX, 0, 0}, {NegZ, 7, 7},
-                             {PosY, 7, 0}, {NegY, 0, 7}, {PosZ, 7, 7}};
+    std::vector<Lit> lits = {{PosZ, 3, 4}, {PosY, 0, 5}, {NegX, 7, 2}, {PosX, 0, 0},
+                             {NegZ, 7, 7}, {PosY, 7, 0}, {NegY, 0, 7}, {PosZ, 7, 7}};
     for (const Lit &lit : lits) {
         const Cubemap cube = makeCube(n, [&](int f, int x, int y) {
-            return (f == lit.face && x == lit.x && y == lit.y) ? glm::vec3(0.f, 1.f, 0.f) : glm::vec3(0.f);
+            return (f == lit.face && x == lit.x && y == lit.y) ? glm::vec3(0.f, 1.f, 0.f)
+                                                               : glm::vec3(0.f);
         });
         const EnvSampler sampler(cube);
         int lit_dirs = 0, failures = 0;

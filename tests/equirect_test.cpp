@@ -14,7 +14,8 @@ namespace plumb {
 namespace {
 
 std::string str(glm::vec3 v) {
-    return "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")";
+    return "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) +
+           ")";
 }
 
 // u = 0.5 + atan2(d.x, -d.z) / (2 pi), v = acos(d.y) / pi, worked out by hand.
@@ -64,8 +65,7 @@ TEST(Equirect, DirectionRoundTrip) {
 TEST(Equirect, FaceSizeIsQuarterWidthPowerOfTwo) {
     const int cases[][2] = {{1024, 256}, {4096, 1024}, {2048, 512}, {1000, 256},
                             {100, 32},   {4, 1},       {2, 1},      {1025, 512}};
-    for (const auto &c : cases)
-        EXPECT_EQ(equirectFaceSize(c[0]), c[1]) << "width " << c[0];
+    for (const auto &c : cases) EXPECT_EQ(equirectFaceSize(c[0]), c[1]) << "width " << c[0];
 }
 
 // One bright texel at a known (u, v): the brightest cube texel after conversion lies at
@@ -74,7 +74,8 @@ TEST(Equirect, BrightTexelAtStatedDirection) {
     const int w = 256, h = 128;
     const int faceSize = equirectFaceSize(w);
     ASSERT_EQ(faceSize, 64);
-    const int spots[][2] = {{10, 40}, {64, 64}, {128, 64}, {192, 50}, {230, 90}, {0, 64}, {255, 70}};
+    const int spots[][2] = {{10, 40},  {64, 64}, {128, 64}, {192, 50},
+                            {230, 90}, {0, 64},  {255, 70}};
     for (const auto &spot : spots) {
         Image img(w, h, 3, 0.f);
         for (int k = 0; k < 3; ++k) img.at(spot[0], spot[1])[k] = 1000.f;
@@ -85,7 +86,8 @@ TEST(Equirect, BrightTexelAtStatedDirection) {
             for (int y = 0; y < faceSize; ++y)
                 for (int x = 0; x < faceSize; ++x)
                     if (cube.texel(face, 0, x, y).x > best)
-                        best = cube.texel(face, 0, x, y).x, bestDir = cubeTexelDirection(face, x, y, faceSize);
+                        best = cube.texel(face, 0, x, y).x,
+                        bestDir = cubeTexelDirection(face, x, y, faceSize);
         const glm::vec3 want = equirectDirection({(spot[0] + 0.5f) / w, (spot[1] + 0.5f) / h});
         const float angle = std::acos(std::min(1.f, glm::dot(bestDir, want)));
         // A cube texel spans at most 2 / faceSize radians (at a face centre).
@@ -100,9 +102,9 @@ TEST(Equirect, BrightTexelAtStatedDirection) {
 TEST(Equirect, WrapsInUClampsInV) {
     const int w = 16, h = 8;
     Image img(w, h, 3, 0.f);
-    for (int y = 0; y < h; ++y) img.at(0, y)[0] = 1.f;       // first column, red
-    for (int x = 0; x < w; ++x) img.at(x, 0)[1] = 7.f;       // top row, green
-    for (int x = 0; x < w; ++x) img.at(x, h - 1)[2] = 3.f;   // bottom row, blue
+    for (int y = 0; y < h; ++y) img.at(0, y)[0] = 1.f;      // first column, red
+    for (int x = 0; x < w; ++x) img.at(x, 0)[1] = 7.f;      // top row, green
+    for (int x = 0; x < w; ++x) img.at(x, h - 1)[2] = 3.f;  // bottom row, blue
     // Face size 3: the centre texel of each face is exactly its axis direction.
     const Cubemap cube = equirectToCubemap(img, 3);
     // +Z is at u = 0 (or 1): halfway between the last column and the first.

@@ -68,11 +68,10 @@ TEST(Flip, ValuesLieInTheUnitInterval) {
                 checker.at(x, y)[c] = float((x + y) % 2);
                 inverse.at(x, y)[c] = 1.f - float((x + y) % 2);
             }
-    const std::pair<Image, Image> pairs[] = {
-        {constant(w, h, 0, 0, 0), constant(w, h, 1, 1, 1)},
-        {checker, inverse},
-        {randomImage(w, h, 3), randomImage(w, h, 4)},
-        {constant(w, h, 1, 0, 0), constant(w, h, 0, 1, 1)}};
+    const std::pair<Image, Image> pairs[] = {{constant(w, h, 0, 0, 0), constant(w, h, 1, 1, 1)},
+                                             {checker, inverse},
+                                             {randomImage(w, h, 3), randomImage(w, h, 4)},
+                                             {constant(w, h, 1, 0, 0), constant(w, h, 0, 1, 1)}};
     for (const auto &[t, r] : pairs) {
         const Image m = flipLdrSrgb(t, r, flipDefaultPpd());
         for (float v : m.pixels) {
@@ -86,8 +85,7 @@ TEST(Flip, LdrIsSymmetric) {
     // Every step of LDR-FLIP treats the two images alike (HyAB and the feature
     // differences are symmetric), so swapping them changes nothing.
     const Image a = randomImage(28, 24, 5), b = randomImage(28, 24, 6);
-    const Image ab = flipLdrSrgb(a, b, flipDefaultPpd()),
-                ba = flipLdrSrgb(b, a, flipDefaultPpd());
+    const Image ab = flipLdrSrgb(a, b, flipDefaultPpd()), ba = flipLdrSrgb(b, a, flipDefaultPpd());
     for (size_t p = 0; p < ab.pixels.size(); ++p)
         ASSERT_NEAR(ab.pixels[p], ba.pixels[p], 1e-7) << "pixel " << p;
 }
@@ -97,8 +95,8 @@ TEST(Flip, GreenAgainstBlueIsTheMaximum) {
     // constant images of those colours (no features) give exactly 1 everywhere, and the
     // remap's knee sits at 0.95: a colour difference at pc = 0.4 of the maximum (after
     // the qc power) gives pt.
-    const Image m = flipLdrLinear(constant(16, 16, 0, 1, 0), constant(16, 16, 0, 0, 1),
-                                  flipDefaultPpd());
+    const Image m =
+        flipLdrLinear(constant(16, 16, 0, 1, 0), constant(16, 16, 0, 0, 1), flipDefaultPpd());
     for (float v : m.pixels) ASSERT_NEAR(v, 1.0, 1e-6);
 }
 
@@ -160,14 +158,12 @@ std::vector<Case> handMadeCases() {
         }
         for (int y = 14; y < 20; ++y)
             for (int x = 2; x < 8; ++x)
-                for (int c = 0; c < 3; ++c)
-                    t.at(x, y)[c] = ((x / 3 + y / 3) % 2) ? 0.2f : 0.8f;
+                for (int c = 0; c < 3; ++c) t.at(x, y)[c] = ((x / 3 + y / 3) % 2) ? 0.2f : 0.8f;
         cases.push_back({"points", t, r, ppd});
     }
     {  // Noise against other noise around a colour (a Monte Carlo render against
        // another).
-        Image r = randomImage(w, h, 21, 0.2f, 0.6f),
-              t = randomImage(w, h, 22, 0.25f, 0.65f);
+        Image r = randomImage(w, h, 21, 0.2f, 0.6f), t = randomImage(w, h, 22, 0.25f, 0.65f);
         cases.push_back({"noise", t, r, ppd});
     }
     {  // The gradient pair again, seen from further away (30 pixels per degree: smaller
@@ -199,8 +195,7 @@ TEST(Flip, LdrMatchesIndependentPythonImplementation) {
         std::remove(o.c_str());
         char ppd[32];
         std::snprintf(ppd, sizeof ppd, "%.17g", c.ppd);
-        const std::string cmd =
-            "python3 " + script + " " + t + " " + r + " " + o + " " + ppd;
+        const std::string cmd = "python3 " + script + " " + t + " " + r + " " + o + " " + ppd;
         const int status = std::system(cmd.c_str());
         ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
         const std::vector<double> expected = readValues(o);
@@ -211,13 +206,12 @@ TEST(Flip, LdrMatchesIndependentPythonImplementation) {
             worst = std::max(worst, std::abs(m.pixels[p] - expected[p]));
             mean += expected[p] / double(expected.size());
             EXPECT_NEAR(m.pixels[p], expected[p], 1e-4)
-                << c.name << ": pixel (" << p % c.test.width << ", " << p / c.test.width
-                << ")";
+                << c.name << ": pixel (" << p % c.test.width << ", " << p / c.test.width << ")";
         }
         // The cases are not trivial: every one has a clear error somewhere.
         EXPECT_GT(mean, 0.02) << c.name;
-        std::printf("[ flip     ] %-15s mean %.4f, worst |plumb - python| %.2e\n",
-                    c.name.c_str(), mean, worst);
+        std::printf("[ flip     ] %-15s mean %.4f, worst |plumb - python| %.2e\n", c.name.c_str(),
+                    mean, worst);
     }
 }
 
@@ -252,8 +246,7 @@ TEST(HdrFlip, ExposureRangeFollowsThePapersFormula) {
     for (int i = 0; i < 11; ++i) ys.push_back(0.5 + 0.3 * i);
     ys.push_back(8.0);
     for (int i = 0; i < 25; ++i)
-        for (int c = 0; c < 3; ++c)
-            ref.pixels[size_t(i) * 3 + c] = float(ys[size_t(24 - i)]);
+        for (int c = 0; c < 3; ++c) ref.pixels[size_t(i) * 3 + c] = float(ys[size_t(24 - i)]);
     const FlipExposures e = flipExposures(ref);
     const double x = xAtTarget();
     const double start = std::log2(x / 8.0), stop = std::log2(x / 0.3);
@@ -294,13 +287,11 @@ TEST(HdrFlip, IsTheMaximumOfLdrFlipOverItsExposures) {
     std::normal_distribution<float> noise(0.f, 0.05f);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const float base = 0.05f + 3.f * float(x) / w,
-                        hi = (x == 20 && y == 5) ? 60.f : 0.f;
+            const float base = 0.05f + 3.f * float(x) / w, hi = (x == 20 && y == 5) ? 60.f : 0.f;
             const float c[3] = {base + hi, 0.5f * base + hi, 0.2f + hi};
             for (int k = 0; k < 3; ++k) {
                 ref.at(x, y)[k] = c[k];
-                test.at(x, y)[k] =
-                    std::max(0.f, c[k] * (y < 12 ? 1.1f : 1.f) + noise(rng));
+                test.at(x, y)[k] = std::max(0.f, c[k] * (y < 12 ? 1.1f : 1.f) + noise(rng));
             }
         }
     const double ppd = flipDefaultPpd();
@@ -326,8 +317,7 @@ TEST(HdrFlip, IsTheMaximumOfLdrFlipOverItsExposures) {
     EXPECT_GT(mean / double(expected.size()), 0.01);
     // flipExposed is t(2^c max(v, 0)) clamped to 1.
     const Image e = flipExposed(ref, 1.5);
-    EXPECT_NEAR(e.at(3, 3)[0], std::min(1.0, narkowicz(std::exp2(1.5) * ref.at(3, 3)[0])),
-                1e-6);
+    EXPECT_NEAR(e.at(3, 3)[0], std::min(1.0, narkowicz(std::exp2(1.5) * ref.at(3, 3)[0])), 1e-6);
 }
 
 TEST(Flip, MeanOverMask) {

@@ -233,9 +233,9 @@ TEST(PrecomputeFindings, NamesEachTableMistake) {
         EXPECT_GT(f[0].errorBefore, 1e-2) << c.id;
         EXPECT_EQ(f[0].stage, "precomputation");
     }
-    EXPECT_TRUE(explainPrecomputeTables(reference, reference, checkIblTables(reference, reference),
-                                        white)
-                    .empty());
+    EXPECT_TRUE(
+        explainPrecomputeTables(reference, reference, checkIblTables(reference, reference), white)
+            .empty());
 }
 
 // ---- The command ------------------------------------------------------------------------
@@ -258,9 +258,11 @@ FurnaceRun furnace(const std::string &name, const std::string &args) {
     const std::string dir = test::outputDir("furnace_cli") + "/" + name;
     fs::remove_all(dir);
     const std::string capture = test::outputDir("furnace_cli") + "/" + name;
-    const std::string cmd = std::string(PLUMB_EXE) + " furnace --quiet --size 64 --ssaa 2 --spp 64 "
-                            "--lut-size 64 -o " + dir + " --json " + dir + "/furnace.json " +
-                            args + " >" + capture + ".stdout 2>" + capture + ".stderr";
+    const std::string cmd = std::string(PLUMB_EXE) +
+                            " furnace --quiet --size 64 --ssaa 2 --spp 64 "
+                            "--lut-size 64 -o " +
+                            dir + " --json " + dir + "/furnace.json " + args + " >" + capture +
+                            ".stdout 2>" + capture + ".stderr";
     const int status = std::system(cmd.c_str());
     FurnaceRun r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -290,8 +292,8 @@ PlantedProgram plant(const std::string &id, bool precompute) {
     const Mutation *m = findMutation(id, precompute);
     EXPECT_TRUE(m) << "no mutation " << id;
     if (!m) return {};
-    return plantMutation(*m, test::outputDir("furnace_cli") + "/planted_" + id +
-                                 (precompute ? "_precompute" : ""));
+    return plantMutation(
+        *m, test::outputDir("furnace_cli") + "/planted_" + id + (precompute ? "_precompute" : ""));
 }
 
 TEST(FurnaceCli, ReferenceProgramsPass) {
@@ -303,8 +305,8 @@ TEST(FurnaceCli, ReferenceProgramsPass) {
     int curves = 0;
     for (const json &m : r.report["materials"])
         for (const json &c : m["curves"]) {
-            EXPECT_TRUE(c["pass"].get<bool>()) << m["name"] << " " << c["renderer"] << ": "
-                                               << c.dump();
+            EXPECT_TRUE(c["pass"].get<bool>())
+                << m["name"] << " " << c["renderer"] << ": " << c.dump();
             EXPECT_GT(c["pixels"].get<int>(), 1000) << m["name"] << " " << c["renderer"];
             ++curves;
         }
@@ -356,8 +358,8 @@ TEST(FurnaceCli, LutUsesKDirectIsNamed) {
     EXPECT_TRUE(tableFailed(r.report, "user", "brdfLUT")) << r.report["failed"].dump();
     ASSERT_FALSE(r.report["findings"].empty());
     EXPECT_EQ(r.report["findings"][0]["id"], "lut-uses-k-direct") << r.report["findings"].dump();
-    for (const char *m : {"metal-r0.00", "metal-r0.25", "metal-r0.50", "metal-r0.75",
-                          "metal-r1.00"}) {
+    for (const char *m :
+         {"metal-r0.00", "metal-r0.25", "metal-r0.50", "metal-r0.75", "metal-r1.00"}) {
         const json *c = curveOf(r.report, m, "user");
         ASSERT_TRUE(c) << m;
         EXPECT_FALSE((*c)["pass"].get<bool>()) << m;
@@ -387,8 +389,8 @@ TEST(FurnaceCli, LutAxesSwappedIsNamed) {
 TEST(FurnaceCli, SurfaceMutationFailsItsCurve) {
     const PlantedProgram p = plant("irradiance-extra-inv-pi", false);
     ASSERT_FALSE(p.frag.empty());
-    const FurnaceRun r = furnace("surface_irradiance_extra_inv_pi", "--vert " + p.vert + " --frag " +
-                                                                 p.frag);
+    const FurnaceRun r =
+        furnace("surface_irradiance_extra_inv_pi", "--vert " + p.vert + " --frag " + p.frag);
     ASSERT_EQ(r.code, 1) << r.out << r.err;
     const json *lambert = curveOf(r.report, "lambert", "user");
     ASSERT_TRUE(lambert);
@@ -429,8 +431,8 @@ TEST(FurnaceCli, BadInputGivesOneLineAndNoReport) {
     // A report folder that is a file.
     const std::string file = dir + "/a_file";
     std::ofstream(file) << "x";
-    const std::string cmd = std::string(PLUMB_EXE) + " furnace -q -o " + file + " 2>" + dir +
-                            "/a_file.stderr";
+    const std::string cmd =
+        std::string(PLUMB_EXE) + " furnace -q -o " + file + " 2>" + dir + "/a_file.stderr";
     const int status = std::system(cmd.c_str());
     EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
     const std::string err = slurp(dir + "/a_file.stderr");

@@ -32,9 +32,9 @@
 #include "env/env_sampling.h"
 #include "image/image_io.h"
 #include "integrators/integrator.h"
+#include "render_util.h"
 #include "scene/procedural.h"
 #include "scene/scene_file.h"
-#include "render_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -61,7 +61,7 @@ std::string dumpFilm(const Film &film, const std::string &name) {
 // Approximation, th. 3.1.1); E'' is estimated from the table's second divided differences
 // at the cell's two nodes (and their neighbours), taken x 2 for safety. Printed per case.
 class AlbedoTable {
-public:
+  public:
     explicit AlbedoTable(const std::string &profile) {
         const std::string path = test::testData("albedo_" + profile + ".csv");
         std::ifstream in(path);
@@ -99,7 +99,7 @@ public:
         return 2.0 * h * h / 8.0 * e2;
     }
 
-private:
+  private:
     struct Point {
         double mu, E;
     };
@@ -206,8 +206,8 @@ TEST(Furnace, LambertIsOne) {
                     const double err = std::abs(double(p[c]) - 1.0);
                     worstZ = std::max(worstZ, err / std::max(sigma, 1e-12));
                     if (err > 5 * sigma + 1e-4 && outside++ == 0)
-                        first << "pixel (" << x << ", " << y << ") channel " << c << ": expected 1, seen "
-                              << p[c] << ", sigma " << sigma;
+                        first << "pixel (" << x << ", " << y << ") channel " << c
+                              << ": expected 1, seen " << p[c] << ", sigma " << sigma;
                     sum += p[c];
                 }
                 ++count;
@@ -218,13 +218,14 @@ TEST(Furnace, LambertIsOne) {
                   << worstZ << ", " << stats.nanSamples << " NaN samples\n";
         EXPECT_GT(count, 500);
         const bool bad = outside > 0 || std::abs(mean - 1) > 0.002 || stats.nanSamples > 0;
-        const std::string where = bad ? dumpFilm(film, std::string("lambert_") + profileName(profile)) : "";
+        const std::string where =
+            bad ? dumpFilm(film, std::string("lambert_") + profileName(profile)) : "";
         EXPECT_EQ(outside, 0) << profileName(profile) << " path spp 256 max depth 64: " << outside
-                              << " pixel channels beyond 5 sigma + 1e-4 of 1; first: " << first.str()
-                              << "; render: " << where;
-        EXPECT_NEAR(mean, 1.0, 0.002) << profileName(profile)
-                                      << ": mean over the surface pixels, expected 1 within 0.2%; render: "
-                                      << where;
+                              << " pixel channels beyond 5 sigma + 1e-4 of 1; first: "
+                              << first.str() << "; render: " << where;
+        EXPECT_NEAR(mean, 1.0, 0.002)
+            << profileName(profile)
+            << ": mean over the surface pixels, expected 1 within 0.2%; render: " << where;
         EXPECT_EQ(stats.nanSamples, 0u) << where;
     }
 }
@@ -310,7 +311,8 @@ TEST(Furnace, MetalMatchesQuadrature) {
                 }
                 RenderStats stats;
                 const Film film = render(scene, integrator, o, &stats);
-                const MetalFigures f = compareWithAlbedo(film, camera, table, roughness, subsamples);
+                const MetalFigures f =
+                    compareWithAlbedo(film, camera, table, roughness, subsamples);
                 std::ostringstream what;
                 what << profileName(profile) << " roughness " << roughness << " " << integrator
                      << " spp " << o.spp;
@@ -319,28 +321,32 @@ TEST(Furnace, MetalMatchesQuadrature) {
                           << "%, mean |relative error| " << f.meanAbsRel * 100 << "%, max |z| "
                           << f.worstZ << ", max interpolation bound " << f.worstBound << "\n";
                 const float *c = layer(film, "").at(centre, centre);
-                const double cSigma = std::sqrt(double(layer(film, "variance").at(centre, centre)[0]));
-                const bool anchorBad = roughness == 1.f && std::abs(c[0] - kAnchor) > 5 * cSigma + 2e-4;
+                const double cSigma =
+                    std::sqrt(double(layer(film, "variance").at(centre, centre)[0]));
+                const bool anchorBad =
+                    roughness == 1.f && std::abs(c[0] - kAnchor) > 5 * cSigma + 2e-4;
                 const bool bad = f.outside > 0 || std::abs(f.meanRel) > 0.005 || anchorBad ||
                                  stats.nanSamples > 0;
                 const std::string where =
                     bad ? dumpFilm(film, "metal_" + std::string(profileName(profile)) + "_r" +
-                                             std::to_string(int(roughness * 100)) + "_" + integrator)
+                                             std::to_string(int(roughness * 100)) + "_" +
+                                             integrator)
                         : "";
                 EXPECT_GT(f.pixels, 900) << what.str();
-                EXPECT_EQ(f.outside, 0) << what.str() << ": " << f.outside << " of " << f.pixels
-                                        << " pixels beyond 5 sigma + bound + 1e-4 of E; first: "
-                                        << f.first << "; render: " << where;
+                EXPECT_EQ(f.outside, 0)
+                    << what.str() << ": " << f.outside << " of " << f.pixels
+                    << " pixels beyond 5 sigma + bound + 1e-4 of E; first: " << f.first
+                    << "; render: " << where;
                 EXPECT_LT(std::abs(f.meanRel), 0.005)
                     << what.str() << ": mean relative error " << f.meanRel * 100
                     << "%, allowed 0.5%; render: " << where;
                 EXPECT_EQ(stats.nanSamples, 0u) << what.str();
                 if (roughness == 1.f) {
-                    std::cout << "[ measured ]   centre pixel " << c[0] << " vs 1 - ln 2 = " << kAnchor
-                              << " (sigma " << cSigma << ")\n";
-                    EXPECT_FALSE(anchorBad) << what.str() << ": centre pixel (mu ~ 1): expected 1 - ln 2 = "
-                                            << kAnchor << ", seen " << c[0] << ", sigma " << cSigma
-                                            << "; render: " << where;
+                    std::cout << "[ measured ]   centre pixel " << c[0]
+                              << " vs 1 - ln 2 = " << kAnchor << " (sigma " << cSigma << ")\n";
+                    EXPECT_FALSE(anchorBad)
+                        << what.str() << ": centre pixel (mu ~ 1): expected 1 - ln 2 = " << kAnchor
+                        << ", seen " << c[0] << ", sigma " << cSigma << "; render: " << where;
                 }
             }
         }

@@ -56,9 +56,10 @@ TEST(Ggx, DNormalized) {
     // 2007 eq. 4). float D_GGX near NoH = 1 loses ~ulp(1) / sin^2(theta) relatively, hence
     // the looser tolerance at alpha = 0.01.
     for (float alpha : {0.01f, 0.05f, 0.1f, 0.3f, 0.6f, 1.0f}) {
-        const double integral = 2 * kPi * gradedTheta(alpha, kPi / 2, [&](double t) {
-            return D_GGX(static_cast<float>(std::cos(t)), alpha) * std::cos(t) * std::sin(t);
-        });
+        const double integral =
+            2 * kPi * gradedTheta(alpha, kPi / 2, [&](double t) {
+                return D_GGX(static_cast<float>(std::cos(t)), alpha) * std::cos(t) * std::sin(t);
+            });
         const double tol = alpha < 0.05f ? 2e-3 : 2e-5;
         EXPECT_NEAR(integral, 1.0, tol) << "alpha = " << alpha;
     }
@@ -68,7 +69,8 @@ TEST(Ggx, DMatchesWalterTanForm) {
     for (double alpha : {0.02, 0.1, 0.5, 1.0}) {
         for (double theta = 0.01; theta < 1.5; theta += 0.07) {
             const double expected = walterD(theta, alpha);
-            const double seen = D_GGX(static_cast<float>(std::cos(theta)), static_cast<float>(alpha));
+            const double seen =
+                D_GGX(static_cast<float>(std::cos(theta)), static_cast<float>(alpha));
             EXPECT_NEAR(seen / expected, 1.0, 2e-4)
                 << "alpha = " << alpha << ", theta = " << theta << ": expected " << expected
                 << ", seen " << seen;
@@ -91,17 +93,18 @@ TEST(Ggx, VisibleNormalsNormalized) {
             const float NoV = static_cast<float>(v.z);
             const double g1 = G1_Smith(NoV, alpha);
             // phi on [0, pi], doubled (symmetry); v.h > 0 for theta < theta_c(phi).
-            const double integral = 2 * gauss8(0, kPi, 64, [&](double phi) {
-                double thetaMax = kPi / 2;
-                const double c = std::sin(thetaV) * std::cos(phi);
-                if (c < 0) thetaMax = std::min(thetaMax, std::atan(v.z / -c));
-                return gradedTheta(alpha, thetaMax, [&](double t) {
-                    const glm::dvec3 h(std::sin(t) * std::cos(phi), std::sin(t) * std::sin(phi),
-                                       std::cos(t));
-                    const double VoH = std::max(0.0, glm::dot(v, h));
-                    return g1 * VoH * D_GGX(static_cast<float>(h.z), alpha) / v.z * std::sin(t);
+            const double integral =
+                2 * gauss8(0, kPi, 64, [&](double phi) {
+                    double thetaMax = kPi / 2;
+                    const double c = std::sin(thetaV) * std::cos(phi);
+                    if (c < 0) thetaMax = std::min(thetaMax, std::atan(v.z / -c));
+                    return gradedTheta(alpha, thetaMax, [&](double t) {
+                        const glm::dvec3 h(std::sin(t) * std::cos(phi), std::sin(t) * std::sin(phi),
+                                           std::cos(t));
+                        const double VoH = std::max(0.0, glm::dot(v, h));
+                        return g1 * VoH * D_GGX(static_cast<float>(h.z), alpha) / v.z * std::sin(t);
+                    });
                 });
-            });
             EXPECT_NEAR(integral, 1.0, 2e-4)
                 << "alpha = " << alpha << ", theta_v = " << thetaV << ", G1 = " << g1;
         }
@@ -136,8 +139,8 @@ TEST(Ggx, VCorrelatedIsHeitzEq99) {
                 const double g2 = 1.0 / (1.0 + Lambda_GGX(NoV, alpha) + Lambda_GGX(NoL, alpha));
                 const double expected = g2 / (4.0 * NoV * NoL);
                 const double seen = V_SmithGGXCorrelated(NoV, NoL, alpha);
-                EXPECT_NEAR(seen / expected, 1.0, 1e-5) << "alpha = " << alpha << ", NoV = "
-                                                        << NoV << ", NoL = " << NoL;
+                EXPECT_NEAR(seen / expected, 1.0, 1e-5)
+                    << "alpha = " << alpha << ", NoV = " << NoV << ", NoL = " << NoL;
             }
         }
     }

@@ -57,14 +57,13 @@
 
 #include "chi2.h"  // Pcg32
 #include "gl_util.h"
-#include "materials/lights.h"
-#include "scene/frame_inputs.h"
 #include "materials/blinn_phong.h"
 #include "materials/brdf.h"
 #include "materials/fresnel.h"
 #include "materials/ggx.h"
 #include "materials/half_vector.h"
 #include "materials/lambert.h"
+#include "materials/lights.h"
 #include "materials/mirror.h"
 #include "materials/normal_map.h"
 #include "materials/pbr_direct.h"
@@ -76,6 +75,7 @@
 #include "raster/gl_errors.h"
 #include "raster/gl_program.h"
 #include "raster/raster_renderer.h"
+#include "scene/frame_inputs.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -170,8 +170,7 @@ std::string fragmentShader(const Twin &t) {
     const int slots = slotsOf(t), targets = targetsOf(t);
     std::ostringstream s;
     s << "#version 410 core\n"
-      << "// tests/glsl_twin_test.cpp: " << t.function
-      << " at one grid point per pixel.\n";
+      << "// tests/glsl_twin_test.cpp: " << t.function << " at one grid point per pixel.\n";
     for (const std::string &f : t.glslFiles) s << "#include \"" << f << "\"\n";
     s << "uniform sampler2D twinInputs;  // texel (px * " << slots
       << " + j, py) = x[4j..4j+3] of pixel (px, py)\n";
@@ -186,16 +185,15 @@ std::string fragmentShader(const Twin &t) {
       << "void main() {\n"
       << "    ivec2 px = ivec2(gl_FragCoord.xy);\n"
       << "    for (int j = 0; j < " << slots << "; ++j) {\n"
-      << "        vec4 v = texelFetch(twinInputs, ivec2(px.x * " << slots
-      << " + j, px.y), 0);\n"
+      << "        vec4 v = texelFetch(twinInputs, ivec2(px.x * " << slots << " + j, px.y), 0);\n"
       << "        x[4 * j] = v.x; x[4 * j + 1] = v.y; x[4 * j + 2] = v.z; x[4 * j + 3] = "
          "v.w;\n"
       << "    }\n"
       << "    for (int i = 0; i < " << targets * 4 << "; ++i) y[i] = 0.0;\n"
       << "    twin();\n";
     for (int i = 0; i < targets; ++i)
-        s << "    twinOut" << i << " = vec4(y[" << 4 * i << "], y[" << 4 * i + 1
-          << "], y[" << 4 * i + 2 << "], y[" << 4 * i + 3 << "]);\n";
+        s << "    twinOut" << i << " = vec4(y[" << 4 * i << "], y[" << 4 * i + 1 << "], y["
+          << 4 * i + 2 << "], y[" << 4 * i + 3 << "]);\n";
     s << "}\n";
     return s.str();
 }
@@ -218,8 +216,7 @@ std::vector<float> evaluateGl(const Twin &t, const std::vector<Point> &points) {
     std::vector<float> texels(size_t(w) * size_t(h) * size_t(slots) * 4);
     for (int i = 0; i < w * h; ++i) {
         const Point &p = points[size_t(i < n ? i : 0)];
-        std::copy(p.begin(), p.begin() + slots * 4,
-                  texels.begin() + size_t(i) * slots * 4);
+        std::copy(p.begin(), p.begin() + slots * 4, texels.begin() + size_t(i) * slots * 4);
     }
     GLuint input = 0, fbo = 0, vao = 0;
     GLuint outputs[kMaxOutputs / 4] = {};
@@ -230,8 +227,7 @@ std::vector<float> evaluateGl(const Twin &t, const std::vector<Point> &points) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w * slots, h, 0, GL_RGBA, GL_FLOAT,
-                 texels.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w * slots, h, 0, GL_RGBA, GL_FLOAT, texels.data());
     glGenFramebuffers(1, &fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     GLenum buffers[kMaxOutputs / 4];
@@ -284,8 +280,7 @@ std::string describe(const Twin &t, const Point &p) {
     std::ostringstream s;
     s.precision(9);
     for (size_t i = 0; i < t.inputs.size(); ++i)
-        if (!t.inputs[i].empty())
-            s << (s.tellp() > 0 ? ", " : "") << t.inputs[i] << " = " << p[i];
+        if (!t.inputs[i].empty()) s << (s.tellp() > 0 ? ", " : "") << t.inputs[i] << " = " << p[i];
     return s.str();
 }
 
@@ -335,9 +330,8 @@ void expectTwins(const Twin &t, const std::vector<Point> &points) {
         t.function.c_str(), points.size(), worst.error, worst.bound,
         describe(t, points[worst.point]).c_str(), t.outputs[worst.output].c_str(), largest);
     if (misses.empty()) return;
-    std::sort(misses.begin(), misses.end(), [](const Miss &a, const Miss &b) {
-        return a.error / a.bound > b.error / b.bound;
-    });
+    std::sort(misses.begin(), misses.end(),
+              [](const Miss &a, const Miss &b) { return a.error / a.bound > b.error / b.bound; });
     std::ostringstream s;
     s.precision(9);
     s << t.function << " differs from its C++ twin at " << misses.size() << " of "
@@ -345,9 +339,8 @@ void expectTwins(const Twin &t, const std::vector<Point> &points) {
     for (size_t i = 0; i < std::min<size_t>(misses.size(), 8); ++i) {
         const Miss &x = misses[i];
         s << "  point " << x.point << " (" << describe(t, points[x.point])
-          << "): " << t.outputs[x.output] << " expected (C++) " << x.expected
-          << ", seen (GL) " << x.seen << ", error " << x.error << " > bound " << x.bound
-          << "\n";
+          << "): " << t.outputs[x.output] << " expected (C++) " << x.expected << ", seen (GL) "
+          << x.seen << ", error " << x.error << " > bound " << x.bound << "\n";
     }
     ADD_FAILURE() << s.str();
 }
@@ -356,20 +349,19 @@ void expectTwins(const Twin &t, const std::vector<Point> &points) {
 
 // Cosines from grazing (0) to normal incidence (1), dense at both ends.
 const std::vector<float> &cosines() {
-    static const std::vector<float> v = {
-        0.f,   1e-6f, 1e-5f, 1e-4f,  1e-3f,  0.005f,  0.01f,    0.02f, 0.05f, 0.1f,
-        0.15f, 0.2f,  0.3f,  0.4f,   0.5f,   0.6f,    0.7f,     0.8f,  0.85f, 0.9f,
-        0.95f, 0.98f, 0.99f, 0.995f, 0.999f, 0.9999f, 0.99999f, 1.f};
+    static const std::vector<float> v = {0.f,   1e-6f, 1e-5f,  1e-4f,  1e-3f,   0.005f,   0.01f,
+                                         0.02f, 0.05f, 0.1f,   0.15f,  0.2f,    0.3f,     0.4f,
+                                         0.5f,  0.6f,  0.7f,   0.8f,   0.85f,   0.9f,     0.95f,
+                                         0.98f, 0.99f, 0.995f, 0.999f, 0.9999f, 0.99999f, 1.f};
     return v;
 }
 
 // Perceptual roughness: 0, both sides of the delta threshold 1e-3, D_GGX's float limit
 // (~0.013), and up to 1.
 const std::vector<float> &roughnesses() {
-    static const std::vector<float> v = {0.f,   5e-4f, 9.99e-4f, 1e-3f, 1.001e-3f, 2e-3f,
-                                         5e-3f, 0.01f, 0.013f,   0.02f, 0.05f,     0.1f,
-                                         0.2f,  0.3f,  0.4f,     0.5f,  0.6f,      0.7f,
-                                         0.8f,  0.9f,  0.95f,    0.99f, 0.999f,    1.f};
+    static const std::vector<float> v = {
+        0.f,  5e-4f, 9.99e-4f, 1e-3f, 1.001e-3f, 2e-3f, 5e-3f, 0.01f, 0.013f, 0.02f, 0.05f,  0.1f,
+        0.2f, 0.3f,  0.4f,     0.5f,  0.6f,      0.7f,  0.8f,  0.9f,  0.95f,  0.99f, 0.999f, 1.f};
     return v;
 }
 
@@ -427,8 +419,7 @@ std::vector<Dots> configurations() {
     std::vector<Dots> out;
     for (float tv : thetas)
         for (float tl : thetas)
-            for (float phi : phis)
-                out.push_back(dotsOf(direction(tv, 0.f), direction(tl, phi)));
+            for (float phi : phis) out.push_back(dotsOf(direction(tv, 0.f), direction(tl, phi)));
     return out;
 }
 
@@ -557,8 +548,7 @@ TEST(GlslTwin, GSchlickGgxAndItsK) {
     t.glslFiles = {"ggx.glsl"};
     t.inputs = {"NoX", "k"};
     t.outputs = {"G_SchlickGGX", "k_Direct(NoX)", "k_IBL(NoX)"};
-    t.glsl =
-        "y[0] = G_SchlickGGX(x[0], x[1]); y[1] = k_Direct(x[0]); y[2] = k_IBL(x[0]);";
+    t.glsl = "y[0] = G_SchlickGGX(x[0], x[1]); y[1] = k_Direct(x[0]); y[2] = k_IBL(x[0]);";
     t.cpp = [](const float *x, float *y) {
         y[0] = G_SchlickGGX(x[0], x[1]);
         y[1] = k_Direct(x[0]);
@@ -598,9 +588,7 @@ TEST(GlslTwin, VSmithGgxCorrelated) {
     t.inputs = {"NoV", "NoL", "alpha"};
     t.outputs = {"V"};
     t.glsl = "y[0] = V_SmithGGXCorrelated(x[0], x[1], x[2]);";
-    t.cpp = [](const float *x, float *y) {
-        y[0] = V_SmithGGXCorrelated(x[0], x[1], x[2]);
-    };
+    t.cpp = [](const float *x, float *y) { y[0] = V_SmithGGXCorrelated(x[0], x[1], x[2]); };
     t.tolerance = everywhere(ulps(10));
     expectTwins(t, grid({cosines(), cosines(), alphas}));
 }
@@ -655,8 +643,7 @@ TEST(GlslTwin, Pow5) {
 
 // F0: the dielectric's 0.04, black, white, colours and metals' F0 in between.
 const std::vector<float> &reflectances() {
-    static const std::vector<float> v = {0.f,   0.02f, 0.04f, 0.1f, 0.3f,
-                                         0.56f, 0.9f,  0.97f, 1.f};
+    static const std::vector<float> v = {0.f, 0.02f, 0.04f, 0.1f, 0.3f, 0.56f, 0.9f, 0.97f, 1.f};
     return v;
 }
 
@@ -765,8 +752,8 @@ TEST(GlslTwin, BrdfHelpers) {
 // sum of the two.
 double brdfFloor(const float *x, int channel) {
     const SurfaceParams p = surfaceAt(x, 4);
-    const BrdfTerms b = evalBrdfTerms(Profile(int(x[10])), p, x[0], x[1], x[2], x[3],
-                                      LightKind(int(x[11])));
+    const BrdfTerms b =
+        evalBrdfTerms(Profile(int(x[10])), p, x[0], x[1], x[2], x[3], LightKind(int(x[11])));
     return double(p.baseColor[channel]) * double(Fd_Lambert()) +
            double(p.specularFactor) * double(b.D) * double(b.V) * mixFloor(x, 4, channel);
 }
@@ -779,16 +766,13 @@ Twin evalBrdfTwin(const std::string &cases) {
     t.inputs = kBrdfInputs;
     t.outputs = {"f.r", "f.g", "f.b"};
     t.glslHelpers = kSurfaceAtGlsl;
-    t.glsl =
-        "put(0, evalBrdf(int(x[10]), surfaceAt(4), x[0], x[1], x[2], x[3], int(x[11])));";
+    t.glsl = "put(0, evalBrdf(int(x[10]), surfaceAt(4), x[0], x[1], x[2], x[3], int(x[11])));";
     t.cpp = [](const float *x, float *y) {
         put(y, 0,
             evalBrdf(Profile(int(x[10])), surfaceAt(x, 4), x[0], x[1], x[2], x[3],
                      LightKind(int(x[11]))));
     };
-    t.tolerance = [](const float *x, int o) {
-        return Tolerance{ulps(24), brdfFloor(x, o)};
-    };
+    t.tolerance = [](const float *x, int o) { return Tolerance{ulps(24), brdfFloor(x, o)}; };
     return t;
 }
 
@@ -827,8 +811,8 @@ Twin evalBrdfTermsTwin(const std::string &cases) {
         "                            int(x[11]));\n"
         "y[0] = b.D; y[1] = b.G; y[2] = b.V; put(3, b.F); put(6, b.kD);";
     t.cpp = [](const float *x, float *y) {
-        const BrdfTerms b = evalBrdfTerms(Profile(int(x[10])), surfaceAt(x, 4), x[0],
-                                          x[1], x[2], x[3], LightKind(int(x[11])));
+        const BrdfTerms b = evalBrdfTerms(Profile(int(x[10])), surfaceAt(x, 4), x[0], x[1], x[2],
+                                          x[3], LightKind(int(x[11])));
         y[0] = b.D, y[1] = b.G, y[2] = b.V;
         put(y, 3, b.F);
         put(y, 6, b.kD);
@@ -842,14 +826,12 @@ Twin evalBrdfTermsTwin(const std::string &cases) {
 }
 
 TEST(GlslTwin, EvalBrdfTermsLearnOpenGl) {
-    expectTwins(
-        evalBrdfTermsTwin("learnopengl, both light kinds"),
-        brdfPoints(Profile::LearnOpenGL, {LightKind::Punctual, LightKind::Environment}));
+    expectTwins(evalBrdfTermsTwin("learnopengl, both light kinds"),
+                brdfPoints(Profile::LearnOpenGL, {LightKind::Punctual, LightKind::Environment}));
 }
 
 TEST(GlslTwin, EvalBrdfTermsGltf) {
-    expectTwins(evalBrdfTermsTwin("gltf"),
-                brdfPoints(Profile::Gltf, {LightKind::Punctual}));
+    expectTwins(evalBrdfTermsTwin("gltf"), brdfPoints(Profile::Gltf, {LightKind::Punctual}));
 }
 
 // deltaLobeWeight. Budget: F_Schlick 4 ULP, gltf's (1 - metallic) F + metallic F 1.5, the
@@ -875,14 +857,12 @@ Twin deltaLobeWeightTwin(const std::string &cases) {
 
 std::vector<Point> deltaLobePoints(Profile profile) {
     std::vector<Point> points = brdfPoints(profile, {LightKind::Environment});
-    for (size_t i = 0; i < points.size(); i += 7)
-        points[i][0] = -points[i][0];  // NoV < 0
+    for (size_t i = 0; i < points.size(); i += 7) points[i][0] = -points[i][0];  // NoV < 0
     return points;
 }
 
 TEST(GlslTwin, DeltaLobeWeightLearnOpenGl) {
-    expectTwins(deltaLobeWeightTwin("learnopengl"),
-                deltaLobePoints(Profile::LearnOpenGL));
+    expectTwins(deltaLobeWeightTwin("learnopengl"), deltaLobePoints(Profile::LearnOpenGL));
 }
 
 TEST(GlslTwin, DeltaLobeWeightGltf) {
@@ -928,8 +908,8 @@ Twin iblComposeTwin(const std::string &cases) {
         "                  x[3]));";
     t.cpp = [](const float *x, float *y) {
         put(y, 0,
-            iblCompose(Profile(int(x[10])), surfaceAt(x, 4), x[0], vec3At(x, 12),
-                       vec3At(x, 16), x[1], x[2], x[3]));
+            iblCompose(Profile(int(x[10])), surfaceAt(x, 4), x[0], vec3At(x, 12), vec3At(x, 16),
+                       x[1], x[2], x[3]));
     };
     t.tolerance = [](const float *x, int) {
         const float irradiance = std::max({x[12], x[13], x[14]});
@@ -1039,8 +1019,8 @@ TEST(GlslTwin, HalfVector) {
     for (int i = 0; i < 1024; ++i) {
         const glm::vec3 v = unit(), n = unit();
         glm::vec3 l = unit();
-        if (i % 8 == 1) l = -v;                                        // v + l = 0: fallback
-        if (i % 8 == 2) l = glm::normalize(-v + 1e-3f * unit());       // just past the guard
+        if (i % 8 == 1) l = -v;                                   // v + l = 0: fallback
+        if (i % 8 == 2) l = glm::normalize(-v + 1e-3f * unit());  // just past the guard
         if (i % 8 == 3) l = v;
         Point p{};
         for (int k = 0; k < 3; ++k) p[k] = v[k], p[3 + k] = l[k], p[6 + k] = n[k];
@@ -1058,15 +1038,13 @@ TEST(GlslTwin, HalfVector) {
 double powBound(double x, double y) {
     if (x <= 0) return ulps(1);  // pow(0, y > 0) = 0 on both sides
     const double l = std::log2(x), a = y * l;
-    const double log2Error =
-        (x >= 0.5 && x <= 2) ? std::ldexp(1.0, -21) : ulps(3) * std::abs(l);
+    const double log2Error = (x >= 0.5 && x <= 2) ? std::ldexp(1.0, -21) : ulps(3) * std::abs(l);
     const double aError = std::abs(y) * log2Error + ulps(0.5) * std::abs(a);
     return std::log(2.0) * aError + ulps(3 + 2 * std::abs(a)) + ulps(1);
 }
 
 const std::vector<float> &shininesses() {
-    static const std::vector<float> v = {1.f,  2.f,  5.f,   8.f,  16.f,
-                                         32.f, 64.f, 100.f, 128.f};
+    static const std::vector<float> v = {1.f, 2.f, 5.f, 8.f, 16.f, 32.f, 64.f, 100.f, 128.f};
     return v;
 }
 
@@ -1090,27 +1068,14 @@ TEST(GlslTwin, ShadeBlinnPhong) {
     Twin t;
     t.function = "shadeBlinnPhong (blinn_phong.glsl)";
     t.glslFiles = {"blinn_phong.glsl"};
-    t.inputs = {"albedo.r",
-                "albedo.g",
-                "albedo.b",
-                "NoL",
-                "E.r",
-                "E.g",
-                "E.b",
-                "NoH",
-                "ambientStrength",
-                "specularStrength",
-                "shininess"};
+    t.inputs = {"albedo.r", "albedo.g",        "albedo.b",         "NoL",      "E.r", "E.g", "E.b",
+                "NoH",      "ambientStrength", "specularStrength", "shininess"};
     t.outputs = {"color.r", "color.g", "color.b"};
-    t.glsl =
-        "put(0, shadeBlinnPhong(vec3At(0), x[3], x[7], vec3At(4), x[8], x[9], x[10]));";
+    t.glsl = "put(0, shadeBlinnPhong(vec3At(0), x[3], x[7], vec3At(4), x[8], x[9], x[10]));";
     t.cpp = [](const float *x, float *y) {
-        put(y, 0,
-            shadeBlinnPhong(vec3At(x, 0), x[3], x[7], vec3At(x, 4), x[8], x[9], x[10]));
+        put(y, 0, shadeBlinnPhong(vec3At(x, 0), x[3], x[7], vec3At(x, 4), x[8], x[9], x[10]));
     };
-    t.tolerance = [](const float *x, int) {
-        return Tolerance{powBound(x[7], x[10]) + ulps(4)};
-    };
+    t.tolerance = [](const float *x, int) { return Tolerance{powBound(x[7], x[10]) + ulps(4)}; };
     Pcg32 rng(7);
     std::vector<Point> points;
     for (float NoL : cosines())
@@ -1186,9 +1151,7 @@ TEST(GlslTwin, SpotAttenuation) {
     t.cpp = [](const float *x, float *y) {
         y[0] = spotAttenuation(vec3At(x, 0), vec3At(x, 4), x[3], x[7]);
     };
-    t.tolerance = [](const float *x, int) {
-        return Tolerance{spotBound(x[3], x[7]), 1.0};
-    };
+    t.tolerance = [](const float *x, int) { return Tolerance{spotBound(x[3], x[7]), 1.0}; };
     Pcg32 rng(9);
     std::vector<Point> points;
     for (float inner : {0.f, 0.1f, 0.3f, 0.5f, 0.785398f, 1.2f})
@@ -1196,10 +1159,9 @@ TEST(GlslTwin, SpotAttenuation) {
             for (int i = 0; i < 24; ++i) {
                 const float outer = std::min(inner + width, 1.5707963f);
                 // The axis, and l at an angle to -axis from 0 to past the outer cone.
-                const glm::vec3 axis = glm::normalize(glm::vec3{
-                    rng.uniform() - 0.5f, rng.uniform() - 0.5f, rng.uniform() - 0.5f});
-                const glm::vec3 side =
-                    glm::normalize(glm::cross(axis, glm::vec3(0.3f, 1.f, 0.2f)));
+                const glm::vec3 axis = glm::normalize(
+                    glm::vec3{rng.uniform() - 0.5f, rng.uniform() - 0.5f, rng.uniform() - 0.5f});
+                const glm::vec3 side = glm::normalize(glm::cross(axis, glm::vec3(0.3f, 1.f, 0.2f)));
                 const float angle = (outer + 0.2f) * float(i) / 23.f;
                 const glm::vec3 l = -(std::cos(angle) * axis + std::sin(angle) * side);
                 Point p{};
@@ -1221,8 +1183,7 @@ TEST(GlslTwin, InverseSquare) {
     t.cpp = [](const float *x, float *y) { y[0] = inverseSquare(x[0]); };
     t.tolerance = everywhere(ulps(3));
     std::vector<float> d2;
-    for (int i = 0; i <= 400; ++i)
-        d2.push_back(std::pow(10.f, -6.f + 12.f * float(i) / 400.f));
+    for (int i = 0; i <= 400; ++i) d2.push_back(std::pow(10.f, -6.f + 12.f * float(i) / 400.f));
     expectTwins(t, grid({d2}));
 }
 
@@ -1317,12 +1278,29 @@ TEST(GlslTwin, Illuminate) {
 // perceptualRoughness, x[14] = occlusion, x[15..17] = emission, x[18] = specularFactor,
 // x[19..21] = nInterp, x[22] = profile. tangent, uv, frontFacing and alpha, which no
 // kernel reads, are set to the same constants on both sides.
-const std::vector<std::string> kKernelInputs = {
-    "p.x",        "p.y",         "p.z",         "n.x",         "n.y",
-    "n.z",        "v.x",         "v.y",         "v.z",         "baseColor.r",
-    "baseColor.g", "baseColor.b", "metallic",   "perceptualRoughness",
-    "occlusion",  "emission.r",  "emission.g",  "emission.b",  "specularFactor",
-    "nInterp.x",  "nInterp.y",   "nInterp.z",   "profile"};
+const std::vector<std::string> kKernelInputs = {"p.x",
+                                                "p.y",
+                                                "p.z",
+                                                "n.x",
+                                                "n.y",
+                                                "n.z",
+                                                "v.x",
+                                                "v.y",
+                                                "v.z",
+                                                "baseColor.r",
+                                                "baseColor.g",
+                                                "baseColor.b",
+                                                "metallic",
+                                                "perceptualRoughness",
+                                                "occlusion",
+                                                "emission.r",
+                                                "emission.g",
+                                                "emission.b",
+                                                "specularFactor",
+                                                "nInterp.x",
+                                                "nInterp.y",
+                                                "nInterp.z",
+                                                "profile"};
 
 constexpr const char *kPointAtGlsl = R"(
 ShadingPoint pointAt() {
@@ -1470,8 +1448,8 @@ struct KernelTextures {
         glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
         glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
         for (int i = 0; i < 6; ++i)
-            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + i), 0, GL_RGB32F, 1, 1, 0,
-                         GL_RGB, GL_FLOAT, &faces[size_t(i)].x);
+            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + i), 0, GL_RGB32F, 1, 1, 0, GL_RGB,
+                         GL_FLOAT, &faces[size_t(i)].x);
         glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
         return t;
     }
@@ -1598,25 +1576,23 @@ glm::dvec3 response(const DotBudgets &d,
         return float(std::clamp(double(x) + double(k - 1) * dx, 0.0, 1.0));
     };
     for (int i = 0; i < 81; ++i) {
-        const glm::dvec3 t = glm::dvec3(
-            term(moved(d.NoV, d.dV, i % 3), moved(d.NoL, d.dL, i / 3 % 3),
-                 moved(d.NoH, d.dH, i / 9 % 3), moved(d.VoH, d.dH, i / 27 % 3)));
+        const glm::dvec3 t =
+            glm::dvec3(term(moved(d.NoV, d.dV, i % 3), moved(d.NoL, d.dL, i / 3 % 3),
+                            moved(d.NoH, d.dH, i / 9 % 3), moved(d.VoH, d.dH, i / 27 % 3)));
         worst = glm::max(worst, glm::abs(t - at));
     }
     return worst;
 }
 
 // E's error, per channel (see above).
-glm::dvec3 irradianceError(const FrameLight &light, const LightSample &ls, glm::vec3 p,
-                           double dL) {
+glm::dvec3 irradianceError(const FrameLight &light, const LightSample &ls, glm::vec3 p, double dL) {
     if (light.type == LightType::Directional) return glm::dvec3(0.0);
     glm::dvec3 e = ulps(5) * glm::abs(glm::dvec3(ls.E));
     if (light.type == LightType::Spot) {
         const glm::vec3 d = light.position - p;
         const glm::dvec3 unattenuated = glm::dvec3(light.color) / double(glm::dot(d, d));
-        const double scale =
-            1.0 / std::max(0.001, std::cos(double(light.innerCone)) -
-                                      std::cos(double(light.outerCone)));
+        const double scale = 1.0 / std::max(0.001, std::cos(double(light.innerCone)) -
+                                                       std::cos(double(light.outerCone)));
         e += unattenuated * (spotBound(light.innerCone, light.outerCone) + 4 * scale * dL);
     }
     return e;
@@ -1631,12 +1607,12 @@ void addDirect(Budget &b, const KernelFrame &f, const ShadingPoint &sp, glm::vec
         const LightSample ls = illuminate(light, sp.p);
         const DotBudgets d = dotBudgets(sp.n, v, ls.l);
         auto term = [&](float NoV, float NoL, float NoH, float VoH) {
-            return evalBrdf(f.profile, params, NoV, NoL, NoH, VoH, LightKind::Punctual) *
-                   ls.E * NoL;
+            return evalBrdf(f.profile, params, NoV, NoL, NoH, VoH, LightKind::Punctual) * ls.E *
+                   NoL;
         };
         const glm::dvec3 c = glm::dvec3(term(d.NoV, d.NoL, d.NoH, d.VoH));
-        const BrdfTerms t = evalBrdfTerms(f.profile, params, d.NoV, d.NoL, d.NoH, d.VoH,
-                                          LightKind::Punctual);
+        const BrdfTerms t =
+            evalBrdfTerms(f.profile, params, d.NoV, d.NoL, d.NoH, d.VoH, LightKind::Punctual);
         glm::dvec3 termScale;
         for (int k = 0; k < 3; ++k)
             termScale[k] = (double(sp.baseColor[k]) * double(Fd_Lambert()) +
@@ -1662,9 +1638,9 @@ void addIbl(Budget &b, const KernelFrame &f, const ShadingPoint &sp, glm::vec3 v
         return iblCompose(f.profile, params, NoV, irr, pre, f.lut.x, f.lut.y, sp.occlusion);
     };
     const glm::dvec3 c = glm::dvec3(term(d.NoV, 0.f, 0.f, 0.f));
-    const double s = (double(std::max({irr.x, irr.y, irr.z})) +
-                      double(std::max({pre.x, pre.y, pre.z}))) *
-                     double(sp.occlusion);
+    const double s =
+        (double(std::max({irr.x, irr.y, irr.z})) + double(std::max({pre.x, pre.y, pre.z}))) *
+        double(sp.occlusion);
     const glm::dvec3 termScale = glm::max(glm::dvec3(s), c);
     DotBudgets onlyNoV = d;
     onlyNoV.dL = onlyNoV.dH = 0;
@@ -1678,13 +1654,12 @@ void addPhong(Budget &b, const KernelFrame &f, const ShadingPoint &sp, glm::vec3
     const LightSample ls = illuminate(light, sp.p);
     const DotBudgets d = dotBudgets(sp.n, v, ls.l);
     auto term = [&](float, float NoL, float NoH, float) {
-        return shadeBlinnPhong(sp.baseColor, NoL, NoH, ls.E, f.ambientStrength,
-                               f.specularStrength, f.shininess);
+        return shadeBlinnPhong(sp.baseColor, NoL, NoH, ls.E, f.ambientStrength, f.specularStrength,
+                               f.shininess);
     };
     const glm::dvec3 c = glm::dvec3(term(0.f, d.NoL, d.NoH, 0.f));
     const glm::dvec3 specular =
-        double(f.specularStrength) * double(Spec_BlinnPhong(d.NoH, f.shininess)) *
-        glm::dvec3(ls.E);
+        double(f.specularStrength) * double(Spec_BlinnPhong(d.NoH, f.shininess)) * glm::dvec3(ls.E);
     DotBudgets noNoV = d;
     noNoV.dV = 0;
     const glm::dvec3 e = irradianceError(light, ls, sp.p, d.dL);
@@ -1694,10 +1669,9 @@ void addPhong(Budget &b, const KernelFrame &f, const ShadingPoint &sp, glm::vec3
     b.scale += c;
 }
 
-Twin kernelTwin(const std::string &function, const std::string &glslFile,
-                const std::string &call, std::function<void(const float *, float *)> cpp,
-                ToleranceAt tolerance, const KernelFrame &frame,
-                const KernelTextures &textures) {
+Twin kernelTwin(const std::string &function, const std::string &glslFile, const std::string &call,
+                std::function<void(const float *, float *)> cpp, ToleranceAt tolerance,
+                const KernelFrame &frame, const KernelTextures &textures) {
     Twin t;
     t.function = function;
     t.glslFiles = {glslFile};
@@ -1718,8 +1692,8 @@ TEST(GlslTwin, ShadeUnlitTexture) {
     const Twin t = kernelTwin(
         "shadeUnlitTexture (unlit_texture.glsl)", "unlit_texture.glsl",
         "shadeUnlitTexture(pointAt())",
-        [](const float *x, float *y) { put(y, 0, shadeUnlitTexture(pointAt(x))); },
-        everywhere(0), frame, textures);
+        [](const float *x, float *y) { put(y, 0, shadeUnlitTexture(pointAt(x))); }, everywhere(0),
+        frame, textures);
     expectTwins(t, kernelPoints(Profile::LearnOpenGL, 21));
 }
 
@@ -1730,9 +1704,7 @@ TEST(GlslTwin, ShadeMirror) {
     const KernelTextures textures(frame);
     const Twin t = kernelTwin(
         "shadeMirror (mirror.glsl)", "mirror.glsl", "shadeMirror(pointAt(), vec3At(6))",
-        [&](const float *x, float *y) {
-            put(y, 0, shadeMirror(frame, pointAt(x), vec3At(x, 6)));
-        },
+        [&](const float *x, float *y) { put(y, 0, shadeMirror(frame, pointAt(x), vec3At(x, 6))); },
         everywhere(0), frame, textures);
     expectTwins(t, kernelPoints(Profile::LearnOpenGL, 22, true));
 }
@@ -1795,9 +1767,7 @@ void expectPbrIblTwins(Profile profile, const std::string &name) {
     const Twin t = kernelTwin(
         "shadePbrIbl (pbr_ibl.glsl, " + name + ")", "pbr_ibl.glsl",
         "shadePbrIbl(pointAt(), vec3At(6))",
-        [&](const float *x, float *y) {
-            put(y, 0, shadePbrIbl(frame, pointAt(x), vec3At(x, 6)));
-        },
+        [&](const float *x, float *y) { put(y, 0, shadePbrIbl(frame, pointAt(x), vec3At(x, 6))); },
         [&](const float *x, int o) {
             const ShadingPoint sp = pointAt(x);
             Budget b;

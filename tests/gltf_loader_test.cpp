@@ -54,10 +54,10 @@ json readGltfJson(const std::string &path) {
 // Triangles one primitive draws, from its accessor counts (glTF: Meshes).
 size_t primitiveTriangles(const json &j, const json &prim) {
     const int mode = prim.value("mode", 4);
-    size_t n = prim.contains("indices")
-                   ? j["accessors"][prim["indices"].get<int>()]["count"].get<size_t>()
-                   : j["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"]
-                         .get<size_t>();
+    size_t n =
+        prim.contains("indices")
+            ? j["accessors"][prim["indices"].get<int>()]["count"].get<size_t>()
+            : j["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"].get<size_t>();
     if (mode == 4) return n / 3;
     if (mode == 5 || mode == 6) return n >= 3 ? n - 2 : 0;
     return 0;
@@ -100,8 +100,7 @@ ExpectedCounts expectedCounts(const json &j) {
         for (int k : node.value("children", std::vector<int>{})) visit(k);
     };
     for (int r : roots) visit(r);
-    c.materials =
-        (j.contains("materials") ? j["materials"].size() : 0) + (needsDefault ? 1 : 0);
+    c.materials = (j.contains("materials") ? j["materials"].size() : 0) + (needsDefault ? 1 : 0);
     c.meshes = usedPrims.size();
     return c;
 }
@@ -120,10 +119,9 @@ glm::dmat4 localFromJson(const json &node) {
     std::vector<double> s = node.value("scale", std::vector<double>{1, 1, 1});
     const double x = q[0], y = q[1], z = q[2], w = q[3];
     // Rotation matrix of the unit quaternion (x, y, z, w), rows.
-    const double R[3][3] = {
-        {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
-        {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
-        {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+    const double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                            {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                            {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
     for (int col = 0; col < 3; ++col)
         for (int row = 0; row < 3; ++row) m[col][row] = R[row][col] * s[size_t(col)];
     m[3] = glm::dvec4(t[0], t[1], t[2], 1.0);
@@ -164,8 +162,7 @@ const std::vector<std::string> kModels = {
 // ---- Handmade glTF files with data-URI buffers ---------------------------------------
 
 std::string base64(const std::vector<uint8_t> &data) {
-    static const char *abc =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    static const char *abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
     for (size_t i = 0; i < data.size(); i += 3) {
         uint32_t v = uint32_t(data[i]) << 16;
@@ -198,8 +195,8 @@ class GltfBuilder {
         j["bufferViews"].push_back(v);
         return int(j["bufferViews"].size()) - 1;
     }
-    int accessor(int view, size_t offset, int componentType, size_t count,
-                 const char *type, bool normalized = false) {
+    int accessor(int view, size_t offset, int componentType, size_t count, const char *type,
+                 bool normalized = false) {
         json a = {{"bufferView", view},
                   {"byteOffset", offset},
                   {"componentType", componentType},
@@ -210,13 +207,12 @@ class GltfBuilder {
         return int(j["accessors"].size()) - 1;
     }
     int floats(const std::vector<float> &v, const char *type, int components) {
-        return accessor(view(v.data(), v.size() * 4), 0, kFloat,
-                        v.size() / size_t(components), type);
+        return accessor(view(v.data(), v.size() * 4), 0, kFloat, v.size() / size_t(components),
+                        type);
     }
     template <class T>
     int indices(const std::vector<T> &v, int componentType) {
-        return accessor(view(v.data(), v.size() * sizeof(T)), 0, componentType, v.size(),
-                        "SCALAR");
+        return accessor(view(v.data(), v.size() * sizeof(T)), 0, componentType, v.size(), "SCALAR");
     }
     // One mesh with one primitive, one node using it; returns the primitive JSON to edit.
     json &addMeshNode(const json &attributes, int indicesAccessor = -1, int mode = 4) {
@@ -229,9 +225,9 @@ class GltfBuilder {
         return j["meshes"].back()["primitives"][0];
     }
     std::string write(const std::string &dir, const std::string &name) {
-        j["buffers"] = json::array(
-            {{{"byteLength", bin.size()},
-              {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
+        j["buffers"] =
+            json::array({{{"byteLength", bin.size()},
+                          {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
         const std::string path = (fs::path(dir) / name).string();
         std::ofstream(path) << j.dump(1);
         return path;
@@ -264,12 +260,10 @@ std::string writePng(const std::string &name, int w, int h, int channels,
 }
 
 // Expects `f` to throw an InputError whose message is one line and contains every part.
-void expectInputError(const std::function<void()> &f,
-                      const std::vector<std::string> &parts) {
+void expectInputError(const std::function<void()> &f, const std::vector<std::string> &parts) {
     try {
         f();
-        ADD_FAILURE() << "expected an InputError mentioning '" << parts[0]
-                      << "', nothing thrown";
+        ADD_FAILURE() << "expected an InputError mentioning '" << parts[0] << "', nothing thrown";
     } catch (const InputError &e) {
         const std::string what = e.what();
         EXPECT_EQ(what.find('\n'), std::string::npos) << "message spans lines: " << what;
@@ -305,12 +299,10 @@ TEST(GltfLoader, AllSharedModelsLoad) {
         ASSERT_NO_THROW(loadGltf(path, scene)) << path;
         const json j = readGltfJson(path);
         const ExpectedCounts e = expectedCounts(j);
-        EXPECT_EQ(scene.triangleCount(), e.triangles)
-            << path << ": triangles over instances";
+        EXPECT_EQ(scene.triangleCount(), e.triangles) << path << ": triangles over instances";
         EXPECT_EQ(scene.instances.size(), e.instances) << path << ": instances";
         EXPECT_EQ(scene.materials.size(), e.materials) << path << ": materials";
-        EXPECT_EQ(scene.meshes.size(), e.meshes)
-            << path << ": meshes (one per used primitive)";
+        EXPECT_EQ(scene.meshes.size(), e.meshes) << path << ": meshes (one per used primitive)";
         EXPECT_EQ(scene.gltfNodeCount, int(j["nodes"].size())) << path;
         for (size_t i = 0; i < scene.instances.size(); ++i)
             EXPECT_EQ(scene.instances[i].objectId, int(i)) << path;
@@ -329,11 +321,10 @@ TEST(GltfLoader, AllSharedModelsLoad) {
             EXPECT_EQ(t.image->channels, 4) << t.name;
             EXPECT_EQ(t.stored->channels, 4) << t.name;
         }
-        std::cout << rel << ": " << scene.meshes.size() << " meshes, "
-                  << scene.instances.size() << " instances, " << scene.triangleCount()
-                  << " triangles, " << scene.materials.size() << " materials, "
-                  << scene.textures.size() << " textures; warnings:" << warningsStr(scene)
-                  << "\n";
+        std::cout << rel << ": " << scene.meshes.size() << " meshes, " << scene.instances.size()
+                  << " instances, " << scene.triangleCount() << " triangles, "
+                  << scene.materials.size() << " materials, " << scene.textures.size()
+                  << " textures; warnings:" << warningsStr(scene) << "\n";
     }
 }
 
@@ -390,15 +381,13 @@ TEST(GltfLoader, TexturesDecodedByRole) {
     for (const Expect &e :
          {Expect{"baseColor", m.baseColorTexture, TextureEncoding::Srgb},
           Expect{"emissive", m.emissiveTexture, TextureEncoding::Srgb},
-          Expect{"metallicRoughness", m.metallicRoughnessTexture,
-                 TextureEncoding::Linear},
+          Expect{"metallicRoughness", m.metallicRoughnessTexture, TextureEncoding::Linear},
           Expect{"normal", m.normalTexture, TextureEncoding::Linear},
           Expect{"occlusion", m.occlusionTexture, TextureEncoding::Linear}}) {
         ASSERT_TRUE(e.ref.valid()) << e.slot;
         const Texture &t = scene.textures[size_t(e.ref.texture)];
         EXPECT_EQ(t.encoding, e.enc) << e.slot;
-        EXPECT_TRUE(fs::exists(t.name))
-            << e.slot << ": name should be the file, seen " << t.name;
+        EXPECT_TRUE(fs::exists(t.name)) << e.slot << ": name should be the file, seen " << t.name;
         EXPECT_EQ(t.bitsPerChannel, 8) << t.name;
         EXPECT_EQ(t.wrapS, Wrap::Repeat);
         EXPECT_EQ(t.wrapT, Wrap::Repeat);
@@ -435,18 +424,17 @@ TEST(GltfLoader, TexturesDecodedByRole) {
 // the same stored texels. An RGB PNG gets alpha 1; a grey one is expanded to grey RGB.
 TEST(GltfLoader, ImageUsedAsSrgbAndLinearGivesTwoTextures) {
     const std::string rgb =
-        writePng("rgb.png", 2, 1, 3,
-                 {51 / 255.f, 102 / 255.f, 204 / 255.f, 1.f, 0.f, 128 / 255.f});
+        writePng("rgb.png", 2, 1, 3, {51 / 255.f, 102 / 255.f, 204 / 255.f, 1.f, 0.f, 128 / 255.f});
     const std::string grey = writePng("grey.png", 1, 1, 1, {64 / 255.f});
     GltfBuilder b = triangleBuilder();
     b.j["images"] = {{{"uri", "rgb.png"}},
                      {{"uri", "data:image/png;base64," + base64(readBytes(grey))}}};
     b.j["samplers"] = {{{"wrapS", 33071}, {"wrapT", 33648}}};
     b.j["textures"] = {{{"source", 0}, {"sampler", 0}}, {{"source", 1}}};
-    b.j["materials"] = {{{"pbrMetallicRoughness",
-                          {{"baseColorTexture", {{"index", 0}}},
-                           {"metallicRoughnessTexture", {{"index", 0}}}}},
-                         {"occlusionTexture", {{"index", 1}}}}};
+    b.j["materials"] = {
+        {{"pbrMetallicRoughness",
+          {{"baseColorTexture", {{"index", 0}}}, {"metallicRoughnessTexture", {{"index", 0}}}}},
+         {"occlusionTexture", {{"index", 1}}}}};
     b.j["meshes"][0]["primitives"][0]["material"] = 0;
     const std::string path = b.write(outDir(), "two_encodings.gltf");
     Scene s;
@@ -487,15 +475,14 @@ TEST(GltfLoader, ImageUsedAsSrgbAndLinearGivesTwoTextures) {
 TEST(GltfLoader, TextureTransformBakedIntoUv0) {
     writePng("white.png", 1, 1, 3, {1, 1, 1});
     GltfBuilder b = triangleBuilder();
-    const json tt = {
-        {"KHR_texture_transform",
-         {{"offset", {0.5, 0.25}}, {"rotation", M_PI / 2}, {"scale", {2, 3}}}}};
+    const json tt = {{"KHR_texture_transform",
+                      {{"offset", {0.5, 0.25}}, {"rotation", M_PI / 2}, {"scale", {2, 3}}}}};
     b.j["extensionsUsed"] = {"KHR_texture_transform"};
     b.j["images"] = {{{"uri", "white.png"}}};
     b.j["textures"] = {{{"source", 0}}};
-    b.j["materials"] = {{{"pbrMetallicRoughness",
-                          {{"baseColorTexture", {{"index", 0}, {"extensions", tt}}}}},
-                         {"normalTexture", {{"index", 0}, {"extensions", tt}}}}};
+    b.j["materials"] = {
+        {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}, {"extensions", tt}}}}},
+         {"normalTexture", {{"index", 0}, {"extensions", tt}}}}};
     b.j["meshes"][0]["primitives"][0]["material"] = 0;
     Scene s;
     loadGltf(b.write(outDir(), "transform.gltf"), s);
@@ -504,9 +491,7 @@ TEST(GltfLoader, TextureTransformBakedIntoUv0) {
     // The mesh may have been re-indexed by tangent generation: look vertices up by
     // position.
     const std::map<std::pair<float, float>, glm::vec2> expected = {
-        {{0.f, 0.f}, {0.5f, 0.25f}},
-        {{1.f, 0.f}, {0.5f, -1.75f}},
-        {{0.f, 1.f}, {3.5f, 0.25f}}};
+        {{0.f, 0.f}, {0.5f, 0.25f}}, {{1.f, 0.f}, {0.5f, -1.75f}}, {{0.f, 1.f}, {3.5f, 0.25f}}};
     for (size_t i = 0; i < m.positions.size(); ++i) {
         const glm::vec2 e = expected.at({m.positions[i].x, m.positions[i].y});
         EXPECT_NEAR(m.uv0[i].x, e.x, 1e-6f) << "vertex " << i;
@@ -523,8 +508,7 @@ TEST(GltfLoader, DifferentTextureTransformsWarnAndAreNotBaked) {
     b.j["materials"] = {
         {{"pbrMetallicRoughness",
           {{"baseColorTexture",
-            {{"index", 0},
-             {"extensions", {{"KHR_texture_transform", {{"offset", {0.5, 0}}}}}}}}}},
+            {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"offset", {0.5, 0}}}}}}}}}},
          {"emissiveTexture", {{"index", 0}, {"texCoord", 1}}},
          {"normalTexture", {{"index", 0}}}}};
     b.j["meshes"][0]["primitives"][0]["material"] = 0;
@@ -533,12 +517,10 @@ TEST(GltfLoader, DifferentTextureTransformsWarnAndAreNotBaked) {
     loadGltf(path, s);
     const Mesh &m = s.meshes[0];
     for (size_t i = 0; i < m.positions.size(); ++i)
-        EXPECT_EQ(m.uv0[i], glm::vec2(m.positions[i]))
-            << "uv0 must stay as stored, vertex " << i;
+        EXPECT_EQ(m.uv0[i], glm::vec2(m.positions[i])) << "uv0 must stay as stored, vertex " << i;
     EXPECT_TRUE(hasWarning(s, "different KHR_texture_transforms")) << warningsStr(s);
     EXPECT_TRUE(hasWarning(s, "TEXCOORD_1")) << warningsStr(s);
-    for (const std::string &w : s.warnings.list())
-        EXPECT_EQ(w.rfind(path + ": ", 0), 0u) << w;
+    for (const std::string &w : s.warnings.list()) EXPECT_EQ(w.rfind(path + ": ", 0), 0u) << w;
 }
 
 // Interleaved vertices, stride 20: POSITION float3 at 0, TEXCOORD_0 normalized u16x2 at
@@ -567,8 +549,7 @@ TEST(GltfLoader, StridedNormalizedAccessors) {
     loadGltf(b.write(outDir(), "strided.gltf"), s);
     ASSERT_EQ(s.meshes.size(), 1u);
     const Mesh &m = s.meshes[0];
-    const glm::vec2 euv[3] = {
-        {0, 1}, {1, 32768 / 65535.f}, {13107 / 65535.f, 0}};     // 13107 = 0.2
+    const glm::vec2 euv[3] = {{0, 1}, {1, 32768 / 65535.f}, {13107 / 65535.f, 0}};  // 13107 = 0.2
     const glm::vec3 en[3] = {{0, 0, 1}, {0, 0, 1}, {-1, 0, 0}};  // -128 clamps to -1
     for (size_t i = 0; i < m.positions.size(); ++i) {
         int k = m.positions[i] == glm::vec3(0, 0, 0)   ? 0
@@ -603,13 +584,9 @@ TEST(GltfLoader, TriangleStripsAndFansWithU8Indices) {
     // Expected corner positions per triangle, by hand from the formulas above.
     using P = glm::vec2;
     const std::vector<std::vector<P>> expected[4] = {
-        {{P(0, 0), P(1, 0), P(0, 1)},
-         {P(1, 0), P(1, 1), P(0, 1)},
-         {P(0, 1), P(1, 1), P(0, 2)}},
+        {{P(0, 0), P(1, 0), P(0, 1)}, {P(1, 0), P(1, 1), P(0, 1)}, {P(0, 1), P(1, 1), P(0, 2)}},
         {{P(1, 0), P(1, 1), P(0, 0)}, {P(1, 1), P(0, 1), P(0, 0)}},
-        {{P(0, 0), P(1, 0), P(0, 1)},
-         {P(1, 0), P(1, 1), P(0, 1)},
-         {P(0, 1), P(1, 1), P(0, 2)}},
+        {{P(0, 0), P(1, 0), P(0, 1)}, {P(1, 0), P(1, 1), P(0, 1)}, {P(0, 1), P(1, 1), P(0, 2)}},
         {{P(0, 0), P(1, 0), P(0, 1)}, {P(0, 1), P(1, 0), P(1, 1)}}};
     for (int k = 0; k < 4; ++k) {
         const Mesh &m = s.meshes[size_t(k)];
@@ -635,22 +612,20 @@ TEST(GltfLoader, SparseAccessorApplied) {
     const std::vector<uint16_t> si = {1};
     const std::vector<float> sv = {2, 0, 0};
     const int iv = b.view(si.data(), 2), vv = b.view(sv.data(), 12);
-    b.j["accessors"][pos]["sparse"] = {
-        {"count", 1},
-        {"indices", {{"bufferView", iv}, {"componentType", kU16}}},
-        {"values", {{"bufferView", vv}}}};
+    b.j["accessors"][pos]["sparse"] = {{"count", 1},
+                                       {"indices", {{"bufferView", iv}, {"componentType", kU16}}},
+                                       {"values", {{"bufferView", vv}}}};
     b.addMeshNode({{"POSITION", pos}});
     const std::vector<uint8_t> si2 = {2};
     const std::vector<float> sv2 = {0, 3, 0};
     const int iv2 = b.view(si2.data(), 1), vv2 = b.view(sv2.data(), 12);
-    b.j["accessors"].push_back(
-        {{"componentType", kFloat},
-         {"count", 3},
-         {"type", "VEC3"},
-         {"sparse",
-          {{"count", 1},
-           {"indices", {{"bufferView", iv2}, {"componentType", kU8}}},
-           {"values", {{"bufferView", vv2}}}}}});
+    b.j["accessors"].push_back({{"componentType", kFloat},
+                                {"count", 3},
+                                {"type", "VEC3"},
+                                {"sparse",
+                                 {{"count", 1},
+                                  {"indices", {{"bufferView", iv2}, {"componentType", kU8}}},
+                                  {"values", {{"bufferView", vv2}}}}}});
     b.addMeshNode({{"POSITION", int(b.j["accessors"].size()) - 1}});
     Scene s;
     loadGltf(b.write(outDir(), "sparse.gltf"), s);
@@ -682,10 +657,9 @@ TEST(GltfLoader, PointsAndLinesSkippedWithWarning) {
 // scene already holds; a primitive without material gets the glTF default one.
 TEST(GltfLoader, InstancesShareMeshesAndAppend) {
     GltfBuilder b = triangleBuilder();
-    b.j["nodes"] = {
-        {{"name", "parent"}, {"translation", {0, 0, 5}}, {"children", {1, 2}}},
-        {{"name", "a"}, {"mesh", 0}, {"translation", {1, 0, 0}}},
-        {{"name", "b"}, {"mesh", 0}, {"scale", {2, 2, 2}}}};
+    b.j["nodes"] = {{{"name", "parent"}, {"translation", {0, 0, 5}}, {"children", {1, 2}}},
+                    {{"name", "a"}, {"mesh", 0}, {"translation", {1, 0, 0}}},
+                    {{"name", "b"}, {"mesh", 0}, {"scale", {2, 2, 2}}}};
     b.j["scenes"] = {{{"nodes", {0}}}};
     b.j["scene"] = 0;
     Scene s;
@@ -731,8 +705,7 @@ TEST(GltfLoader, MissingNormalsAndUvsAreGenerated) {
     for (size_t i = 0; i < m.positions.size(); ++i) {
         EXPECT_NEAR(glm::length(m.normals[i] - glm::vec3(0, 0, 1)), 0.f, 1e-6f);
         EXPECT_EQ(m.uv0[i], glm::vec2(0.f));
-        EXPECT_NEAR(std::abs(glm::dot(glm::vec3(m.tangents[i]), m.normals[i])), 0.f,
-                    1e-6f);
+        EXPECT_NEAR(std::abs(glm::dot(glm::vec3(m.tangents[i]), m.normals[i])), 0.f, 1e-6f);
         EXPECT_EQ(m.tangents[i].w, 1.f);
     }
     EXPECT_TRUE(hasWarning(s, "smooth normals were generated")) << warningsStr(s);
@@ -745,22 +718,20 @@ TEST(GltfLoader, CamerasAndLightsPlacedByNodes) {
     GltfBuilder b = triangleBuilder();
     const double h = std::sqrt(0.5);
     b.j["extensionsUsed"] = {"KHR_lights_punctual"};
-    b.j["extensions"] = {
-        {"KHR_lights_punctual",
-         {{"lights",
-           {{{"type", "spot"},
-             {"name", "key"},
-             {"color", {1, 0.5, 0.25}},
-             {"intensity", 20},
-             {"range", 7},
-             {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}},
-            {{"type", "directional"}}}}}}};
-    b.j["cameras"] = {
-        {{"type", "perspective"},
-         {"name", "main"},
-         {"perspective", {{"yfov", 0.8}, {"znear", 0.05}, {"aspectRatio", 1.5}}}},
-        {{"type", "orthographic"},
-         {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}}};
+    b.j["extensions"] = {{"KHR_lights_punctual",
+                          {{"lights",
+                            {{{"type", "spot"},
+                              {"name", "key"},
+                              {"color", {1, 0.5, 0.25}},
+                              {"intensity", 20},
+                              {"range", 7},
+                              {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}},
+                             {{"type", "directional"}}}}}}};
+    b.j["cameras"] = {{{"type", "perspective"},
+                       {"name", "main"},
+                       {"perspective", {{"yfov", 0.8}, {"znear", 0.05}, {"aspectRatio", 1.5}}}},
+                      {{"type", "orthographic"},
+                       {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}}};
     b.j["nodes"].push_back({{"name", "spot"},
                             {"translation", {1, 2, 3}},
                             {"rotation", {0, h, 0, h}},
@@ -795,8 +766,7 @@ TEST(GltfLoader, CamerasAndLightsPlacedByNodes) {
     EXPECT_EQ(c.zfar, 0.f);
     EXPECT_EQ(glm::vec3(c.cameraToWorld[3]), glm::vec3(0, 0, 10));
     EXPECT_EQ(c.source, "glTF camera 0 'main'");
-    EXPECT_TRUE(hasWarning(s, "orthographic cameras are not supported"))
-        << warningsStr(s);
+    EXPECT_TRUE(hasWarning(s, "orthographic cameras are not supported")) << warningsStr(s);
 
     // rootTransform pre-multiplies every node: a translation by (0, -1, 0).
     Scene t;
@@ -812,22 +782,21 @@ TEST(GltfLoader, MaterialFactorsAndExtensions) {
     GltfBuilder b = triangleBuilder();
     b.j["extensionsUsed"] = {"KHR_materials_emissive_strength", "KHR_materials_specular",
                              "KHR_materials_clearcoat"};
-    b.j["materials"] = {
-        {{"name", "mat"},
-         {"pbrMetallicRoughness",
-          {{"baseColorFactor", {0.5, 0.25, 0.125, 0.75}},
-           {"metallicFactor", 0.3},
-           {"roughnessFactor", 0.6}}},
-         {"emissiveFactor", {1, 0.5, 0}},
-         {"doubleSided", true},
-         {"alphaMode", "MASK"},
-         {"alphaCutoff", 0.3},
-         {"extensions",
-          {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}},
-           {"KHR_materials_specular",
-            {{"specularFactor", 0.5}, {"specularColorFactor", {1, 0.9, 0.8}}}},
-           {"KHR_materials_clearcoat", {{"clearcoatFactor", 1}}}}}},
-        {{"alphaMode", "BLEND"}}};
+    b.j["materials"] = {{{"name", "mat"},
+                         {"pbrMetallicRoughness",
+                          {{"baseColorFactor", {0.5, 0.25, 0.125, 0.75}},
+                           {"metallicFactor", 0.3},
+                           {"roughnessFactor", 0.6}}},
+                         {"emissiveFactor", {1, 0.5, 0}},
+                         {"doubleSided", true},
+                         {"alphaMode", "MASK"},
+                         {"alphaCutoff", 0.3},
+                         {"extensions",
+                          {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}},
+                           {"KHR_materials_specular",
+                            {{"specularFactor", 0.5}, {"specularColorFactor", {1, 0.9, 0.8}}}},
+                           {"KHR_materials_clearcoat", {{"clearcoatFactor", 1}}}}}},
+                        {{"alphaMode", "BLEND"}}};
     b.j["meshes"][0]["primitives"][0]["material"] = 0;
     const std::string path = b.write(outDir(), "materials.gltf");
     Scene s;
@@ -866,28 +835,25 @@ TEST(GltfLoader, UnsupportedFeaturesWarnOnce) {
     const int time = b.floats({0, 1}, "SCALAR", 1);
     const int move = b.floats({0, 0, 0, 1, 0, 0}, "VEC3", 3);
     for (int k = 0; k < 2; ++k) {
-        json &prim = b.addMeshNode({{"POSITION", pos},
-                                    {"TEXCOORD_0", uv},
-                                    {"TEXCOORD_1", uv},
-                                    {"COLOR_0", col}});
+        json &prim = b.addMeshNode(
+            {{"POSITION", pos}, {"TEXCOORD_0", uv}, {"TEXCOORD_1", uv}, {"COLOR_0", col}});
         prim["targets"] = {{{"POSITION", pos}}};
         b.j["nodes"].back()["skin"] = 0;
     }
     b.j["skins"] = {{{"joints", {0}}}};
     json sampler = {{"input", time}, {"output", move}};
     json channel = {{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}};
-    b.j["animations"] = json::array(
-        {{{"samplers", json::array({sampler})}, {"channels", json::array({channel})}}});
+    b.j["animations"] =
+        json::array({{{"samplers", json::array({sampler})}, {"channels", json::array({channel})}}});
     const std::string path = b.write(outDir(), "unsupported.gltf");
     Scene s;
     loadGltf(path, s);
     EXPECT_EQ(s.instances.size(), 2u);
-    for (const char *part : {"COLOR_0 is not matched", "TEXCOORD_1 is not matched",
-                             "skins are not supported", "morph targets are not supported",
-                             "animations are not supported"}) {
+    for (const char *part :
+         {"COLOR_0 is not matched", "TEXCOORD_1 is not matched", "skins are not supported",
+          "morph targets are not supported", "animations are not supported"}) {
         int n = 0;
-        for (const std::string &w : s.warnings.list())
-            n += w.find(part) != std::string::npos;
+        for (const std::string &w : s.warnings.list()) n += w.find(part) != std::string::npos;
         EXPECT_EQ(n, 1) << "'" << part << "' warned " << n << " times:" << warningsStr(s);
     }
 }
@@ -911,8 +877,7 @@ TEST(GltfLoader, MissingTextureFileIsInputError) {
     GltfBuilder b = triangleBuilder();
     b.j["images"] = {{{"uri", "no_such_image.png"}}};
     b.j["textures"] = {{{"source", 0}}};
-    b.j["materials"] = {
-        {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+    b.j["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
     b.j["meshes"][0]["primitives"][0]["material"] = 0;
     const std::string path = b.write(outDir(), "missing_texture.gltf");
     Scene s;
@@ -924,8 +889,7 @@ TEST(GltfLoader, MissingTextureFileIsInputError) {
 TEST(GltfLoader, NonFinitePositionIsInputError) {
     GltfBuilder b;
     const int pos = b.floats({0, 0, 0, 1, std::nanf(""), 0, 0, 1, 0}, "VEC3", 3);
-    b.j["meshes"] = {
-        {{"name", "bad"}, {"primitives", {{{"attributes", {{"POSITION", pos}}}}}}}};
+    b.j["meshes"] = {{{"name", "bad"}, {"primitives", {{{"attributes", {{"POSITION", pos}}}}}}}};
     b.j["nodes"] = {{{"mesh", 0}}};
     const std::string path = b.write(outDir(), "nan.gltf");
     Scene s;
@@ -948,8 +912,7 @@ TEST(GltfLoader, BadAccessorIsInputError) {
         b.addMeshNode({{"POSITION", pos}, {"NORMAL", 7}});
         const std::string path = b.write(outDir(), "bad_accessor_index.gltf");
         Scene s;
-        expectInputError([&] { loadGltf(path, s); },
-                         {path, "NORMAL", "accessor 7 does not exist"});
+        expectInputError([&] { loadGltf(path, s); }, {path, "NORMAL", "accessor 7 does not exist"});
     }
     {
         // count 4 of VEC3 float needs 48 bytes; the view holds 36.
@@ -971,8 +934,7 @@ TEST(GltfLoader, BadAccessorIsInputError) {
         b.addMeshNode({{"POSITION", pos}});
         const std::string path = b.write(outDir(), "bad_view_range.gltf");
         Scene s;
-        expectInputError([&] { loadGltf(path, s); },
-                         {path, "accessor 0", "exceeds buffer 0"});
+        expectInputError([&] { loadGltf(path, s); }, {path, "accessor 0", "exceeds buffer 0"});
     }
     {
         // Wrong type: POSITION as VEC2.
@@ -981,8 +943,7 @@ TEST(GltfLoader, BadAccessorIsInputError) {
         b.addMeshNode({{"POSITION", pos}});
         const std::string path = b.write(outDir(), "bad_accessor_type.gltf");
         Scene s;
-        expectInputError([&] { loadGltf(path, s); },
-                         {path, "POSITION: accessor 0 is not VEC3"});
+        expectInputError([&] { loadGltf(path, s); }, {path, "POSITION: accessor 0 is not VEC3"});
     }
 }
 
@@ -993,18 +954,16 @@ TEST(GltfLoader, IndexOutOfRangeIsInputError) {
     b.addMeshNode({{"POSITION", pos}}, idx);
     const std::string path = b.write(outDir(), "bad_index.gltf");
     Scene s;
-    expectInputError([&] { loadGltf(path, s); },
-                     {path, "index 2 is 3, out of range (3 vertices)"});
+    expectInputError([&] { loadGltf(path, s); }, {path, "index 2 is 3, out of range (3 vertices)"});
 }
 
 TEST(GltfLoader, UnsupportedRequiredExtensionIsInputError) {
-    for (const char *ext : {"KHR_draco_mesh_compression", "EXT_meshopt_compression",
-                            "KHR_texture_basisu"}) {
+    for (const char *ext :
+         {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_texture_basisu"}) {
         GltfBuilder b = triangleBuilder();
         b.j["extensionsUsed"] = {ext};
         b.j["extensionsRequired"] = {ext};
-        const std::string path =
-            b.write(outDir(), std::string("required_") + ext + ".gltf");
+        const std::string path = b.write(outDir(), std::string("required_") + ext + ".gltf");
         Scene s;
         expectInputError([&] { loadGltf(path, s); }, {path, ext});
     }
@@ -1012,8 +971,7 @@ TEST(GltfLoader, UnsupportedRequiredExtensionIsInputError) {
 
 TEST(GltfLoader, MalformedJsonIsInputError) {
     const std::string path = (fs::path(outDir()) / "malformed.gltf").string();
-    std::ofstream(path)
-        << "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [ {\"mesh\": 0 ";
+    std::ofstream(path) << "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [ {\"mesh\": 0 ";
     Scene s;
     expectInputError([&] { loadGltf(path, s); }, {path});
     const std::string missing = (fs::path(outDir()) / "does_not_exist.gltf").string();
@@ -1030,8 +988,7 @@ TEST(GltfLoader, CorruptedFilesNeverCrash) {
     b.j["meshes"][0]["primitives"][0]["indices"] = idx;
     b.j["images"] = {{{"uri", "white.png"}}};
     b.j["textures"] = {{{"source", 0}}};
-    b.j["materials"] = {
-        {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+    b.j["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
     b.j["meshes"][0]["primitives"][0]["material"] = 0;
     const std::string good = b.write(outDir(), "fuzz_base.gltf");
     const std::string text = b.j.dump();
@@ -1057,12 +1014,10 @@ TEST(GltfLoader, CorruptedFilesNeverCrash) {
             EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
             EXPECT_EQ(s.materials.size(), 1u) << "a failed load changed the scene";
         } catch (const std::exception &e) {
-            ADD_FAILURE() << "trial " << trial << ": non-InputError exception "
-                          << e.what();
+            ADD_FAILURE() << "trial " << trial << ": non-InputError exception " << e.what();
         }
     }
-    std::cout << "corrupted .gltf: " << loaded << " loaded, " << rejected
-              << " rejected\n";
+    std::cout << "corrupted .gltf: " << loaded << " loaded, " << rejected << " rejected\n";
     EXPECT_GT(rejected, 0);
     (void)good;
 }
@@ -1079,8 +1034,7 @@ TEST(GltfLoader, CorruptedGlbNeverCrashes) {
         std::vector<uint8_t> b = bytes;
         for (int k = 0; k < 1 + trial % 8; ++k) {
             // Half the changes hit the first 2 KiB (header and JSON), half anywhere.
-            const size_t at =
-                (k % 2 ? rng() % b.size() : rng() % std::min<size_t>(2048, b.size()));
+            const size_t at = (k % 2 ? rng() % b.size() : rng() % std::min<size_t>(2048, b.size()));
             b[at] = uint8_t(rng());
         }
         std::ofstream(path, std::ios::binary | std::ios::trunc)
@@ -1093,8 +1047,7 @@ TEST(GltfLoader, CorruptedGlbNeverCrashes) {
             ++rejected;
             EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
         } catch (const std::exception &e) {
-            ADD_FAILURE() << "trial " << trial << ": non-InputError exception "
-                          << e.what();
+            ADD_FAILURE() << "trial " << trial << ": non-InputError exception " << e.what();
         }
     }
     std::cout << "corrupted .glb: " << loaded << " loaded, " << rejected << " rejected\n";

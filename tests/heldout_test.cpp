@@ -49,7 +49,9 @@ Check check(const std::string &name, const std::string &scene, const std::string
     return c;
 }
 
-std::string src(const std::string &rel) { return std::string(PLUMB_SOURCE_DIR) + "/" + rel; }
+std::string src(const std::string &rel) {
+    return std::string(PLUMB_SOURCE_DIR) + "/" + rel;
+}
 
 // The verdict line plumb compare prints ("plumb compare: FAIL: interior.rell1 <= ...").
 bool failsOn(const Check &c, const std::string &metric) {
@@ -68,8 +70,7 @@ TEST(CheckPlant, RefusesPrecomputeMutations) {
                           "--plant lut-uses-k-direct --width 32");
     EXPECT_EQ(c.code, 2) << c.log;
     EXPECT_NE(c.log.find("precomputation shader"), std::string::npos) << c.log;
-    EXPECT_NE(c.log.find("plumb diagnose --plant lut-uses-k-direct"), std::string::npos)
-        << c.log;
+    EXPECT_NE(c.log.find("plumb diagnose --plant lut-uses-k-direct"), std::string::npos) << c.log;
     EXPECT_FALSE(std::filesystem::exists(test::outputDir("heldout") + "/plant-precompute"));
 }
 
@@ -84,10 +85,8 @@ TEST(CheckPlant, ListsMutations) {
     EXPECT_NE(text.find("lut-axes-swapped\t-\tpbr-ibl\tscenes/diagnose/materials.json\tsurface"),
               std::string::npos)
         << text;
-    EXPECT_NE(text.find("lut-axes-swapped\t-\tprecompute_brdf_lut\t"), std::string::npos)
-        << text;
-    EXPECT_NE(text.find("texture-units-swapped\tNormalAsBaseColor\t"), std::string::npos)
-        << text;
+    EXPECT_NE(text.find("lut-axes-swapped\t-\tprecompute_brdf_lut\t"), std::string::npos) << text;
+    EXPECT_NE(text.find("texture-units-swapped\tNormalAsBaseColor\t"), std::string::npos) << text;
 }
 
 // ---- (a) The course's programs (examples/course/README.md) ---------------------------------
@@ -124,12 +123,11 @@ TEST(HeldOut, CoursePbrIblPasses) {
 TEST(HeldOut, SeedReflectionPasses) {
     const std::string seed = test::testData("seed/");
     for (const char *scene : {"scenes/default/default.json", "scenes/sphere_grid.json"}) {
-        const Check c = check(std::string("seed-reflection-") +
-                                  std::filesystem::path(scene).stem().string(),
-                              src(scene),
-                              "--vert " + seed + "reflection.vert --frag " + seed +
-                                  "reflection.frag --bindings " + seed +
-                                  "reflection_bindings.json --width 96 --height 96");
+        const Check c = check(
+            std::string("seed-reflection-") + std::filesystem::path(scene).stem().string(),
+            src(scene),
+            "--vert " + seed + "reflection.vert --frag " + seed + "reflection.frag --bindings " +
+                seed + "reflection_bindings.json --width 96 --height 96");
         EXPECT_EQ(c.code, 0) << scene << "\n" << c.log;
     }
 }
@@ -164,7 +162,9 @@ struct AssetScene {
     const char *name, *json, *model, *mutation;
 };
 
-void PrintTo(const AssetScene &s, std::ostream *os) { *os << s.name; }
+void PrintTo(const AssetScene &s, std::ostream *os) {
+    *os << s.name;
+}
 
 class HeldOutAssets : public ::testing::TestWithParam<AssetScene> {};
 
@@ -173,8 +173,8 @@ TEST_P(HeldOutAssets, ReferencePassesAndMutationFails) {
     PLUMB_REQUIRE_SHARED_ASSET(model, s.model);
     const std::string scene = test::testData(s.json);
     const std::string size = " --width 96 --height 96";
-    const Check ok = check(std::string("assets-") + s.name + "-pbr-ibl", scene,
-                           "--shader pbr-ibl" + size);
+    const Check ok =
+        check(std::string("assets-") + s.name + "-pbr-ibl", scene, "--shader pbr-ibl" + size);
     EXPECT_EQ(ok.code, 0) << ok.log;
     const Check bad = check(std::string("assets-") + s.name + "-" + s.mutation, scene,
                             std::string("--plant ") + s.mutation + size);

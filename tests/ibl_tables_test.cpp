@@ -40,8 +40,8 @@
 #include <vector>
 
 #include "core/warnings.h"
-#include "image/image_io.h"
 #include "cube_util.h"
+#include "image/image_io.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -75,7 +75,8 @@ Cubemap syntheticCube() {
     return cube;
 }
 glm::dvec3 patchDirection() {
-    return glm::normalize(glm::dvec3(cubeDirection(kPatchFace, (kPatchX + 1.f) / 32, (kPatchY + 1.f) / 32)));
+    return glm::normalize(
+        glm::dvec3(cubeDirection(kPatchFace, (kPatchX + 1.f) / 32, (kPatchY + 1.f) / 32)));
 }
 
 // int L(l) weight(l) dl by the brute-force sum of the file comment, per channel, plus
@@ -129,7 +130,8 @@ double prefilterWeight(const glm::dvec3 &n, const glm::dvec3 &l, double alpha) {
 
 double relError(const glm::dvec3 &seen, const glm::dvec3 &expected) {
     double e = 0;
-    for (int c = 0; c < 3; ++c) e = std::max(e, std::abs(seen[c] - expected[c]) / std::abs(expected[c]));
+    for (int c = 0; c < 3; ++c)
+        e = std::max(e, std::abs(seen[c] - expected[c]) / std::abs(expected[c]));
     return e;
 }
 
@@ -157,18 +159,24 @@ void dumpTables(const IblTables &t, const std::string &name) {
 // ---- White environment ---------------------------------------------------------------------
 
 TEST(IblTables, WhiteEnvironmentGivesOne) {
-    const Environment white = cubeEnvironment(makeCube(32, [](glm::vec3) { return glm::vec3(1.f); }));
+    const Environment white =
+        cubeEnvironment(makeCube(32, [](glm::vec3) { return glm::vec3(1.f); }));
     const IblTables t = buildIblTables(white, Profile::LearnOpenGL, testOptions());
     double worstIrr = 0, worstPre = 0;
     for (int f = 0; f < 6; ++f) {
-        for (float v : t.irradiance.face(f, 0).pixels) worstIrr = std::max(worstIrr, std::abs(v - 1.0));
+        for (float v : t.irradiance.face(f, 0).pixels)
+            worstIrr = std::max(worstIrr, std::abs(v - 1.0));
         for (int l = 0; l < t.prefilter.levels(); ++l)
-            for (float v : t.prefilter.face(f, l).pixels) worstPre = std::max(worstPre, std::abs(v - 1.0));
+            for (float v : t.prefilter.face(f, l).pixels)
+                worstPre = std::max(worstPre, std::abs(v - 1.0));
     }
     std::cout << "[ measured ] white 32^2 cube: max |irradiance - 1| = " << worstIrr
-              << ", max |prefilter - 1| over " << t.prefilter.levels() << " levels = " << worstPre << "\n";
-    EXPECT_LT(worstIrr, 1e-4) << "irradiance of a white environment: expected 1, worst texel off by " << worstIrr;
-    EXPECT_LT(worstPre, 1e-4) << "prefilter of a white environment: expected 1, worst texel off by " << worstPre;
+              << ", max |prefilter - 1| over " << t.prefilter.levels() << " levels = " << worstPre
+              << "\n";
+    EXPECT_LT(worstIrr, 1e-4)
+        << "irradiance of a white environment: expected 1, worst texel off by " << worstIrr;
+    EXPECT_LT(worstPre, 1e-4) << "prefilter of a white environment: expected 1, worst texel off by "
+                              << worstPre;
     EXPECT_EQ(t.irradiance.size(), 32);
     EXPECT_EQ(t.prefilter.size(), 32);  // min(256, the environment's 32)
     EXPECT_EQ(t.prefilter.levels(), 5);
@@ -185,7 +193,8 @@ TEST(IblTables, WhiteEnvironmentGivesOne) {
     EXPECT_EQ(c.prefilter.levels(), 5);
 
     // The LUT depends on the profile only.
-    const IblTables other = buildIblTables(cubeEnvironment(syntheticCube()), Profile::LearnOpenGL, testOptions());
+    const IblTables other =
+        buildIblTables(cubeEnvironment(syntheticCube()), Profile::LearnOpenGL, testOptions());
     EXPECT_EQ(t.brdfLut.pixels, other.brdfLut.pixels) << "the brdfLUT changed with the environment";
     EXPECT_EQ(t.brdfLut.pixels, c.brdfLut.pixels) << "the brdfLUT changed with the environment";
 }
@@ -237,7 +246,8 @@ TEST(IblTables, LinearEnvironmentMatchesClosedForm) {
             for (int x = 0; x < 32; ++x) {
                 const glm::vec3 n = cubeTexelDirection(f, x, y, 32);
                 const double expected = a + 2.0 / 3.0 * b * n.y;
-                worstIrr = std::max(worstIrr, std::abs(irr.texel(f, 0, x, y).x - expected) / expected);
+                worstIrr =
+                    std::max(worstIrr, std::abs(irr.texel(f, 0, x, y).x - expected) / expected);
             }
     for (int l = 1; l < 5; ++l) {
         const double r = l / 4.0, m1 = prefilterMoment(r * r);
@@ -278,7 +288,8 @@ std::vector<Probe> probes(int n, double shoulder) {
     std::vector<Probe> out;
     auto nearest = [&](const glm::dvec3 &d, const std::string &what) {
         const CubeCoord c = cubeFaceSelect(glm::vec3(d));
-        out.push_back({c.face, std::clamp(int(c.s * n), 0, n - 1), std::clamp(int(c.t * n), 0, n - 1), what});
+        out.push_back(
+            {c.face, std::clamp(int(c.s * n), 0, n - 1), std::clamp(int(c.t * n), 0, n - 1), what});
     };
     nearest(p, "nearest the patch");
     const glm::dvec3 t1 = glm::normalize(glm::cross(p, glm::dvec3(0, 1, 0)));
@@ -306,13 +317,14 @@ TEST(IblTables, IrradianceMatchesBruteForce) {
     double worst = 0;
     for (const Probe &pr : probes(32, 0.1)) {
         const glm::dvec3 n(cubeTexelDirection(pr.face, pr.x, pr.y, 32));
-        const glm::dvec4 ref = bruteForce(cube, [&](const glm::dvec3 &l) { return irradianceWeight(n, l); });
+        const glm::dvec4 ref =
+            bruteForce(cube, [&](const glm::dvec3 &l) { return irradianceWeight(n, l); });
         const glm::dvec3 seen(irr.texel(pr.face, 0, pr.x, pr.y));
         const double e = relError(seen, glm::dvec3(ref));
         worst = std::max(worst, e);
         EXPECT_LT(e, 1e-3) << "irradiance texel face " << pr.face << " (" << pr.x << ", " << pr.y
-                           << "), " << pr.what << ": expected " << str(glm::dvec3(ref))
-                           << ", seen " << str(seen) << ", relative error " << e;
+                           << "), " << pr.what << ": expected " << str(glm::dvec3(ref)) << ", seen "
+                           << str(seen) << ", relative error " << e;
     }
     std::cout << "[ measured ] irradiance vs brute force: max relative error " << worst << "\n";
     if (HasFailure()) {
@@ -334,8 +346,8 @@ TEST(IblTables, PrefilterMatchesBruteForce) {
         const int n = pre.levelSize(l);
         for (const Probe &pr : probes(n, 2.0 * alpha)) {
             const glm::dvec3 dir(cubeTexelDirection(pr.face, pr.x, pr.y, n));
-            const glm::dvec4 ref =
-                bruteForce(cube, [&](const glm::dvec3 &li) { return prefilterWeight(dir, li, alpha); });
+            const glm::dvec4 ref = bruteForce(
+                cube, [&](const glm::dvec3 &li) { return prefilterWeight(dir, li, alpha); });
             const glm::dvec3 expected = glm::dvec3(ref) / ref.w;
             const glm::dvec3 seen(pre.texel(pr.face, l, pr.x, pr.y));
             const double e = relError(seen, expected);
@@ -377,9 +389,11 @@ std::vector<CsvTexel> readLutCsv(const std::string &path) {
 
 TEST(IblTables, LutMatchesQuadrature) {
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
-        const std::string csv = test::testData(std::string("brdf_lut_") + profileName(profile) + ".csv");
+        const std::string csv =
+            test::testData(std::string("brdf_lut_") + profileName(profile) + ".csv");
         const std::vector<CsvTexel> rows = readLutCsv(csv);
-        ASSERT_GT(rows.size(), 1000u) << csv << " is missing or short (tools/brdf_lut_quadrature writes it)";
+        ASSERT_GT(rows.size(), 1000u)
+            << csv << " is missing or short (tools/brdf_lut_quadrature writes it)";
         const Image lut = computeBrdfLut(profile, 512);
         ASSERT_EQ(lut.width, 512);
         ASSERT_EQ(lut.height, 512);
@@ -392,9 +406,9 @@ TEST(IblTables, LutMatchesQuadrature) {
             const double e = std::max(std::abs(p[0] - t.A), std::abs(p[1] - t.B));
             worst = std::max(worst, e);
             if (e > 1e-4 && failures++ < 10)
-                ADD_FAILURE() << profileName(profile) << " LUT texel (i, j) = (" << t.i << ", " << t.j
-                              << "): expected (A, B) = (" << t.A << ", " << t.B << "), seen ("
-                              << p[0] << ", " << p[1] << ")";
+                ADD_FAILURE() << profileName(profile) << " LUT texel (i, j) = (" << t.i << ", "
+                              << t.j << "): expected (A, B) = (" << t.A << ", " << t.B
+                              << "), seen (" << p[0] << ", " << p[1] << ")";
         }
         std::cout << "[ measured ] brdfLUT " << profileName(profile) << " vs " << rows.size()
                   << " CSV texels: max |error| " << worst << "\n";
@@ -420,8 +434,8 @@ TEST(IblTables, LutSamplerIsGlLinearClampToEdge) {
     // u = NoV * 4 - 0.5: NoV = 0.25 is halfway between texels 0 and 1.
     EXPECT_FLOAT_EQ(sampleBrdfLut(lut, 0.25f, 0.25f).x, 0.5f);
     EXPECT_FLOAT_EQ(sampleBrdfLut(lut, 0.25f, 0.5f).y, 5.f);
-    EXPECT_FLOAT_EQ(sampleBrdfLut(lut, 0.01f, 0.f).x, 0.f);   // clamped to texel 0
-    EXPECT_FLOAT_EQ(sampleBrdfLut(lut, 1.f, 1.f).x, 3.f);     // clamped to the last texel
+    EXPECT_FLOAT_EQ(sampleBrdfLut(lut, 0.01f, 0.f).x, 0.f);  // clamped to texel 0
+    EXPECT_FLOAT_EQ(sampleBrdfLut(lut, 1.f, 1.f).x, 3.f);    // clamped to the last texel
     EXPECT_FLOAT_EQ(sampleBrdfLut(lut, 1.f, 1.f).y, 10.f);
 }
 
@@ -488,7 +502,8 @@ TEST(IblTables, CacheHitsAndRecoversFromCorruption) {
 }
 
 TEST(IblTables, WriteTablesWritesEveryLevel) {
-    const IblTables t = buildIblTables(cubeEnvironment(syntheticCube()), Profile::LearnOpenGL, testOptions(8));
+    const IblTables t =
+        buildIblTables(cubeEnvironment(syntheticCube()), Profile::LearnOpenGL, testOptions(8));
     const std::string dir = test::outputDir("ibl_tables/write");
     writeIblTables(t, dir);
     std::vector<ExrLayer> irr = readExrLayers(dir + "/irradiance.exr");

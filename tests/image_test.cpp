@@ -48,8 +48,8 @@ TEST(Image, SrgbKnownValues) {
     };
     const Pair decode[] = {
         {0.f, 0.0},
-        {1.f / 255, 0.0003035269835488375},   // linear branch: (1/255) / 12.92
-        {0.04045f, 0.0031308049535603713},    // the break, linear branch
+        {1.f / 255, 0.0003035269835488375},  // linear branch: (1/255) / 12.92
+        {0.04045f, 0.0031308049535603713},   // the break, linear branch
         {0.2f, 0.033104766570885055},
         {64.f / 255, 0.05126945837404324},
         {0.5f, 0.21404114048223255},
@@ -62,8 +62,8 @@ TEST(Image, SrgbKnownValues) {
             << "srgbToLinear(" << p.encoded << ")";
     const Pair encode[] = {
         {0.f, 0.0},
-        {0.012920000000000001f, 0.001},       // linear branch: 12.92 x 0.001
-        {0.040449936f, 0.0031308},            // the break, linear branch
+        {0.012920000000000001f, 0.001},  // linear branch: 12.92 x 0.001
+        {0.040449936f, 0.0031308},       // the break, linear branch
         {0.09985282273412832f, 0.01},
         {0.46135612950044164f, 0.18},
         {0.7353569830524495f, 0.5},
@@ -116,16 +116,13 @@ TEST(Image, ExrLayersRoundTrip) {
         return img;
     };
     std::vector<ExrLayer> layers = {
-        {"", {"R", "G", "B", "A"}, ramp(4, 0.5f)},
-        {"N", {"X", "Y", "Z"}, ramp(3, 0.25f)},
-        {"uv", {"U", "V"}, ramp(2, 0.125f)},
-        {"brdf.D", {"Y"}, ramp(1, 3.f)},
-        {"brdf.F", {"R", "G", "B"}, ramp(3, 0.01f)},
-        {"T", {"X", "Y", "Z", "W"}, ramp(4, -0.3f)},
+        {"", {"R", "G", "B", "A"}, ramp(4, 0.5f)},   {"N", {"X", "Y", "Z"}, ramp(3, 0.25f)},
+        {"uv", {"U", "V"}, ramp(2, 0.125f)},         {"brdf.D", {"Y"}, ramp(1, 3.f)},
+        {"brdf.F", {"R", "G", "B"}, ramp(3, 0.01f)}, {"T", {"X", "Y", "Z", "W"}, ramp(4, -0.3f)},
     };
     layers[3].image.pixels[2] = std::numeric_limits<float>::infinity();  // depth-like +inf
-    const std::map<std::string, std::string> meta = {{"integrator", "path"}, {"spp", "64"},
-                                                     {"scene", "scenes/default/default.json"}};
+    const std::map<std::string, std::string> meta = {
+        {"integrator", "path"}, {"spp", "64"}, {"scene", "scenes/default/default.json"}};
     writeExr(path, layers, meta);
     ASSERT_TRUE(fs::exists(path));
     EXPECT_TRUE(tempFilesIn(dir).empty());
@@ -136,7 +133,8 @@ TEST(Image, ExrLayersRoundTrip) {
     EXPECT_EQ(back[0].name, "") << "beauty first";
     EXPECT_EQ(back[0].channels, (std::vector<std::string>{"R", "G", "B", "A"}));
     for (const ExrLayer &want : layers) {
-        auto it = std::find_if(back.begin(), back.end(), [&](const ExrLayer &l) { return l.name == want.name; });
+        auto it = std::find_if(back.begin(), back.end(),
+                               [&](const ExrLayer &l) { return l.name == want.name; });
         ASSERT_NE(it, back.end()) << "layer \"" << want.name << "\" missing";
         ASSERT_EQ(it->channels.size(), want.channels.size()) << "layer " << want.name;
         ASSERT_EQ(it->image.width, w);
@@ -146,7 +144,8 @@ TEST(Image, ExrLayersRoundTrip) {
             ASSERT_NE(ck, it->channels.end()) << want.name << "." << want.channels[k] << " missing";
             const size_t kb = ck - it->channels.begin();
             for (int p = 0; p < w * h; ++p)
-                ASSERT_EQ(it->image.pixels[p * it->image.channels + kb], want.image.pixels[p * want.image.channels + k])
+                ASSERT_EQ(it->image.pixels[p * it->image.channels + kb],
+                          want.image.pixels[p * want.image.channels + k])
                     << want.name << "." << want.channels[k] << " pixel " << p;
         }
         // Within a layer the channels come back in the order they were written.
@@ -210,10 +209,8 @@ TEST(Image, ExrWriteFailsCleanly) {
 // ---- Previews through the bundled OpenColorIO config ------------------------------------
 
 class Preview : public ::testing::Test {
-protected:
-    void SetUp() override {
-        setenv("OCIO", PLUMB_SOURCE_DIR "/src/image/ocio/config.ocio", 1);
-    }
+  protected:
+    void SetUp() override { setenv("OCIO", PLUMB_SOURCE_DIR "/src/image/ocio/config.ocio", 1); }
     void TearDown() override { unsetenv("OCIO"); }
 
     static Image grey(const std::vector<float> &values) {
@@ -335,8 +332,7 @@ std::string claimingPng(uint32_t w, uint32_t h) {
     };
     const std::string ihdr = be32(w) + be32(h) + std::string{8, 6, 0, 0, 0};
     return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) +
-           chunk("IDAT", std::string("\x78\x01\x03\x00\x00\x00\x00\x01", 8)) +
-           chunk("IEND", "");
+           chunk("IDAT", std::string("\x78\x01\x03\x00\x00\x00\x00\x01", 8)) + chunk("IEND", "");
 }
 
 std::string writeBytes(const std::string &path, const std::string &bytes) {
@@ -395,8 +391,7 @@ TEST(MemoryBudget, DecompressionBombIsRefusedFromTheHeader) {
     }
     // The same bytes embedded (a .glb image) are held to the same budget.
     const std::string bytes = claimingPng(65535, 65535);
-    EXPECT_THROW(readImageFromMemory(bytes.data(), bytes.size(), "model.glb#image 0"),
-                 InputError);
+    EXPECT_THROW(readImageFromMemory(bytes.data(), bytes.size(), "model.glb#image 0"), InputError);
     // A small image under a small budget: the budget is what decides.
     const std::string small = dir + "/small.png";
     writeImage8(small, Image(64, 64, 3, 0.5f));

@@ -31,14 +31,14 @@
 #include <vector>
 
 #include "accel/embree_scene.h"
+#include "cube_util.h"
 #include "env/env_sampling.h"
 #include "env/ibl_tables.h"
 #include "image/image_io.h"
 #include "integrators/integrator.h"
+#include "render_util.h"
 #include "scene/procedural.h"
 #include "scene/scene_file.h"
-#include "cube_util.h"
-#include "render_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -242,7 +242,8 @@ void checkLambertFloor(const std::string &name, const Light &light,
         for (int y = 0; y < scene.height; ++y)
             for (int x = 0; x < scene.width; ++x) {
                 glm::dvec3 L(0.0);
-                if (expectedAt(x + 0.5f, y + 0.5f, L)) peak = std::max(peak, std::max(L.x, std::max(L.y, L.z)));
+                if (expectedAt(x + 0.5f, y + 0.5f, L))
+                    peak = std::max(peak, std::max(L.x, std::max(L.y, L.z)));
             }
         ASSERT_GT(peak, 0.0) << name << ": the light does not reach the visible floor";
 
@@ -254,7 +255,8 @@ void checkLambertFloor(const std::string &name, const Light &light,
             RenderStats stats;
             const Film film = render(scene, integrator, o, &stats, &tables);
             const Image &beauty = layer(film, "");
-            const Image *var = integrator == "raster-equivalent" ? nullptr : &layer(film, "variance");
+            const Image *var =
+                integrator == "raster-equivalent" ? nullptr : &layer(film, "variance");
             int checked = 0, outside = 0;
             double worstRel = 0, worstZ = 0;
             std::string first;
@@ -262,7 +264,8 @@ void checkLambertFloor(const std::string &name, const Light &light,
                 for (int x = 0; x < film.width(); ++x) {
                     const float *p = beauty.at(x, y);
                     glm::dvec3 expected(0.0), stratumRange(0.0);
-                    if (p[3] < 1.f || !pixelExpectation(integrator, o, x, y, expectedAt, expected, stratumRange))
+                    if (p[3] < 1.f ||
+                        !pixelExpectation(integrator, o, x, y, expectedAt, expected, stratumRange))
                         continue;
                     ++checked;
                     for (int c = 0; c < 3; ++c) {
@@ -273,7 +276,8 @@ void checkLambertFloor(const std::string &name, const Light &light,
                             tol += 5 * sigma;
                             if (sigma > 0) worstZ = std::max(worstZ, err / sigma);
                         }
-                        if (expected[c] > 1e-3 * peak) worstRel = std::max(worstRel, err / expected[c]);
+                        if (expected[c] > 1e-3 * peak)
+                            worstRel = std::max(worstRel, err / expected[c]);
                         if (err > tol && outside++ == 0) {
                             std::ostringstream s;
                             s << "pixel (" << x << ", " << y << ") channel " << c << ": expected "
@@ -283,13 +287,16 @@ void checkLambertFloor(const std::string &name, const Light &light,
                     }
                 }
             const std::string what = name + " " + profileName(profile) + " " + integrator;
-            std::cout << "[ measured ] " << what << ": " << checked << " pixels, max relative error "
-                      << worstRel << (var ? ", max |z| " + std::to_string(worstZ) : std::string()) << "\n";
-            const std::string where = outside ? dumpFilm(film, name + "_" + profileName(profile) + "_" + integrator) : "";
+            std::cout << "[ measured ] " << what << ": " << checked
+                      << " pixels, max relative error " << worstRel
+                      << (var ? ", max |z| " + std::to_string(worstZ) : std::string()) << "\n";
+            const std::string where =
+                outside ? dumpFilm(film, name + "_" + profileName(profile) + "_" + integrator) : "";
             EXPECT_GT(checked, 600) << what;
             EXPECT_EQ(stats.nanSamples, 0u) << what;
-            EXPECT_EQ(outside, 0) << what << ": " << outside << " pixel channels off the closed form; first: "
-                                  << first << "; render: " << where;
+            EXPECT_EQ(outside, 0) << what << ": " << outside
+                                  << " pixel channels off the closed form; first: " << first
+                                  << "; render: " << where;
         }
     }
 }
@@ -338,8 +345,10 @@ TEST(Lights, LambertPlaneUnderSpotLight) {
         const double d2 = glm::dot(toLight, toLight);
         const glm::dvec3 l = toLight / std::sqrt(d2);
         const double cosOuter = std::cos(double(light.outerConeAngle));
-        const double scale = 1.0 / std::max(0.001, std::cos(double(light.innerConeAngle)) - cosOuter);
-        const double a = std::clamp(glm::dot(glm::dvec3(light.direction), -l) * scale - cosOuter * scale, 0.0, 1.0);
+        const double scale =
+            1.0 / std::max(0.001, std::cos(double(light.innerConeAngle)) - cosOuter);
+        const double a = std::clamp(
+            glm::dot(glm::dvec3(light.direction), -l) * scale - cosOuter * scale, 0.0, 1.0);
         return glm::dvec3(light.color) * double(light.intensity) / d2 * l.y * (a * a);
     });
 }
@@ -406,12 +415,15 @@ TEST(Integrators, ConvergenceIsInverseSqrtSpp) {
     const double n = double(spps.size());
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (size_t i = 0; i < spps.size(); ++i) {
-        sx += logSpp[i], sy += logRmse[i], sxx += logSpp[i] * logSpp[i], sxy += logSpp[i] * logRmse[i];
+        sx += logSpp[i], sy += logRmse[i], sxx += logSpp[i] * logSpp[i],
+            sxy += logSpp[i] * logRmse[i];
     }
     const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-    std::cout << "[ measured ] Integrators.ConvergenceIsInverseSqrtSpp (reference 1024 spp, its own RMSE "
-              << std::sqrt(refNoise) << " subtracted):" << figures.str() << " slope " << slope << "\n";
-    const std::string where = (slope < -0.6 || slope > -0.4) ? dumpFilm(reference, "convergence_reference") : "";
+    std::cout
+        << "[ measured ] Integrators.ConvergenceIsInverseSqrtSpp (reference 1024 spp, its own RMSE "
+        << std::sqrt(refNoise) << " subtracted):" << figures.str() << " slope " << slope << "\n";
+    const std::string where =
+        (slope < -0.6 || slope > -0.4) ? dumpFilm(reference, "convergence_reference") : "";
     EXPECT_GE(slope, -0.6) << figures.str() << " reference: " << where;
     EXPECT_LE(slope, -0.4) << figures.str() << " reference: " << where;
 }
@@ -440,12 +452,13 @@ TEST(Integrators, DeterministicAcrossThreads) {
             if (differ) {
                 const int c = a[l].image.channels;
                 const size_t px = firstAt / c;
-                EXPECT_EQ(differ, 0u) << integrator << " layer '" << a[l].name << "': " << differ
-                                      << " values differ between 1 and 2 threads; first at pixel ("
-                                      << px % a[l].image.width << ", " << px / a[l].image.width
-                                      << ") channel " << firstAt % c << ": " << pa[firstAt] << " vs "
-                                      << pb[firstAt] << "; renders: " << dumpFilm(films[0], integrator + "_1thread")
-                                      << ", " << dumpFilm(films[1], integrator + "_2threads");
+                EXPECT_EQ(differ, 0u)
+                    << integrator << " layer '" << a[l].name << "': " << differ
+                    << " values differ between 1 and 2 threads; first at pixel ("
+                    << px % a[l].image.width << ", " << px / a[l].image.width << ") channel "
+                    << firstAt % c << ": " << pa[firstAt] << " vs " << pb[firstAt]
+                    << "; renders: " << dumpFilm(films[0], integrator + "_1thread") << ", "
+                    << dumpFilm(films[1], integrator + "_2threads");
             }
         }
     }
@@ -506,11 +519,14 @@ TEST(Integrators, NanInputsDoNotPoisonImage) {
                                     std::to_string(v);
                     }
         std::cout << "[ measured ] Integrators.NanInputsDoNotPoisonImage " << integrator << ": "
-                  << stats.nanSamples << " NaN/Inf samples counted, " << bad << " non-finite values written\n";
-        const std::string where = bad || stats.nanSamples == 0 ? dumpFilm(film, "nan_" + integrator) : "";
+                  << stats.nanSamples << " NaN/Inf samples counted, " << bad
+                  << " non-finite values written\n";
+        const std::string where =
+            bad || stats.nanSamples == 0 ? dumpFilm(film, "nan_" + integrator) : "";
         EXPECT_EQ(bad, 0u) << integrator << ": non-finite values in the film; first: " << first
                            << "; render: " << where;
-        EXPECT_GT(stats.nanSamples, 0u) << integrator << ": NaN/Inf samples were not counted; render: " << where;
+        EXPECT_GT(stats.nanSamples, 0u)
+            << integrator << ": NaN/Inf samples were not counted; render: " << where;
     }
 }
 
@@ -522,9 +538,10 @@ TEST(Integrators, NanInputsDoNotPoisonImage) {
 // the first and last texel centres). Interpolation error bound per cell: h^2 / 8 max |f''|
 // with f'' estimated from the table's second divided differences (x 2 for safety).
 class LutTable {
-public:
+  public:
     explicit LutTable(Profile profile) {
-        const std::string path = test::testData(std::string("brdf_lut_") + profileName(profile) + ".csv");
+        const std::string path =
+            test::testData(std::string("brdf_lut_") + profileName(profile) + ".csv");
         std::ifstream in(path);
         if (!in) ADD_FAILURE() << "cannot read " << path;
         std::string line;
@@ -563,19 +580,21 @@ public:
         boundB = 2 * h2 / 8 * fB;
     }
 
-private:
+  private:
     struct Point {
         double nov, A, B;
     };
     static double second(const std::vector<Point> &row, size_t m, double Point::*f) {
         const Point &a = row[m - 1], &b = row[m], &c = row[m + 1];
-        return 2 * ((c.*f - b.*f) / (c.nov - b.nov) - (b.*f - a.*f) / (b.nov - a.nov)) / (c.nov - a.nov);
+        return 2 * ((c.*f - b.*f) / (c.nov - b.nov) - (b.*f - a.*f) / (b.nov - a.nov)) /
+               (c.nov - a.nov);
     }
     std::map<int, std::vector<Point>> rows_;
 };
 
 // A sphere of radius 1 at the origin seen from +Z, in a constant environment.
-Scene sphereInConstantEnv(Profile profile, const Material &m, glm::vec3 c, float intensity, int size) {
+Scene sphereInConstantEnv(Profile profile, const Material &m, glm::vec3 c, float intensity,
+                          int size) {
     Scene scene;
     scene.profile = profile;
     addSphere(scene, glm::vec3(0.f), 1.f, m);
@@ -601,16 +620,18 @@ TEST(Integrators, RasterEquivalentMatchesSplitSumFormula) {
         float metallic;
         int j;  // CSV row: roughness (j + 0.5) / 512
     };
-    const Case cases[] = {{{0.8f, 0.5f, 0.2f}, 0.5f, 120}, {{0.7f, 0.7f, 0.7f}, 0.f, 248},
+    const Case cases[] = {{{0.8f, 0.5f, 0.2f}, 0.5f, 120},
+                          {{0.7f, 0.7f, 0.7f}, 0.f, 248},
                           {{0.95f, 0.64f, 0.54f}, 1.f, 504}};
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
         const LutTable lut(profile);
         const auto t0 = std::chrono::steady_clock::now();
         const IblTables tables =
-            buildIblTables(sphereInConstantEnv(profile, Material(), c, intensity, 8).environment, profile,
-                           tableOptions());
+            buildIblTables(sphereInConstantEnv(profile, Material(), c, intensity, 8).environment,
+                           profile, tableOptions());
         std::cout << "[ measured ] IBL tables (512^2 LUT, " << profileName(profile) << ") in "
-                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+                  << " s\n";
         for (const Case &k : cases) {
             ASSERT_TRUE(lut.has(k.j)) << "CSV lacks row j = " << k.j;
             const float roughness = (float(k.j) + 0.5f) / 512.f;
@@ -636,8 +657,8 @@ TEST(Integrators, RasterEquivalentMatchesSplitSumFormula) {
                     lut.at(k.j, NoV, A, B, dA, dB);
                     dA += 1e-4 + 1e-5, dB += 1e-4 + 1e-5;
                     auto compose = [&](double a, double b) {
-                        return glm::dvec3(iblCompose(profile, params, NoV, glm::vec3(cI), glm::vec3(cI),
-                                                     float(a), float(b), 1.f));
+                        return glm::dvec3(iblCompose(profile, params, NoV, glm::vec3(cI),
+                                                     glm::vec3(cI), float(a), float(b), 1.f));
                     };
                     const glm::dvec3 expected = compose(A, B);
                     const glm::dvec3 base = compose(0, 0);
@@ -650,22 +671,24 @@ TEST(Integrators, RasterEquivalentMatchesSplitSumFormula) {
                         if (err > tol && outside++ == 0) {
                             std::ostringstream s;
                             s << "pixel (" << x << ", " << y << ") NoV " << NoV << " channel " << ch
-                              << ": expected " << expected[ch] << " (A " << A << ", B " << B << "), seen "
-                              << beauty.at(x, y)[ch] << ", tolerance " << tol;
+                              << ": expected " << expected[ch] << " (A " << A << ", B " << B
+                              << "), seen " << beauty.at(x, y)[ch] << ", tolerance " << tol;
                             first = s.str();
                         }
                     }
                 }
             std::ostringstream what;
-            what << profileName(profile) << " baseColor " << str(glm::dvec3(k.baseColor)) << " metallic "
-                 << k.metallic << " roughness " << roughness;
-            std::cout << "[ measured ] RasterEquivalentMatchesSplitSumFormula " << what.str() << ": " << checked
-                      << " pixels, max error / tolerance " << worst << "\n";
-            const std::string where = outside ? dumpFilm(re, "splitsum_" + std::string(profileName(profile)) + "_j" +
-                                                                  std::to_string(k.j))
-                                              : "";
+            what << profileName(profile) << " baseColor " << str(glm::dvec3(k.baseColor))
+                 << " metallic " << k.metallic << " roughness " << roughness;
+            std::cout << "[ measured ] RasterEquivalentMatchesSplitSumFormula " << what.str()
+                      << ": " << checked << " pixels, max error / tolerance " << worst << "\n";
+            const std::string where =
+                outside ? dumpFilm(re, "splitsum_" + std::string(profileName(profile)) + "_j" +
+                                           std::to_string(k.j))
+                        : "";
             EXPECT_GT(checked, 300) << what.str();
-            EXPECT_EQ(outside, 0) << what.str() << ": " << outside << " pixel channels off iblCompose on the CSV's"
+            EXPECT_EQ(outside, 0) << what.str() << ": " << outside
+                                  << " pixel channels off iblCompose on the CSV's"
                                   << " (A, B); first: " << first << "; render: " << where;
         }
     }
@@ -682,8 +705,9 @@ TEST(Integrators, LocalVsRasterEquivalentConstantEnv) {
     // Lambertian case must agree to 0.1%.
     const glm::vec3 c(0.9f, 0.8f, 0.6f);
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
-        const IblTables tables = buildIblTables(sphereInConstantEnv(profile, Material(), c, 1.f, 8).environment,
-                                                profile, tableOptions());
+        const IblTables tables =
+            buildIblTables(sphereInConstantEnv(profile, Material(), c, 1.f, 8).environment, profile,
+                           tableOptions());
         for (float s : {0.f, 1.f}) {
             const Material m = pbr({0.8f, 0.6f, 0.4f}, 0.f, 0.6f, s);
             const Scene scene = sphereInConstantEnv(profile, m, c, 1.f, 33);
@@ -718,12 +742,14 @@ TEST(Integrators, LocalVsRasterEquivalentConstantEnv) {
                         const double a = L.at(x, y)[ch], b = R.at(x, y)[ch];
                         const double rel = (b - a) / a;
                         sumLocal += a, sumRe += b, varSum += var.at(x, y)[ch];
-                        bandSum[band] += rel / 3, bandMax[band] = std::max(bandMax[band], std::abs(rel));
+                        bandSum[band] += rel / 3,
+                            bandMax[band] = std::max(bandMax[band], std::abs(rel));
                         const double tol = 5 * std::sqrt(double(var.at(x, y)[ch])) + 1e-3 * a;
                         if (s == 0.f && std::abs(b - a) > tol && outside++ == 0) {
                             std::ostringstream m;
-                            m << "pixel (" << x << ", " << y << ") NoV " << NoV << " channel " << ch << ": local "
-                              << a << ", raster-equivalent " << b << ", tolerance " << tol;
+                            m << "pixel (" << x << ", " << y << ") NoV " << NoV << " channel " << ch
+                              << ": local " << a << ", raster-equivalent " << b << ", tolerance "
+                              << tol;
                             first = m.str();
                         }
                     }
@@ -731,27 +757,30 @@ TEST(Integrators, LocalVsRasterEquivalentConstantEnv) {
                 }
             const double ratio = sumRe / sumLocal - 1, ratioSigma = std::sqrt(varSum) / sumLocal;
             std::ostringstream what, figures;
-            what << profileName(profile) << " dielectric baseColor (0.8, 0.6, 0.4) roughness 0.6 s " << s;
+            what << profileName(profile) << " dielectric baseColor (0.8, 0.6, 0.4) roughness 0.6 s "
+                 << s;
             figures.precision(3);
             for (int b = 0; b < 4; ++b)
-                figures << "; NoV [" << bands[b] << ", " << std::min(bands[b + 1], 1.0) << "): mean "
-                        << 100 * bandSum[b] / std::max(bandCount[b], 1) << "%, max |.| " << 100 * bandMax[b]
-                        << "% (" << bandCount[b] << " px)";
+                figures << "; NoV [" << bands[b] << ", " << std::min(bands[b + 1], 1.0)
+                        << "): mean " << 100 * bandSum[b] / std::max(bandCount[b], 1)
+                        << "%, max |.| " << 100 * bandMax[b] << "% (" << bandCount[b] << " px)";
             std::cout << "[ measured ] LocalVsRasterEquivalentConstantEnv " << what.str()
-                      << ": (raster-equivalent - local) / local over the sphere " << 100 * ratio << "% (local's noise "
-                      << 100 * ratioSigma << "%)" << figures.str() << "\n";
+                      << ": (raster-equivalent - local) / local over the sphere " << 100 * ratio
+                      << "% (local's noise " << 100 * ratioSigma << "%)" << figures.str() << "\n";
             EXPECT_GT(checked, 300);
             if (s == 0.f) {
                 const bool bad = outside > 0 || std::abs(ratio) > 1e-3;
                 const std::string where =
-                    bad ? dumpFilm(local, "local_lambert_" + std::string(profileName(profile))) + ", " +
-                              dumpFilm(re, "re_lambert_" + std::string(profileName(profile)))
+                    bad ? dumpFilm(local, "local_lambert_" + std::string(profileName(profile))) +
+                              ", " + dumpFilm(re, "re_lambert_" + std::string(profileName(profile)))
                         : "";
-                EXPECT_EQ(outside, 0) << what.str() << ": " << outside
-                                      << " pixel channels differ beyond 5 sigma + 0.1%; first: " << first
-                                      << "; renders: " << where;
-                EXPECT_LT(std::abs(ratio), 1e-3) << what.str() << ": the diffuse parts differ by " << ratio * 100
-                                                 << "% over the sphere (expected 0 within 0.1%); renders: " << where;
+                EXPECT_EQ(outside, 0)
+                    << what.str() << ": " << outside
+                    << " pixel channels differ beyond 5 sigma + 0.1%; first: " << first
+                    << "; renders: " << where;
+                EXPECT_LT(std::abs(ratio), 1e-3)
+                    << what.str() << ": the diffuse parts differ by " << ratio * 100
+                    << "% over the sphere (expected 0 within 0.1%); renders: " << where;
             } else {
                 // The split-sum error of this material: a few percent over the sphere (sanity).
                 EXPECT_LT(std::abs(ratio), 0.03) << what.str() << figures.str();
@@ -772,7 +801,8 @@ TEST(Integrators, MirrorSphereReflectsEnvironment) {
     // integrator shades (pixelExpectation; path's jitter bounded by its strata), within
     // 0.2% (the tessellated sphere's normals are within 1.2e-4 of the analytic ones).
     const Environment env = cubeEnvironment(64, [](glm::vec3 d) {
-        return glm::vec3(0.6f + 0.4f * d.x, 0.6f + 0.4f * d.y, 0.6f + 0.4f * d.z) * (1.2f + 0.5f * d.x * d.y);
+        return glm::vec3(0.6f + 0.4f * d.x, 0.6f + 0.4f * d.y, 0.6f + 0.4f * d.z) *
+               (1.2f + 0.5f * d.x * d.y);
     });
     const int size = 49, centre = size / 2;
     for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
@@ -795,15 +825,18 @@ TEST(Integrators, MirrorSphereReflectsEnvironment) {
             const FilmFunction reflection = [&](float px, float py, glm::dvec3 &L) {
                 const Ray ray = camera.generateRay(px, py);
                 glm::dvec3 hp(0.0), hn(0.0);
-                if (!hitSphere(ray, glm::dvec3(0.0), 1.0, hp, hn) || glm::dot(hn, -glm::dvec3(ray.dir)) < 0.2)
+                if (!hitSphere(ray, glm::dvec3(0.0), 1.0, hp, hn) ||
+                    glm::dot(hn, -glm::dvec3(ray.dir)) < 0.2)
                     return false;
                 const glm::vec3 nn(hn), vv = -ray.dir;
                 const float nv = glm::dot(nn, vv);
-                L = glm::dvec3(deltaLobeWeight(profile, params, nv) * env.radiance(2.f * nv * nn - vv));
+                L = glm::dvec3(deltaLobeWeight(profile, params, nv) *
+                               env.radiance(2.f * nv * nn - vv));
                 return true;
             };
             std::ostringstream what;
-            what << profileName(profile) << " mirror metal baseColor " << str(glm::dvec3(baseColor));
+            what << profileName(profile) << " mirror metal baseColor "
+                 << str(glm::dvec3(baseColor));
             for (const std::string integrator : {"path", "local"}) {
                 RenderOptions o;
                 o.spp = integrator == "path" ? 16 : 1;
@@ -814,7 +847,8 @@ TEST(Integrators, MirrorSphereReflectsEnvironment) {
                 bool bad = false;
                 std::ostringstream seen;
                 for (int ch = 0; ch < 3; ++ch) {
-                    const double tol = 5 * std::sqrt(double(var.at(centre, centre)[ch])) + 2e-3 * expected[ch];
+                    const double tol =
+                        5 * std::sqrt(double(var.at(centre, centre)[ch])) + 2e-3 * expected[ch];
                     bad |= std::abs(p[ch] - expected[ch]) > tol;
                     seen << (ch ? ", " : "(") << p[ch];
                 }
@@ -825,28 +859,36 @@ TEST(Integrators, MirrorSphereReflectsEnvironment) {
                 for (int y = 0; y < size; ++y)
                     for (int x = 0; x < size; ++x) {
                         glm::dvec3 e(0.0), jitter(0.0);
-                        if (img.at(x, y)[3] < 1.f || !pixelExpectation(integrator, o, x, y, reflection, e, jitter))
+                        if (img.at(x, y)[3] < 1.f ||
+                            !pixelExpectation(integrator, o, x, y, reflection, e, jitter))
                             continue;
                         ++checked;
                         for (int ch = 0; ch < 3; ++ch) {
-                            const double tol = 5 * std::sqrt(double(var.at(x, y)[ch])) + jitter[ch] + 2e-3 * e[ch];
+                            const double tol =
+                                5 * std::sqrt(double(var.at(x, y)[ch])) + jitter[ch] + 2e-3 * e[ch];
                             if (std::abs(img.at(x, y)[ch] - e[ch]) > tol && outside++ == 0)
-                                first = "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") channel " +
-                                        std::to_string(ch) + ": expected " + std::to_string(e[ch]) + ", seen " +
-                                        std::to_string(img.at(x, y)[ch]) + ", tolerance " + std::to_string(tol);
+                                first = "pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                                        ") channel " + std::to_string(ch) + ": expected " +
+                                        std::to_string(e[ch]) + ", seen " +
+                                        std::to_string(img.at(x, y)[ch]) + ", tolerance " +
+                                        std::to_string(tol);
                         }
                     }
-                std::cout << "[ measured ] MirrorSphereReflectsEnvironment " << what.str() << " " << integrator
-                          << ": centre pixel " << seen.str() << " vs " << str(expected) << "; " << checked
-                          << " sphere pixels checked\n";
-                const std::string where = bad || outside ? dumpFilm(film, "mirror_" + integrator) : "";
-                EXPECT_FALSE(bad) << what.str() << " " << integrator << ": centre pixel, n " << str(glm::dvec3(n))
-                                  << ": expected deltaLobeWeight x L(reflect(-v, n)) = " << str(expected) << ", seen "
-                                  << seen.str() << "; render: " << where;
+                std::cout << "[ measured ] MirrorSphereReflectsEnvironment " << what.str() << " "
+                          << integrator << ": centre pixel " << seen.str() << " vs "
+                          << str(expected) << "; " << checked << " sphere pixels checked\n";
+                const std::string where =
+                    bad || outside ? dumpFilm(film, "mirror_" + integrator) : "";
+                EXPECT_FALSE(bad) << what.str() << " " << integrator << ": centre pixel, n "
+                                  << str(glm::dvec3(n))
+                                  << ": expected deltaLobeWeight x L(reflect(-v, n)) = "
+                                  << str(expected) << ", seen " << seen.str()
+                                  << "; render: " << where;
                 EXPECT_GT(checked, 800) << what.str() << " " << integrator;
-                EXPECT_EQ(outside, 0) << what.str() << " " << integrator << ": " << outside << " of " << checked
-                                      << " sphere pixels off deltaLobeWeight x L(reflect(-v, n)); first: " << first
-                                      << "; render: " << where;
+                EXPECT_EQ(outside, 0)
+                    << what.str() << " " << integrator << ": " << outside << " of " << checked
+                    << " sphere pixels off deltaLobeWeight x L(reflect(-v, n)); first: " << first
+                    << "; render: " << where;
             }
         }
     }
@@ -861,14 +903,15 @@ TEST(Integrators, AovLayersAreConsistent) {
     const glm::dvec2 planeSize(6.0, 4.0);
     Scene scene;
     addSphere(scene, glm::vec3(sphereCentre), 1.f, pbr({0.8f, 0.2f, 0.2f}, 0.f, 0.5f));
-    addPlane(scene, glm::vec3(planeCentre), {0, 1, 0}, glm::vec2(planeSize), pbr({0.5f, 0.5f, 0.5f}, 0.f, 0.8f));
+    addPlane(scene, glm::vec3(planeCentre), {0, 1, 0}, glm::vec2(planeSize),
+             pbr({0.5f, 0.5f, 0.5f}, 0.f, 0.8f));
     setConstantEnvironment(scene, glm::vec3(0.5f));
     setCamera(scene, {0.3f, 1.2f, 5.f}, {0.f, -0.3f, 0.f}, 45.f, 64, 48);
     const Camera camera = cameraOf(scene);
     const Film film = render(scene, "aov", RenderOptions());
     const Image &N = layer(film, "N"), &T = layer(film, "T"), &uv = layer(film, "uv"),
-                &depth = layer(film, "depth"), &obj = layer(film, "objectId"), &mat = layer(film, "materialId"),
-                &Ng = layer(film, "Ng");
+                &depth = layer(film, "depth"), &obj = layer(film, "objectId"),
+                &mat = layer(film, "materialId"), &Ng = layer(film, "Ng");
     const glm::dvec3 fwd(camera.forward());
     int counts[3] = {0, 0, 0}, failures = 0;
     std::ostringstream first;
@@ -883,30 +926,41 @@ TEST(Integrators, AovLayersAreConsistent) {
             const int id = int(obj.at(x, y)[0]);
             if (id < 0) {
                 ++counts[2];
-                if (obj.at(x, y)[0] != -1.f || mat.at(x, y)[0] != -1.f || !std::isinf(depth.at(x, y)[0]))
-                    fail(x, y, "background: objectId " + std::to_string(obj.at(x, y)[0]) + ", materialId " +
-                                   std::to_string(mat.at(x, y)[0]) + ", depth " + std::to_string(depth.at(x, y)[0]) +
-                                   " (expected -1, -1, inf)");
+                if (obj.at(x, y)[0] != -1.f || mat.at(x, y)[0] != -1.f ||
+                    !std::isinf(depth.at(x, y)[0]))
+                    fail(x, y,
+                         "background: objectId " + std::to_string(obj.at(x, y)[0]) +
+                             ", materialId " + std::to_string(mat.at(x, y)[0]) + ", depth " +
+                             std::to_string(depth.at(x, y)[0]) + " (expected -1, -1, inf)");
                 continue;
             }
             ++counts[std::min(id, 1)];
-            if (mat.at(x, y)[0] != float(id)) fail(x, y, "materialId " + std::to_string(mat.at(x, y)[0]) + " on object " + std::to_string(id));
+            if (mat.at(x, y)[0] != float(id))
+                fail(x, y,
+                     "materialId " + std::to_string(mat.at(x, y)[0]) + " on object " +
+                         std::to_string(id));
             const glm::dvec3 n(N.at(x, y)[0], N.at(x, y)[1], N.at(x, y)[2]);
             const glm::dvec3 t(T.at(x, y)[0], T.at(x, y)[1], T.at(x, y)[2]);
             const glm::dvec3 ng(Ng.at(x, y)[0], Ng.at(x, y)[1], Ng.at(x, y)[2]);
             // N: unit, facing the camera (an interpolated sphere normal may lean up to about
             // pi/256 rad off the facet's, so at grazing pixels N.v may dip to -0.012).
             worstLen = std::max(worstLen, std::abs(glm::length(n) - 1));
-            if (std::abs(glm::length(n) - 1) > 1e-5) fail(x, y, "|N| = " + std::to_string(glm::length(n)));
+            if (std::abs(glm::length(n) - 1) > 1e-5)
+                fail(x, y, "|N| = " + std::to_string(glm::length(n)));
             if (glm::dot(n, -d) < (glm::dot(ng, -d) > 0.02 ? 0.0 : -0.02))
-                fail(x, y, "N " + str(n) + " faces away from the camera (N.v = " + std::to_string(glm::dot(n, -d)) + ")");
+                fail(x, y,
+                     "N " + str(n) + " faces away from the camera (N.v = " +
+                         std::to_string(glm::dot(n, -d)) + ")");
             // T orthogonal to N (before normal mapping: the interpolated tangent), unit, w = +1
             // (both procedural meshes have w = +1 everywhere).
             worstTN = std::max(worstTN, std::abs(glm::dot(t, n)));
-            if (std::abs(glm::dot(t, n)) > 1e-3) fail(x, y, "T.N = " + std::to_string(glm::dot(t, n)));
+            if (std::abs(glm::dot(t, n)) > 1e-3)
+                fail(x, y, "T.N = " + std::to_string(glm::dot(t, n)));
             // w is interpolated as GL interpolates it: 1 up to the rounding of the weights.
             if (std::abs(glm::length(t) - 1) > 1e-5 || std::abs(T.at(x, y)[3] - 1.f) > 1e-6f)
-                fail(x, y, "|T| = " + std::to_string(glm::length(t)) + ", w = " + std::to_string(T.at(x, y)[3]));
+                fail(x, y,
+                     "|T| = " + std::to_string(glm::length(t)) +
+                         ", w = " + std::to_string(T.at(x, y)[3]));
             // depth: distance along the view axis to the analytic surface.
             double tHit = -1;
             if (id == 1) {
@@ -914,29 +968,37 @@ TEST(Integrators, AovLayersAreConsistent) {
                 const glm::dvec3 p = o + tHit * d;
                 const glm::dvec2 uvExpected((p.x - planeCentre.x) / planeSize.x + 0.5,
                                             (p.z - planeCentre.z) / planeSize.y + 0.5);
-                const double e = std::max(std::abs(uv.at(x, y)[0] - uvExpected.x), std::abs(uv.at(x, y)[1] - uvExpected.y));
+                const double e = std::max(std::abs(uv.at(x, y)[0] - uvExpected.x),
+                                          std::abs(uv.at(x, y)[1] - uvExpected.y));
                 worstUv = std::max(worstUv, e);
                 if (e > 1e-4)
-                    fail(x, y, "uv (" + std::to_string(uv.at(x, y)[0]) + ", " + std::to_string(uv.at(x, y)[1]) +
-                                   "), expected (" + std::to_string(uvExpected.x) + ", " + std::to_string(uvExpected.y) + ")");
+                    fail(x, y,
+                         "uv (" + std::to_string(uv.at(x, y)[0]) + ", " +
+                             std::to_string(uv.at(x, y)[1]) + "), expected (" +
+                             std::to_string(uvExpected.x) + ", " + std::to_string(uvExpected.y) +
+                             ")");
                 if (glm::distance(n, glm::dvec3(0, 1, 0)) > 1e-6) fail(x, y, "plane N " + str(n));
             } else {
                 glm::dvec3 p(0.0), sn(0.0);
                 // Near the silhouette the ray meets a facet far from the sphere: compare only
                 // where the analytic hit is at least mildly frontal.
-                if (hitSphere(ray, sphereCentre, 1.0, p, sn) && glm::dot(sn, -d) > 0.3) tHit = glm::dot(p - o, d);
+                if (hitSphere(ray, sphereCentre, 1.0, p, sn) && glm::dot(sn, -d) > 0.3)
+                    tHit = glm::dot(p - o, d);
             }
             if (tHit > 0) {
                 const double expected = tHit * glm::dot(d, fwd);
                 const double rel = std::abs(depth.at(x, y)[0] - expected) / expected;
                 worstDepth = std::max(worstDepth, rel);
                 if (rel > (id == 1 ? 1e-5 : 5e-4))
-                    fail(x, y, "depth " + std::to_string(depth.at(x, y)[0]) + ", expected " + std::to_string(expected));
+                    fail(x, y,
+                         "depth " + std::to_string(depth.at(x, y)[0]) + ", expected " +
+                             std::to_string(expected));
             }
         }
-    std::cout << "[ measured ] AovLayersAreConsistent: " << counts[0] << " sphere, " << counts[1] << " plane, "
-              << counts[2] << " background pixels; max | |N| - 1 | " << worstLen << ", max |T.N| " << worstTN
-              << ", max uv error " << worstUv << ", max relative depth error " << worstDepth << "\n";
+    std::cout << "[ measured ] AovLayersAreConsistent: " << counts[0] << " sphere, " << counts[1]
+              << " plane, " << counts[2] << " background pixels; max | |N| - 1 | " << worstLen
+              << ", max |T.N| " << worstTN << ", max uv error " << worstUv
+              << ", max relative depth error " << worstDepth << "\n";
     EXPECT_GT(counts[0], 300);
     EXPECT_GT(counts[1], 300);
     EXPECT_GT(counts[2], 50);

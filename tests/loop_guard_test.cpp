@@ -23,12 +23,12 @@
 
 #include "core/error.h"
 #include "env/ibl_tables.h"
+#include "gl_util.h"
 #include "raster/gl_program.h"
 #include "raster/gpu_precompute.h"
 #include "raster/loop_guard.h"
 #include "raster/raster_renderer.h"
 #include "scene/scene_file.h"
-#include "gl_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -103,8 +103,7 @@ void main() {
     // The declarations go on the first function's line, before it.
     EXPECT_NE(out[6].find("bool plumb_loopGuard("), std::string::npos) << out[6];
     EXPECT_NE(out[6].find("float sum(int m) {"), std::string::npos) << out[6];
-    EXPECT_NE(out[8].find("for (int i = 0; plumb_loopGuard(0, (i < m)); ++i)"),
-              std::string::npos)
+    EXPECT_NE(out[8].find("for (int i = 0; plumb_loopGuard(0, (i < m)); ++i)"), std::string::npos)
         << out[8];
     EXPECT_NE(out[8].find("{ plumb_loopN[0] = 0; break; }"), std::string::npos) << out[8];
     EXPECT_NE(out[11].find("void plumb_userMain()"), std::string::npos) << out[11];
@@ -144,7 +143,8 @@ void main() {
     ASSERT_EQ(out.size(), in.size() + 1) << g.text;
     EXPECT_NE(out[8].find("for (int q = 0; plumb_loopGuard(0, (q < 5)) ; ++q) { n += 1;"),
               std::string::npos)
-        << "the use expands in place, `++q` stays one token:\n" << out[8];
+        << "the use expands in place, `++q` stays one token:\n"
+        << out[8];
     EXPECT_NE(out[8].find("{ plumb_loopN[0] = 0; break; }"), std::string::npos) << out[8];
     EXPECT_EQ(out[9], "") << "the use's second line stays, empty";
     EXPECT_NE(out[10].find("while (plumb_loopGuard(1, (true)))"), std::string::npos) << out[10];
@@ -353,11 +353,13 @@ TEST(LoopGuard, FiniteLoopsRenderBitForBit) {
         "#version 410 core\nuniform vec4 baseColorFactor;\nuniform int lightCount;\n"
         "out vec4 c;\n"
         "float wave(float x) {\n"
-        "    for (int i = 0; i < 100000; ++i) { if (i == 40 + lightCount) return x; x = sin(x + 1.0); }\n"
+        "    for (int i = 0; i < 100000; ++i) { if (i == 40 + lightCount) return x; x = sin(x + "
+        "1.0); }\n"
         "    return 0.0;\n}\n"
         "void main() {\n    float x = 0.0;\n"
         "    for (int i = 0; i < 5000; ++i) x += sin(float(i) * 0.001 + gl_FragCoord.x);\n"
-        "    int j = 0;\n    while (true) { if (++j > 300) break; if (j % 2 == 0) continue; x += 1e-3 * float(j); }\n"
+        "    int j = 0;\n    while (true) { if (++j > 300) break; if (j % 2 == 0) continue; x += "
+        "1e-3 * float(j); }\n"
         "    do { x *= 0.999; } while (--j > 0);\n"
         "    c = vec4(baseColorFactor.rgb * (1.0 + 1e-4 * x) * wave(gl_FragCoord.y), 1.0);\n}\n",
         "#version 410 core\nlayout(location = 0) in vec3 position;\n"
@@ -378,12 +380,14 @@ TEST(LoopGuard, ReferenceProgramsRenderBitForBit) {
     const std::string dir = caseDir("reference_programs");
     Scene scene = sphereScene(dir);
     // The bundled studio HDR, for tables that vary.
-    scene.environment = loadScene(writeText(dir + "/studio.json", R"({
+    scene.environment = loadScene(writeText(dir + "/studio.json",
+                                            R"({
   "environment": {"equirect": ")" + std::string(PLUMB_SOURCE_DIR) +
                                                 "/scenes/default/studio_small_03_1k.hdr" + R"("},
   "objects": [{"shape": "sphere", "radius": 1}],
   "camera": {"position": [0, 0, 3], "target": [0, 0, 0], "yfovDeg": 40}
-})")).environment;
+})"))
+                            .environment;
     IblOptions io;
     io.quiet = true;
     io.cacheDir = test::outputDir("loop_guard/ibl-cache");
@@ -392,7 +396,8 @@ TEST(LoopGuard, ReferenceProgramsRenderBitForBit) {
     io.brdfLutSize = 32;
     const IblTables tables = buildIblTables(scene.environment, scene.profile, io);
     const Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
-    for (const char *shader : {"unlit-texture", "phong-normalmap", "mirror", "pbr-direct", "pbr-ibl"}) {
+    for (const char *shader :
+         {"unlit-texture", "phong-normalmap", "mirror", "pbr-direct", "pbr-ibl"}) {
         RasterOptions o;
         o.shader = shader;
         o.ssaa = 2;
@@ -438,18 +443,18 @@ TEST(LoopGuard, PrecomputeShadersAreGuarded) {
     ASSERT_EQ(reference.tables.prefilter.levels(), o.prefilterLevels);
     EXPECT_TRUE(sameBits(guarded.tables.brdfLut, reference.tables.brdfLut));
     for (int f = 0; f < 6; ++f) {
-        EXPECT_TRUE(sameBits(guarded.tables.irradiance.face(f, 0),
-                             reference.tables.irradiance.face(f, 0)));
+        EXPECT_TRUE(
+            sameBits(guarded.tables.irradiance.face(f, 0), reference.tables.irradiance.face(f, 0)));
         for (int l = 0; l < o.prefilterLevels; ++l)
             EXPECT_TRUE(sameBits(guarded.tables.prefilter.face(f, l),
                                  reference.tables.prefilter.face(f, l)));
     }
-    user.irradianceShader = writeText(
-        dir + "/endless_irradiance.frag",
-        "#version 410 core\nin vec3 localPos;\nuniform samplerCube environmentMap;\n"
-        "out vec4 FragColor;\nvoid main() {\n    vec3 s = vec3(0.0);\n"
-        "    for (;;) s += texture(environmentMap, localPos).rgb;\n"
-        "    FragColor = vec4(s, 1.0);\n}\n");
+    user.irradianceShader =
+        writeText(dir + "/endless_irradiance.frag",
+                  "#version 410 core\nin vec3 localPos;\nuniform samplerCube environmentMap;\n"
+                  "out vec4 FragColor;\nvoid main() {\n    vec3 s = vec3(0.0);\n"
+                  "    for (;;) s += texture(environmentMap, localPos).rgb;\n"
+                  "    FragColor = vec4(s, 1.0);\n}\n");
     try {
         gpuPrecomputeIblTables(gl(), env, Profile::LearnOpenGL, user, warnings);
         FAIL() << "an endless precompute shader finished";
@@ -505,11 +510,11 @@ TEST(LoopGuard, MissingVersionGetsAHint) {
 TEST(LoopGuard, CompileErrorsNameTheUsersLine) {
     const std::string dir = caseDir("compile_error");
     const Scene scene = sphereScene(dir);
-    const Program p = writeProgram(
-        dir, "broken",
-        "#version 410 core\nout vec4 c;\nvoid main() {\n    float x = 0.0;\n"
-        "    for (int i = 0; i < 10; ++i) x += 1.0;\n    while (x) x -= 1.0;\n"
-        "    c = vec4(x, notDeclared, 0.0, 1.0);\n}\n");
+    const Program p =
+        writeProgram(dir, "broken",
+                     "#version 410 core\nout vec4 c;\nvoid main() {\n    float x = 0.0;\n"
+                     "    for (int i = 0; i < 10; ++i) x += 1.0;\n    while (x) x -= 1.0;\n"
+                     "    c = vec4(x, notDeclared, 0.0, 1.0);\n}\n");
     const std::string message = inputError(scene, p);
     EXPECT_NE(message.find(p.frag + ":6:"), std::string::npos) << message;
     EXPECT_NE(message.find(p.frag + ":7:"), std::string::npos) << message;
@@ -549,8 +554,7 @@ TEST(LoopGuardCli, EveryCommandFailsAProgramThatDidNotFinish) {
          dir + "/out.exr"},
         {"check", "check " + scene + " -o " + dir + "/check --ssaa 1 --no-path" + program,
          dir + "/check"},
-        {"diagnose", "diagnose " + scene + " -o " + dir + "/diagnose" + program,
-         dir + "/diagnose"},
+        {"diagnose", "diagnose " + scene + " -o " + dir + "/diagnose" + program, dir + "/diagnose"},
     };
     for (const Case &c : cases) {
         fs::remove_all(c.output);

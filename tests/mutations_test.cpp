@@ -22,6 +22,7 @@
 #include "core/warnings.h"
 #include "diagnose/mutations.h"
 #include "env/ibl_tables.h"
+#include "gl_util.h"
 #include "image/color.h"
 #include "image/image_io.h"
 #include "materials/mistakes.h"
@@ -32,7 +33,6 @@
 #include "raster/raster_renderer.h"
 #include "raster/shader_contract.h"
 #include "scene/scene_file.h"
-#include "gl_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -48,8 +48,8 @@ std::string label(const Mutation &m) {
 }
 
 std::string caseDir(const Mutation &m) {
-    std::string name = m.id + (m.precompute ? "-precompute" : "") +
-                       (m.variant.empty() ? "" : "-" + m.variant);
+    std::string name =
+        m.id + (m.precompute ? "-precompute" : "") + (m.variant.empty() ? "" : "-" + m.variant);
     return test::outputDir("mutations/" + name);
 }
 
@@ -114,10 +114,9 @@ double relativeL1(const Image &test, const Image &ref, int *pixels, const std::s
     *pixels = 0;
     if (test.width != ref.width || test.height != ref.height || test.channels != ref.channels ||
         ref.channels < 4 || ref.empty()) {
-        ADD_FAILURE() << what << ": relative L1 of a " << test.width << "x" << test.height
-                      << "x" << test.channels << " image against a " << ref.width << "x"
-                      << ref.height << "x" << ref.channels
-                      << " reference is undefined (same size, RGBA needed)";
+        ADD_FAILURE() << what << ": relative L1 of a " << test.width << "x" << test.height << "x"
+                      << test.channels << " image against a " << ref.width << "x" << ref.height
+                      << "x" << ref.channels << " reference is undefined (same size, RGBA needed)";
         return std::nan("");
     }
     double num = 0, den = 0;
@@ -160,8 +159,7 @@ TEST(Mutations, EveryCatalogueEntryHasOne) {
         if (info.id == MistakeId::UnusedInput) continue;
         const bool pre = info.stage == MistakeStage::Precompute;
         const Mutation *m = findMutation(info.name, pre);
-        EXPECT_NE(m, nullptr) << "no mutation plants " << info.name
-                              << (pre ? " (precompute)" : "");
+        EXPECT_NE(m, nullptr) << "no mutation plants " << info.name << (pre ? " (precompute)" : "");
         if (m) {
             EXPECT_EQ(m->precompute, pre) << info.name;
             EXPECT_TRUE(fs::exists(std::string(PLUMB_SOURCE_DIR) + "/" + m->scene))
@@ -202,8 +200,7 @@ TEST(Mutations, PrecomputeMutationsFailTheirTable) {
         o.prefilterShader = p.prefilter;
         o.brdfLutShader = p.brdfLut;
         const int table = !p.irradiance.empty() ? 0 : !p.prefilter.empty() ? 1 : 2;
-        ASSERT_EQ(int(!p.irradiance.empty()) + int(!p.prefilter.empty()) +
-                      int(!p.brdfLut.empty()),
+        ASSERT_EQ(int(!p.irradiance.empty()) + int(!p.prefilter.empty()) + int(!p.brdfLut.empty()),
                   1)
             << label(m) << " plants exactly one precompute shader";
         Warnings warnings;
@@ -259,8 +256,8 @@ TEST(Mutations, SurfaceMutationsChangeTheImage) {
         std::printf("%s", line);
         table += line;
         EXPECT_GT(pixels, 1000) << "the scene's geometry covers too little of the image";
-        EXPECT_GT(d, kMinChange) << label(m) << " barely changes " << m.scene
-                                 << ": relative L1 " << d;
+        EXPECT_GT(d, kMinChange) << label(m) << " barely changes " << m.scene << ": relative L1 "
+                                 << d;
     }
     std::ofstream(test::outputDir("mutations") + "/differences.txt") << table;
 }
@@ -314,12 +311,11 @@ TEST(CourseProgram, MatchesReferencePbrIbl) {
         o.bindings = readBindings(course + "pbr_bindings.json");
         o.outputEncoding = OutputEncoding::ReinhardGamma22;
         const Image image = render(loaded(scene), o).layers.at(0).image;
-        writePreview(test::outputDir("mutations/course") + "/" + fs::path(scene).stem().string() +
-                         ".png",
-                     image);
+        writePreview(
+            test::outputDir("mutations/course") + "/" + fs::path(scene).stem().string() + ".png",
+            image);
         int pixels = 0;
-        const double d =
-            relativeL1(image, referenceImage(scene, "pbr-ibl"), &pixels, scene);
+        const double d = relativeL1(image, referenceImage(scene, "pbr-ibl"), &pixels, scene);
         std::printf("[ measured ] course pbr_ibl on %-30s rel. L1 %.2e (%d px)\n", scene, d,
                     pixels);
         EXPECT_LT(d, 2e-3) << scene;
@@ -351,8 +347,7 @@ TEST(Mutations, ChangedReferenceThrowsNamingTheFile) {
     const std::string dir = test::outputDir("mutations/changed-reference");
     const fs::path materials = fs::path(dir) / "materials";
     fs::remove_all(materials);
-    fs::copy(std::string(PLUMB_SOURCE_DIR) + "/materials", materials,
-             fs::copy_options::recursive);
+    fs::copy(std::string(PLUMB_SOURCE_DIR) + "/materials", materials, fs::copy_options::recursive);
     const fs::path kernel = materials / "pbr_ibl.glsl";
     std::string text = readText(kernel.string());
     const std::string from = "PLUMB_MISTAKE_LUT_AXES_SWAPPED";

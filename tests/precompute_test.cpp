@@ -13,12 +13,12 @@
 
 #include "core/warnings.h"
 #include "env/ibl_tables.h"
+#include "gl_util.h"
 #include "raster/egl_context.h"
 #include "raster/gl_program.h"
 #include "raster/gpu_precompute.h"
 #include "raster/precompute_check.h"
 #include "scene/scene_file.h"
-#include "gl_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -65,8 +65,7 @@ IblTables cpuTables(const Environment &env, Profile profile, Sizes s) {
 }
 
 GpuPrecomputeResult gpuTables(const Environment &env, Profile profile, const IblTables &like,
-                              const std::string &irradiance = "",
-                              const std::string &prefilter = "",
+                              const std::string &irradiance = "", const std::string &prefilter = "",
                               const std::string &lut = "") {
     GpuPrecomputeOptions o = precomputeOptionsLike(like);
     o.irradianceShader = irradiance;
@@ -136,8 +135,8 @@ TEST(GpuPrecompute, WhiteEnvironmentGivesOne) {
     ASSERT_EQ(r.tables.prefilter.levels(), 5);
     for (int level = 0; level < 5; ++level) {
         const double d = maxDeviation(r.tables.prefilter, level);
-        std::printf("[ measured ] white environment: prefilter level %d max |L - 1| %.3g\n",
-                    level, d);
+        std::printf("[ measured ] white environment: prefilter level %d max |L - 1| %.3g\n", level,
+                    d);
         EXPECT_LT(d, 1e-4) << "prefilter level " << level << " of a white environment";
     }
 }
@@ -182,8 +181,8 @@ TEST(GpuPrecompute, MutatedUserShadersFailTheirTable) {
                 "float alpha = alphaFromRoughness(roughness);", "float alpha = roughness;"),
          ""},
         {"LUT with the punctual k = (r + 1)^2 / 8", 2, "", "",
-         mutate("lut_k_direct.frag", "precompute_brdf_lut.frag",
-                "float k = k_IBL(alpha);", "float k = k_Direct(roughness);")},
+         mutate("lut_k_direct.frag", "precompute_brdf_lut.frag", "float k = k_IBL(alpha);",
+                "float k = k_Direct(roughness);")},
         {"LUT with its axes swapped", 2, "", "",
          mutate("lut_swapped.frag", "precompute_brdf_lut.frag", lutCall,
                 "integrateBrdf(TexCoords.y, TexCoords.x)")},

@@ -47,11 +47,12 @@ TEST(Procedural, SphereFramesFollowHandednessRule) {
 }
 
 TEST(Procedural, PlaneFramesFollowHandednessRule) {
-    for (glm::vec3 n : {glm::vec3(0, 1, 0), glm::vec3(0, -1, 0), glm::vec3(0, 0, 1),
-                        glm::vec3(1, 2, -0.5f)}) {
+    for (glm::vec3 n :
+         {glm::vec3(0, 1, 0), glm::vec3(0, -1, 0), glm::vec3(0, 0, 1), glm::vec3(1, 2, -0.5f)}) {
         Mesh p = makePlane(n, {2.f, 3.f}, 4, {2.f, 1.f});
         checkFrames(p, "plane");
-        for (const glm::vec3 &pn : p.normals) EXPECT_NEAR(glm::dot(pn, glm::normalize(n)), 1.f, 1e-6f);
+        for (const glm::vec3 &pn : p.normals)
+            EXPECT_NEAR(glm::dot(pn, glm::normalize(n)), 1.f, 1e-6f);
     }
 }
 

@@ -38,18 +38,18 @@
 #include "accel/embree_scene.h"
 #include "core/error.h"
 #include "env/ibl_tables.h"
+#include "gl_util.h"
 #include "image/color.h"
 #include "image/image_io.h"
 #include "integrators/integrator.h"
-#include "materials/lights.h"
-#include "scene/frame_inputs.h"
 #include "materials/blinn_phong.h"
+#include "materials/lights.h"
 #include "raster/egl_context.h"
 #include "raster/gl_program.h"
 #include "raster/raster_renderer.h"
 #include "raster/shader_contract.h"
+#include "scene/frame_inputs.h"
 #include "scene/scene_file.h"
-#include "gl_util.h"
 #include "test_util.h"
 
 namespace plumb {
@@ -99,9 +99,8 @@ Film renderCpp(const Scene &scene, const std::string &integrator, RenderOptions 
 
 // The C++ twin of a program no integrator implements: `shade` at GL's k x k sub-sample
 // centres (raster-equivalent's loop), the environment where the ray misses.
-Film renderCppLoop(
-    const Scene &scene, int k,
-    const std::function<glm::vec3(const ShadingPoint &, const Ray &)> &shade) {
+Film renderCppLoop(const Scene &scene, int k,
+                   const std::function<glm::vec3(const ShadingPoint &, const Ray &)> &shade) {
     const Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
     const EmbreeScene accel(scene);
     Film film(scene.width, scene.height);
@@ -134,8 +133,7 @@ Film renderCppLoop(
 }
 
 RasterResult renderGl(const Scene &scene, const std::string &shader, int ssaa,
-                      const IblTables *tables,
-                      TextureFormat format = TextureFormat::Float) {
+                      const IblTables *tables, TextureFormat format = TextureFormat::Float) {
     const Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
     RasterOptions o;
     o.shader = shader;
@@ -166,8 +164,8 @@ enum class Region { Geometry, Background };
 // Per pixel, relative error = sum_c |gl_c - ref_c| / max(sum_c |ref_c|, 1e-3) over RGB
 // (the floor keeps black pixels, e.g. a metal reflecting a black backdrop, from dividing
 // by 0).
-Comparison compare(const Image &glImg, const Image &ref, Region region,
-                   const std::string &name, double bound) {
+Comparison compare(const Image &glImg, const Image &ref, Region region, const std::string &name,
+                   double bound) {
     Comparison c;
     Image err(ref.width, ref.height, 1, 0.f);
     for (int y = 0; y < ref.height; ++y)
@@ -195,19 +193,18 @@ Comparison compare(const Image &glImg, const Image &ref, Region region,
         writeImageFloat(dir + "/relative_error.exr", err);
         c.files = dir + "/{gl,reference,relative_error}.exr";
     }
-    std::printf("[ measured ] %-40s mean rel. error %.3g, max %.3g over %zu pixels\n",
-                name.c_str(), c.mean, c.max, c.pixels);
+    std::printf("[ measured ] %-40s mean rel. error %.3g, max %.3g over %zu pixels\n", name.c_str(),
+                c.mean, c.max, c.pixels);
     return c;
 }
 
-#define EXPECT_MATCHES(cmp, bound, what)                                         \
-    do {                                                                         \
-        const Comparison &c_ = (cmp);                                            \
-        EXPECT_GT(c_.pixels, 0u) << what << ": no pixel to compare";             \
-        EXPECT_LT(c_.mean, bound)                                                \
-            << what << ": mean relative error " << c_.mean << " (max " << c_.max \
-            << ") over " << c_.pixels << " pixels, bound " << bound              \
-            << "; images: " << c_.files;                                         \
+#define EXPECT_MATCHES(cmp, bound, what)                                                     \
+    do {                                                                                     \
+        const Comparison &c_ = (cmp);                                                        \
+        EXPECT_GT(c_.pixels, 0u) << what << ": no pixel to compare";                         \
+        EXPECT_LT(c_.mean, bound) << what << ": mean relative error " << c_.mean << " (max " \
+                                  << c_.max << ") over " << c_.pixels << " pixels, bound "   \
+                                  << bound << "; images: " << c_.files;                      \
     } while (0)
 
 // ---- Scenes
@@ -219,13 +216,12 @@ std::string sphereGrid(const std::string &grey) {
     for (int j = 0; j < 5; ++j)
         for (int i = 0; i < 5; ++i) {
             char buf[320];
-            std::snprintf(
-                buf, sizeof buf,
-                "%s{\"shape\": \"sphere\", \"center\": [%g, %g, 0], \"radius\": 0.45, "
-                "\"rings\": 48, \"material\": {\"baseColor\": %s, \"metallic\": %g, "
-                "\"roughness\": %g}}",
-                s.empty() ? "" : ",\n    ", (i - 2) * 1.0, (j - 2) * 1.0, grey.c_str(),
-                j / 4.0, i / 4.0);
+            std::snprintf(buf, sizeof buf,
+                          "%s{\"shape\": \"sphere\", \"center\": [%g, %g, 0], \"radius\": 0.45, "
+                          "\"rings\": 48, \"material\": {\"baseColor\": %s, \"metallic\": %g, "
+                          "\"roughness\": %g}}",
+                          s.empty() ? "" : ",\n    ", (i - 2) * 1.0, (j - 2) * 1.0, grey.c_str(),
+                          j / 4.0, i / 4.0);
             s += buf;
         }
     return s;
@@ -261,16 +257,15 @@ std::string faceCodedCube(const std::string &dir, int size) {
 
 void sphereGridIbl(const std::string &profile) {
     const std::string dir = caseDir("sphere_grid_ibl_" + profile);
-    const std::string json =
-        "{\n  \"objects\": [\n    " + sphereGrid("[0.95, 0.64, 0.54]") +
-        "],\n  \"environment\": {\"equirect\": \"" + studioHdr() +
-        "\", \"resolution\": 64},\n"
-        "  \"lights\": [{\"type\": \"point\", \"position\": [3, 4, 6], "
-        "\"intensity\": 30}],\n  " +
-        kGridCamera +
-        ",\n  \"image\": {\"width\": 96, \"height\": 96},\n"
-        "  \"profile\": \"" +
-        profile + "\"\n}\n";
+    const std::string json = "{\n  \"objects\": [\n    " + sphereGrid("[0.95, 0.64, 0.54]") +
+                             "],\n  \"environment\": {\"equirect\": \"" + studioHdr() +
+                             "\", \"resolution\": 64},\n"
+                             "  \"lights\": [{\"type\": \"point\", \"position\": [3, 4, 6], "
+                             "\"intensity\": 30}],\n  " +
+                             kGridCamera +
+                             ",\n  \"image\": {\"width\": 96, \"height\": 96},\n"
+                             "  \"profile\": \"" +
+                             profile + "\"\n}\n";
     const Scene scene = loadScene(writeText(dir + "/scene.json", json));
     const IblTables tables = tablesFor(scene);
     RenderOptions o;
@@ -279,11 +274,10 @@ void sphereGridIbl(const std::string &profile) {
     const RasterResult glr = renderGl(scene, "pbr-ibl", o.ssaa, &tables);
     // Measured (Mesa llvmpipe): mean 2.14e-6 (learnopengl), 2.10e-6 (gltf).
     const double bound = 6e-6;
-    EXPECT_MATCHES(
-        compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry,
-                "sphere_grid_ibl_" + profile, bound),
-        bound,
-        "pbr-ibl, " + profile + ", 5x5 spheres under the studio HDR + a point light");
+    EXPECT_MATCHES(compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry,
+                           "sphere_grid_ibl_" + profile, bound),
+                   bound,
+                   "pbr-ibl, " + profile + ", 5x5 spheres under the studio HDR + a point light");
     // The control: GL with the other profile (and that profile's LUT) is far outside the
     // bound, so the comparison can fail and the profile uniform does switch the
     // composition.
@@ -316,11 +310,10 @@ TEST(RasterVsReference, PbrIblSphereGridGltf) {
 // would sample level 2 from roughness 0.5 on where GL samples level 1.
 TEST(RasterVsReference, PrefilterLodFollowsTheTablesLevelCount) {
     const std::string dir = caseDir("prefilter_levels_3");
-    const std::string json =
-        "{\n  \"objects\": [\n    " + sphereGrid("[0.95, 0.64, 0.54]") +
-        "],\n  \"environment\": {\"equirect\": \"" + studioHdr() +
-        "\", \"resolution\": 64},\n  " + kGridCamera +
-        ",\n  \"image\": {\"width\": 64, \"height\": 64}\n}\n";
+    const std::string json = "{\n  \"objects\": [\n    " + sphereGrid("[0.95, 0.64, 0.54]") +
+                             "],\n  \"environment\": {\"equirect\": \"" + studioHdr() +
+                             "\", \"resolution\": 64},\n  " + kGridCamera +
+                             ",\n  \"image\": {\"width\": 64, \"height\": 64}\n}\n";
     const Scene scene = loadScene(writeText(dir + "/scene.json", json));
     IblOptions io;
     io.quiet = true;
@@ -366,20 +359,18 @@ void sphereGridDirect(const std::string &profile) {
     const RasterResult glr = renderGl(scene, "pbr-direct", o.ssaa, nullptr);
     // Measured (Mesa llvmpipe): mean 9.85e-7 (learnopengl), 9.58e-7 (gltf).
     const double bound = 3e-6;
-    EXPECT_MATCHES(compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry,
-                           name, bound),
-                   bound,
-                   "pbr-direct, " + profile + ", point + directional + spot lights");
+    EXPECT_MATCHES(
+        compare(glr.layers[0].image, ref.layers()[0].image, Region::Geometry, name, bound), bound,
+        "pbr-direct, " + profile + ", point + directional + spot lights");
 
     // The control: GL with the other profile's BRDF is far outside the bound, so the
     // comparison can fail (and the program's profile uniform does switch the model).
     Scene other = scene;
     other.profile = scene.profile == Profile::Gltf ? Profile::LearnOpenGL : Profile::Gltf;
     const RasterResult wrong = renderGl(other, "pbr-direct", o.ssaa, nullptr);
-    const Comparison c = compare(wrong.layers[0].image, ref.layers()[0].image,
-                                 Region::Geometry, name + "_other_profile", 1.0);
-    EXPECT_GT(c.mean, 1e-2)
-        << "the other profile's BRDF should differ by several percent";
+    const Comparison c = compare(wrong.layers[0].image, ref.layers()[0].image, Region::Geometry,
+                                 name + "_other_profile", 1.0);
+    EXPECT_GT(c.mean, 1e-2) << "the other profile's BRDF should differ by several percent";
 }
 
 TEST(RasterVsReference, PbrDirectSphereGridLearnOpenGL) {
@@ -393,8 +384,7 @@ TEST(RasterVsReference, PbrDirectSphereGridGltf) {
 // ------------------------------------------------------
 
 std::string base64(const std::string &bytes) {
-    static const char *t =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    static const char *t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
     size_t i = 0;
     for (; i + 2 < bytes.size(); i += 3) {
@@ -460,8 +450,7 @@ void writeMirroredPlaneGltf(const std::string &dir) {
             }
         for (int i = 0; i < n; ++i)
             for (int j = 0; j < n; ++j) {
-                const uint32_t a = base + uint32_t(i * (n + 1) + j),
-                               b = a + uint32_t(n + 1);
+                const uint32_t a = base + uint32_t(i * (n + 1) + j), b = a + uint32_t(n + 1);
                 // Counter-clockwise seen from +Z: top-left, bottom-left, bottom-right,
                 // ...
                 idx.insert(idx.end(), {a, b, b + 1, a, b + 1, a + 1});
@@ -525,8 +514,7 @@ Scene mirroredPlaneScene(const std::string &name) {
 TEST(RasterVsReference, NormalMappedPlaneWithMirroredUvs) {
     const Scene scene = mirroredPlaneScene("normal_map_mirrored");
     ASSERT_EQ(scene.meshes.size(), 1u);
-    ASSERT_TRUE(scene.meshes[0].generatedTangents)
-        << "the case needs the loader's tangents";
+    ASSERT_TRUE(scene.meshes[0].generatedTangents) << "the case needs the loader's tangents";
     RenderOptions o;
     o.ssaa = 3;
     o.inputs.diffuseIBL = o.inputs.specularIBL = false;
@@ -552,12 +540,10 @@ TEST(RasterVsReference, NormalMappedPlaneWithMirroredUvs) {
             EXPECT_NEAR(a[3], b[3], 1e-5f) << "T.W at (" << x << ", " << y << ")";
             if (b[3] > 0.f) {
                 ++plus;
-                EXPECT_GT(b[0], 0.99f)
-                    << "T.X left of the seam at (" << x << ", " << y << ")";
+                EXPECT_GT(b[0], 0.99f) << "T.X left of the seam at (" << x << ", " << y << ")";
             } else {
                 ++minus;
-                EXPECT_LT(b[0], -0.99f)
-                    << "T.X right of the seam at (" << x << ", " << y << ")";
+                EXPECT_LT(b[0], -0.99f) << "T.X right of the seam at (" << x << ", " << y << ")";
             }
         }
     EXPECT_GT(plus, 500) << "too few pixels on the unmirrored half";
@@ -636,8 +622,7 @@ TEST(RasterVsReference, SkyboxFaceCodedCubeOrientation) {
             "},\n  \"camera\": {\"position\": [0, 0, 0], \"target\": " + v.target +
             ", \"up\": " + v.up +
             ", \"yfovDeg\": 100},\n  \"image\": {\"width\": 64, \"height\": 64}\n}\n";
-        const Scene scene =
-            loadScene(writeText(dir + "/scene_" + v.name + ".json", json));
+        const Scene scene = loadScene(writeText(dir + "/scene_" + v.name + ".json", json));
         RenderOptions o;
         o.ssaa = 2;
         const Film ref = renderCpp(scene, "raster-equivalent", o, nullptr);
@@ -645,16 +630,14 @@ TEST(RasterVsReference, SkyboxFaceCodedCubeOrientation) {
         // Measured (Mesa llvmpipe): mean 1.81e-7 (px), 8.74e-8 (oblique), 1.19e-7 (up),
         // 1.07e-7 (down).
         const double bound = 5e-7;
-        EXPECT_MATCHES(
-            compare(glr.layers[0].image, ref.layers()[0].image, Region::Background,
-                    std::string("skybox_") + v.name, bound),
-            bound, std::string("skybox, view ") + v.name);
+        EXPECT_MATCHES(compare(glr.layers[0].image, ref.layers()[0].image, Region::Background,
+                               std::string("skybox_") + v.name, bound),
+                       bound, std::string("skybox, view ") + v.name);
         if (std::string(v.name) == "px") {
             const Image &img = glr.layers[0].image;
             const float *c = img.at(32, 32), *l = img.at(26, 32), *r = img.at(38, 32),
                         *u = img.at(32, 26), *d = img.at(32, 38);
-            EXPECT_NEAR(c[2], 1.f / 6.f, 1e-6f)
-                << "the centre looking along +X is not face +X";
+            EXPECT_NEAR(c[2], 1.f / 6.f, 1e-6f) << "the centre looking along +X is not face +X";
             EXPECT_GT(l[0], r[0]) << "face +X: s (red) must decrease to the right";
             EXPECT_LT(u[1], d[1]) << "face +X: t (green) must increase downwards";
         }
@@ -693,8 +676,7 @@ Scene texturedScene(const std::string &name) {
 TEST(RasterVsReference, UnlitTextureMatchesAovBaseColor) {
     const Scene scene = texturedScene("unlit_texture");
     RenderOptions o;
-    o.ssaa =
-        1;  // the aov integrator shades pixel centres: GL at 1x shades the same points
+    o.ssaa = 1;  // the aov integrator shades pixel centres: GL at 1x shades the same points
     const Film aov = renderCpp(scene, "aov", o, nullptr);
     const RasterResult glr = renderGl(scene, "unlit-texture", 1, nullptr);
     // Measured (Mesa llvmpipe): mean 1.03e-6.
@@ -716,16 +698,14 @@ TEST(RasterVsReference, NativeTexturesWithinTheirWiderBound) {
     RenderOptions o;
     o.ssaa = 1;
     const Film aov = renderCpp(scene, "aov", o, nullptr);
-    const RasterResult glr =
-        renderGl(scene, "unlit-texture", 1, nullptr, TextureFormat::Native);
+    const RasterResult glr = renderGl(scene, "unlit-texture", 1, nullptr, TextureFormat::Native);
     const double bound = 1e-2;
-    const Comparison c = compare(glr.layers[0].image, aov.layers()[0].image,
-                                 Region::Geometry, "unlit_texture_native", bound);
+    const Comparison c = compare(glr.layers[0].image, aov.layers()[0].image, Region::Geometry,
+                                 "unlit_texture_native", bound);
     EXPECT_MATCHES(c, bound, "unlit-texture, native 8-bit sRGB textures");
     // And it does differ: llvmpipe's decode is not the exact one (else this case tests
     // nothing).
-    EXPECT_GT(c.mean, 1e-5)
-        << "native upload gave float-exact values: was it uploaded as float?";
+    EXPECT_GT(c.mean, 1e-5) << "native upload gave float-exact values: was it uploaded as float?";
 }
 
 // ---- The AOV layers, pixel by pixel
@@ -783,11 +763,10 @@ void layersMatchTheAovIntegrator(const std::string &profile) {
         const char *layer;
         float tolerance;
     };
-    const Check checks[] = {{"N", 1e-3f},         {"T", 1e-3f},
-                            {"uv", 1e-3f},        {"baseColor", 1e-4f},
-                            {"metallic", 1e-6f},  {"roughness", 1e-6f},
-                            {"occlusion", 1e-6f}, {"objectId", 0.f},
-                            {"materialId", 0.f},  {"Ng", 2e-3f}};
+    const Check checks[] = {{"N", 1e-3f},         {"T", 1e-3f},        {"uv", 1e-3f},
+                            {"baseColor", 1e-4f}, {"metallic", 1e-6f}, {"roughness", 1e-6f},
+                            {"occlusion", 1e-6f}, {"objectId", 0.f},   {"materialId", 0.f},
+                            {"Ng", 2e-3f}};
     int compared = 0, backFacing = 0;
     for (const Check &c : checks) {
         const Image *a = findLayer(A, c.layer), *b = findLayer(B, c.layer);
@@ -803,9 +782,8 @@ void layersMatchTheAovIntegrator(const std::string &profile) {
                     const float va = a->at(x, y)[k], vb = b->at(x, y)[k];
                     if (!(std::abs(va - vb) <= c.tolerance)) {
                         if (!bad++)
-                            first = "(" + std::to_string(x) + ", " + std::to_string(y) +
-                                    ") " + std::to_string(va) + " vs " +
-                                    std::to_string(vb);
+                            first = "(" + std::to_string(x) + ", " + std::to_string(y) + ") " +
+                                    std::to_string(va) + " vs " + std::to_string(vb);
                     }
                 }
             }
@@ -828,8 +806,7 @@ void layersMatchTheAovIntegrator(const std::string &profile) {
                 continue;
             }
             EXPECT_NEAR(a, b, 1e-4f * b) << "depth at (" << x << ", " << y << ")";
-            if (idB->at(x, y)[0] == 2.f && findLayer(B, "N")->at(x, y)[1] > 0.f)
-                ++backFacing;
+            if (idB->at(x, y)[0] == 2.f && findLayer(B, "N")->at(x, y)[1] > 0.f) ++backFacing;
         }
     // The per-term layers (first light, and the tables at n and reflect(-v, n)), relative
     // to max(1, |value|): they inherit N's float differences through dot products, and GL
@@ -841,14 +818,11 @@ void layersMatchTheAovIntegrator(const std::string &profile) {
     // otherwise passes and a 0.1% drift does not.
     const bool gltf = profile == "gltf";
     ASSERT_EQ(scene.profile, gltf ? Profile::Gltf : Profile::LearnOpenGL);
-    const Check terms[] = {{"brdf.D", 2.5e-4f},
-                           {gltf ? "brdf.V" : "brdf.G", gltf ? 4e-5f : 7e-6f},
-                           {"brdf.F", 1e-6f},
-                           {"brdf.kD", 1e-6f},
-                           {"ibl.irradiance", 1.5e-5f},
-                           {"ibl.prefiltered", 5e-5f},
-                           {"ibl.dfg", 6e-6f},
-                           {"ibl.lod", 1e-6f}};
+    const Check terms[] = {
+        {"brdf.D", 2.5e-4f},         {gltf ? "brdf.V" : "brdf.G", gltf ? 4e-5f : 7e-6f},
+        {"brdf.F", 1e-6f},           {"brdf.kD", 1e-6f},
+        {"ibl.irradiance", 1.5e-5f}, {"ibl.prefiltered", 5e-5f},
+        {"ibl.dfg", 6e-6f},          {"ibl.lod", 1e-6f}};
     for (const Check &c : terms) {
         const Image *a = findLayer(A, c.layer), *b = findLayer(B, c.layer);
         ASSERT_TRUE(a && b) << "layer " << c.layer << " missing";
@@ -947,9 +921,8 @@ TEST(UserProgram, CourseExampleMatchesReference) {
         const LightSample ls = illuminate(frameLight(light), sp.p);
         const glm::vec3 h = glm::normalize(-ray.dir + ls.l);
         return shadeBlinnPhong(sp.baseColor, glm::max(glm::dot(sp.n, ls.l), 0.f),
-                               glm::max(glm::dot(sp.n, h), 0.f), ls.E,
-                               kBlinnPhongAmbientStrength, kBlinnPhongSpecularStrength,
-                               kBlinnPhongShininess);
+                               glm::max(glm::dot(sp.n, h), 0.f), ls.E, kBlinnPhongAmbientStrength,
+                               kBlinnPhongSpecularStrength, kBlinnPhongShininess);
     });
     const Camera camera(scene.camera, scene.width, scene.height, scene.worldBounds());
     RasterOptions o;
@@ -960,8 +933,7 @@ TEST(UserProgram, CourseExampleMatchesReference) {
     o.ssaa = 3;
     Warnings warnings;
     const RasterResult glr = renderRaster(gl(), scene, camera, nullptr, o, warnings);
-    EXPECT_TRUE(warnings.empty())
-        << "the example should bind cleanly, got: " << warnings.list()[0];
+    EXPECT_TRUE(warnings.empty()) << "the example should bind cleanly, got: " << warnings.list()[0];
     const Image *clipped = findLayer(glr.layers, "clipped");
     ASSERT_TRUE(clipped) << "a display encoding writes the clipped layer";
     Image beauty = glr.layers[0].image;
@@ -976,16 +948,14 @@ TEST(UserProgram, CourseExampleMatchesReference) {
     EXPECT_GT(unclipped, 3000);
     // Measured (Mesa llvmpipe): mean 9.87e-7.
     const double bound = 3e-6;
-    EXPECT_MATCHES(compare(beauty, ref.layers()[0].image, Region::Geometry,
-                           "user_course_example", bound),
-                   bound, "examples/course with bindings.json and gamma2.2");
-    EXPECT_NE(glr.explanation.find("viewPos  = contract 'cameraPosition'"),
-              std::string::npos)
+    EXPECT_MATCHES(
+        compare(beauty, ref.layers()[0].image, Region::Geometry, "user_course_example", bound),
+        bound, "examples/course with bindings.json and gamma2.2");
+    EXPECT_NE(glr.explanation.find("viewPos  = contract 'cameraPosition'"), std::string::npos)
         << glr.explanation;
 }
 
-std::string writeProgram(const std::string &dir, const std::string &name,
-                         const std::string &frag) {
+std::string writeProgram(const std::string &dir, const std::string &name, const std::string &frag) {
     writeText(dir + "/" + name + ".vert",
               "#version 410 core\nlayout(location = 0) in vec3 position;\n"
               "layout(location = 3) in vec2 uv0;\nuniform mat4 model, view, projection;\n"
@@ -1018,9 +988,8 @@ TEST(UserProgram, ContractChecksOnActiveUniforms) {
     const RasterResult r = renderRaster(gl(), scene, camera, nullptr, o, warnings);
     std::string all;
     for (const std::string &w : warnings.list()) all += w + "\n";
-    EXPECT_NE(
-        all.find("'baseColorFactor' is declared vec3, the contract has vec4: adapted"),
-        std::string::npos)
+    EXPECT_NE(all.find("'baseColorFactor' is declared vec3, the contract has vec4: adapted"),
+              std::string::npos)
         << all;
     EXPECT_NE(all.find("uniform 'exposure' (float) is not in the shader contract"),
               std::string::npos)
@@ -1032,10 +1001,10 @@ TEST(UserProgram, ContractChecksOnActiveUniforms) {
         << all;
     EXPECT_EQ(r.layers.size(), 1u) << "layers = false writes beauty only";
 
-    const std::string bad = writeProgram(
-        dir, "bad",
-        "#version 410 core\nin vec2 vUv;\nuniform vec3 metallicFactor;\nout vec4 c;\n"
-        "void main() { c = vec4(metallicFactor, 1.0); }\n");
+    const std::string bad =
+        writeProgram(dir, "bad",
+                     "#version 410 core\nin vec2 vUv;\nuniform vec3 metallicFactor;\nout vec4 c;\n"
+                     "void main() { c = vec4(metallicFactor, 1.0); }\n");
     o.vertPath = bad + ".vert";
     o.fragPath = bad + ".frag";
     try {
@@ -1043,10 +1012,8 @@ TEST(UserProgram, ContractChecksOnActiveUniforms) {
         FAIL() << "metallicFactor declared vec3 must be an error";
     } catch (const InputError &e) {
         const std::string msg = e.what();
-        EXPECT_NE(
-            msg.find(
-                "'metallicFactor' is declared vec3 but the shader contract has float"),
-            std::string::npos)
+        EXPECT_NE(msg.find("'metallicFactor' is declared vec3 but the shader contract has float"),
+                  std::string::npos)
             << msg;
         EXPECT_NE(msg.find("bad.frag"), std::string::npos) << msg;
     }
@@ -1090,8 +1057,7 @@ void expectUserProgramShowsBaseColor(const std::string &name, glm::vec3 rgb,
     ro.ssaa = 1;
     const Film aov = renderCpp(scene, "aov", ro, nullptr);
     const double bound = 1e-5;
-    EXPECT_MATCHES(compare(r.layers[0].image, aov.layers()[0].image, Region::Geometry, name,
-                           bound),
+    EXPECT_MATCHES(compare(r.layers[0].image, aov.layers()[0].image, Region::Geometry, name, bound),
                    bound, what);
 }
 
@@ -1124,18 +1090,15 @@ TEST(UserProgram, UnboundSamplersDoNotBlackenTheImage) {
 
 TEST(UserProgram, OutputEncodingsInvert) {
     for (float x : {0.f, 0.001f, 0.02f, 0.18f, 0.5f, 0.9f}) {
-        EXPECT_NEAR(decodeOutput(OutputEncoding::Srgb, linearToSrgb(x)), x,
-                    1e-6f + 1e-5f * x);
+        EXPECT_NEAR(decodeOutput(OutputEncoding::Srgb, linearToSrgb(x)), x, 1e-6f + 1e-5f * x);
         EXPECT_NEAR(decodeOutput(OutputEncoding::Gamma22, std::pow(x, 1.f / 2.2f)), x,
                     1e-6f + 1e-5f * x);
         const float r = x / (1.f + x);
-        EXPECT_NEAR(
-            decodeOutput(OutputEncoding::ReinhardGamma22, std::pow(r, 1.f / 2.2f)), x,
-            1e-6f + 1e-4f * x);
+        EXPECT_NEAR(decodeOutput(OutputEncoding::ReinhardGamma22, std::pow(r, 1.f / 2.2f)), x,
+                    1e-6f + 1e-4f * x);
         EXPECT_EQ(decodeOutput(OutputEncoding::Linear, x + 3.f), x + 3.f);
     }
-    EXPECT_EQ(decodeOutput(OutputEncoding::Gamma22, 1.5f), 1.f)
-        << "display values clamp at 1";
+    EXPECT_EQ(decodeOutput(OutputEncoding::Gamma22, 1.5f), 1.f) << "display values clamp at 1";
 }
 
 // ---- The command line
@@ -1144,8 +1107,8 @@ TEST(UserProgram, OutputEncodingsInvert) {
 int run(const std::string &args, std::string *err = nullptr) {
     const std::string dir = caseDir("cli");
     const std::string errFile = dir + "/stderr.txt";
-    const int status = std::system(
-        (std::string(PLUMB_EXE) + " " + args + " >/dev/null 2>" + errFile).c_str());
+    const int status =
+        std::system((std::string(PLUMB_EXE) + " " + args + " >/dev/null 2>" + errFile).c_str());
     if (err) {
         std::ifstream in(errFile);
         std::stringstream s;
@@ -1173,8 +1136,7 @@ TEST(RasterCli, WritesTheReferenceLayers) {
               0)
         << err;
     std::map<std::string, std::string> meta;
-    const std::vector<ExrLayer> a = readExrLayers(glOut, &meta),
-                                b = readExrLayers(refOut);
+    const std::vector<ExrLayer> a = readExrLayers(glOut, &meta), b = readExrLayers(refOut);
     for (const ExrLayer &l : a) {
         bool found = false;
         for (const ExrLayer &r : b)
@@ -1206,8 +1168,7 @@ TEST(RasterCli, NoGlIsOneClearErrorExit2) {
     EXPECT_NE(err.find("no headless OpenGL"), std::string::npos) << err;
     EXPECT_FALSE(fs::exists(out));
     // A bad output path fails before any GL work.
-    EXPECT_EQ(run("raster " + dir + "/scene.json -o /nonexistent/dir/out.exr", &err), 2)
-        << err;
+    EXPECT_EQ(run("raster " + dir + "/scene.json -o /nonexistent/dir/out.exr", &err), 2) << err;
 }
 
 // A compile error names the user's file and line, exit 2, no output file; --explain
@@ -1222,8 +1183,8 @@ TEST(RasterCli, UserProgramErrorsAndExplain) {
                                           "    c += notDeclared;\n}\n");
     fs::remove(out);
     std::string err;
-    EXPECT_EQ(run("raster " + dir + "/scene.json -o " + out + " --vert " + prog +
-                      ".vert --frag " + prog + ".frag",
+    EXPECT_EQ(run("raster " + dir + "/scene.json -o " + out + " --vert " + prog + ".vert --frag " +
+                      prog + ".frag",
                   &err),
               2)
         << err;
@@ -1231,20 +1192,18 @@ TEST(RasterCli, UserProgramErrorsAndExplain) {
         << "expected broken.frag:7, got " << err;
     EXPECT_FALSE(fs::exists(out));
 
-    const std::string cmd =
-        std::string(PLUMB_EXE) + " raster " + dir + "/scene.json -o " + out +
-        " --quiet --vert " + example("normal_mapping.vert") + " --frag " +
-        example("normal_mapping.frag") + " --bindings " + example("bindings.json") +
-        " --output-encoding gamma2.2 --explain > " + dir + "/explain.txt 2>&1";
+    const std::string cmd = std::string(PLUMB_EXE) + " raster " + dir + "/scene.json -o " + out +
+                            " --quiet --vert " + example("normal_mapping.vert") + " --frag " +
+                            example("normal_mapping.frag") + " --bindings " +
+                            example("bindings.json") + " --output-encoding gamma2.2 --explain > " +
+                            dir + "/explain.txt 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     std::ifstream in(dir + "/explain.txt");
     std::stringstream text;
     text << in.rdbuf();
-    for (const char *needle :
-         {"vec3 viewPos  = contract 'cameraPosition'", "sampler2D normalTexture",
-          "punctual lights", "no diffuse IBL"})
-        EXPECT_NE(text.str().find(needle), std::string::npos) << needle << " in:\n"
-                                                              << text.str();
+    for (const char *needle : {"vec3 viewPos  = contract 'cameraPosition'",
+                               "sampler2D normalTexture", "punctual lights", "no diffuse IBL"})
+        EXPECT_NE(text.str().find(needle), std::string::npos) << needle << " in:\n" << text.str();
     EXPECT_TRUE(fs::exists(out));
 }
 

@@ -42,8 +42,7 @@ inline const Image &filmLayer(const Film &film, const std::string &name) {
 
 // Writes the film as test-output/<folder>/<name>.exr and returns the path, for failure
 // messages.
-inline std::string dumpFilm(const Film &film, const std::string &folder,
-                            const std::string &name) {
+inline std::string dumpFilm(const Film &film, const std::string &folder, const std::string &name) {
     const std::string path = outputDir(folder) + "/" + name + ".exr";
     writeExr(path, film.layers());
     return path;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "materials/sampling.h"
 #include "chi2.h"
+#include "materials/sampling.h"
 
 namespace plumb {
 namespace {
@@ -49,15 +49,15 @@ TEST(CosineSampling, ChiSquare) {
         return sampleCosineHemisphere(rng.uniform2());
     };
     const auto pdf = [](const glm::vec3 &l) { return double(pdfCosineHemisphere(l)); };
-    const test::Chi2Result standard =
-        test::chi2Test("the cosine hemisphere (pole = n)", sampler, pdf, options(glm::dmat3(1.0), 11));
+    const test::Chi2Result standard = test::chi2Test("the cosine hemisphere (pole = n)", sampler,
+                                                     pdf, options(glm::dmat3(1.0), 11));
     EXPECT_TRUE(standard.passed) << standard.message;
     EXPECT_NEAR(standard.pdfIntegral, 1.0, 1e-6) << standard.message;
     Chi2Options tilted = options(poleOnY(), 12);
     tilted.cosThetaBins = 32;
     tilted.phiBins = 66;  // not a multiple of 4: the horizon is inside cells
-    const test::Chi2Result r =
-        test::chi2Test("the cosine hemisphere (pole = +y, horizon inside cells)", sampler, pdf, tilted);
+    const test::Chi2Result r = test::chi2Test(
+        "the cosine hemisphere (pole = +y, horizon inside cells)", sampler, pdf, tilted);
     EXPECT_TRUE(r.passed) << r.message;
 }
 
@@ -77,7 +77,8 @@ TEST(GgxSampling, ChiSquare) {
             };
             std::ostringstream what;
             what << "GGX VNDF reflection, alpha = " << alpha << ", theta_v = " << thetaV << " deg";
-            const test::Chi2Result r = test::chi2Test(what.str(), sampler, pdf, options(poleOnY(), ++seed));
+            const test::Chi2Result r =
+                test::chi2Test(what.str(), sampler, pdf, options(poleOnY(), ++seed));
             EXPECT_TRUE(r.passed) << r.message;
             EXPECT_NEAR(r.pdfIntegral, 1.0, 2e-3) << r.message;
         }
@@ -96,7 +97,8 @@ TEST(GgxSampling, VisibleNormalsChiSquare) {
             const auto pdf = [&](const glm::vec3 &h) { return double(pdfGgxVndf(v, h, alpha)); };
             std::ostringstream what;
             what << "GGX visible normals, alpha = " << alpha << ", theta_v = " << thetaV << " deg";
-            const test::Chi2Result r = test::chi2Test(what.str(), sampler, pdf, options(poleOnY(), ++seed));
+            const test::Chi2Result r =
+                test::chi2Test(what.str(), sampler, pdf, options(poleOnY(), ++seed));
             EXPECT_TRUE(r.passed) << r.message;
             EXPECT_NEAR(r.pdfIntegral, 1.0, 2e-3) << r.message;
         }
@@ -144,7 +146,9 @@ TEST(BrdfSampling, ChiSquare) {
             if (!s.valid() || s.isDelta) return std::nullopt;
             return s.l;
         };
-        const auto pdf = [&](const glm::vec3 &l) { return double(pdfBrdf(c.profile, c.p, n, v, l)); };
+        const auto pdf = [&](const glm::vec3 &l) {
+            return double(pdfBrdf(c.profile, c.p, n, v, l));
+        };
         const test::Chi2Result r =
             test::chi2Test("sampleBrdf, " + describe(c), sampler, pdf, options(poleOnY(), ++seed));
         EXPECT_TRUE(r.passed) << r.message;
@@ -169,12 +173,13 @@ TEST(Sampling, PdfMatchesSampleDensity) {
             ++regular;
             EXPECT_GT(glm::dot(s.l, n), 0.f) << describe(c);
             const float pdf = pdfBrdf(c.profile, c.p, n, v, s.l);
-            ASSERT_FLOAT_EQ(s.pdf, pdf) << describe(c) << ", l = (" << s.l.x << ", " << s.l.y
-                                        << ", " << s.l.z << ")";
+            ASSERT_FLOAT_EQ(s.pdf, pdf)
+                << describe(c) << ", l = (" << s.l.x << ", " << s.l.y << ", " << s.l.z << ")";
         }
         // int pdf over the hemisphere of n, by the chi-square helper's Simpson rule.
         Chi2Options o;
-        o.frame = glm::dmat3(glm::dvec3(f.b), glm::dvec3(f.n), glm::dvec3(f.t));  // n on the equator
+        o.frame =
+            glm::dmat3(glm::dvec3(f.b), glm::dvec3(f.n), glm::dvec3(f.t));  // n on the equator
         const double integral = test::integratePdfOverSphere(
             [&](const glm::vec3 &l) { return double(pdfBrdf(c.profile, c.p, n, v, l)); }, o);
         const double frac = double(regular) / N;
@@ -186,8 +191,8 @@ TEST(Sampling, PdfMatchesSampleDensity) {
 
 TEST(Sampling, FrameIsOrthonormal) {
     Pcg32 rng(3);
-    std::vector<glm::vec3> normals = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, -1, 0},
-                                      glm::normalize(glm::vec3(1e-7f, 0, -1))};
+    std::vector<glm::vec3> normals = {
+        {0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, -1, 0}, glm::normalize(glm::vec3(1e-7f, 0, -1))};
     for (int i = 0; i < 1000; ++i) {
         const float z = 2 * rng.uniform() - 1, phi = 6.2831853f * rng.uniform();
         const float r = std::sqrt(std::max(0.f, 1 - z * z));
@@ -221,7 +226,8 @@ TEST(Sampling, DeltaLobeReflects) {
         const glm::vec3 mirror = glm::reflect(-v, n);
         EXPECT_NEAR(glm::distance(s.l, mirror), 0.f, 1e-6f);
         // The other lobe: a regular diffuse sample.
-        const BrdfSample d = sampleBrdf(profile, p, n, v, 0.5f + 0.5f * pSpec, glm::vec2(0.3f, 0.6f));
+        const BrdfSample d =
+            sampleBrdf(profile, p, n, v, 0.5f + 0.5f * pSpec, glm::vec2(0.3f, 0.6f));
         EXPECT_FALSE(d.isDelta);
         EXPECT_NEAR(d.pdf, (1 - pSpec) * glm::dot(d.l, n) / 3.14159265f, 1e-5f);
     }

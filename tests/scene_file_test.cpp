@@ -114,7 +114,8 @@ TEST(SceneFile, ErrorsNameTheKeyAndProblem) {
         {"range.json", R"({"objects": [{"shape": "sphere", "material": {"metallic": 2}}]})",
          "'objects[0].material.metallic' is 2, allowed 0 to 1"},
         {"shape.json", R"({"objects": [{"shape": "cube"}]})", "allowed: sphere, plane"},
-        {"vec.json", R"({"lights": [{"position": [1, 2]}]})", "'lights[0].position' must be an array of 3"},
+        {"vec.json", R"({"lights": [{"position": [1, 2]}]})",
+         "'lights[0].position' must be an array of 3"},
         {"malformed.json", "{\"objects\": [\n{\"shape\": \"sphere\",,}]}", "malformed JSON"},
         {"missing_gltf.json", R"({"gltf": "nope/model.gltf"})", "does not exist"},
         {"missing_tex.json",
@@ -127,12 +128,14 @@ TEST(SceneFile, ErrorsNameTheKeyAndProblem) {
         {"camera.json", R"({"gltfCamera": 0})", "unknown key 'gltfCamera'"},
         {"gltfcam.json", R"({"camera": {"gltfCamera": 2}})", "glTF has 0 cameras"},
         {"image.json", R"({"image": {"width": 0}})", "'image.width' is 0"},
-        {"scale.json", R"({"objects": [{"shape": "sphere", "scale": [1, 0, 1]}]})", "zero component"},
+        {"scale.json", R"({"objects": [{"shape": "sphere", "scale": [1, 0, 1]}]})",
+         "zero component"},
     };
     for (const Bad &b : cases) {
         std::string msg = loadError(b.name, b.text);
         EXPECT_NE(msg.find(b.mustMention), std::string::npos)
-            << b.name << ": expected the error to mention \"" << b.mustMention << "\", got: " << msg;
+            << b.name << ": expected the error to mention \"" << b.mustMention
+            << "\", got: " << msg;
     }
 }
 
@@ -168,14 +171,14 @@ TEST(SceneFile, StrictJsonNamesDuplicatesAndOverflows) {
          "'objects[0].radius' is 1e+39"},
         {"float_vec.json", R"({"lights": [{"position": [0, 4e38, 0]}]})",
          "'lights[0].position' holds 4e+38, beyond the float range"},
-        {"syntax.json", "{\"objects\": [\n{\"shape\": \"sphere\",}]}",
-         "malformed JSON at line 2"},
+        {"syntax.json", "{\"objects\": [\n{\"shape\": \"sphere\",}]}", "malformed JSON at line 2"},
         {"bytes.json", "{\"description\": \"\xff\"}", "\\xff"},
     };
     for (const Bad &b : cases) {
         std::string msg = loadError(b.name, b.text);
         EXPECT_NE(msg.find(b.mustMention), std::string::npos)
-            << b.name << ": expected the error to mention \"" << b.mustMention << "\", got: " << msg;
+            << b.name << ": expected the error to mention \"" << b.mustMention
+            << "\", got: " << msg;
     }
     // Equal keys in different objects are fine.
     EXPECT_NO_THROW(loadScene(writeScene("no_dup.json", R"({"objects": [
@@ -187,7 +190,8 @@ TEST(SceneFile, CameraPlanesAndNonFiniteGeometry) {
         const char *name, *text, *mustMention;
     };
     const Bad cases[] = {
-        {"near_far.json", R"({"camera": {"znear": 10, "zfar": 1}})", "'camera.znear' is 10, not below 'zfar' (1)"},
+        {"near_far.json", R"({"camera": {"znear": 10, "zfar": 1}})",
+         "'camera.znear' is 10, not below 'zfar' (1)"},
         {"near_eq.json", R"({"camera": {"znear": 2, "zfar": 2}})", "not below 'zfar'"},
         {"near_zero.json", R"({"camera": {"znear": 0}})", "'camera.znear' is 0; the near plane"},
         {"near_neg.json", R"({"camera": {"znear": -0.5}})", "must be in front of the camera"},
@@ -212,7 +216,8 @@ TEST(SceneFile, CameraPlanesAndNonFiniteGeometry) {
     for (const Bad &b : cases) {
         std::string msg = loadError(b.name, b.text);
         EXPECT_NE(msg.find(b.mustMention), std::string::npos)
-            << b.name << ": expected the error to mention \"" << b.mustMention << "\", got: " << msg;
+            << b.name << ": expected the error to mention \"" << b.mustMention
+            << "\", got: " << msg;
     }
     Scene s = loadScene(writeScene("planes.json", R"({"camera": {"znear": 0.5, "zfar": 50}})"));
     EXPECT_EQ(s.camera.znear, 0.5f);
@@ -230,23 +235,24 @@ TEST(SceneFile, SizesAreHeldToTheMemoryBudget) {
         {"cells.json", R"({"objects": [{"shape": "plane", "cells": 4096}]})",
          "'objects[0].cells' is 4096: the mesh needs"},
         {"resolution.json", R"({"environment": {"constant": [1, 1, 1], "resolution": 16384}})",
-         "'environment.resolution' is 16384: the cube map (6 RGB float faces with mips) needs 24 GiB"},
+         "'environment.resolution' is 16384: the cube map (6 RGB float faces with mips) needs 24 "
+         "GiB"},
     };
     for (const Bad &b : cases) {
         std::string msg = loadError(b.name, b.text);
         EXPECT_NE(msg.find(b.mustMention), std::string::npos)
-            << b.name << ": expected the error to mention \"" << b.mustMention << "\", got: " << msg;
+            << b.name << ": expected the error to mention \"" << b.mustMention
+            << "\", got: " << msg;
     }
-    EXPECT_NO_THROW(loadScene(writeScene("rings_ok.json",
-                                         R"({"objects": [{"shape": "sphere", "rings": 64}]})")));
+    EXPECT_NO_THROW(loadScene(
+        writeScene("rings_ok.json", R"({"objects": [{"shape": "sphere", "rings": 64}]})")));
     setMemoryBudget(0);
     // The estimate is what makeSphere allocates (its arrays are reserved to size).
     const Mesh m = makeSphere(1.f, 32);
-    const uint64_t bytes = m.positions.capacity() * sizeof(glm::vec3) +
-                           m.normals.capacity() * sizeof(glm::vec3) +
-                           m.tangents.capacity() * sizeof(glm::vec4) +
-                           m.uv0.capacity() * sizeof(glm::vec2) +
-                           m.indices.capacity() * sizeof(uint32_t);
+    const uint64_t bytes =
+        m.positions.capacity() * sizeof(glm::vec3) + m.normals.capacity() * sizeof(glm::vec3) +
+        m.tangents.capacity() * sizeof(glm::vec4) + m.uv0.capacity() * sizeof(glm::vec2) +
+        m.indices.capacity() * sizeof(uint32_t);
     EXPECT_EQ(sphereBytes(32), bytes);
 }
 
@@ -255,13 +261,15 @@ TEST(SceneFile, OnlyRegularFilesAreRead) {
     const std::string fifo = dir + "/pipe.png";
     std::filesystem::remove(fifo);
     ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
-    const std::string msg = loadError("fifo_tex.json",
+    const std::string msg = loadError(
+        "fifo_tex.json",
         R"({"objects": [{"shape": "plane", "material": {"baseColorTexture": "pipe.png"}}]})");
     EXPECT_NE(msg.find("'objects[0].material.baseColorTexture' names " + fifo +
                        ", which is not a regular file (a FIFO)"),
               std::string::npos)
         << msg;
-    const std::string dev = loadError("dev_tex.json",
+    const std::string dev = loadError(
+        "dev_tex.json",
         R"({"objects": [{"shape": "plane", "material": {"baseColorTexture": "/dev/zero"}}]})");
     EXPECT_NE(dev.find("(a character device)"), std::string::npos) << dev;
     try {

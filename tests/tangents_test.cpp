@@ -21,8 +21,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 double angleDeg(glm::vec3 a, glm::vec3 b) {
-    const double c =
-        glm::dot(glm::normalize(glm::dvec3(a)), glm::normalize(glm::dvec3(b)));
+    const double c = glm::dot(glm::normalize(glm::dvec3(a)), glm::normalize(glm::dvec3(b)));
     return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / kPi;
 }
 
@@ -51,13 +50,11 @@ void expectOrthonormal(const Mesh &m, const std::string &what) {
 TEST(Tangents, OrthonormalFramesOnAllModels) {
     PLUMB_REQUIRE_SHARED_ASSET(probe, "models/BoxTextured/BoxTextured.glb");
     for (const char *rel :
-         {"BoomBox/BoomBox.gltf", "BoxTextured/BoxTextured.glb",
-          "DamagedHelmet/DamagedHelmet.glb",
+         {"BoomBox/BoomBox.gltf", "BoxTextured/BoxTextured.glb", "DamagedHelmet/DamagedHelmet.glb",
           "MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb",
           "NormalTangentMirrorTest/NormalTangentMirrorTest.glb",
-          "NormalTangentTest/NormalTangentTest.glb",
-          "OrientationTest/OrientationTest.glb", "Suzanne/Suzanne.gltf",
-          "TextureCoordinateTest/TextureCoordinateTest.glb",
+          "NormalTangentTest/NormalTangentTest.glb", "OrientationTest/OrientationTest.glb",
+          "Suzanne/Suzanne.gltf", "TextureCoordinateTest/TextureCoordinateTest.glb",
           "TwoSidedPlane/TwoSidedPlane.gltf", "WaterBottle/WaterBottle.gltf"}) {
         const std::string path = test::sharedAsset(std::string("models/") + rel);
         ASSERT_FALSE(path.empty()) << rel;
@@ -128,9 +125,8 @@ Agreement compareWithStored(const Mesh &stored) {
     a.mean = std::accumulate(angles.begin(), angles.end(), 0.0) / angles.size();
     a.p95 = angles[size_t(0.95 * (angles.size() - 1))];
     a.max = angles.back();
-    a.within5 =
-        double(std::upper_bound(angles.begin(), angles.end(), 5.0) - angles.begin()) /
-        angles.size();
+    a.within5 = double(std::upper_bound(angles.begin(), angles.end(), 5.0) - angles.begin()) /
+                angles.size();
     return a;
 }
 
@@ -151,13 +147,11 @@ void expectAgreesWithStored(const std::string &rel) {
         ASSERT_FALSE(m.generatedTangents) << path << ": expected stored TANGENTs";
         const Agreement a = compareWithStored(m);
         std::cout << rel << " " << m.name << ": " << a.compared << " vertices compared ("
-                  << a.ambiguous << " ambiguous), mean " << a.mean << " deg, p95 "
-                  << a.p95 << " deg, max " << a.max << " deg, within 5 deg "
-                  << 100 * a.within5 << "%, same w "
-                  << 100.0 * a.sameW / std::max<size_t>(a.compared, 1) << "%\n";
+                  << a.ambiguous << " ambiguous), mean " << a.mean << " deg, p95 " << a.p95
+                  << " deg, max " << a.max << " deg, within 5 deg " << 100 * a.within5
+                  << "%, same w " << 100.0 * a.sameW / std::max<size_t>(a.compared, 1) << "%\n";
         ASSERT_GT(a.compared, 0.9 * m.positions.size()) << path;
-        EXPECT_LT(a.mean, 2.0) << path << " " << m.name
-                               << ": mean angle to stored TANGENT (deg)";
+        EXPECT_LT(a.mean, 2.0) << path << " " << m.name << ": mean angle to stored TANGENT (deg)";
         EXPECT_GE(a.within5, 0.95) << path << " " << m.name << ": fraction within 5 deg";
         EXPECT_GE(double(a.sameW) / a.compared, 0.99)
             << path << " " << m.name << ": same handedness";
@@ -334,8 +328,7 @@ TEST(Tangents, SmoothNormalsOnSphereMatchAnalytic) {
     std::cout << "sphere 48x24 smooth normals: max " << maxErr << " deg, mean "
               << sum / m.positions.size() << " deg from analytic\n";
     EXPECT_LT(maxErr, 1.0) << "max angle to the analytic normal (deg)";
-    EXPECT_LT(sum / m.positions.size(), 0.25)
-        << "mean angle to the analytic normal (deg)";
+    EXPECT_LT(sum / m.positions.size(), 0.25) << "mean angle to the analytic normal (deg)";
 
     // The same triangles as a soup (three vertices each): welding by position must give
     // the indexed result, seams and poles included.
@@ -380,8 +373,8 @@ TEST(Tangents, SphereFrameFollowsLatLong) {
         EXPECT_EQ(m.tangents[i].w, 1.f) << "vertex " << i;
         ++checked;
     }
-    std::cout << "sphere 48x24 tangents vs east: max " << maxInside << " deg inside, "
-              << maxSeam << " deg on the seam\n";
+    std::cout << "sphere 48x24 tangents vs east: max " << maxInside << " deg inside, " << maxSeam
+              << " deg on the seam\n";
     EXPECT_GT(checked, 500u);
     EXPECT_LT(maxInside, 0.01) << "max angle between T and east off the seam (deg)";
     EXPECT_LT(maxSeam, 3.75 + 0.05) << "max angle between T and east on the seam (deg)";

@@ -29,7 +29,7 @@ inline std::string outputDir(const std::string &name) {
 }  // namespace plumb::test
 
 // Skips the test when a ../shared asset is missing, saying which.
-#define PLUMB_REQUIRE_SHARED_ASSET(var, rel)                                       \
-    const std::string var = ::plumb::test::sharedAsset(rel);                       \
-    if (var.empty()) GTEST_SKIP() << "../shared/assets/" << (rel)                  \
-                                  << " is absent (a user's clone); CI has it"
+#define PLUMB_REQUIRE_SHARED_ASSET(var, rel)                 \
+    const std::string var = ::plumb::test::sharedAsset(rel); \
+    if (var.empty())                                         \
+    GTEST_SKIP() << "../shared/assets/" << (rel) << " is absent (a user's clone); CI has it"

@@ -51,7 +51,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 enum class Model { LearnOpenGL, Gltf };
 
-const char *modelName(Model m) { return m == Model::Gltf ? "gltf" : "learnopengl"; }
+const char *modelName(Model m) {
+    return m == Model::Gltf ? "gltf" : "learnopengl";
+}
 
 // ---- Gauss-Legendre rule on [-1, 1], by Newton's iteration on P_n ------------------------
 struct Rule {
@@ -172,8 +174,8 @@ double albedo(Model m, double mu, double r, const Quadrature &q) {
             const double VoH = sinV * sinT * cosPhi + mu * cosT;
             const double NoL = 2 * VoH * cosT - mu;
             if (NoL <= 0 || VoH <= 0) return 0.0;
-            const double f = ggxD(cosT, sinT, alpha) * maskingShadowing(m, mu, NoL, alpha) /
-                             (4 * mu * NoL);
+            const double f =
+                ggxD(cosT, sinT, alpha) * maskingShadowing(m, mu, NoL, alpha) / (4 * mu * NoL);
             return f * NoL * 4 * VoH * sinT;  // f NoL dl / dh, times the sphere's sin t
         });
     };

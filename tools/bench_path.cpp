@@ -14,6 +14,8 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <time.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -26,8 +28,6 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <time.h>
-#include <unistd.h>
 #include <vector>
 
 #include "accel/embree_scene.h"
@@ -99,11 +99,13 @@ Rate retraceRate(const EmbreeScene &accel, const std::vector<RecordedRay> &rays,
 // atan2(d.x, -d.z) / (2 pi) and Blender's agree.
 double renderCycles(const std::string &gltf, const std::string &hdr, const Camera &camera,
                     int width, int height, int spp, int maxDepth, int threads) {
-    const fs::path dir = fs::temp_directory_path() / ("bench_path_cycles_" + std::to_string(getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("bench_path_cycles_" + std::to_string(getpid()));
     fs::create_directories(dir);
     const glm::mat4 &m = camera.cameraToWorld();
     std::ostringstream py;
-    py << std::setprecision(9) << "import numpy\nnumpy.bool = bool  # Debian's Blender 3.4 glTF importer needs it\n"
+    py << std::setprecision(9)
+       << "import numpy\nnumpy.bool = bool  # Debian's Blender 3.4 glTF importer needs it\n"
        << "import bpy, mathutils, math, time\n"
        << "bpy.ops.wm.read_factory_settings(use_empty=True)\n"
        << "bpy.ops.import_scene.gltf(filepath=r'''" << gltf << "''')\n"
@@ -155,9 +157,10 @@ double renderCycles(const std::string &gltf, const std::string &hdr, const Camer
         std::printf("  Cycles: failed (exit %d); see %s\n", rc, log.string().c_str());
         return -1;
     }
-    std::printf("  Cycles: render %.2f s (bpy.ops.render.render, scene sync included), "
-                "image %s\n",
-                seconds, (dir / "cycles.exr").string().c_str());
+    std::printf(
+        "  Cycles: render %.2f s (bpy.ops.render.render, scene sync included), "
+        "image %s\n",
+        seconds, (dir / "cycles.exr").string().c_str());
     return double(width) * height * spp / seconds * 1e-6;
 }
 
@@ -201,12 +204,11 @@ int main(int argc, char **argv) {
                                  f);
                     return 2;
                 }
-            tmpScene = fs::temp_directory_path() /
-                       ("bench_path_" + std::to_string(getpid()) + ".json");
-            std::ofstream(tmpScene) << "{\"gltf\": \"" << kHelmet
-                                    << "\", \"environment\": {\"equirect\": \"" << kVenice
-                                    << "\"}, \"image\": {\"width\": " << width
-                                    << ", \"height\": " << height << "}}\n";
+            tmpScene =
+                fs::temp_directory_path() / ("bench_path_" + std::to_string(getpid()) + ".json");
+            std::ofstream(tmpScene)
+                << "{\"gltf\": \"" << kHelmet << "\", \"environment\": {\"equirect\": \"" << kVenice
+                << "\"}, \"image\": {\"width\": " << width << ", \"height\": " << height << "}}\n";
             sceneFile = tmpScene.string();
             builtIn = true;
         } else if (!fs::exists(sceneFile)) {
@@ -214,8 +216,7 @@ int main(int argc, char **argv) {
             return 2;
         }
 
-        tbb::global_control control(tbb::global_control::max_allowed_parallelism,
-                                    size_t(threads));
+        tbb::global_control control(tbb::global_control::max_allowed_parallelism, size_t(threads));
         auto t0 = Clock::now();
         Scene scene = loadScene(sceneFile);
         const double tLoad = since(t0);
@@ -276,11 +277,11 @@ int main(int argc, char **argv) {
         const double sampleRateCpu = stats.cameraSamples / cpuPerThread;
         const double rayRateCpu = stats.rays / cpuPerThread;
         std::printf("bench_path: %s\n", scene.file.c_str());
-        std::printf("  %zu triangles, %zu instances; %dx%d, %d spp, max depth %d, %d threads, "
-                    "seed %llu, camera %s\n",
-                    scene.triangleCount(), scene.instances.size(), width, height, spp,
-                    maxDepth, threads, (unsigned long long)seed,
-                    scene.camera.source.c_str());
+        std::printf(
+            "  %zu triangles, %zu instances; %dx%d, %d spp, max depth %d, %d threads, "
+            "seed %llu, camera %s\n",
+            scene.triangleCount(), scene.instances.size(), width, height, spp, maxDepth, threads,
+            (unsigned long long)seed, scene.camera.source.c_str());
         std::printf("  %s\n", integrator->toString().c_str());
         auto list = [](const std::vector<double> &v) {
             std::string out;
@@ -291,31 +292,36 @@ int main(int argc, char **argv) {
             }
             return out;
         };
-        std::printf("time: scene load %.2f s, BVH build (EmbreeScene) %.3f s, env sampler %.3f s, "
-                    "render best %.2f s (%.2f CPU s) of %d [wall: %s; CPU: %s; the first "
-                    "recording every %u-th ray], re-trace %.2f s\n",
-                    tLoad, tBvh, tEnv, tRender, cpuRender, repeat, list(renderWall).c_str(),
-                    list(renderCpu).c_str(), recordEvery, tRetrace);
-        std::printf("(rates: wall clock; in brackets per CPU second x %d threads, which other "
-                    "processes on these cores disturb less)\n",
-                    threads);
-        std::printf("renderer: %.3f Msamples/s [%.3f], %.3f Mrays/s [%.3f]; %.3f rays per "
-                    "sample (%llu closest-hit + shadow)\n",
-                    sampleRate * 1e-6, sampleRateCpu * 1e-6, rayRate * 1e-6, rayRateCpu * 1e-6,
-                    double(stats.rays) / stats.cameraSamples, (unsigned long long)stats.rays);
-        std::printf("raw Embree on the recorded rays (%zu = every %u-th, %zu closest-hit, %zu "
-                    "shadow; best of 3):\n",
-                    rays.size(), recordEvery, closest.size(), shadow.size());
-        std::printf("  mixed: %.3f Mrays/s [%.3f] bare (rtcIntersect1/rtcOccluded1), %.3f "
-                    "Mrays/s [%.3f] through intersect()/occluded()\n",
-                    raw.wall * 1e-6, raw.cpu * 1e-6, wrapped.wall * 1e-6, wrapped.cpu * 1e-6);
+        std::printf(
+            "time: scene load %.2f s, BVH build (EmbreeScene) %.3f s, env sampler %.3f s, "
+            "render best %.2f s (%.2f CPU s) of %d [wall: %s; CPU: %s; the first "
+            "recording every %u-th ray], re-trace %.2f s\n",
+            tLoad, tBvh, tEnv, tRender, cpuRender, repeat, list(renderWall).c_str(),
+            list(renderCpu).c_str(), recordEvery, tRetrace);
+        std::printf(
+            "(rates: wall clock; in brackets per CPU second x %d threads, which other "
+            "processes on these cores disturb less)\n",
+            threads);
+        std::printf(
+            "renderer: %.3f Msamples/s [%.3f], %.3f Mrays/s [%.3f]; %.3f rays per "
+            "sample (%llu closest-hit + shadow)\n",
+            sampleRate * 1e-6, sampleRateCpu * 1e-6, rayRate * 1e-6, rayRateCpu * 1e-6,
+            double(stats.rays) / stats.cameraSamples, (unsigned long long)stats.rays);
+        std::printf(
+            "raw Embree on the recorded rays (%zu = every %u-th, %zu closest-hit, %zu "
+            "shadow; best of 3):\n",
+            rays.size(), recordEvery, closest.size(), shadow.size());
+        std::printf(
+            "  mixed: %.3f Mrays/s [%.3f] bare (rtcIntersect1/rtcOccluded1), %.3f "
+            "Mrays/s [%.3f] through intersect()/occluded()\n",
+            raw.wall * 1e-6, raw.cpu * 1e-6, wrapped.wall * 1e-6, wrapped.cpu * 1e-6);
         std::printf("  closest-hit only %.3f Mrays/s [%.3f], shadow only %.3f Mrays/s [%.3f]\n",
                     closestRate.wall * 1e-6, closestRate.cpu * 1e-6, shadowRate.wall * 1e-6,
                     shadowRate.cpu * 1e-6);
-        std::printf("ratio renderer rays/s / raw rays/s = %.3f [%.3f] (Embree's share of the "
-                    "render time)\n",
-                    raw.wall > 0 ? rayRate / raw.wall : 0.0,
-                    raw.cpu > 0 ? rayRateCpu / raw.cpu : 0.0);
+        std::printf(
+            "ratio renderer rays/s / raw rays/s = %.3f [%.3f] (Embree's share of the "
+            "render time)\n",
+            raw.wall > 0 ? rayRate / raw.wall : 0.0, raw.cpu > 0 ? rayRateCpu / raw.cpu : 0.0);
 
         // 4. Cycles, when Blender is installed.
         const bool haveBlender = std::system("command -v blender > /dev/null 2>&1") == 0;
@@ -327,8 +333,9 @@ int main(int argc, char **argv) {
                 std::printf("  Cycles %.3f Msamples/s; plumb %.3f Msamples/s = %.2fx Cycles\n",
                             cycles, sampleRate * 1e-6, sampleRate * 1e-6 / cycles);
         } else if (haveBlender) {
-            std::printf("Cycles: skipped (only the built-in DamagedHelmet scene is set up "
-                        "for Blender, not --scene)\n");
+            std::printf(
+                "Cycles: skipped (only the built-in DamagedHelmet scene is set up "
+                "for Blender, not --scene)\n");
         } else {
             std::printf(
                 "Cycles: skipped (no blender on PATH). Orientation figures (issue \"The "

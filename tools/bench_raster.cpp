@@ -16,6 +16,7 @@
 //                [--no-precompute]
 #include <epoxy/gl.h>
 
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -24,7 +25,6 @@
 #include <fstream>
 #include <memory>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "core/error.h"
@@ -75,10 +75,11 @@ Stats stats(std::vector<double> v) {
 }
 void printRate(const char *what, const std::vector<double> &seconds) {
     const Stats s = stats(seconds);
-    std::printf("%-34s %8.1f ms/frame mean (%.2f fps); median %.1f ms (%.2f fps), best %.1f, "
-                "worst %.1f ms, %zu frames\n",
-                what, 1e3 * s.mean, 1.0 / s.mean, 1e3 * s.median, 1.0 / s.median, 1e3 * s.best,
-                1e3 * s.worst, seconds.size());
+    std::printf(
+        "%-34s %8.1f ms/frame mean (%.2f fps); median %.1f ms (%.2f fps), best %.1f, "
+        "worst %.1f ms, %zu frames\n",
+        what, 1e3 * s.mean, 1.0 / s.mean, 1e3 * s.median, 1.0 / s.median, 1e3 * s.best,
+        1e3 * s.worst, seconds.size());
 }
 
 }  // namespace
@@ -88,7 +89,8 @@ int main(int argc, char **argv) {
     int frames = 10, width = 512, height = 0, ssaa = 4;
     std::string sceneFile;
     bool noPrecompute = false;
-    app.add_option("--frames", frames, "Timed frames per measurement")->check(CLI::Range(1, 100000));
+    app.add_option("--frames", frames, "Timed frames per measurement")
+        ->check(CLI::Range(1, 100000));
     app.add_option("--width", width, "Image width")->check(CLI::Range(1, 16384));
     app.add_option("--height", height, "Image height (default: the width)")
         ->check(CLI::Range(0, 16384));
@@ -134,11 +136,11 @@ int main(int argc, char **argv) {
         if (!tmpScene.empty()) fs::remove(tmpScene);
         scene.width = width;
         scene.height = height;
-        std::printf("scene: %s, %zu instances, %zu triangles, %zu textures, %dx%d, ssaa %d "
-                    "(%dx%d framebuffer); load %.2f s (CPU)\n",
-                    sceneName.c_str(), scene.instances.size(), scene.triangleCount(),
-                    scene.textures.size(), width, height, ssaa, ssaa * width, ssaa * height,
-                    tLoad);
+        std::printf(
+            "scene: %s, %zu instances, %zu triangles, %zu textures, %dx%d, ssaa %d "
+            "(%dx%d framebuffer); load %.2f s (CPU)\n",
+            sceneName.c_str(), scene.instances.size(), scene.triangleCount(), scene.textures.size(),
+            width, height, ssaa, ssaa * width, ssaa * height, tLoad);
 
         // 2. Context, programs, CPU tables, upload.
         t0 = Clock::now();
@@ -170,9 +172,10 @@ int main(int argc, char **argv) {
         glFinish();
         const double tSetup = since(t0);
         checkGl("setup");
-        std::printf("CPU split-sum tables: %.3f s (%s); programs compile+link + scene upload "
-                    "(GlScene, float textures) + framebuffer, + glFinish: %.3f s\n",
-                    tTables, cached ? "from the cache" : "computed or partly cached", tSetup);
+        std::printf(
+            "CPU split-sum tables: %.3f s (%s); programs compile+link + scene upload "
+            "(GlScene, float textures) + framebuffer, + glFinish: %.3f s\n",
+            tTables, cached ? "from the cache" : "computed or partly cached", tSetup);
 
         // 3. The beauty pass.
         t0 = Clock::now();
@@ -208,9 +211,10 @@ int main(int argc, char **argv) {
         t0 = Clock::now();
         renderRaster(context, scene, camera, &tables, ro, w2);
         const double tLib = since(t0);
-        std::printf("renderRaster (layers off: compile + upload + 1 beauty frame + readback): "
-                    "%.3f s\n",
-                    tLib);
+        std::printf(
+            "renderRaster (layers off: compile + upload + 1 beauty frame + readback): "
+            "%.3f s\n",
+            tLib);
 
         // 5. The GPU precompute of the split-sum tables, full size.
         if (!noPrecompute) {
@@ -221,15 +225,14 @@ int main(int argc, char **argv) {
                 gpuPrecomputeIblTables(context, scene.environment, scene.profile, po, w3);
             glFinish();
             const double tAll = since(t0);
-            std::printf("gpu precompute (irradiance %d^2, prefilter %d^2 x %d, LUT %d^2; %d/%d "
-                        "samples): %.3f s wall (tables %.3f s: irradiance %.3f, prefilter "
-                        "%.3f, LUT %.3f)\n  programs: %s\n",
-                        g.tables.irradiance.size(), g.tables.prefilter.size(),
-                        g.tables.prefilter.levels(), g.tables.brdfLut.width,
-                        po.prefilterSamples, po.brdfLutSamples, tAll,
-                        g.irradianceSeconds + g.prefilterSeconds + g.brdfLutSeconds,
-                        g.irradianceSeconds, g.prefilterSeconds, g.brdfLutSeconds,
-                        g.programs.c_str());
+            std::printf(
+                "gpu precompute (irradiance %d^2, prefilter %d^2 x %d, LUT %d^2; %d/%d "
+                "samples): %.3f s wall (tables %.3f s: irradiance %.3f, prefilter "
+                "%.3f, LUT %.3f)\n  programs: %s\n",
+                g.tables.irradiance.size(), g.tables.prefilter.size(), g.tables.prefilter.levels(),
+                g.tables.brdfLut.width, po.prefilterSamples, po.brdfLutSamples, tAll,
+                g.irradianceSeconds + g.prefilterSeconds + g.brdfLutSeconds, g.irradianceSeconds,
+                g.prefilterSeconds, g.brdfLutSeconds, g.programs.c_str());
             for (const std::string &w : w3.list())
                 std::fprintf(stderr, "bench_raster: warning: %s\n", w.c_str());
         }

@@ -45,7 +45,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 enum class Model { LearnOpenGL, Gltf };
 
-const char *modelName(Model m) { return m == Model::Gltf ? "gltf" : "learnopengl"; }
+const char *modelName(Model m) {
+    return m == Model::Gltf ? "gltf" : "learnopengl";
+}
 
 // ---- Gauss-Legendre rule on [-1, 1], by Newton's iteration on P_n ------------------------
 struct Rule {
@@ -119,7 +121,9 @@ struct AB {
         return *this;
     }
 };
-AB operator*(double s, const AB &v) { return AB{s * v.A, s * v.B}; }
+AB operator*(double s, const AB &v) {
+    return AB{s * v.A, s * v.B};
+}
 
 // Integrates g (returning T: double or AB) over the panels between consecutive bounds.
 template <class T, class G>
@@ -178,8 +182,8 @@ AB dfg(Model m, double mu, double r, const Quadrature &q) {
             const double NoL = 2 * VoH * cosT - mu;
             if (NoL <= 0 || VoH <= 0) return AB{};
             const double fc = std::pow(1 - VoH, 5);  // the weights 1 - fc (A) and fc (B)
-            const double f = ggxD(cosT, sinT, alpha) * maskingShadowing(m, mu, NoL, alpha) /
-                             (4 * mu * NoL);
+            const double f =
+                ggxD(cosT, sinT, alpha) * maskingShadowing(m, mu, NoL, alpha) / (4 * mu * NoL);
             const double e = f * NoL * 4 * VoH * sinT;  // f NoL dl / dh, times sin t
             return AB{(1 - fc) * e, fc * e};
         });
@@ -214,8 +218,8 @@ int main(int argc, char **argv) {
             const Model m = p == "gltf" ? Model::Gltf : Model::LearnOpenGL;
             const Quadrature q{gaussLegendre(points), 1}, q2{gaussLegendre(2 * points), 1};
             const AB v = dfg(m, mu, r, q), v2 = dfg(m, mu, r, q2);
-            std::printf("%s(NoV=%g, r=%g): A = %.10f B = %.10f (check %.10f %.10f)\n",
-                        modelName(m), mu, r, v.A, v.B, v2.A, v2.B);
+            std::printf("%s(NoV=%g, r=%g): A = %.10f B = %.10f (check %.10f %.10f)\n", modelName(m),
+                        mu, r, v.A, v.B, v2.A, v2.B);
             return 0;
         } else {
             std::fprintf(stderr,
@@ -236,8 +240,8 @@ int main(int argc, char **argv) {
                 const AB v = dfg(m, mu, r, q), v2 = dfg(m, mu, r, q2);
                 maxDiff = std::max({maxDiff, std::abs(v.A - v2.A), std::abs(v.B - v2.B)});
                 char line[128];
-                std::snprintf(line, sizeof line, "%d,%d,%.10f,%.10f,%.9f,%.9f\n", i, j, mu, r,
-                              v2.A, v2.B);
+                std::snprintf(line, sizeof line, "%d,%d,%.10f,%.10f,%.9f,%.9f\n", i, j, mu, r, v2.A,
+                              v2.B);
                 rows += line;
             }
         }
@@ -270,8 +274,8 @@ int main(int argc, char **argv) {
                      points, 2 * points, maxDiff);
         std::fputs(rows.c_str(), f);
         std::fclose(f);
-        std::printf("%s: wrote %s (max |change| on doubling %.2e)\n", modelName(m),
-                    path.c_str(), maxDiff);
+        std::printf("%s: wrote %s (max |change| on doubling %.2e)\n", modelName(m), path.c_str(),
+                    maxDiff);
     }
     return 0;
 }

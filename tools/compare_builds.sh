@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/compare_builds.sh OLD_PLUMB NEW_PLUMB [WIDTH]
+# tools/compare_builds.sh OLD_PLUMB NEW_PLUMB [WIDTH [SCENE...]]
 #
 # Renders every bundled scene with two builds of plumb (each with its own GLSL: a binary
 # reads the materials/ of its own source tree) and checks that the images are the same bit
@@ -11,16 +11,21 @@
 #       cmake --build --preset release --target plumb)
 #   tools/compare_builds.sh /tmp/old/build/release/plumb build/release/plumb
 #
+# SCENE... (scene files or glTF, e.g. the benchmark scenes of tools/bench_path) are compared
+# after the bundled ones; PLUMB_COMPARE_BUNDLED=0 leaves the bundled ones out.
+#
 # Per scene: the path tracer (8 spp), the local integrator (4 environment samples),
 # raster-equivalent with every model (pbr, pbr without IBL, blinn-phong, mirror, unlit), the
 # aov layers, and plumb raster with every reference program. Prints one line per
 # image (same / DIFFERENT with idiff's summary) and exits 1 if any differs.
 set -euo pipefail
 if [[ $# -lt 2 ]]; then
-    echo "usage: tools/compare_builds.sh OLD_PLUMB NEW_PLUMB [WIDTH]" >&2
+    echo "usage: tools/compare_builds.sh OLD_PLUMB NEW_PLUMB [WIDTH [SCENE...]]" >&2
     exit 2
 fi
 old=$(realpath "$1") new=$(realpath "$2") width=${3:-128}
+shift $(($# < 3 ? $# : 3))
+extra=("$@")
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 command -v idiff >/dev/null || { echo "compare_builds: idiff not found (openimageio-tools)" >&2; exit 2; }
 work=$(mktemp -d /tmp/plumb-compare-builds.XXXXXX)
@@ -50,8 +55,11 @@ run() {  # run NAME ARGS...: renders with both builds into $work/{old,new}/NAME.
     fi
 }
 
-for scene in "$root"/scenes/*.json "$root"/scenes/*/*.json; do
-    s=$(basename "$(dirname "$scene")")_$(basename "$scene" .json)
+scenes=()
+[[ ${PLUMB_COMPARE_BUNDLED:-1} == 0 ]] || scenes=("$root"/scenes/*.json "$root"/scenes/*/*.json)
+for scene in "${scenes[@]}" "${extra[@]}"; do
+    scene=$(realpath "$scene")
+    s=$(basename "$(dirname "$scene")")_$(basename "${scene%.*}")
     run "$s.path" render "$scene" --spp 8
     run "$s.local" render "$scene" --integrator local --spp 4
     run "$s.raster-equivalent" render "$scene" --integrator raster-equivalent

@@ -24,10 +24,14 @@ bool write(const std::string &path, int w, int h, const std::vector<unsigned cha
     return true;
 }
 
-unsigned char q(double v) { return (unsigned char)std::lround(std::fmin(std::fmax(v, 0.0), 1.0) * 255.0); }
+unsigned char q(double v) {
+    return (unsigned char)std::lround(std::fmin(std::fmax(v, 0.0), 1.0) * 255.0);
+}
 
 // sRGB encoding of a linear value (IEC 61966-2-1).
-double srgb(double l) { return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055; }
+double srgb(double l) {
+    return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055;
+}
 
 // Height of a grid of `cells` x `cells` round bumps (radius 0.35 cell) at (u, v) in [0, 1].
 double height(double u, double v, int cells) {

@@ -87,8 +87,8 @@ void releaseGeometry(RTCGeometry g) {
 using GeometryRef = std::unique_ptr<RTCGeometryTy, void (*)(RTCGeometry)>;
 
 std::string embreeErrorText(RTCError code, const std::string &message) {
-    std::string s = "Embree error " + std::to_string(int(code)) + " (" +
-                    embreeErrorName(code) + ")";
+    std::string s =
+        "Embree error " + std::to_string(int(code)) + " (" + embreeErrorName(code) + ")";
     if (!message.empty() && message != embreeErrorName(code)) s += ": " + message;
     return s;
 }
@@ -117,8 +117,8 @@ void filter(const RTCFilterFunctionNArguments *args) {
             // carried to world space by the normal matrix (for det M < 0 this is the
             // side GL's glFrontFace(sign det M) keeps).
             const glm::vec3 &p0 = g->mesh->positions[tri[0]];
-            glm::vec3 ngObj = glm::cross(g->mesh->positions[tri[1]] - p0,
-                                         g->mesh->positions[tri[2]] - p0);
+            glm::vec3 ngObj =
+                glm::cross(g->mesh->positions[tri[1]] - p0, g->mesh->positions[tri[2]] - p0);
             glm::vec3 ng = (*ctx->instances)[inst].normalMatrix * ngObj;
             if (glm::dot(ng, ctx->worldDir) >= 0.f) {
                 args->valid[i] = 0;
@@ -126,7 +126,8 @@ void filter(const RTCFilterFunctionNArguments *args) {
             }
         }
         if (g->alphaMask) {
-            const float b1 = RTCHitN_u(args->hit, args->N, i), b2 = RTCHitN_v(args->hit, args->N, i);
+            const float b1 = RTCHitN_u(args->hit, args->N, i),
+                        b2 = RTCHitN_v(args->hit, args->N, i);
             float alpha = g->material->baseColorFactor.a;
             if (g->baseColor) {
                 glm::vec2 uv = (1.f - b1 - b2) * g->mesh->uv0[tri[0]] + b1 * g->mesh->uv0[tri[1]] +
@@ -186,8 +187,8 @@ EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
         GeometryData &gd = m.geometry[i];
         gd.mesh = &mesh;
         gd.material = &mat;
-        gd.baseColor = mat.baseColorTexture.valid() ? &scene.textures[mat.baseColorTexture.texture]
-                                                    : nullptr;
+        gd.baseColor =
+            mat.baseColorTexture.valid() ? &scene.textures[mat.baseColorTexture.texture] : nullptr;
         gd.cullBackFaces = !mat.doubleSided;
         gd.alphaMask = mat.alphaMode == AlphaMode::Mask;
 
@@ -196,15 +197,15 @@ EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
         // Released on every way out; the child scene holds its own reference.
         const GeometryRef held(geom, releaseGeometry);
         check(which);
-        auto *v = static_cast<float *>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-            mesh.positions.size()));
+        auto *v = static_cast<float *>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               mesh.positions.size()));
         check(which + " (its vertex buffer)");
         for (size_t k = 0; k < mesh.positions.size(); ++k)
             std::memcpy(v + 3 * k, &mesh.positions[k], 3 * sizeof(float));
-        auto *idx = static_cast<uint32_t *>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
-            mesh.triangleCount()));
+        auto *idx = static_cast<uint32_t *>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(uint32_t), mesh.triangleCount()));
         check(which + " (its index buffer)");
         std::memcpy(idx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
         rtcSetGeometryUserData(geom, &gd);
@@ -232,8 +233,7 @@ EmbreeScene::EmbreeScene(const Scene &scene) : impl_(std::make_unique<Impl>()) {
         const Instance &inst = scene.instances[i];
         RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_INSTANCE);
         const GeometryRef held(geom, releaseGeometry);
-        const std::string which =
-            "building instance " + std::to_string(i + 1) + " of " + instances;
+        const std::string which = "building instance " + std::to_string(i + 1) + " of " + instances;
         check(which);
         rtcSetGeometryInstancedScene(geom, m.meshScenes[inst.mesh]);
         rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.model[0][0]);
@@ -254,8 +254,8 @@ std::string embreeRefusedRequestMessage() {
     rtcSetDeviceErrorFunction(m.device, &EmbreeErrorLog::record, &m.errors);
     RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
     const GeometryRef held(geom, releaseGeometry);
-    rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                            3 * sizeof(float), size_t(1) << 40);
+    rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                            size_t(1) << 40);
     try {
         checkEmbreeDevice(m.device, m.errors, "building a test mesh");
     } catch (const DeviceError &e) {

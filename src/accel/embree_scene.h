@@ -17,8 +17,8 @@ namespace plumb {
 
 struct Hit {
     float t = 0.f;
-    int instance = -1;  // index into Scene::instances
-    int prim = -1;      // triangle index within the instance's mesh
+    int instance = -1;         // index into Scene::instances
+    int prim = -1;             // triangle index within the instance's mesh
     float b1 = 0.f, b2 = 0.f;  // barycentrics of vertices 1 and 2 (vertex 0: 1 - b1 - b2)
 };
 
@@ -32,7 +32,7 @@ struct RecordedRay {
 struct ThreadRecord;  // embree_scene.cpp: one thread's ray counts and recording
 
 class EmbreeScene {
-public:
+  public:
     explicit EmbreeScene(const Scene &scene);
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene &) = delete;
@@ -65,7 +65,7 @@ public:
 
     struct Impl;
 
-private:
+  private:
     void record(ThreadRecord &r, const RecordedRay &ray) const;
     std::unique_ptr<Impl> impl_;
 };

@@ -38,8 +38,8 @@ namespace {
 
 struct CheckArgs {
     std::string scene, outDir, shader = "pbr-ibl", vert, frag, bindings, outputEncoding,
-                                textureDecode, textureFormat, profile, json, model, plant,
-                                variant, inputs;
+                               textureDecode, textureFormat, profile, json, model, plant, variant,
+                               inputs;
     std::vector<std::string> thresholds;
     int ssaa = 4, width = 0, height = 0, spp = 64;
     double tolerance = 0;  // 0: compare's default for the texture format
@@ -51,9 +51,9 @@ struct CheckArgs {
 // it visibly (below). The lighting inputs (lights, diffuse-ibl, specular-ibl) are the
 // course level's choice (a direct-light program is a lesser model of the same scene, as a
 // rasterizer without shadows is) and are left out with a note.
-const char *const kMaterialInputs[] = {"emission",         "colorTexture",
-                                       "metallicRoughnessTexture", "normalTexture",
-                                       "occlusionTexture", "emissiveTexture"};
+const char *const kMaterialInputs[] = {
+    "emission",      "colorTexture",     "metallicRoughnessTexture",
+    "normalTexture", "occlusionTexture", "emissiveTexture"};
 
 bool isMaterialInput(const std::string &name) {
     for (const char *m : kMaterialInputs)
@@ -137,8 +137,9 @@ std::vector<std::string> programReferenceOptions(const CheckArgs &a) {
 Command registerCheck(CLI::App &app) {
     auto a = std::make_shared<CheckArgs>();
     CLI::App *sub = app.add_subcommand(
-        "check", "Render with the reference and the rasterizer, compare, write the report; "
-                 "exit 1 past the thresholds");
+        "check",
+        "Render with the reference and the rasterizer, compare, write the report; "
+        "exit 1 past the thresholds");
     sub->add_option("scene", a->scene, "Scene file (.json) or glTF")->required();
     sub->add_option("-o,--output", a->outDir, "Report folder (created)")->required();
     sub->add_option("--shader", a->shader, "Reference program to check (default pbr-ibl)");
@@ -205,8 +206,9 @@ Command registerCheck(CLI::App &app) {
                     throw InputError(a->variant, "--variant needs --plant");
                 }
                 if (!a->inputs.empty() && a->frag.empty())
-                    throw InputError(a->inputs, "--inputs declares what your program (--frag) "
-                                                "implements; a reference program's are known");
+                    throw InputError(a->inputs,
+                                     "--inputs declares what your program (--frag) "
+                                     "implements; a reference program's are known");
                 StagedFolder staged(a->outDir);
                 const std::string dir = staged.path();
                 if (!a->plant.empty()) copyPlanted(planted, dir);
@@ -215,11 +217,10 @@ Command registerCheck(CLI::App &app) {
                 std::vector<std::string> common;
                 if (!a->profile.empty()) common.insert(common.end(), {"--profile", a->profile});
                 if (a->width) common.insert(common.end(), {"--width", std::to_string(a->width)});
-                if (a->height)
-                    common.insert(common.end(), {"--height", std::to_string(a->height)});
-                const std::vector<std::string> quiet =
-                    globalOptions().quiet ? std::vector<std::string>{"--quiet"}
-                                          : std::vector<std::string>{};
+                if (a->height) common.insert(common.end(), {"--height", std::to_string(a->height)});
+                const std::vector<std::string> quiet = globalOptions().quiet
+                                                           ? std::vector<std::string>{"--quiet"}
+                                                           : std::vector<std::string>{};
                 auto run = [&](std::vector<std::string> args) {
                     args.insert(args.begin(), quiet.begin(), quiet.end());
                     args.insert(args.end(), common.begin(), common.end());
@@ -227,8 +228,8 @@ Command registerCheck(CLI::App &app) {
                 };
 
                 // 1. The rasterizer: the reference program or the user's.
-                std::vector<std::string> r = {"raster", a->scene, "-o", raster, "--ssaa",
-                                              std::to_string(a->ssaa)};
+                std::vector<std::string> r = {"raster", a->scene, "-o",
+                                              raster,   "--ssaa", std::to_string(a->ssaa)};
                 if (!a->frag.empty()) {
                     r.insert(r.end(), {"--vert", a->vert, "--frag", a->frag});
                     if (!a->bindings.empty()) r.insert(r.end(), {"--bindings", a->bindings});
@@ -244,9 +245,10 @@ Command registerCheck(CLI::App &app) {
                 if (int code = run(r); code != 0) return code;
 
                 // 2. The reference: the program's own formula at the same sub-samples.
-                std::vector<std::string> ref = {"render", a->scene, "-o", reference,
-                                                "--integrator", "raster-equivalent", "--ssaa",
-                                                std::to_string(a->ssaa)};
+                std::vector<std::string> ref = {"render",       a->scene,
+                                                "-o",           reference,
+                                                "--integrator", "raster-equivalent",
+                                                "--ssaa",       std::to_string(a->ssaa)};
                 if (a->frag.empty()) {
                     for (const std::string &s : programReferenceOptions(*a)) ref.push_back(s);
                     if (int code = run(ref); code != 0) return code;
@@ -283,27 +285,28 @@ Command registerCheck(CLI::App &app) {
                         }
                     }
                     if (!globalOptions().quiet)
-                        std::fprintf(stderr, "plumb check: your program implements %s; the "
-                                             "reference %s\n",
+                        std::fprintf(stderr,
+                                     "plumb check: your program implements %s; the "
+                                     "reference %s\n",
                                      u.model.c_str(),
                                      leftOut.empty()
                                          ? "shades every input"
                                          : ((a->inputs.empty()
                                                  ? "leaves out what it does not read: "
                                                  : "leaves out what --inputs does not name: ") +
-                                            joined(leftOut)).c_str());
+                                            joined(leftOut))
+                                               .c_str());
                 }
 
                 // 3. The ground-truth view, for the report reader (not held to thresholds:
                 //    a rasterizer leaves out shadows and interreflection by design).
                 if (!a->noPath) {
-                    std::vector<std::string> p = {"render", a->scene, "-o", path, "--spp",
-                                                  std::to_string(a->spp), "--preview",
-                                                  dir + "/path.png"};
+                    std::vector<std::string> p = {
+                        "render",    a->scene,         "-o", path, "--spp", std::to_string(a->spp),
+                        "--preview", dir + "/path.png"};
                     if (a->frag.empty() && !rasterShaderDrawsObjects(a->shader))
                         p.push_back("--no-objects");
-                    if (int code = run(p); code != 0)
-                        return code;
+                    if (int code = run(p); code != 0) return code;
                 }
 
                 // 4. Compare and report.

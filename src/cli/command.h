@@ -80,8 +80,7 @@ void checkReportFolder(const std::string &dir);
 void checkJsonPath(const std::string &json, const std::string &dir);
 // `file` inside the report folder `dir` is written into its staging folder instead (the
 // report appears whole at commit); any other path is returned as it is.
-std::string stagedPath(const std::string &file, const std::string &dir,
-                       const StagedFolder &staged);
+std::string stagedPath(const std::string &file, const std::string &dir, const StagedFolder &staged);
 // An output must not be one of the inputs: InputError naming `output` when it is the same
 // file as `input` (equal paths, or the same file through links).
 void checkNotSameFile(const std::string &output, const std::string &input);

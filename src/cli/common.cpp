@@ -15,8 +15,8 @@ namespace plumb::cli {
 
 namespace fs = std::filesystem;
 
-Scene loadSceneWithOverrides(const std::string &path, const std::string &profile,
-                             int width, int height) {
+Scene loadSceneWithOverrides(const std::string &path, const std::string &profile, int width,
+                             int height) {
     Scene scene = loadScene(path);
     if (!profile.empty()) scene.profile = *parseProfile(profile);
     if (width) scene.width = width;
@@ -45,8 +45,8 @@ void checkReportFolder(const std::string &dir) {
         throw InputError(dir, "cannot write the report: it exists and is not a folder");
     while (!p.empty() && !fs::exists(p, ec)) p = p.parent_path();
     if (p.empty() || !fs::is_directory(p, ec) || access(p.c_str(), W_OK) != 0)
-        throw InputError(dir, "cannot create the report folder: " + p.string() +
-                                  " is not a writable folder");
+        throw InputError(
+            dir, "cannot create the report folder: " + p.string() + " is not a writable folder");
 }
 
 // --json FILE: its folder exists and is writable, or is (inside) the report folder.
@@ -79,8 +79,8 @@ void checkNotSameFile(const std::string &output, const std::string &input) {
     const fs::path o = fs::absolute(output, ec).lexically_normal(),
                    i = fs::absolute(input, ec).lexically_normal();
     if (o == i || (fs::exists(o, ec) && fs::exists(i, ec) && fs::equivalent(o, i, ec)))
-        throw InputError(output, "is also an input (" + input +
-                                     "); writing it would destroy that input");
+        throw InputError(output,
+                         "is also an input (" + input + "); writing it would destroy that input");
 }
 
 }  // namespace plumb::cli
@@ -89,8 +89,7 @@ namespace plumb::cli {
 
 void applyMemoryLimit(const std::string &size) {
     const std::optional<uint64_t> bytes = parseByteSize(size);
-    if (!bytes)
-        throw CLI::ValidationError("\"" + size + "\" is not a memory size (e.g. 512M, 8G)");
+    if (!bytes) throw CLI::ValidationError("\"" + size + "\" is not a memory size (e.g. 512M, 8G)");
     setMemoryBudget(*bytes);
 }
 
@@ -101,8 +100,7 @@ namespace {
 bool isTableFileName(const std::string &name) {
     const auto startsWith = [&](const char *p) { return name.rfind(p, 0) == 0; };
     const bool exr = name.size() > 4 && name.compare(name.size() - 4, 4, ".exr") == 0;
-    return exr && (name == "irradiance.exr" || startsWith("prefilter_") ||
-                   startsWith("brdf_lut_"));
+    return exr && (name == "irradiance.exr" || startsWith("prefilter_") || startsWith("brdf_lut_"));
 }
 
 }  // namespace
@@ -117,8 +115,9 @@ void checkOutputs(const std::vector<std::string> &outputs,
                 const fs::path a = fs::absolute(outputs[o], ec).lexically_normal(),
                                b = fs::absolute(outputs[p], ec).lexically_normal();
                 if (a == b || (fs::exists(a, ec) && fs::equivalent(a, b, ec)))
-                    throw InputError(outputs[o], "is written twice (two outputs name it): "
-                                                 "give each output its own file");
+                    throw InputError(outputs[o],
+                                     "is written twice (two outputs name it): "
+                                     "give each output its own file");
             }
         for (const std::string &in : inputs)
             if (!outputs[o].empty()) checkNotSameFile(outputs[o], in);

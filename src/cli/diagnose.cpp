@@ -23,10 +23,9 @@ namespace plumb::cli {
 namespace {
 
 struct DiagnoseArgs {
-    std::string scene, outDir, shader = "pbr-ibl", vert, frag, bindings,
-                               outputEncoding = "linear", textureDecode = "auto",
-                               textureFormat = "float", profile, json, model, plant,
-                               variant, irradiance, prefilter, brdfLut;
+    std::string scene, outDir, shader = "pbr-ibl", vert, frag, bindings, outputEncoding = "linear",
+                               textureDecode = "auto", textureFormat = "float", profile, json,
+                               model, plant, variant, irradiance, prefilter, brdfLut;
     int ssaa = 1, width = 256, height = 0;
     double budget = 0;
     bool noCache = false, quiet = false;
@@ -44,19 +43,15 @@ Command registerDiagnose(CLI::App &app) {
     sub->add_option("-o,--output", a->outDir, "Report folder (created)")->required();
     sub->add_option("--vert", a->vert, "Your vertex shader")->check(CLI::ExistingFile);
     sub->add_option("--frag", a->frag, "Your fragment shader")->check(CLI::ExistingFile);
-    sub->add_option("--bindings", a->bindings, "Your bindings file")
-        ->check(CLI::ExistingFile);
-    sub->add_option(
-        "--shader", a->shader,
-        "Without --frag: the reference program to diagnose (default pbr-ibl)");
+    sub->add_option("--bindings", a->bindings, "Your bindings file")->check(CLI::ExistingFile);
+    sub->add_option("--shader", a->shader,
+                    "Without --frag: the reference program to diagnose (default pbr-ibl)");
     sub->add_option("--plant", a->plant,
                     "Plant this catalogue mistake in the reference program it belongs to "
                     "(a demonstration: plumb diagnose then has to find it)");
-    sub->add_option("--variant", a->variant,
-                    "The planted mistake's variant (see --plant)");
-    sub->add_option(
-        "--output-encoding", a->outputEncoding,
-        "What your program writes: linear | srgb | gamma2.2 | reinhard-gamma2.2");
+    sub->add_option("--variant", a->variant, "The planted mistake's variant (see --plant)");
+    sub->add_option("--output-encoding", a->outputEncoding,
+                    "What your program writes: linear | srgb | gamma2.2 | reinhard-gamma2.2");
     sub->add_option("--texture-format", a->textureFormat,
                     "float | native: how the harness uploads textures (native: 8-bit, "
                     "GL's sRGB decode and filtering)")
@@ -69,113 +64,109 @@ Command registerDiagnose(CLI::App &app) {
         ->check(CLI::ExistingFile);
     sub->add_option("--brdf-lut", a->brdfLut, "Your BRDF LUT precompute shader")
         ->check(CLI::ExistingFile);
-    sub->add_option(
-           "--model", a->model,
-           "The model your program implements: pbr | blinn-phong | unlit | mirror "
-           "(default: inferred from what it reads)")
+    sub->add_option("--model", a->model,
+                    "The model your program implements: pbr | blinn-phong | unlit | mirror "
+                    "(default: inferred from what it reads)")
         ->check(CLI::IsMember({"pbr", "blinn-phong", "unlit", "mirror"}));
     sub->add_option("--profile", a->profile, "BRDF profile, overrides the scene's");
-    sub->add_option("--width", a->width, "Image width (default 256)")
-        ->check(CLI::Range(8, 4096));
+    sub->add_option("--width", a->width, "Image width (default 256)")->check(CLI::Range(8, 4096));
     sub->add_option("--height", a->height, "Image height (default: the scene's aspect)")
         ->check(CLI::Range(8, 4096));
-    sub->add_option("--ssaa", a->ssaa,
-                    "k of the k x k sub-samples, both sides (default 1)")
+    sub->add_option("--ssaa", a->ssaa, "k of the k x k sub-samples, both sides (default 1)")
         ->check(CLI::Range(1, 8));
     sub->add_option("--budget", a->budget,
                     "Relative error under which the program matches (default 0.005; 0.01 "
                     "with --texture-format native)")
         ->check(CLI::Range(0.0, 1.0));
-    sub->add_flag("--no-cache", a->noCache,
-                  "Neither read nor write the hypothesis cache");
+    sub->add_flag("--no-cache", a->noCache, "Neither read nor write the hypothesis cache");
     sub->add_option("--json", a->json, "Write the findings as JSON to this file");
     sub->add_flag("-q,--quiet", a->quiet, "No progress output (as the global -q)");
-    return {
-        sub, [a]() {
-            namespace fs = std::filesystem;
-            // Nothing is written before the work is done (no half output).
-            checkReportFolder(a->outDir);
-            if (!a->json.empty()) checkJsonPath(a->json, a->outDir);
-            if (a->frag.empty() != a->vert.empty())
-                throw InputError(a->frag.empty() ? a->vert : a->frag,
-                                 "a program needs both --vert and --frag");
+    return {sub, [a]() {
+                namespace fs = std::filesystem;
+                // Nothing is written before the work is done (no half output).
+                checkReportFolder(a->outDir);
+                if (!a->json.empty()) checkJsonPath(a->json, a->outDir);
+                if (a->frag.empty() != a->vert.empty())
+                    throw InputError(a->frag.empty() ? a->vert : a->frag,
+                                     "a program needs both --vert and --frag");
 
-            Scene probe = loadSceneWithOverrides(a->scene, a->profile, 0, 0);
-            // Width 256 by default, the height from the scene's aspect.
-            const int width = a->width;
-            const int height =
-                a->height ? a->height
-                          : std::max(8, int(std::lround(double(width) * probe.height /
-                                                        std::max(1, probe.width))));
-            probe.width = width;
-            probe.height = height;
+                Scene probe = loadSceneWithOverrides(a->scene, a->profile, 0, 0);
+                // Width 256 by default, the height from the scene's aspect.
+                const int width = a->width;
+                const int height = a->height
+                                       ? a->height
+                                       : std::max(8, int(std::lround(double(width) * probe.height /
+                                                                     std::max(1, probe.width))));
+                probe.width = width;
+                probe.height = height;
 
-            DiagnoseOptions o;
-            o.raster.shader = a->shader;
-            o.raster.vertPath = a->vert;
-            o.raster.fragPath = a->frag;
-            o.raster.outputEncoding = parseOutputEncoding(a->outputEncoding);
-            // --plant: the planted program in a temporary folder (src/cli/plant.cpp),
-            // copied into the report at the end.
-            PlantedMutation planted;
-            if (!a->plant.empty()) {
-                if (!a->frag.empty())
-                    throw InputError(a->frag,
-                                     "--plant plants into a reference program, "
-                                     "not into yours");
-                planted = plantForCommand(a->plant, a->variant, false);
-                const PlantedProgram &p = planted.program;
-                o.raster.vertPath = p.vert;
-                o.raster.fragPath = p.frag;
-                o.raster.outputEncoding = parseOutputEncoding(p.outputEncoding);
-                o.irradianceShader = p.irradiance;
-                o.prefilterShader = p.prefilter;
-                o.brdfLutShader = p.brdfLut;
-                if (o.raster.fragPath.empty()) {  // a precompute mutation: the reference
-                    o.raster.vertPath = materialsDir() + "/glsl/surface.vert";  // surface
-                    o.raster.fragPath = materialsDir() + "/glsl/pbr-ibl.frag";
+                DiagnoseOptions o;
+                o.raster.shader = a->shader;
+                o.raster.vertPath = a->vert;
+                o.raster.fragPath = a->frag;
+                o.raster.outputEncoding = parseOutputEncoding(a->outputEncoding);
+                // --plant: the planted program in a temporary folder (src/cli/plant.cpp),
+                // copied into the report at the end.
+                PlantedMutation planted;
+                if (!a->plant.empty()) {
+                    if (!a->frag.empty())
+                        throw InputError(a->frag,
+                                         "--plant plants into a reference program, "
+                                         "not into yours");
+                    planted = plantForCommand(a->plant, a->variant, false);
+                    const PlantedProgram &p = planted.program;
+                    o.raster.vertPath = p.vert;
+                    o.raster.fragPath = p.frag;
+                    o.raster.outputEncoding = parseOutputEncoding(p.outputEncoding);
+                    o.irradianceShader = p.irradiance;
+                    o.prefilterShader = p.prefilter;
+                    o.brdfLutShader = p.brdfLut;
+                    if (o.raster.fragPath.empty()) {  // a precompute mutation: the reference
+                        o.raster.vertPath = materialsDir() + "/glsl/surface.vert";  // surface
+                        o.raster.fragPath = materialsDir() + "/glsl/pbr-ibl.frag";
+                    }
                 }
-            }
-            if (!a->bindings.empty()) o.raster.bindings = readBindings(a->bindings);
-            o.raster.decodeSrgbTextures = a->textureDecode != "manual";
-            o.raster.textureFormat = a->textureFormat == "native" ? TextureFormat::Native
-                                                                  : TextureFormat::Float;
-            o.raster.ssaa = a->ssaa;
-            if (!a->irradiance.empty()) o.irradianceShader = a->irradiance;
-            if (!a->prefilter.empty()) o.prefilterShader = a->prefilter;
-            if (!a->brdfLut.empty()) o.brdfLutShader = a->brdfLut;
-            if (!a->model.empty()) {
-                o.modelGiven = true;
-                o.model = *parseShadingModel(a->model);  // CLI11 checked the name
-            }
-            o.budget = a->budget;
-            o.useCache = !a->noCache;
-            o.quiet = a->quiet || globalOptions().quiet;
+                if (!a->bindings.empty()) o.raster.bindings = readBindings(a->bindings);
+                o.raster.decodeSrgbTextures = a->textureDecode != "manual";
+                o.raster.textureFormat =
+                    a->textureFormat == "native" ? TextureFormat::Native : TextureFormat::Float;
+                o.raster.ssaa = a->ssaa;
+                if (!a->irradiance.empty()) o.irradianceShader = a->irradiance;
+                if (!a->prefilter.empty()) o.prefilterShader = a->prefilter;
+                if (!a->brdfLut.empty()) o.brdfLutShader = a->brdfLut;
+                if (!a->model.empty()) {
+                    o.modelGiven = true;
+                    o.model = *parseShadingModel(a->model);  // CLI11 checked the name
+                }
+                o.budget = a->budget;
+                o.useCache = !a->noCache;
+                o.quiet = a->quiet || globalOptions().quiet;
 
-            GlContext gl;
-            Warnings warnings;
-            const Diagnosis d = diagnose(gl, probe, o, warnings);
-            for (const std::string &w : warnings.list())
-                std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
-            // The report appears whole (core/staged_folder.h).
-            StagedFolder out(a->outDir);
-            writeDiagnosisReport(out.path(), d, a->scene);
-            if (!a->plant.empty()) copyPlanted(planted, out.path());
-            if (!a->json.empty())
-                writeAtomically(stagedPath(a->json, a->outDir, out), [&](const std::string &tmp) {
-                    std::ofstream out(tmp);
-                    out << diagnosisToJson(d).dump(2) << "\n";
-                    if (!out) throw InputError(a->json, "cannot write");
-                });
-            out.commit();
-            std::fputs(diagnosisSummary(d).c_str(), stdout);
-            std::printf("Report: %s/index.html (%.1f s)\n", a->outDir.c_str(), d.seconds);
-            // Exit 0 only when the program matches on every probe and nothing else is
-            // wrong; an unexplained difference is a failure too (docs/VERDICTS.md).
-            bool bug = !d.match() || !d.inputFindings.empty();
-            for (const Finding &f : d.findings) bug = bug || f.id != "unused-input";
-            return bug ? 1 : 0;
-        }};
+                GlContext gl;
+                Warnings warnings;
+                const Diagnosis d = diagnose(gl, probe, o, warnings);
+                for (const std::string &w : warnings.list())
+                    std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
+                // The report appears whole (core/staged_folder.h).
+                StagedFolder out(a->outDir);
+                writeDiagnosisReport(out.path(), d, a->scene);
+                if (!a->plant.empty()) copyPlanted(planted, out.path());
+                if (!a->json.empty())
+                    writeAtomically(stagedPath(a->json, a->outDir, out),
+                                    [&](const std::string &tmp) {
+                                        std::ofstream out(tmp);
+                                        out << diagnosisToJson(d).dump(2) << "\n";
+                                        if (!out) throw InputError(a->json, "cannot write");
+                                    });
+                out.commit();
+                std::fputs(diagnosisSummary(d).c_str(), stdout);
+                std::printf("Report: %s/index.html (%.1f s)\n", a->outDir.c_str(), d.seconds);
+                // Exit 0 only when the program matches on every probe and nothing else is
+                // wrong; an unexplained difference is a failure too (docs/VERDICTS.md).
+                bool bug = !d.match() || !d.inputFindings.empty();
+                for (const Finding &f : d.findings) bug = bug || f.id != "unused-input";
+                return bug ? 1 : 0;
+            }};
 }
 
 }  // namespace plumb::cli

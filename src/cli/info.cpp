@@ -73,8 +73,7 @@ nlohmann::json toJson(const Scene &s) {
                         {"metallic", m.metallicFactor},
                         {"roughness", m.roughnessFactor},
                         {"specularFactor", m.specularFactor},
-                        {"emissive", {m.emissiveFactor.r, m.emissiveFactor.g,
-                                      m.emissiveFactor.b}},
+                        {"emissive", {m.emissiveFactor.r, m.emissiveFactor.g, m.emissiveFactor.b}},
                         {"emissiveStrength", m.emissiveStrength},
                         {"normalScale", m.normalScale},
                         {"occlusionStrength", m.occlusionStrength},
@@ -114,15 +113,13 @@ nlohmann::json toJson(const Scene &s) {
     }
     j["environment"] = env;
     Bounds b = s.worldBounds();
-    if (!b.empty()) j["bounds"] = {{"min", {b.lo.x, b.lo.y, b.lo.z}}, {"max", {b.hi.x, b.hi.y, b.hi.z}}};
+    if (!b.empty())
+        j["bounds"] = {{"min", {b.lo.x, b.lo.y, b.lo.z}}, {"max", {b.hi.x, b.hi.y, b.hi.z}}};
     Camera cam(s.camera, s.width, s.height, b);
     glm::vec3 p = cam.position(), f = cam.forward();
-    j["camera"] = {{"source", s.camera.source},
-                   {"position", {p.x, p.y, p.z}},
-                   {"forward", {f.x, f.y, f.z}},
-                   {"yfovDeg", cam.yfov() * 180.0 / 3.14159265358979},
-                   {"znear", cam.znear()},
-                   {"zfar", cam.zfar()}};
+    j["camera"] = {{"source", s.camera.source},  {"position", {p.x, p.y, p.z}},
+                   {"forward", {f.x, f.y, f.z}}, {"yfovDeg", cam.yfov() * 180.0 / 3.14159265358979},
+                   {"znear", cam.znear()},       {"zfar", cam.zfar()}};
     j["warnings"] = s.warnings.list();
     return j;
 }
@@ -150,20 +147,19 @@ void printText(const nlohmann::json &j) {
     std::printf("materials  %zu, textures %zu\n", j["materials"].size(),
                 j["textures"].get<size_t>());
     for (const auto &m : j["materials"]) {
-        std::printf("  %-24s metallic %.3g roughness %.3g%s%s\n",
-                    m["name"].get<std::string>().c_str(), m["metallic"].get<double>(),
-                    m["roughness"].get<double>(), m["doubleSided"].get<bool>() ? " doubleSided" : "",
-                    m["alphaMode"] != "OPAQUE"
-                        ? (" " + m["alphaMode"].get<std::string>()).c_str() : "");
-        for (const char *slot : {"baseColorTexture", "metallicRoughnessTexture",
-                                 "normalTexture", "occlusionTexture", "emissiveTexture"}) {
+        std::printf(
+            "  %-24s metallic %.3g roughness %.3g%s%s\n", m["name"].get<std::string>().c_str(),
+            m["metallic"].get<double>(), m["roughness"].get<double>(),
+            m["doubleSided"].get<bool>() ? " doubleSided" : "",
+            m["alphaMode"] != "OPAQUE" ? (" " + m["alphaMode"].get<std::string>()).c_str() : "");
+        for (const char *slot : {"baseColorTexture", "metallicRoughnessTexture", "normalTexture",
+                                 "occlusionTexture", "emissiveTexture"}) {
             const auto &t = m[slot];
             if (t.is_null()) continue;
             std::printf("    %-25s %s (%dx%d, %d-bit, %s, wrap %s)\n", slot,
                         t["name"].get<std::string>().c_str(), t["width"].get<int>(),
                         t["height"].get<int>(), t["bits"].get<int>(),
-                        t["role"].get<std::string>().c_str(),
-                        t["wrap"].get<std::string>().c_str());
+                        t["role"].get<std::string>().c_str(), t["wrap"].get<std::string>().c_str());
         }
     }
     std::printf("lights     %zu\n", j["lights"].size());
@@ -176,17 +172,16 @@ void printText(const nlohmann::json &j) {
         std::printf("environment constant %s x %g\n", fmt3(e["constant"]).c_str(),
                     e["intensity"].get<double>());
     else
-        std::printf("environment %s, faces %d^2 (%d levels) from %dx%d %s, intensity %g\n",
-                    e["kind"].get<std::string>().c_str(), e["faceSize"].get<int>(),
-                    e["levels"].get<int>(), e["sourceSize"][0].get<int>(),
-                    e["sourceSize"][1].get<int>(),
-                    e["sourceIsSrgb"].get<bool>() ? "sRGB" : "linear",
-                    e["intensity"].get<double>());
+        std::printf(
+            "environment %s, faces %d^2 (%d levels) from %dx%d %s, intensity %g\n",
+            e["kind"].get<std::string>().c_str(), e["faceSize"].get<int>(), e["levels"].get<int>(),
+            e["sourceSize"][0].get<int>(), e["sourceSize"][1].get<int>(),
+            e["sourceIsSrgb"].get<bool>() ? "sRGB" : "linear", e["intensity"].get<double>());
     const auto &c = j["camera"];
     std::printf("camera     %s: at %s looking %s, yfov %.4g deg, near %.4g far %.4g\n",
                 c["source"].get<std::string>().c_str(), fmt3(c["position"]).c_str(),
-                fmt3(c["forward"]).c_str(), c["yfovDeg"].get<double>(),
-                c["znear"].get<double>(), c["zfar"].get<double>());
+                fmt3(c["forward"]).c_str(), c["yfovDeg"].get<double>(), c["znear"].get<double>(),
+                c["zfar"].get<double>());
     std::printf("glTF cameras %zu\n", j["gltfCameras"].get<size_t>());
     std::printf("warnings   %zu\n", j["warnings"].size());
     for (const auto &w : j["warnings"]) std::printf("  %s\n", w.get<std::string>().c_str());
@@ -200,8 +195,9 @@ Command registerInfo(CLI::App &app) {
         bool json = false;
     };
     auto opt = std::make_shared<Options>();
-    CLI::App *sub = app.add_subcommand("info", "Print what a scene loads: geometry, "
-                                               "materials, textures, lights, camera, warnings");
+    CLI::App *sub = app.add_subcommand("info",
+                                       "Print what a scene loads: geometry, "
+                                       "materials, textures, lights, camera, warnings");
     sub->add_option("scene", opt->scene, "Scene file (.json) or glTF (.gltf/.glb)")->required();
     sub->add_flag("--json", opt->json, "Print JSON instead of text");
     return {sub, [opt]() {

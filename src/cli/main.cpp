@@ -1,7 +1,7 @@
 // plumb: holds a physically based reference up against a rasterizer.
 #include <cstdio>
-#include <string>
 #include <exception>
+#include <string>
 #include <vector>
 
 #include <new>
@@ -22,10 +22,11 @@ namespace {
 
 // The whole command line: the top-level app and every subcommand registered on it.
 struct Cli {
-    CLI::App app{"plumb: a reference path tracer that validates rasterized PBR.\n"
-                 "Renders one scene with an Embree path tracer and with OpenGL, compares,\n"
-                 "and names the likely bug.",
-                 "plumb"};
+    CLI::App app{
+        "plumb: a reference path tracer that validates rasterized PBR.\n"
+        "Renders one scene with an Embree path tracer and with OpenGL, compares,\n"
+        "and names the likely bug.",
+        "plumb"};
     std::vector<Command> commands;
     Cli() {
         app.require_subcommand(1);
@@ -35,8 +36,9 @@ struct Cli {
                        "e.g. 512M, 8G; default half the physical memory")
             ->each(applyMemoryLimit);
         app.set_version_flag("--version", "plumb 0.1");
-        commands = {registerInfo(app), registerRender(app), registerRaster(app),
-                    registerCompare(app), registerCheck(app), registerDiagnose(app), registerFurnace(app)};
+        commands = {registerInfo(app),    registerRender(app), registerRaster(app),
+                    registerCompare(app), registerCheck(app),  registerDiagnose(app),
+                    registerFurnace(app)};
     }
     // Runs the parsed subcommand; InputError and other exceptions propagate.
     int runParsed() const {
@@ -87,8 +89,9 @@ int main(int argc, char **argv) {
         return 2;
     } catch (const std::bad_alloc &) {
         // The loaders say what they were loading (InputError); this is the last net.
-        std::fprintf(stderr, "plumb: error: out of memory (try a smaller image, "
-                             "environment resolution or --memory-limit)\n");
+        std::fprintf(stderr,
+                     "plumb: error: out of memory (try a smaller image, "
+                     "environment resolution or --memory-limit)\n");
         return 2;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "plumb: error: %s\n", e.what());

@@ -24,9 +24,8 @@ class TemporaryFolder {
   public:
     TemporaryFolder() {
         std::error_code ec;
-        path_ = (fs::temp_directory_path(ec) /
-                 ("plumb-plant-" + std::to_string(getpid()) + "-" +
-                  std::to_string(reinterpret_cast<uintptr_t>(this))))
+        path_ = (fs::temp_directory_path(ec) / ("plumb-plant-" + std::to_string(getpid()) + "-" +
+                                                std::to_string(reinterpret_cast<uintptr_t>(this))))
                     .string();
     }
     ~TemporaryFolder() {
@@ -54,7 +53,8 @@ PlantedMutation plantForCommand(const std::string &id, const std::string &varian
     if (surfaceOnly && m->precompute)
         throw InputError(id, "is a mistake of a precomputation shader (" + m->shader +
                                  "): plumb check checks surface programs only; "
-                                 "plumb diagnose --plant " + id + " shows it");
+                                 "plumb diagnose --plant " +
+                                 id + " shows it");
     PlantedMutation p;
     p.mutation = *m;
     auto folder = std::make_shared<TemporaryFolder>();
@@ -73,9 +73,8 @@ void copyPlanted(const PlantedMutation &p, const std::string &dir) {
 void printMutations() {
     for (const Mutation &m : mutations())
         std::printf("%s\t%s\t%s\t%s\t%s\t%s\n", m.id.c_str(),
-                    m.variant.empty() ? "-" : m.variant.c_str(), m.shader.c_str(),
-                    m.scene.c_str(), m.precompute ? "precompute" : "surface",
-                    m.outputEncoding.c_str());
+                    m.variant.empty() ? "-" : m.variant.c_str(), m.shader.c_str(), m.scene.c_str(),
+                    m.precompute ? "precompute" : "surface", m.outputEncoding.c_str());
 }
 
 }  // namespace plumb::cli

@@ -39,11 +39,10 @@ Command registerRaster(CLI::App &app) {
     sub->add_option("-o,--output", a->output, "Output EXR (float32, layers)")->required();
     CLI::Option *shader = sub->add_option("--shader", a->shader, "Reference program")
                               ->check(CLI::IsMember(rasterShaderNames()));
-    CLI::Option *vert = sub->add_option("--vert", a->vert,
-                                        "Your vertex shader (docs/CONTRACT.md)")
+    CLI::Option *vert = sub->add_option("--vert", a->vert, "Your vertex shader (docs/CONTRACT.md)")
                             ->check(CLI::ExistingFile);
-    CLI::Option *frag = sub->add_option("--frag", a->frag, "Your fragment shader")
-                            ->check(CLI::ExistingFile);
+    CLI::Option *frag =
+        sub->add_option("--frag", a->frag, "Your fragment shader")->check(CLI::ExistingFile);
     vert->needs(frag);
     frag->needs(vert);
     shader->excludes(vert);
@@ -52,25 +51,21 @@ Command registerRaster(CLI::App &app) {
                     "\"viewPos\"})")
         ->check(CLI::ExistingFile)
         ->needs(frag);
-    sub->add_option(
-           "--output-encoding", a->outputEncoding,
-           "What your program writes: linear | srgb | gamma2.2 | reinhard-gamma2.2")
+    sub->add_option("--output-encoding", a->outputEncoding,
+                    "What your program writes: linear | srgb | gamma2.2 | reinhard-gamma2.2")
         ->check(CLI::IsMember(outputEncodingNames()))
         ->needs(frag);
-    sub->add_option(
-           "--texture-decode", a->textureDecode,
-           "auto: baseColor textures arrive decoded; manual: as stored (your program "
-           "applies pow(2.2))")
+    sub->add_option("--texture-decode", a->textureDecode,
+                    "auto: baseColor textures arrive decoded; manual: as stored (your program "
+                    "applies pow(2.2))")
         ->check(CLI::IsMember({"auto", "manual"}))
         ->needs(frag);
-    sub->add_flag("--explain", a->explain, "Print what your program consumes")
-        ->needs(frag);
+    sub->add_flag("--explain", a->explain, "Print what your program consumes")->needs(frag);
     sub->add_option("--ssaa", a->ssaa, "k of the k x k sub-samples per pixel")
         ->check(CLI::Range(1, 16));
-    sub->add_option(
-           "--texture-format", a->textureFormat,
-           "float: CPU-decoded float textures (comparisons); native: the stored "
-           "8-bit texels as GL_SRGB8_ALPHA8 / GL_RGBA8, as an application uploads them")
+    sub->add_option("--texture-format", a->textureFormat,
+                    "float: CPU-decoded float textures (comparisons); native: the stored "
+                    "8-bit texels as GL_SRGB8_ALPHA8 / GL_RGBA8, as an application uploads them")
         ->check(CLI::IsMember({"float", "native"}));
     sub->add_option("--profile", a->profile, "BRDF profile, overrides the scene's")
         ->check(CLI::IsMember({"learnopengl", "gltf"}));
@@ -99,7 +94,7 @@ Command registerRaster(CLI::App &app) {
             checkWritable(a->output);
             // No output may overwrite an input: the command's own files first, the scene's
             // once it is loaded.
-            std::vector<std::string> inputs = {a->scene, a->vert, a->frag, a->bindings,
+            std::vector<std::string> inputs = {a->scene,      a->vert,      a->frag,   a->bindings,
                                                a->irradiance, a->prefilter, a->brdfLut};
             inputs.erase(std::remove(inputs.begin(), inputs.end(), std::string()), inputs.end());
             checkOutputs({a->output}, {a->writePrecompute}, inputs);
@@ -120,8 +115,8 @@ Command registerRaster(CLI::App &app) {
             o.outputEncoding = parseOutputEncoding(a->outputEncoding);
             o.decodeSrgbTextures = a->textureDecode != "manual";
             o.ssaa = a->ssaa;
-            o.textureFormat = a->textureFormat == "native" ? TextureFormat::Native
-                                                           : TextureFormat::Float;
+            o.textureFormat =
+                a->textureFormat == "native" ? TextureFormat::Native : TextureFormat::Float;
 
             // The GL context first: without one nothing else is worth computing.
             GlContext context;
@@ -147,14 +142,15 @@ Command registerRaster(CLI::App &app) {
                 po.irradianceShader = a->irradiance;
                 po.prefilterShader = a->prefilter;
                 po.brdfLutShader = a->brdfLut;
-                const GpuPrecomputeResult gpu = gpuPrecomputeIblTables(
-                    context, scene.environment, scene.profile, po, warnings);
+                const GpuPrecomputeResult gpu =
+                    gpuPrecomputeIblTables(context, scene.environment, scene.profile, po, warnings);
                 if (!a->writePrecompute.empty()) writeIblTables(gpu.tables, a->writePrecompute);
-                std::printf("gpu precompute: %.2f s (irradiance %.2f, prefilter %.2f, LUT %.2f) "
-                            "with %s\n",
-                            gpu.irradianceSeconds + gpu.prefilterSeconds + gpu.brdfLutSeconds,
-                            gpu.irradianceSeconds, gpu.prefilterSeconds, gpu.brdfLutSeconds,
-                            gpu.programs.c_str());
+                std::printf(
+                    "gpu precompute: %.2f s (irradiance %.2f, prefilter %.2f, LUT %.2f) "
+                    "with %s\n",
+                    gpu.irradianceSeconds + gpu.prefilterSeconds + gpu.brdfLutSeconds,
+                    gpu.irradianceSeconds, gpu.prefilterSeconds, gpu.brdfLutSeconds,
+                    gpu.programs.c_str());
                 for (const TableCheck &c : checkIblTables(gpu.tables, *cpu)) {
                     std::printf("gpu precompute: %s\n", c.toString().c_str());
                     precomputeFailed |= !c.pass;
@@ -171,23 +167,21 @@ Command registerRaster(CLI::App &app) {
             if (a->explain) std::fputs(r.explanation.c_str(), stdout);
 
             std::map<std::string, std::string> meta = commonMetadata(scene);
-            meta.insert({
-                {"shader", o.fragPath.empty() ? o.shader : "user"},
-                {"outputEncoding", a->outputEncoding},
-                {"program", r.program},
-                // compare leaves back faces out of pass/fail when "false" (regions.h).
-                {"readsFrontFacing", r.readsFrontFacing ? "true" : "false"},
-                {"ssaa", std::to_string(o.ssaa)},
-                {"textureFormat", a->textureFormat},
-                {"gl", context.description()},
-                {"seconds", std::to_string(r.seconds)}});
+            meta.insert({{"shader", o.fragPath.empty() ? o.shader : "user"},
+                         {"outputEncoding", a->outputEncoding},
+                         {"program", r.program},
+                         // compare leaves back faces out of pass/fail when "false" (regions.h).
+                         {"readsFrontFacing", r.readsFrontFacing ? "true" : "false"},
+                         {"ssaa", std::to_string(o.ssaa)},
+                         {"textureFormat", a->textureFormat},
+                         {"gl", context.description()},
+                         {"seconds", std::to_string(r.seconds)}});
             writeExr(a->output, r.layers, meta);
             if (!quiet)
-                std::fprintf(stderr,
-                             "plumb raster: %s (%s), %dx%d, ssaa %d, %.2f s, %s -> %s\n",
+                std::fprintf(stderr, "plumb raster: %s (%s), %dx%d, ssaa %d, %.2f s, %s -> %s\n",
                              o.fragPath.empty() ? o.shader.c_str() : "user program",
-                             r.program.c_str(), scene.width, scene.height, o.ssaa,
-                             r.seconds, context.description().c_str(), a->output.c_str());
+                             r.program.c_str(), scene.width, scene.height, o.ssaa, r.seconds,
+                             context.description().c_str(), a->output.c_str());
             return precomputeFailed ? 1 : 0;
         }};
 }

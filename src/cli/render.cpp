@@ -23,7 +23,7 @@ namespace {
 
 struct RenderArgs {
     std::string scene, output, integrator = "path", profile, crop, preview, view = "Standard",
-                                tablesDir;
+                               tablesDir;
     std::string model = "pbr", inputs = "all";
     bool noLights = false, noIbl = false, noObjects = false;
     int spp = 64, threads = 0, width = 0, height = 0, maxDepth = 8, ssaa = 4;
@@ -35,10 +35,9 @@ Crop parseCrop(const std::string &s) {
     if (s.empty()) return c;
     char sep;
     std::istringstream in(s);
-    if (!(in >> c.x0 >> sep >> c.y0 >> sep >> c.x1 >> sep >> c.y1) || c.x1 <= c.x0 ||
-        c.y1 <= c.y0)
-        throw InputError("", "--crop must be x0,y0,x1,y1 with x1 > x0 and y1 > y0, got \"" +
-                                 s + "\"");
+    if (!(in >> c.x0 >> sep >> c.y0 >> sep >> c.x1 >> sep >> c.y1) || c.x1 <= c.x0 || c.y1 <= c.y0)
+        throw InputError("",
+                         "--crop must be x0,y0,x1,y1 with x1 > x0 and y1 > y0, got \"" + s + "\"");
     return c;
 }
 
@@ -46,8 +45,8 @@ Crop parseCrop(const std::string &s) {
 void checkCrop(const Crop &c, const std::string &text, int width, int height) {
     if (text.empty()) return;
     if (c.x0 < 0 || c.y0 < 0 || c.x1 > width || c.y1 > height)
-        throw InputError("", "--crop " + text + " is outside the " + std::to_string(width) +
-                                 "x" + std::to_string(height) +
+        throw InputError("", "--crop " + text + " is outside the " + std::to_string(width) + "x" +
+                                 std::to_string(height) +
                                  " image (0 <= x0 < x1 <= width, 0 <= y0 < y1 <= height)");
 }
 
@@ -65,8 +64,10 @@ Command registerRender(CLI::App &app) {
     sub->add_option("-o,--output", a->output, "Output EXR (float32, layers)")->required();
     sub->add_option("--integrator", a->integrator, "path | local | raster-equivalent | aov")
         ->check(CLI::IsMember(integratorNames()));
-    sub->add_option("--spp", a->spp, "Samples per pixel (path) or environment samples per "
-                                     "sub-sample (local)")->check(CLI::Range(1, 1 << 20));
+    sub->add_option("--spp", a->spp,
+                    "Samples per pixel (path) or environment samples per "
+                    "sub-sample (local)")
+        ->check(CLI::Range(1, 1 << 20));
     sub->add_option("--seed", a->seed, "Random seed");
     sub->add_option("--threads", a->threads, "Worker threads (0: all cores)")
         ->check(CLI::Range(0, 4096));
@@ -104,8 +105,7 @@ Command registerRender(CLI::App &app) {
                 const Crop crop = parseCrop(a->crop);
                 // Cheap checks first; the scene's own files are known once it is loaded.
                 checkOutputs({a->output, a->preview}, {a->tablesDir}, {a->scene});
-                Scene scene =
-                    loadSceneWithOverrides(a->scene, a->profile, a->width, a->height);
+                Scene scene = loadSceneWithOverrides(a->scene, a->profile, a->width, a->height);
                 checkOutputs({a->output, a->preview}, {a->tablesDir}, scene.inputFiles);
                 checkCrop(crop, a->crop, scene.width, scene.height);
 
@@ -149,14 +149,13 @@ Command registerRender(CLI::App &app) {
                 Film film = integrator->render(ctx, o, stats);
 
                 std::map<std::string, std::string> meta = commonMetadata(scene);
-                meta.insert({
-                    {"integrator", integrator->toString()},
-                    {"spp", std::to_string(o.spp)},
-                    {"seed", std::to_string(o.seed)},
-                    {"inputs", formatShadeInputs(o.inputs)},
-                    {"ssaa", std::to_string(o.ssaa)},
-                    {"objects", a->noObjects ? "none" : "all"},
-                    {"seconds", std::to_string(stats.seconds)}});
+                meta.insert({{"integrator", integrator->toString()},
+                             {"spp", std::to_string(o.spp)},
+                             {"seed", std::to_string(o.seed)},
+                             {"inputs", formatShadeInputs(o.inputs)},
+                             {"ssaa", std::to_string(o.ssaa)},
+                             {"objects", a->noObjects ? "none" : "all"},
+                             {"seconds", std::to_string(stats.seconds)}});
                 writeExr(a->output, film.layers(), meta);
                 if (!a->preview.empty()) {
                     PreviewOptions po;

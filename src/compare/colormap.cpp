@@ -41,8 +41,7 @@ Rgb listed(const float (&table)[17][3], double t) {
     const double a = i * 16.0, b = i == 15 ? 255.0 : a + 16.0;
     const double f = std::clamp((e - a) / (b - a), 0.0, 1.0);
     Rgb c;
-    for (int k = 0; k < 3; ++k)
-        c[k] = float(table[i][k] + f * (table[i + 1][k] - table[i][k]));
+    for (int k = 0; k < 3; ++k) c[k] = float(table[i][k] + f * (table[i + 1][k] - table[i][k]));
     return c;
 }
 
@@ -51,12 +50,11 @@ struct Glyph {
     char c;
     uint8_t rows[5];
 };
-constexpr Glyph kFont[] = {
-    {'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}}, {'2', {7, 1, 7, 4, 7}},
-    {'3', {7, 1, 7, 1, 7}}, {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 7, 1, 7}},
-    {'6', {7, 4, 7, 5, 7}}, {'7', {7, 1, 1, 1, 1}}, {'8', {7, 5, 7, 5, 7}},
-    {'9', {7, 5, 7, 1, 7}}, {'.', {0, 0, 0, 0, 2}}, {'-', {0, 0, 7, 0, 0}},
-    {'+', {0, 2, 7, 2, 0}}, {'e', {0, 7, 7, 4, 7}}, {' ', {0, 0, 0, 0, 0}}};
+constexpr Glyph kFont[] = {{'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}}, {'2', {7, 1, 7, 4, 7}},
+                           {'3', {7, 1, 7, 1, 7}}, {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 7, 1, 7}},
+                           {'6', {7, 4, 7, 5, 7}}, {'7', {7, 1, 1, 1, 1}}, {'8', {7, 5, 7, 5, 7}},
+                           {'9', {7, 5, 7, 1, 7}}, {'.', {0, 0, 0, 0, 2}}, {'-', {0, 0, 7, 0, 0}},
+                           {'+', {0, 2, 7, 2, 0}}, {'e', {0, 7, 7, 4, 7}}, {' ', {0, 0, 0, 0, 0}}};
 
 constexpr int kBand = 34;  // rows of the colour bar band below the map
 constexpr int kMargin = 6;
@@ -72,15 +70,14 @@ void put(Image &im, int x, int y, Rgb c) {
 
 // A canvas for a map of w x h: at least wide enough for three labels, white band below.
 Image canvas(int w, int h) {
-    return Image(std::max(w, 3 * textWidth("-0.00e+00") + 4 * kMargin), h + kBand, 3,
-                 1.f);
+    return Image(std::max(w, 3 * textWidth("-0.00e+00") + 4 * kMargin), h + kBand, 3, 1.f);
 }
 
 // The bar along the band, coloured by `colour(u)` for u in [0, 1], and labels at both
 // ends and the middle.
 template <class F>
-void colourBar(Image &im, int mapHeight, F colour, const std::string &lo,
-               const std::string &mid, const std::string &hi) {
+void colourBar(Image &im, int mapHeight, F colour, const std::string &lo, const std::string &mid,
+               const std::string &hi) {
     const int x0 = kMargin, x1 = im.width - kMargin, y0 = mapHeight + 4, y1 = y0 + 10;
     for (int x = x0; x < x1; ++x) {
         const Rgb c = colour(double(x - x0) / double(std::max(1, x1 - x0 - 1)));
@@ -95,9 +92,13 @@ void colourBar(Image &im, int mapHeight, F colour, const std::string &lo,
 
 }  // namespace
 
-Rgb viridis(double t) { return listed(kViridis, t); }
+Rgb viridis(double t) {
+    return listed(kViridis, t);
+}
 
-Rgb magma(double t) { return listed(kMagma, t); }
+Rgb magma(double t) {
+    return listed(kMagma, t);
+}
 
 Rgb blueWhiteRed(double t) {
     t = std::clamp(std::isfinite(t) ? t : 0.0, -1.0, 1.0);
@@ -140,8 +141,8 @@ void drawText(Image &rgb, int x, int y, const std::string &text, Rgb colour, int
                 if (!(g->rows[row] & (4 >> col))) continue;
                 for (int sy = 0; sy < scale; ++sy)
                     for (int sx = 0; sx < scale; ++sx)
-                        put(rgb, x + int(i) * 4 * scale + col * scale + sx,
-                            y + row * scale + sy, colour);
+                        put(rgb, x + int(i) * 4 * scale + col * scale + sx, y + row * scale + sy,
+                            colour);
             }
     }
 }
@@ -156,8 +157,8 @@ Image signedErrorMap(const Image &error, const std::vector<uint8_t> &mask, doubl
             put(im, x, y, mask[p] && std::isfinite(e) ? blueWhiteRed(e / scale) : kGrey);
         }
     colourBar(
-        im, error.height, [](double u) { return blueWhiteRed(2 * u - 1); },
-        formatScale(-scale), "0", formatScale(scale));
+        im, error.height, [](double u) { return blueWhiteRed(2 * u - 1); }, formatScale(-scale),
+        "0", formatScale(scale));
     return im;
 }
 
@@ -173,8 +174,8 @@ Image magnitudeMap(const Image &magnitude, const std::vector<uint8_t> &mask, dou
             put(im, x, y, mask[p] && std::isfinite(m) ? heat(m / scale) : kGrey);
         }
     colourBar(
-        im, magnitude.height, [heat](double u) { return heat(u); }, "0",
-        formatScale(scale / 2), formatScale(scale));
+        im, magnitude.height, [heat](double u) { return heat(u); }, "0", formatScale(scale / 2),
+        formatScale(scale));
     return im;
 }
 

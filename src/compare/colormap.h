@@ -31,8 +31,7 @@ std::string formatScale(double v);
 
 // Draws `text` (digits . - + e, space) with its top-left at (x, y), each font pixel
 // `scale` x `scale`; characters outside the alphabet are drawn as blanks.
-void drawText(Image &rgb, int x, int y, const std::string &text, Rgb colour,
-              int scale = 2);
+void drawText(Image &rgb, int x, int y, const std::string &text, Rgb colour, int scale = 2);
 int textWidth(const std::string &text, int scale = 2);
 
 // Signed map of `error` (1 channel, t - r) on the symmetric scale [-scale, +scale]:

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "core/error.h"
@@ -64,35 +64,29 @@ nlohmann::json num(double v) {
 }
 
 nlohmann::json statsJson(const ErrorStats &s) {
-    return {{"samples", s.count},
-            {"skipped", s.skipped},
-            {"mae", num(s.mae)},
-            {"rmse", num(s.rmse)},
-            {"relmse", num(s.relmse)},
-            {"psnr", num(s.psnr)},
-            {"psnrPeak", num(s.peak)},
-            {"max", num(s.maxAbs)},
-            {"maxPixel", {s.maxX, s.maxY}},
-            {"p50", num(s.p50)},
-            {"p90", num(s.p90)},
-            {"p99", num(s.p99)}};
+    return {{"samples", s.count},      {"skipped", s.skipped},    {"mae", num(s.mae)},
+            {"rmse", num(s.rmse)},     {"relmse", num(s.relmse)}, {"psnr", num(s.psnr)},
+            {"psnrPeak", num(s.peak)}, {"max", num(s.maxAbs)},    {"maxPixel", {s.maxX, s.maxY}},
+            {"p50", num(s.p50)},       {"p90", num(s.p90)},       {"p99", num(s.p99)}};
 }
 
 }  // namespace
 
 const std::vector<std::string> &thresholdMetrics() {
     static const std::vector<std::string> m = {
-        "mae", "rmse",      "relmse",   "psnr",  "ssim", "flip", "flipLdr",     "max",
-        "p50", "p90",       "p99",      "rell1", "failed", "nonFinite", "coverage",
-        "significant"};
+        "mae", "rmse", "relmse", "psnr",  "ssim",   "flip",      "flipLdr",  "max",
+        "p50", "p90",  "p99",    "rell1", "failed", "nonFinite", "coverage", "significant"};
     return m;
 }
 
 const char *verdictName(Verdict v) {
     switch (v) {
-    case Verdict::Pass: return "pass";
-    case Verdict::Fail: return "FAIL";
-    case Verdict::CannotJudge: return "cannot judge";
+        case Verdict::Pass:
+            return "pass";
+        case Verdict::Fail:
+            return "FAIL";
+        case Verdict::CannotJudge:
+            return "cannot judge";
     }
     return "?";
 }
@@ -107,19 +101,25 @@ CompareDefaults compareDefaults(const std::string &textureFormat, bool environme
                  rell1 = native ? kNativeRell1 : kFloatRell1;
     const double tolerance = native ? kNativeTolerance : kFloatTolerance;
     if (environmentOnly)
-        return {tolerance, rell1,
+        return {tolerance,
+                rell1,
                 {"all.nonFinite=0", thresholdSpec("all.coverage", kCoverageShare),
                  thresholdSpec("all.failed", failed), thresholdSpec("all.rell1", rell1)}};
-    return {tolerance, rell1,
+    return {tolerance,
+            rell1,
             {"all.nonFinite=0", thresholdSpec("all.coverage", kCoverageShare),
-             thresholdSpec("object:*.coverage", kCoverageShare), thresholdSpec("interior.failed", failed),
-             thresholdSpec("object:*.failed", failed), thresholdSpec("interior.rell1", rell1),
-             thresholdSpec("object:*.rell1", rell1)}};
+             thresholdSpec("object:*.coverage", kCoverageShare),
+             thresholdSpec("interior.failed", failed), thresholdSpec("object:*.failed", failed),
+             thresholdSpec("interior.rell1", rell1), thresholdSpec("object:*.rell1", rell1)}};
 }
 
-double defaultCoverageShare() { return kCoverageShare; }
+double defaultCoverageShare() {
+    return kCoverageShare;
+}
 
-std::vector<std::string> defaultThresholds() { return compareDefaults("float").thresholds; }
+std::vector<std::string> defaultThresholds() {
+    return compareDefaults("float").thresholds;
+}
 
 std::string Comparison::summary() const {
     if (verdict == Verdict::Pass) return "PASS";
@@ -143,11 +143,9 @@ Threshold parseThreshold(const std::string &spec) {
     const size_t eq = spec.find('=');
     auto bad = [&](const std::string &why) {
         std::string names;
-        for (const std::string &m : thresholdMetrics())
-            names += (names.empty() ? "" : ", ") + m;
+        for (const std::string &m : thresholdMetrics()) names += (names.empty() ? "" : ", ") + m;
         return InputError("", "--threshold \"" + spec + "\": " + why +
-                                  " (expected [REGION.]METRIC=VALUE, METRIC one of " +
-                                  names + ")");
+                                  " (expected [REGION.]METRIC=VALUE, METRIC one of " + names + ")");
     };
     if (eq == std::string::npos) throw bad("no '='");
     std::string key = spec.substr(0, eq), value = spec.substr(eq + 1);
@@ -225,8 +223,8 @@ void failClosedFigures(const Comparison &c, const Mask &m, RegionFigures &f) {
     f.failed = f.pixels ? double(f.failedPixels) / double(f.pixels) : kNaN;
     f.rell1 = sumRef > 0 ? sumAbs / sumRef : sumAbs > 0 ? HUGE_VAL : e.empty() ? kNaN : 0.0;
     if (e.empty()) {
-        f.pixelErrorP50 = f.pixelErrorP90 = f.pixelErrorP99 = f.pixelErrorP999 =
-            f.pixelErrorMax = kNaN;
+        f.pixelErrorP50 = f.pixelErrorP90 = f.pixelErrorP99 = f.pixelErrorP999 = f.pixelErrorMax =
+            kNaN;
         return;
     }
     f.pixelErrorMax = *std::max_element(e.begin(), e.end());
@@ -236,7 +234,9 @@ void failClosedFigures(const Comparison &c, const Mask &m, RegionFigures &f) {
     f.pixelErrorP999 = percentile(e, 99.9);
 }
 
-std::string count(size_t n, const char *what) { return std::to_string(n) + " " + what; }
+std::string count(size_t n, const char *what) {
+    return std::to_string(n) + " " + what;
+}
 
 // One threshold on one region's figures (fail closed: see comparison.h).
 void judgeOne(Threshold &t, const RegionFigures *f, size_t referencePixels) {
@@ -247,8 +247,10 @@ void judgeOne(Threshold &t, const RegionFigures *f, size_t referencePixels) {
             t.reason = "region `" + t.region + "` is empty in the reference";
         } else {
             t.verdict = Verdict::Fail;
-            t.reason = "region `" + t.region + "` has no pixel left to judge: the test "
-                       "emptied its " + std::to_string(referencePixels) +
+            t.reason = "region `" + t.region +
+                       "` has no pixel left to judge: the test "
+                       "emptied its " +
+                       std::to_string(referencePixels) +
                        " pixels (clipped where the reference is too, or silhouettes)";
         }
         return;
@@ -352,10 +354,9 @@ Comparison compareFiles(const std::string &testPath, const std::string &referenc
     c.reference = beautyRgb(refLayers, referencePath);
     if (c.test.width != c.reference.width || c.test.height != c.reference.height)
         throw InputError(testPath, "is " + std::to_string(c.test.width) + "x" +
-                                       std::to_string(c.test.height) +
-                                       " but the reference " + referencePath + " is " +
-                                       std::to_string(c.reference.width) + "x" +
-                                       std::to_string(c.reference.height));
+                                       std::to_string(c.test.height) + " but the reference " +
+                                       referencePath + " is " + std::to_string(c.reference.width) +
+                                       "x" + std::to_string(c.reference.height));
     c.width = c.reference.width;
     c.height = c.reference.height;
 
@@ -380,8 +381,8 @@ Comparison compareFiles(const std::string &testPath, const std::string &referenc
         c.textureFormat = it->second;
     // No geometry anywhere in the reference (a skybox's): the defaults judge every pixel.
     const Mask *refGeometry = refOnly.find("geometry"), *refBackground = refOnly.find("background");
-    c.environmentOnly = refGeometry && refBackground && refGeometry->count() == 0 &&
-                        refBackground->count() > 0;
+    c.environmentOnly =
+        refGeometry && refBackground && refGeometry->count() == 0 && refBackground->count() > 0;
     const CompareDefaults defaults = compareDefaults(c.textureFormat, c.environmentOnly);
     c.tolerance = std::isnan(tolerance) ? defaults.tolerance : tolerance;
     c.defaults = thresholdsGiven.empty();
@@ -445,8 +446,7 @@ Comparison compareFiles(const std::string &testPath, const std::string &referenc
         std::vector<uint8_t> differs(valid.size(), 0);
         for (size_t p = 0; p < valid.size(); ++p)
             for (int k = 0; k < ti.channels; ++k) {
-                const float a = ti.pixels[p * ti.channels + k],
-                            b = ri.pixels[p * ri.channels + k];
+                const float a = ti.pixels[p * ti.channels + k], b = ri.pixels[p * ri.channels + k];
                 differs[p] |= !(a == b || (std::isnan(a) && std::isnan(b)));
             }
         LayerFigures lf;
@@ -478,7 +478,7 @@ Comparison compareFiles(const std::string &testPath, const std::string &referenc
 nlohmann::json toJson(const Comparison &c) {
     nlohmann::json j;
     j["pass"] = c.pass;
-    j["verdict"] = c.verdict == Verdict::Pass ? "pass"
+    j["verdict"] = c.verdict == Verdict::Pass   ? "pass"
                    : c.verdict == Verdict::Fail ? "fail"
                                                 : "cannot judge";
     j["reasons"] = c.reasons;

@@ -24,7 +24,7 @@ struct RegionFigures {
     size_t pixels = 0;
     ErrorStats rgb;                              // R, G and B pooled
     std::map<std::string, ErrorStats> channels;  // "R", "G", "B", "Y" (Rec.709 luminance)
-    double ssim = 0;         // mean SSIM map over the region (luminance)
+    double ssim = 0;                             // mean SSIM map over the region (luminance)
     double flip = 0;         // mean HDR-FLIP over the region (the beauty is linear HDR)
     double flipLdr = 0;      // mean LDR-FLIP of the clamped, sRGB-encoded beauty
     double significant = 0;  // share of z-test-significant pixels; NaN without variance
@@ -36,7 +36,7 @@ struct RegionFigures {
     double failed = 0;          // failedPixels / pixels
     double rell1 = 0;           // sum |t - r| / sum |r| over the compared samples
     double pixelErrorP50 = 0, pixelErrorP90 = 0, pixelErrorP99 = 0, pixelErrorP999 = 0,
-           pixelErrorMax = 0;  // nearest-rank percentiles of e over the compared pixels
+           pixelErrorMax = 0;    // nearest-rank percentiles of e over the compared pixels
     size_t referencePixels = 0;  // the region's pixels from the reference's layers alone
 };
 
@@ -82,8 +82,8 @@ struct Threshold {
 // The texture formats a test image may carry (its plumb/textureFormat), each with its
 // calibrated defaults (docs/CALIBRATION.md).
 struct CompareDefaults {
-    double tolerance;                 // per-pixel relative error allowed
-    double rell1;                     // the bound of `rell1`, per region
+    double tolerance;  // per-pixel relative error allowed
+    double rell1;      // the bound of `rell1`, per region
     std::vector<std::string> thresholds;
 };
 // "native" (8-bit textures filtered by GL) or anything else (float textures).
@@ -118,10 +118,10 @@ struct Comparison {
     NoiseTest noise;
     std::vector<RegionFigures> figures;  // in the order of regions.masks
     std::vector<LayerFigures> layers;
-    double tolerance = 0;     // per-pixel relative error allowed (the `failed` figures)
-    bool defaults = false;    // the thresholds are the defaults for the texture format
+    double tolerance = 0;          // per-pixel relative error allowed (the `failed` figures)
+    bool defaults = false;         // the thresholds are the defaults for the texture format
     bool environmentOnly = false;  // the reference shows no geometry (defaults judge `all`)
-    std::string textureFormat;  // the test's plumb/textureFormat ("" when absent)
+    std::string textureFormat;     // the test's plumb/textureFormat ("" when absent)
     std::vector<Threshold> thresholds;
     Verdict verdict = Verdict::Pass;
     std::vector<std::string> reasons;  // every failure or cannot-judge reason

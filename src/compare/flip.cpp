@@ -42,8 +42,7 @@ const ColourSpaces &colourSpaces() {
                            m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) {
-                const int a = (j + 1) % 3, b = (j + 2) % 3, c = (i + 1) % 3,
-                          d = (i + 2) % 3;
+                const int a = (j + 1) % 3, b = (j + 2) % 3, c = (i + 1) % 3, d = (i + 2) % 3;
                 s.xyzToRgb[i][j] = (m[a][c] * m[b][d] - m[a][d] * m[b][c]) / det;
             }
         return s;
@@ -52,8 +51,7 @@ const ColourSpaces &colourSpaces() {
 }
 
 void mul(const double m[3][3], const double in[3], double out[3]) {
-    for (int i = 0; i < 3; ++i)
-        out[i] = m[i][0] * in[0] + m[i][1] * in[1] + m[i][2] * in[2];
+    for (int i = 0; i < 3; ++i) out[i] = m[i][0] * in[0] + m[i][1] * in[1] + m[i][2] * in[2];
 }
 
 // CIELAB's f (CIE 15:2004, 8.2.1): t^(1/3) above (6/29)^3, else the linear segment.
@@ -114,8 +112,7 @@ struct Filters {
 };
 
 // The CSF filter of one channel (2020, section 4.1 and its table of a1 b1 a2 b2).
-std::vector<CsfTerm> csfTerms(double a1, double b1, double a2, double b2, int radius,
-                              double ppd) {
+std::vector<CsfTerm> csfTerms(double a1, double b1, double a2, double b2, int radius, double ppd) {
     struct Raw {
         double a, b;
     } terms[2] = {{a1, b1}, {a2, b2}};
@@ -186,8 +183,7 @@ void convolveRows(const Plane &in, int w, int h, std::initializer_list<const Ker
     for (const Kernel *k : ks) taps.emplace_back(k->w.begin() + r, k->w.end());
     for (int y = 0; y < h; ++y) {
         const float *src = &in[size_t(y) * w];
-        for (int x = -r; x < w + r; ++x)
-            row[size_t(x + r)] = src[std::clamp(x, 0, w - 1)];
+        for (int x = -r; x < w + r; ++x) row[size_t(x + r)] = src[std::clamp(x, 0, w - 1)];
         const float *c = row.data() + r;
         auto o = out.begin();
         size_t kIndex = 0;
@@ -220,14 +216,12 @@ void convolveColumns(const Plane &in, int w, int h, const Kernel &k, Plane &out)
             const float *c = rowAt(y), w0 = float(k.w[size_t(r)]);
             for (int x = 0; x < w; ++x) dst[x] = w0 * c[x];
         } else {
-            const float *a = rowAt(y + 1), *b = rowAt(y - 1),
-                        t = float(k.w[size_t(r + 1)]);
+            const float *a = rowAt(y + 1), *b = rowAt(y - 1), t = float(k.w[size_t(r + 1)]);
             for (int x = 0; x < w; ++x) dst[x] = t * (a[x] - b[x]);
             first = 2;
         }
         for (int i = first; i <= r; ++i) {
-            const float *a = rowAt(y + i), *b = rowAt(y - i),
-                        t = float(k.w[size_t(r + i)]);
+            const float *a = rowAt(y + i), *b = rowAt(y - i), t = float(k.w[size_t(r + i)]);
             if (k.parity > 0)
                 for (int x = 0; x < w; ++x) dst[x] += t * (a[x] + b[x]);
             else
@@ -276,12 +270,10 @@ void prepare(const Image &linear, const double *exposure, const Filters &f, Scra
     for (size_t p = 0; p < n; ++p) {
         const float *c = &linear.pixels[p * linear.channels];
         double rgb[3];
-        for (int k = 0; k < 3; ++k)
-            rgb[k] = sanitise(exposure ? exposedValue(c[k], scale) : c[k]);
+        for (int k = 0; k < 3; ++k) rgb[k] = sanitise(exposure ? exposedValue(c[k], scale) : c[k]);
         double xyz[3];
         mul(kRgbToXyz, rgb, xyz);
-        const double x = xyz[0] / cs.white[0], y = xyz[1] / cs.white[1],
-                     z = xyz[2] / cs.white[2];
+        const double x = xyz[0] / cs.white[0], y = xyz[1] / cs.white[1], z = xyz[2] / cs.white[2];
         s.ycc[0][p] = float(116 * y - 16);
         s.ycc[1][p] = float(500 * (x - y));
         s.ycc[2][p] = float(200 * (y - z));
@@ -303,8 +295,7 @@ void prepare(const Image &linear, const double *exposure, const Filters &f, Scra
     for (Plane &p : out.lab) p.resize(n);
     for (size_t p = 0; p < n; ++p) {
         const double y = (double(s.filtered[0][p]) + 16) / 116;
-        const double xyz[3] = {(s.filtered[1][p] / 500.0 + y) * cs.white[0],
-                               y * cs.white[1],
+        const double xyz[3] = {(s.filtered[1][p] / 500.0 + y) * cs.white[0], y * cs.white[1],
                                (y - s.filtered[2][p] / 200.0) * cs.white[2]};
         double rgb[3], lab[3];
         mul(cs.xyzToRgb, xyz, rgb);
@@ -321,12 +312,10 @@ void prepare(const Image &linear, const double *exposure, const Filters &f, Scra
     out.point.resize(n);
     convolveColumns(s.hd, w, h, f.g, s.a);  // I * Gx
     convolveColumns(s.hg, w, h, f.d, s.b);  // I * Gy
-    for (size_t p = 0; p < n; ++p)
-        out.edge[p] = std::sqrt(s.a[p] * s.a[p] + s.b[p] * s.b[p]);
+    for (size_t p = 0; p < n; ++p) out.edge[p] = std::sqrt(s.a[p] * s.a[p] + s.b[p] * s.b[p]);
     convolveColumns(s.hdd, w, h, f.g, s.a);  // I * Gxx
     convolveColumns(s.hg, w, h, f.dd, s.b);  // I * Gyy
-    for (size_t p = 0; p < n; ++p)
-        out.point[p] = std::sqrt(s.a[p] * s.a[p] + s.b[p] * s.b[p]);
+    for (size_t p = 0; p < n; ++p) out.point[p] = std::sqrt(s.a[p] * s.a[p] + s.b[p] * s.b[p]);
 }
 
 // Steps 4, 5, 7 and 8: the per-pixel error of two prepared images.
@@ -338,13 +327,11 @@ Image combine(const Prepared &t, const Prepared &r, int w, int h) {
         const double lt[3] = {t.lab[0][p], t.lab[1][p], t.lab[2][p]},
                      lr[3] = {r.lab[0][p], r.lab[1][p], r.lab[2][p]};
         const double e = std::pow(hyab(lt, lr), kFlipQc);
-        const double colour = e < knee
-                                  ? kFlipPt / knee * e
-                                  : kFlipPt + (e - knee) / (cmax - knee) * (1 - kFlipPt);
-        const double feature =
-            std::sqrt(std::max(std::abs(double(t.edge[p]) - r.edge[p]),
-                               std::abs(double(t.point[p]) - r.point[p])) /
-                      std::sqrt(2.0));
+        const double colour =
+            e < knee ? kFlipPt / knee * e : kFlipPt + (e - knee) / (cmax - knee) * (1 - kFlipPt);
+        const double feature = std::sqrt(std::max(std::abs(double(t.edge[p]) - r.edge[p]),
+                                                  std::abs(double(t.point[p]) - r.point[p])) /
+                                         std::sqrt(2.0));
         map.pixels[p] = float(std::clamp(std::pow(colour, 1 - feature), 0.0, 1.0));
     }
     return map;
@@ -357,8 +344,8 @@ struct PairWork {
     Prepared t, r;
 };
 
-Image flipPair(const Image &test, const Image &reference, const double *exposure,
-               const Filters &f, bool threads, PairWork &wk) {
+Image flipPair(const Image &test, const Image &reference, const double *exposure, const Filters &f,
+               bool threads, PairWork &wk) {
     if (threads) {
         std::thread other([&] { prepare(test, exposure, f, wk.st, wk.t); });
         prepare(reference, exposure, f, wk.sr, wk.r);
@@ -402,8 +389,8 @@ Image flipLdrSrgb(const Image &test, const Image &reference, double ppd) {
 }
 
 double flipToneMap(double x) {
-    constexpr double k0 = 0.6 * 0.6 * 2.51, k1 = 0.6 * 0.03, k2 = 0,
-                     k3 = 0.6 * 0.6 * 2.43, k4 = 0.6 * 0.59, k5 = 0.14;
+    constexpr double k0 = 0.6 * 0.6 * 2.51, k1 = 0.6 * 0.03, k2 = 0, k3 = 0.6 * 0.6 * 2.43,
+                     k4 = 0.6 * 0.59, k5 = 0.14;
     return (k0 * x * x + k1 * x + k2) / (k3 * x * x + k4 * x + k5);
 }
 
@@ -412,17 +399,15 @@ Image flipExposed(const Image &linear, double c) {
     const double scale = std::exp2(c);
     for (size_t p = 0; p < size_t(linear.width) * linear.height; ++p)
         for (int k = 0; k < 3; ++k)
-            out.pixels[p * 3 + k] =
-                exposedValue(linear.pixels[p * linear.channels + k], scale);
+            out.pixels[p * 3 + k] = exposedValue(linear.pixels[p * linear.channels + k], scale);
     return out;
 }
 
 FlipExposures flipExposures(const Image &reference, const std::vector<uint8_t> *valid) {
     // x_p: the positive root of (t k3 - k0) x^2 + (t k4 - k1) x + t k5 - k2 = 0, t =
     // 0.85.
-    constexpr double k0 = 0.6 * 0.6 * 2.51, k1 = 0.6 * 0.03, k2 = 0,
-                     k3 = 0.6 * 0.6 * 2.43, k4 = 0.6 * 0.59, k5 = 0.14,
-                     t = kFlipExposureTarget;
+    constexpr double k0 = 0.6 * 0.6 * 2.51, k1 = 0.6 * 0.03, k2 = 0, k3 = 0.6 * 0.6 * 2.43,
+                     k4 = 0.6 * 0.59, k5 = 0.14, t = kFlipExposureTarget;
     const double A = t * k3 - k0, B = t * k4 - k1, C = t * k5 - k2;
     const double xp = (-B - std::sqrt(B * B - 4 * A * C)) / (2 * A);  // A < 0 < C
 
@@ -445,8 +430,7 @@ FlipExposures flipExposures(const Image &reference, const std::vector<uint8_t> *
         e.stop = std::log2(xp / median);
     }
     const int n = std::max(2, int(std::ceil(e.stop - e.start)));
-    for (int i = 0; i < n; ++i)
-        e.values.push_back(e.start + i * (e.stop - e.start) / (n - 1));
+    for (int i = 0; i < n; ++i) e.values.push_back(e.start + i * (e.stop - e.start) / (n - 1));
     return e;
 }
 

@@ -83,8 +83,7 @@ struct FlipExposures {
 
 // The automatic exposures of `reference` (linear RGB) over the pixels of `valid` (all
 // when null); non-finite pixels are skipped.
-FlipExposures flipExposures(const Image &reference,
-                            const std::vector<uint8_t> *valid = nullptr);
+FlipExposures flipExposures(const Image &reference, const std::vector<uint8_t> *valid = nullptr);
 
 struct HdrFlip {
     Image map;          // one channel, the maximum over the exposures

@@ -25,8 +25,7 @@ double percentile(std::vector<double> &values, double p) {
     return values[rank - 1];
 }
 
-ErrorStats errorStats(const Image &test, const Image &reference,
-                      const std::vector<int> &channels,
+ErrorStats errorStats(const Image &test, const Image &reference, const std::vector<int> &channels,
                       const std::vector<uint8_t> *mask) {
     ErrorStats s;
     double sumAbs = 0, sumSq = 0, sumRel = 0;
@@ -59,8 +58,7 @@ ErrorStats errorStats(const Image &test, const Image &reference,
     s.count = absErr.size();
     if (s.count == 0) {
         const double nan = std::numeric_limits<double>::quiet_NaN();
-        s.mae = s.rmse = s.relmse = s.psnr = s.peak = s.maxAbs = s.p50 = s.p90 = s.p99 =
-            nan;
+        s.mae = s.rmse = s.relmse = s.psnr = s.peak = s.maxAbs = s.p50 = s.p90 = s.p99 = nan;
         return s;
     }
     const double n = double(s.count), mse = sumSq / n;

@@ -14,8 +14,7 @@ namespace plumb {
 constexpr double kRelMseEpsilon = 0.01;
 
 struct ErrorStats {
-    size_t count =
-        0;  // samples (pixel x channel) that entered; non-finite ones are skipped
+    size_t count = 0;    // samples (pixel x channel) that entered; non-finite ones are skipped
     size_t skipped = 0;  // samples left out because t or r was not finite
     double mae = 0, rmse = 0, relmse = 0;
     // PSNR = 10 log10(peak^2 / MSE) with peak = the maximum of the reference over the
@@ -29,8 +28,7 @@ struct ErrorStats {
 
 // Statistics over the listed `channels` of two images of the same size and layout, pooled
 // (every sample counts once), over the pixels where `mask` is non-zero (all when null).
-ErrorStats errorStats(const Image &test, const Image &reference,
-                      const std::vector<int> &channels,
+ErrorStats errorStats(const Image &test, const Image &reference, const std::vector<int> &channels,
                       const std::vector<uint8_t> *mask = nullptr);
 
 // Rec.709 luminance Y = 0.2126 R + 0.7152 G + 0.0722 B of channels 0-2 (ITU-R BT.709-6,

@@ -10,8 +10,7 @@ NoiseTest zTest(const Image &test, const Image &reference, const Image &varRefer
                 const Image *varTest, const std::vector<uint8_t> &valid, double alpha) {
     const size_t n = size_t(reference.width) * reference.height;
     NoiseTest out;
-    out.z = Image(reference.width, reference.height, 3,
-                  std::numeric_limits<float>::quiet_NaN());
+    out.z = Image(reference.width, reference.height, 3, std::numeric_limits<float>::quiet_NaN());
     out.significant.assign(n, 0);
 
     // Step 1: z and p for every channel of every valid pixel.

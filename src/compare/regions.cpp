@@ -38,8 +38,7 @@ std::vector<float> plane(const std::vector<ExrLayer> &layers, const std::string 
     const int c = channelIndex(*l, channel);
     if (c < 0) return {};
     std::vector<float> out(size_t(l->image.width) * l->image.height);
-    for (size_t p = 0; p < out.size(); ++p)
-        out[p] = l->image.pixels[p * l->image.channels + c];
+    for (size_t p = 0; p < out.size(); ++p) out[p] = l->image.pixels[p * l->image.channels + c];
     return out;
 }
 
@@ -50,8 +49,7 @@ bool depthStep(float a, float b) {
 }
 
 // Silhouette pixels as one side's layers show them (see regions.h).
-void markSilhouettes(const std::vector<ExrLayer> &side, int w, int h,
-                     std::vector<uint8_t> &out) {
+void markSilhouettes(const std::vector<ExrLayer> &side, int w, int h, std::vector<uint8_t> &out) {
     const auto depth = plane(side, "depth", "Z"), id = plane(side, "objectId", "Y"),
                alpha = plane(side, "", "A");
     for (int y = 0; y < h; ++y)
@@ -71,9 +69,8 @@ void markSilhouettes(const std::vector<ExrLayer> &side, int w, int h,
 
 }  // namespace
 
-Regions buildRegions(const std::vector<ExrLayer> &test,
-                     const std::vector<ExrLayer> &reference, bool excludeBackfaces,
-                     int testSsaa, int referenceSsaa) {
+Regions buildRegions(const std::vector<ExrLayer> &test, const std::vector<ExrLayer> &reference,
+                     bool excludeBackfaces, int testSsaa, int referenceSsaa) {
     const Image &tb = findLayer(test, "")->image, &rb = findLayer(reference, "")->image;
     Regions r;
     r.width = rb.width;
@@ -92,8 +89,7 @@ Regions buildRegions(const std::vector<ExrLayer> &test,
     auto clippedBelowReference = [](const Image &t, const Image &ref, size_t p) {
         const float *a = &t.pixels[p * t.channels], *b = &ref.pixels[p * ref.channels];
         for (int c = 0; c < 3; ++c)
-            if (double(a[c]) - b[c] > kClipSlack * (std::abs(double(b[c])) + 0.01))
-                return false;
+            if (double(a[c]) - b[c] > kClipSlack * (std::abs(double(b[c])) + 0.01)) return false;
         return true;
     };
     Mask all{"all", std::vector<uint8_t>(n, 0)};
@@ -194,8 +190,7 @@ Regions buildRegions(const std::vector<ExrLayer> &test,
             if (!interior.in[p] || !std::isfinite(ids[p]) || ids[p] < 0) continue;
             const long id = std::lround(ids[p]);
             Mask &m = byId[id];
-            if (m.in.empty())
-                m = {prefix + std::to_string(id), std::vector<uint8_t>(n, 0)};
+            if (m.in.empty()) m = {prefix + std::to_string(id), std::vector<uint8_t>(n, 0)};
             m.in[p] = 1;
         }
         for (auto &e : byId) r.masks.push_back(std::move(e.second));

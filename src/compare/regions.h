@@ -66,8 +66,8 @@ struct Regions {
     std::vector<uint8_t> valid;
     // Per pixel, 1 where the test fails outright (see above); both inside `all`.
     std::vector<uint8_t> nonFinite, coverageFailed;
-    bool hasFrontFacing = false;    // either side has frontFacing.Y
-    bool backfacesExcluded = false; // back faces taken out of every region but `backface`
+    bool hasFrontFacing = false;           // either side has frontFacing.Y
+    bool backfacesExcluded = false;        // back faces taken out of every region but `backface`
     bool coverageBySubsample = false;      // both sides' plumb/ssaa known and equal
     size_t nanTest = 0, nanReference = 0;  // pixels with non-finite beauty R G B
     size_t negativeTest = 0;               // test pixels below -kNegativeTolerance
@@ -85,8 +85,7 @@ int channelIndex(const ExrLayer &layer, const std::string &channel);
 // caller). `excludeBackfaces`: the test's program does not read gl_FrontFacing.
 // `testSsaa`, `referenceSsaa`: each side's k of its k x k sub-sample grid (plumb/ssaa), 0
 // when unknown (a jittered or foreign image).
-Regions buildRegions(const std::vector<ExrLayer> &test,
-                     const std::vector<ExrLayer> &reference, bool excludeBackfaces = false,
-                     int testSsaa = 0, int referenceSsaa = 0);
+Regions buildRegions(const std::vector<ExrLayer> &test, const std::vector<ExrLayer> &reference,
+                     bool excludeBackfaces = false, int testSsaa = 0, int referenceSsaa = 0);
 
 }  // namespace plumb

@@ -15,7 +15,9 @@ namespace plumb {
 
 namespace {
 
-std::string html(const std::string &s) { return escapeHtml(s); }
+std::string html(const std::string &s) {
+    return escapeHtml(s);
+}
 
 std::string fmt(double v) {
     if (std::isnan(v)) return "&ndash;";
@@ -46,10 +48,9 @@ void settingsTable(std::ostream &o, const Comparison &c) {
     for (const auto &e : c.referenceMeta) rows[e.first].second = e.second;
     o << "<table><tr><th>plumb/</th><th>test</th><th>reference</th></tr>\n";
     for (const auto &r : rows)
-        o << "<tr><td>" << html(r.first) << "</td><td>" << html(r.second.first)
-          << "</td><td>" << html(r.second.second) << "</td></tr>\n";
-    if (rows.empty())
-        o << "<tr><td colspan=3>no plumb/* metadata on either side</td></tr>\n";
+        o << "<tr><td>" << html(r.first) << "</td><td>" << html(r.second.first) << "</td><td>"
+          << html(r.second.second) << "</td></tr>\n";
+    if (rows.empty()) o << "<tr><td colspan=3>no plumb/* metadata on either side</td></tr>\n";
     o << "</table>\n";
 }
 
@@ -96,8 +97,7 @@ void writeReport(const std::string &dir, const Comparison &c) {
     const int zoom = std::max(1, 512 / std::max(1, c.width));
     const std::string imgW = " width=\"" + std::to_string(c.width * zoom) + "\"",
                       mapW = " width=\"" +
-                             std::to_string(signedMap.width *
-                                            std::max(1, 512 / signedMap.width)) +
+                             std::to_string(signedMap.width * std::max(1, 512 / signedMap.width)) +
                              "\"";
     const double zScale = 5;
     if (c.hasVariance) {
@@ -123,7 +123,7 @@ void writeReport(const std::string &dir, const Comparison &c) {
         ".slider{position:relative;display:inline-block}.slider img{display:block}\n"
         ".slider .top{position:absolute;left:0;top:0;clip-path:inset(0 50% 0 0)}");
     o << "<p class=\"verdict\"><span class=\"" << verdictClass(c.verdict) << "\">"
-      << (c.verdict == Verdict::Pass ? "PASS"
+      << (c.verdict == Verdict::Pass   ? "PASS"
           : c.verdict == Verdict::Fail ? "FAIL"
                                        : "CANNOT JUDGE")
       << "</span></p>\n";
@@ -135,19 +135,18 @@ void writeReport(const std::string &dir, const Comparison &c) {
     o << "<p>test: <code>" << html(c.testPath) << "</code><br>reference: <code>"
       << html(c.referencePath) << "</code><br>" << c.width << " x " << c.height
       << " pixels; failed outright (in their regions): test pixels NaN, Inf or negative "
-      << c.regions.nanTest + c.regions.negativeTest << ", coverage differing "
-      << [&] {
-             size_t n = 0;
-             for (uint8_t v : c.regions.coverageFailed) n += v;
-             return n;
-         }()
+      << c.regions.nanTest + c.regions.negativeTest << ", coverage differing " <<
+        [&] {
+            size_t n = 0;
+            for (uint8_t v : c.regions.coverageFailed) n += v;
+            return n;
+        }()
       << "; reference non-finite (cannot be judged) " << c.regions.nanReference
       << "; display-clipped test pixels " << c.regions.clippedTest << " (left out where "
       << "the reference is above the clip too: " << c.regions.clippedExcluded
       << "); per-pixel tolerance " << fmt(c.tolerance)
-      << (c.defaults ? " (defaults for " + std::string(c.textureFormat == "native"
-                                                           ? "native 8-bit"
-                                                           : "float") +
+      << (c.defaults ? " (defaults for " +
+                           std::string(c.textureFormat == "native" ? "native 8-bit" : "float") +
                            " textures" +
                            (c.environmentOnly ? "; the reference shows no geometry, so every "
                                                 "pixel is judged"
@@ -207,10 +206,10 @@ if(document.getElementById('auto').checked)timer=setInterval(toggle,500);}
              "<figcaption>z-score (t &minus; r) / sqrt(var), channel of largest |z|, "
              "&plusmn;"
           << fmt(zScale) << "</figcaption></figure>\n";
-    o << "<figure style=\"display:inline-block\"><img src=\"flip.png\" alt=\"HDR-FLIP\""
-      << mapW << "><figcaption>HDR-FLIP, magma, 0 to 1 (" << c.flip.exposures.values.size()
-      << " exposures, " << fmt(c.flip.exposures.start) << " to "
-      << fmt(c.flip.exposures.stop) << " stops)</figcaption></figure>\n"
+    o << "<figure style=\"display:inline-block\"><img src=\"flip.png\" alt=\"HDR-FLIP\"" << mapW
+      << "><figcaption>HDR-FLIP, magma, 0 to 1 (" << c.flip.exposures.values.size()
+      << " exposures, " << fmt(c.flip.exposures.start) << " to " << fmt(c.flip.exposures.stop)
+      << " stops)</figcaption></figure>\n"
       << "<figure style=\"display:inline-block\"><img src=\"flip_ldr.png\" "
          "alt=\"LDR-FLIP\""
       << mapW
@@ -224,22 +223,22 @@ if(document.getElementById('auto').checked)timer=setInterval(toggle,500);}
     o << "<h2>Figures of the beauty layer (R, G, B "
          "pooled)</h2>\n<table><tr><th>region</th>"
          "<th>pixels</th><th>MAE</th><th>RMSE</th><th>relMSE</th><th>PSNR dB</th>"
-         "<th>SSIM</th><th>FLIP</th><th>LDR-FLIP</th><th>max |e|</th><th>at</th><th>p50</th><th>p90</th>"
+         "<th>SSIM</th><th>FLIP</th><th>LDR-FLIP</th><th>max "
+         "|e|</th><th>at</th><th>p50</th><th>p90</th>"
          "<th>p99</th><th>significant</th><th>relL1</th><th>non-finite</th><th>coverage "
          "differs</th><th>failed</th><th>pixel error p99</th><th>thresholds</th></tr>\n";
     for (const RegionFigures &f : c.figures) {
         const ErrorStats &s = f.rgb;
-        o << "<tr><td>" << html(f.name) << "</td><td>" << f.pixels << "</td><td>"
-          << fmt(s.mae) << "</td><td>" << fmt(s.rmse) << "</td><td>" << fmt(s.relmse)
-          << "</td><td>" << fmt(s.psnr) << "</td><td>" << fmt(f.ssim)
-          << "</td><td>" << fmt(f.flip) << "</td><td>" << fmt(f.flipLdr) << "</td><td>"
-          << fmt(s.maxAbs) << "</td><td>"
+        o << "<tr><td>" << html(f.name) << "</td><td>" << f.pixels << "</td><td>" << fmt(s.mae)
+          << "</td><td>" << fmt(s.rmse) << "</td><td>" << fmt(s.relmse) << "</td><td>"
+          << fmt(s.psnr) << "</td><td>" << fmt(f.ssim) << "</td><td>" << fmt(f.flip) << "</td><td>"
+          << fmt(f.flipLdr) << "</td><td>" << fmt(s.maxAbs) << "</td><td>"
           << (s.maxX >= 0 ? std::to_string(s.maxX) + "," + std::to_string(s.maxY) : "")
-          << "</td><td>" << fmt(s.p50) << "</td><td>" << fmt(s.p90) << "</td><td>"
-          << fmt(s.p99) << "</td><td>" << fmt(f.significant) << "</td><td>"
-          << fmt(f.rell1) << "</td><td>" << f.nonFinite << "</td><td>" << f.coverageFailed
-          << "</td><td>" << f.failedPixels << " (" << fmt(f.failed) << ")</td><td>"
-          << fmt(f.pixelErrorP99) << "</td><td>" << verdict(c, f.name) << "</td></tr>\n";
+          << "</td><td>" << fmt(s.p50) << "</td><td>" << fmt(s.p90) << "</td><td>" << fmt(s.p99)
+          << "</td><td>" << fmt(f.significant) << "</td><td>" << fmt(f.rell1) << "</td><td>"
+          << f.nonFinite << "</td><td>" << f.coverageFailed << "</td><td>" << f.failedPixels << " ("
+          << fmt(f.failed) << ")</td><td>" << fmt(f.pixelErrorP99) << "</td><td>"
+          << verdict(c, f.name) << "</td></tr>\n";
     }
     o << "</table>\n<p>relMSE: mean (t &minus; r)&sup2; / (r&sup2; + 0.01). PSNR: peak = "
          "maximum of the reference over the region. SSIM: Wang et al. 2004 on Rec.709 "
@@ -248,7 +247,8 @@ if(document.getElementById('auto').checked)timer=setInterval(toggle,500);}
       << " (max &minus; min of the reference luminance). FLIP: mean HDR-FLIP (Andersson et "
          "al. 2021) of the linear beauty, exposures from the reference; LDR-FLIP (Andersson "
          "et al. 2020) of the clamped sRGB image; "
-      << fmt(c.flipPpd) << " pixels per degree. "
+      << fmt(c.flipPpd)
+      << " pixels per degree. "
          "Significant: share of pixels rejected by the z-test with Benjamini-Hochberg at "
          "&alpha; = 0.01. relL1: &sum;|t &minus; r| / &sum;|r|. Pixel error: max over R G B "
          "of |t &minus; r| / (r + 0.01); a pixel fails when it exceeds the tolerance, or "
@@ -257,9 +257,9 @@ if(document.getElementById('auto').checked)timer=setInterval(toggle,500);}
     o << "<h2>Thresholds</h2><table><tr><th>threshold</th><th>seen</th><th>verdict</th>"
          "<th>why</th></tr>\n";
     for (const Threshold &t : c.thresholds)
-        o << "<tr><td>" << html(t.toString()) << "</td><td>" << fmt(t.seen)
-          << "</td><td class=\"" << verdictClass(t.verdict) << "\">"
-          << verdictName(t.verdict) << "</td><td>" << html(t.reason) << "</td></tr>\n";
+        o << "<tr><td>" << html(t.toString()) << "</td><td>" << fmt(t.seen) << "</td><td class=\""
+          << verdictClass(t.verdict) << "\">" << verdictName(t.verdict) << "</td><td>"
+          << html(t.reason) << "</td></tr>\n";
     o << "</table>\n";
 
     o << "<h2>Other layers (region <code>all</code>; every region in the JSON)</h2>"
@@ -268,11 +268,10 @@ if(document.getElementById('auto').checked)timer=setInterval(toggle,500);}
          "<th>pixels differing</th></tr>\n";
     for (const LayerFigures &l : c.layers)
         for (const auto &ch : l.channels)
-            o << "<tr><td>" << html(l.name + "." + ch.first) << "</td><td>"
-              << fmt(ch.second.mae) << "</td><td>" << fmt(ch.second.rmse) << "</td><td>"
-              << fmt(ch.second.maxAbs) << "</td><td>" << ch.second.maxX << ","
-              << ch.second.maxY << "</td><td>" << fmt(ch.second.p99) << "</td><td>"
-              << fmt(l.differShare) << "</td></tr>\n";
+            o << "<tr><td>" << html(l.name + "." + ch.first) << "</td><td>" << fmt(ch.second.mae)
+              << "</td><td>" << fmt(ch.second.rmse) << "</td><td>" << fmt(ch.second.maxAbs)
+              << "</td><td>" << ch.second.maxX << "," << ch.second.maxY << "</td><td>"
+              << fmt(ch.second.p99) << "</td><td>" << fmt(l.differShare) << "</td></tr>\n";
     o << "</table>\n<h2>Render settings</h2>\n";
     settingsTable(o, c);
     o << "</body></html>\n";

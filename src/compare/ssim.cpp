@@ -31,8 +31,7 @@ std::vector<double> filterValid(const std::vector<double> &in, int w, int h,
 
 }  // namespace
 
-SsimResult ssimMap(const Image &testY, const Image &referenceY,
-                   const std::vector<uint8_t> *valid) {
+SsimResult ssimMap(const Image &testY, const Image &referenceY, const std::vector<uint8_t> *valid) {
     const int w = referenceY.width, h = referenceY.height, r = kSsimRadius;
     const size_t n = size_t(w) * h;
     SsimResult result;
@@ -74,13 +73,11 @@ SsimResult ssimMap(const Image &testY, const Image &referenceY,
     for (int py = r; py < h - r; ++py)
         for (int px = r; px < w - r; ++px) {
             const size_t p = size_t(py) * w + px;
-            if (sbad[p] > 0)
-                continue;  // every Gaussian weight is > 0: one bad pixel shows
+            if (sbad[p] > 0) continue;  // every Gaussian weight is > 0: one bad pixel shows
             const double vx = sxx[p] - mx[p] * mx[p], vy = syy[p] - my[p] * my[p],
                          cxy = sxy[p] - mx[p] * my[p];
-            result.map.pixels[p] =
-                float(((2 * mx[p] * my[p] + C1) * (2 * cxy + C2)) /
-                      ((mx[p] * mx[p] + my[p] * my[p] + C1) * (vx + vy + C2)));
+            result.map.pixels[p] = float(((2 * mx[p] * my[p] + C1) * (2 * cxy + C2)) /
+                                         ((mx[p] * mx[p] + my[p] * my[p] + C1) * (vx + vy + C2)));
         }
     return result;
 }

@@ -19,8 +19,8 @@ std::string oneLine(const std::string &s) {
 }
 
 void checkFailed(const char *expr, const char *file, int line, const std::string &what) {
-    std::fprintf(stderr, "plumb: internal error at %s:%d: %s (%s)\n", file, line,
-                 what.c_str(), expr);
+    std::fprintf(stderr, "plumb: internal error at %s:%d: %s (%s)\n", file, line, what.c_str(),
+                 expr);
     std::abort();
 }
 

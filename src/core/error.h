@@ -12,7 +12,7 @@
 namespace plumb {
 
 class InputError : public std::runtime_error {
-public:
+  public:
     // `file` is the file the problem is in ("" when it is not about a file);
     // `message` says what is wrong, and, where it helps, what was allowed.
     InputError(const std::string &file, const std::string &message)
@@ -22,14 +22,14 @@ public:
     const std::string &file() const { return file_; }
     const std::string &message() const { return message_; }
 
-private:
+  private:
     std::string file_, message_;
 };
 
 // A device failed (Embree, GL, EGL: out of memory, no context, an incomplete framebuffer):
 // the command could not judge. Caught in main, one line, exit code 2.
 class DeviceError : public std::runtime_error {
-public:
+  public:
     explicit DeviceError(const std::string &message) : std::runtime_error(message) {}
 };
 
@@ -37,7 +37,7 @@ public:
 // one short): judged, and it does not hold. Caught in main, one line, exit code 1
 // (docs/VERDICTS.md "Verdicts fail closed": a frame cut short is never judged).
 class ProgramDidNotFinish : public std::runtime_error {
-public:
+  public:
     explicit ProgramDidNotFinish(const std::string &message) : std::runtime_error(message) {}
 };
 
@@ -50,7 +50,7 @@ std::string oneLine(const std::string &s);
 
 }  // namespace plumb
 
-#define PLUMB_CHECK(expr, what)                                           \
-    do {                                                                  \
+#define PLUMB_CHECK(expr, what)                                             \
+    do {                                                                    \
         if (!(expr)) ::plumb::checkFailed(#expr, __FILE__, __LINE__, what); \
     } while (0)

@@ -29,7 +29,7 @@ std::string regularFileProblem(const std::string &path, const std::string &what)
                        : s.type() == fs::file_type::character ? "a character device"
                        : s.type() == fs::file_type::block     ? "a block device"
                        : s.type() == fs::file_type::socket    ? "a socket"
-                                                               : "a special file";
+                                                              : "a special file";
     return std::string("is not a regular file (") + kind + "); only regular files are read";
 }
 

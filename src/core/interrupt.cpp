@@ -79,8 +79,7 @@ bool insideRegisteredFolder(const std::string &path) {
     const std::string p = normalised(path);
     std::lock_guard<std::mutex> lock(registryMutex());
     for (const std::string &r : registry())
-        if (p == r || (p.size() > r.size() && p.compare(0, r.size(), r) == 0 &&
-                       p[r.size()] == '/'))
+        if (p == r || (p.size() > r.size() && p.compare(0, r.size(), r) == 0 && p[r.size()] == '/'))
             return true;
     return false;
 }

@@ -15,7 +15,9 @@ inline constexpr float kRec709Y[3] = {0.2126f, 0.7152f, 0.0722f};
 inline float luminance(float r, float g, float b) {
     return kRec709Y[0] * r + kRec709Y[1] * g + kRec709Y[2] * b;
 }
-inline float luminance(const glm::vec3 &c) { return luminance(c.r, c.g, c.b); }
+inline float luminance(const glm::vec3 &c) {
+    return luminance(c.r, c.g, c.b);
+}
 // The same weights in double arithmetic (the IBL table builder's sums).
 inline double luminance(const glm::dvec3 &c) {
     return double(kRec709Y[0]) * c.x + double(kRec709Y[1]) * c.y + double(kRec709Y[2]) * c.z;

@@ -29,8 +29,10 @@ uint64_t saturatingProduct(std::initializer_list<uint64_t> factors) {
     uint64_t p = 1;
     for (uint64_t f : factors) {
         if (f == 0) return 0;
-        if (p > std::numeric_limits<uint64_t>::max() / f) p = std::numeric_limits<uint64_t>::max();
-        else p *= f;
+        if (p > std::numeric_limits<uint64_t>::max() / f)
+            p = std::numeric_limits<uint64_t>::max();
+        else
+            p *= f;
     }
     return p;
 }
@@ -40,7 +42,9 @@ uint64_t memoryBudget() {
     return set ? set : physicalMemory() / 2;
 }
 
-void setMemoryBudget(uint64_t bytes) { g_budget.store(bytes); }
+void setMemoryBudget(uint64_t bytes) {
+    g_budget.store(bytes);
+}
 
 std::optional<uint64_t> parseByteSize(const std::string &text) {
     size_t i = 0;
@@ -79,8 +83,7 @@ std::string formatBytes(uint64_t bytes) {
 std::string overMemoryBudget(uint64_t bytes) {
     const uint64_t budget = memoryBudget();
     if (bytes <= budget) return "";
-    return "needs " + formatBytes(bytes) + ", over the memory budget of " +
-           formatBytes(budget) +
+    return "needs " + formatBytes(bytes) + ", over the memory budget of " + formatBytes(budget) +
            (g_budget.load() ? " (--memory-limit)"
                             : " (half the physical memory; --memory-limit SIZE changes it)");
 }

@@ -13,7 +13,9 @@ Progress::Progress(std::string label, uint64_t total, bool quiet)
       start_(std::chrono::steady_clock::now()),
       lastDraw_(start_) {}
 
-Progress::~Progress() { done(); }
+Progress::~Progress() {
+    done();
+}
 
 double Progress::elapsedSeconds() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

@@ -11,7 +11,7 @@
 namespace plumb {
 
 class Progress {
-public:
+  public:
     Progress(std::string label, uint64_t total, bool quiet);
     ~Progress();
     void advance(uint64_t units = 1);
@@ -19,7 +19,7 @@ public:
     void done();
     double elapsedSeconds() const;
 
-private:
+  private:
     void draw(bool final);
     std::string label_;
     uint64_t total_;

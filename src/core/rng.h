@@ -18,7 +18,7 @@ inline uint64_t mix64(uint64_t z) {
 }
 
 class Rng {
-public:
+  public:
     Rng(uint64_t seed, uint64_t stream) {
         state_ = 0;
         inc_ = (mix64(stream) << 1u) | 1u;
@@ -41,7 +41,7 @@ public:
     // Uniform in [0, 1): 24 random bits, so 1 is never returned.
     float uniform() { return float(next() >> 8) * (1.f / 16777216.f); }
 
-private:
+  private:
     uint64_t state_, inc_;
 };
 

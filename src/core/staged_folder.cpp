@@ -44,7 +44,9 @@ std::map<std::string, std::string> &staged() {
     return m;
 }
 
-bool processAlive(long pid) { return pid > 0 && (kill(pid_t(pid), 0) == 0 || errno == EPERM); }
+bool processAlive(long pid) {
+    return pid > 0 && (kill(pid_t(pid), 0) == 0 || errno == EPERM);
+}
 
 }  // namespace
 
@@ -87,9 +89,9 @@ StagedFolder::StagedFolder(const std::string &dir) : dir_(dir) {
     registerPartial(staging.string());
     if (!fs::create_directory(staging, ec) || ec) {
         unregisterPartial(staging.string());
-        throw InputError(dir, "cannot create the report folder: " +
-                                  (ec ? ec.message() : std::string("cannot create ") +
-                                                           staging.string()));
+        throw InputError(
+            dir, "cannot create the report folder: " +
+                     (ec ? ec.message() : std::string("cannot create ") + staging.string()));
     }
     path_ = staging.string();
     std::lock_guard<std::mutex> lock(stagedMutex());
@@ -101,8 +103,7 @@ std::string finalPath(const std::string &path) {
     const std::string p = fs::absolute(path, ec).lexically_normal().string();
     std::lock_guard<std::mutex> lock(stagedMutex());
     for (const auto &[from, to] : staged())
-        if (p.size() > from.size() && p.compare(0, from.size(), from) == 0 &&
-            p[from.size()] == '/')
+        if (p.size() > from.size() && p.compare(0, from.size(), from) == 0 && p[from.size()] == '/')
             return to + p.substr(from.size());
     return path;
 }
@@ -141,8 +142,7 @@ void StagedFolder::commit() {
             const fs::path to = t / e.filename();
             if (fs::is_directory(e, ec) && fs::exists(to, ec)) fs::remove_all(to, ec);
             fs::rename(e, to, ec);
-            if (ec)
-                throw InputError(dir_, "cannot write " + to.string() + ": " + ec.message());
+            if (ec) throw InputError(dir_, "cannot write " + to.string() + ": " + ec.message());
         }
         fs::remove_all(path_, ec);
     }

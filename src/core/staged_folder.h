@@ -13,7 +13,7 @@
 namespace plumb {
 
 class StagedFolder {
-public:
+  public:
     // Prepares the staging folder for `dir`, or, when `dir` is inside a folder another
     // StagedFolder of this process is staging (plumb check runs plumb compare into its
     // own), writes in place. Throws InputError naming `dir` when it cannot be created.
@@ -28,7 +28,7 @@ public:
     // it, file by file (index.html last), when it does, leaving its other files alone.
     void commit();
 
-private:
+  private:
     std::string dir_, path_;
     bool inPlace_ = false, committed_ = false;
 };

@@ -10,7 +10,7 @@
 namespace plumb {
 
 class Warnings {
-public:
+  public:
     // Adds `message` unless the same message was already added.
     void add(const std::string &message) {
         if (seen_.insert(message).second) list_.push_back(message);
@@ -18,7 +18,7 @@ public:
     const std::vector<std::string> &list() const { return list_; }
     bool empty() const { return list_.empty(); }
 
-private:
+  private:
     std::vector<std::string> list_;
     std::unordered_set<std::string> seen_;
 };

@@ -37,13 +37,8 @@ using namespace diagnose_detail;
 // The diagnosis of one program on one scene; run() once.
 class Engine {
   public:
-    Engine(const GlContext &gl, const Scene &scene, const DiagnoseOptions &o,
-           Warnings &warnings)
-        : gl_(gl),
-          scene_(scene),
-          o_(o),
-          warnings_(warnings),
-          cache_(o.useCache, o.cacheDir) {}
+    Engine(const GlContext &gl, const Scene &scene, const DiagnoseOptions &o, Warnings &warnings)
+        : gl_(gl), scene_(scene), o_(o), warnings_(warnings), cache_(o.useCache, o.cacheDir) {}
 
     Diagnosis run();
 
@@ -101,14 +96,13 @@ Diagnosis Engine::run() {
     d.program = reading_.programName;
     d.model = shadingModelName(reading_.options.model);
     d.reads = readsLine(reading_);
-    const std::vector<Hypothesis> singles =
-        singleHypotheses(reading_, o_.raster.outputEncoding);
+    const std::vector<Hypothesis> singles = singleHypotheses(reading_, o_.raster.outputEncoding);
     // Progress: one step per probe prepared, per single scored, and the fits and pairs.
     Progress progress("diagnose", probes_.size() + singles.size() + 40, o_.quiet);
     prepareProbes(progress);
-    d.inputFindings = checkInputs(gl_, scene_, *camera_, *accel_,
-                                  probes_[0].hasTables ? &probes_[0].tables : nullptr,
-                                  o_.raster, warnings_);
+    d.inputFindings =
+        checkInputs(gl_, scene_, *camera_, *accel_,
+                    probes_[0].hasTables ? &probes_[0].tables : nullptr, o_.raster, warnings_);
     measureReference(d);
     const std::vector<Finding> missing = missingEmission();
     // Hypotheses explain a measured error; pixels that fail outright (NaN, coverage) are
@@ -125,8 +119,7 @@ Diagnosis Engine::run() {
     progress.done();
     d.cachedRenders = renders_->cachedRenders();
     d.computedRenders = renders_->computedRenders();
-    d.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return d;
 }
 
@@ -138,8 +131,8 @@ void Engine::prepare() {
     cap_ = outputCap(o_.raster.outputEncoding);
     camera_ = std::make_unique<Camera>(scene_.camera, w_, h_, scene_.worldBounds());
     accel_ = std::make_unique<EmbreeScene>(scene_);
-    renders_ = std::make_unique<HypothesisRenderer>(scene_, *camera_, *accel_,
-                                                    reading_.options, k_, cache_);
+    renders_ = std::make_unique<HypothesisRenderer>(scene_, *camera_, *accel_, reading_.options, k_,
+                                                    cache_);
     for (Probe &p : makeProbes(scene_, reading_.needs)) {
         ProbeState ps;
         ps.probe = std::move(p);
@@ -158,8 +151,7 @@ void Engine::prepareProbes(Progress &progress) {
 void Engine::prepareProbe(ProbeState &ps) {
     const Scene &s = ps.probe.scene;
     if (reading_.needs.ibl && reading_.options.model == ShadingModel::Pbr) {
-        IblOptions
-            io;  // the tables' own cache (~/.cache/plumb), whatever --no-cache says
+        IblOptions io;  // the tables' own cache (~/.cache/plumb), whatever --no-cache says
         io.quiet = true;
         io.warnings = &warnings_;
         ps.tables = buildIblTables(s.environment, s.profile, io);
@@ -167,8 +159,8 @@ void Engine::prepareProbe(ProbeState &ps) {
     }
     RasterOptions ro = o_.raster;
     ro.layers = false;
-    const RasterResult rr = renderRaster(
-        gl_, s, *camera_, ps.hasTables ? &ps.tables : nullptr, ro, warnings_);
+    const RasterResult rr =
+        renderRaster(gl_, s, *camera_, ps.hasTables ? &ps.tables : nullptr, ro, warnings_);
     const Image *clipped = nullptr;
     for (const ExrLayer &l : rr.layers)
         if (l.name == "clipped") clipped = &l.image;
@@ -184,8 +176,9 @@ void Engine::measureReference(Diagnosis &d) {
     d.coverageShare = defaultCoverageShare();
     for (const ProbeState &ps : probes_) {
         if (ps.failure.referencePixels == 0)
-            throw InputError(ps.probe.name, "cannot judge: the reference sees no surface "
-                                            "on this probe (is the camera on the scene?)");
+            throw InputError(ps.probe.name,
+                             "cannot judge: the reference sees no surface "
+                             "on this probe (is the camera on the scene?)");
         if (ps.failure.nonFinite || ps.failure.coverage) {
             ProbeFailure f = ps.failure;
             f.probe = ps.probe.name;
@@ -205,14 +198,12 @@ std::vector<Finding> Engine::missingEmission() {
     renders_->setWithEmission(true);
     const HypothesisScore full = score(Hypothesis{"with-emission", "", {}, true});
     renders_->setWithEmission(false);
-    if (full.error <= std::max(o_.budget, baseline_.error / (1.0 - kExplainedShare)))
-        return {};
+    if (full.error <= std::max(o_.budget, baseline_.error / (1.0 - kExplainedShare))) return {};
     return {emissionFinding(full, baseline_)};
 }
 
 // Scores every hypothesis, ranks them, and reports those that explain the error.
-void Engine::explain(Diagnosis &d, const std::vector<Hypothesis> &singles,
-                     Progress &progress) {
+void Engine::explain(Diagnosis &d, const std::vector<Hypothesis> &singles, Progress &progress) {
     const std::vector<ScoredHypothesis> scored = scoreSingles(singles, progress);
     std::vector<ScoredHypothesis> candidates = candidatesOf(scored, d.errorBefore);
     rescoreExactly(
@@ -236,11 +227,11 @@ void Engine::addPrecomputeFindings(Diagnosis &d) {
         IblOptions io;
         io.quiet = true;
         io.warnings = &warnings_;
-        const IblTables reference =
-            probes_[0].hasTables ? probes_[0].tables
-                                 : buildIblTables(scene_.environment, scene_.profile, io);
-        for (Finding &f : diagnosePrecompute(gl_, scene_.environment, scene_.profile,
-                                             shaders, reference, warnings_)
+        const IblTables reference = probes_[0].hasTables
+                                        ? probes_[0].tables
+                                        : buildIblTables(scene_.environment, scene_.profile, io);
+        for (Finding &f : diagnosePrecompute(gl_, scene_.environment, scene_.profile, shaders,
+                                             reference, warnings_)
                               .findings)
             d.findings.push_back(f);
     }
@@ -260,9 +251,8 @@ std::vector<ScoredHypothesis> Engine::scoreSingles(const std::vector<Hypothesis>
     progress.advance(20);
     if (applicable(MistakeId::RoughnessNotSquared, reading_)) scored.push_back(fitAlphaPower(s));
     progress.advance(10);
-    std::stable_sort(scored.begin(), scored.end(), [](const auto &a, const auto &b) {
-        return a.second.error < b.second.error;
-    });
+    std::stable_sort(scored.begin(), scored.end(),
+                     [](const auto &a, const auto &b) { return a.second.error < b.second.error; });
     return scored;
 }
 
@@ -303,8 +293,7 @@ Mistakes Engine::report(Diagnosis &d, const std::vector<ScoredHypothesis> &candi
     for (const auto &c : candidates) {
         if (d.findings.size() >= 5) break;
         if (c.second.error > explained) break;
-        if (std::find(reported.begin(), reported.end(), c.first.id) != reported.end())
-            continue;
+        if (std::find(reported.begin(), reported.end(), c.first.id) != reported.end()) continue;
         const bool first = d.findings.empty();
         if (first) best = c.first.m;
         d.findings.push_back(reportSingle(c, d.errorBefore, first));
@@ -314,8 +303,7 @@ Mistakes Engine::report(Diagnosis &d, const std::vector<ScoredHypothesis> &candi
 }
 
 // Both entries of a pair, each a finding (neither alone explains the image).
-Mistakes Engine::reportPair(Diagnosis &d, const ScoredPair &p,
-                            std::vector<std::string> &reported) {
+Mistakes Engine::reportPair(Diagnosis &d, const ScoredPair &p, std::vector<std::string> &reported) {
     const Hypothesis &a = p.first.first, &b = p.first.second;
     const Mistakes both = merged(a.m, b.m);
     const HypothesisScore exact =
@@ -325,10 +313,9 @@ Mistakes Engine::reportPair(Diagnosis &d, const ScoredPair &p,
         const Hypothesis &other = h == &a ? b : a;
         Finding f =
             makeFinding(*h, exact, d.errorBefore,
-                        evidence(*h, exact, baseline_, probes_) + " " + where, baseline_,
-                        probes_);
-        f.detail += std::string(f.detail.empty() ? "" : "; ") + "together with " +
-                    other.id + " (neither alone explains the image)";
+                        evidence(*h, exact, baseline_, probes_) + " " + where, baseline_, probes_);
+        f.detail += std::string(f.detail.empty() ? "" : "; ") + "together with " + other.id +
+                    " (neither alone explains the image)";
         d.findings.push_back(f);
         reported.push_back(h->id);
     }
@@ -379,8 +366,7 @@ StereoNormals Engine::stereoNormals(const std::function<Image(ProbeState &)> &im
 }
 
 const StereoNormals &Engine::stereoOfProgram() {
-    if (!stereoProgram_)
-        stereoProgram_ = stereoNormals([](ProbeState &ps) { return ps.test; });
+    if (!stereoProgram_) stereoProgram_ = stereoNormals([](ProbeState &ps) { return ps.test; });
     return *stereoProgram_;
 }
 
@@ -414,8 +400,8 @@ double defaultBudget(TextureFormat format) {
     return format == TextureFormat::Native ? 1e-2 : 5e-3;
 }
 
-Diagnosis diagnose(const GlContext &gl, const Scene &scene,
-                   const DiagnoseOptions &options, Warnings &warnings) {
+Diagnosis diagnose(const GlContext &gl, const Scene &scene, const DiagnoseOptions &options,
+                   Warnings &warnings) {
     DiagnoseOptions o = options;
     if (!(o.budget > 0)) o.budget = defaultBudget(o.raster.textureFormat);
     Engine engine(gl, scene, o, warnings);

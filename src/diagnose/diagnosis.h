@@ -86,14 +86,14 @@ struct HypothesisScore {
 };
 
 struct Diagnosis {
-    std::string program;  // "my.vert + my.frag"
-    std::string model;    // shadingModelName
-    std::string reads;    // one line: what the reference shades with
+    std::string program;     // "my.vert + my.frag"
+    std::string model;       // shadingModelName
+    std::string reads;       // one line: what the reference shades with
     double errorBefore = 0;  // the weighted mean over probes (HypothesisScore::error)
     double errorWorst = 0;   // the worst probe's
     double budget = 0;
-    std::vector<Finding> inputFindings;  // stage 1: harness vs path tracer layers
-    std::vector<Finding> findings;  // ranked bugs, then precompute, then unused-input
+    std::vector<Finding> inputFindings;    // stage 1: harness vs path tracer layers
+    std::vector<Finding> findings;         // ranked bugs, then precompute, then unused-input
     std::vector<HypothesisScore> ranking;  // the best singles and pairs, best first
     std::vector<ProbeImages> probes;
     int hypotheses = 0;  // hypotheses scored (singles, fits, pairs)

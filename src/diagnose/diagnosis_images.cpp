@@ -36,8 +36,7 @@ ProbeImages probeImages(const ProbeState &ps, const Image &bestRender, const Mis
     return pi;
 }
 
-ProbeImages stereoImages(const StereoNormals &test, const StereoNormals &reference, int w,
-                         int h) {
+ProbeImages stereoImages(const StereoNormals &test, const StereoNormals &reference, int w, int h) {
     ProbeImages pi;
     pi.name = "stereo";
     pi.description =

@@ -15,7 +15,6 @@ ProbeImages probeImages(const ProbeState &ps, const Image &bestRender, const Mis
                         float cap);
 
 // The stereo normals of the program (`test`) and the reference, on a w x h image.
-ProbeImages stereoImages(const StereoNormals &test, const StereoNormals &reference, int w,
-                         int h);
+ProbeImages stereoImages(const StereoNormals &test, const StereoNormals &reference, int w, int h);
 
 }  // namespace plumb::diagnose_detail

@@ -26,7 +26,9 @@ std::string pct(double e) {
     return s.str();
 }
 
-std::string html(const std::string &s) { return escapeHtml(s); }
+std::string html(const std::string &s) {
+    return escapeHtml(s);
+}
 
 // Nearest-neighbour enlargement by an integer factor, so that a 64-pixel probe shows its
 // pixels and its error map is not narrower than the colour bar drawn under it.
@@ -39,7 +41,9 @@ Image enlarge(const Image &img, int f) {
     return out;
 }
 
-int enlargement(const Image &img) { return std::max(1, 256 / std::max(1, img.width)); }
+int enlargement(const Image &img) {
+    return std::max(1, 256 / std::max(1, img.width));
+}
 
 nlohmann::json findingJson(const Finding &f) {
     return {{"id", f.id},
@@ -80,8 +84,7 @@ Image errorMap(const Image &test, const Image &ref, double &scale) {
         if (r > 0 || e > 0) mask[i] = 1, mean += r, ++n;
     }
     mean = n ? mean / double(n) : 1.0;
-    scale =
-        std::max(1e-6, 0.25 * mean);  // a quarter of the mean reference value is white
+    scale = std::max(1e-6, 0.25 * mean);  // a quarter of the mean reference value is white
     return magnitudeMap(err, mask, scale, HeatColours::Magma);
 }
 
@@ -154,18 +157,21 @@ Headline headline(const Diagnosis &d) {
 
 const char *headlineName(Headline h) {
     switch (h) {
-    case Headline::Match: return "match";
-    case Headline::Mismatch: return "mismatch";
-    case Headline::Partial: return "partial";
-    case Headline::Explained: return "explained";
+        case Headline::Match:
+            return "match";
+        case Headline::Mismatch:
+            return "mismatch";
+        case Headline::Partial:
+            return "partial";
+        case Headline::Explained:
+            return "explained";
     }
     return "?";
 }
 
 std::string diagnosisSummary(const Diagnosis &d) {
     std::ostringstream s;
-    for (const Finding &f : d.inputFindings)
-        s << "Input: " << f.id << ": " << f.evidence << "\n";
+    for (const Finding &f : d.inputFindings) s << "Input: " << f.id << ": " << f.evidence << "\n";
     std::vector<const Finding *> bugs;
     for (const Finding &f : d.findings)
         if (isBug(f)) bugs.push_back(&f);
@@ -191,9 +197,8 @@ std::string diagnosisSummary(const Diagnosis &d) {
                "the program writes NaN, Inf or negative values");
         clause(
             [&](const ProbeFailure &f) {
-                return double(f.coverage) > d.coverageShare * double(f.referencePixels)
-                           ? f.coverage
-                           : size_t(0);
+                return double(f.coverage) > d.coverageShare * double(f.referencePixels) ? f.coverage
+                                                                                        : size_t(0);
             },
             "its coverage differs from the reference's (it draws nothing, too little, or "
             "in the wrong place)");
@@ -205,9 +210,8 @@ std::string diagnosisSummary(const Diagnosis &d) {
           << pct(d.errorWorst) << " on every probe (budget " << pct(d.budget) << ").\n";
     } else if (bugs.empty()) {
         if (!d.failsOutright() || d.errorWorst > d.budget)
-            s << "Does not match: the program differs from the reference by "
-              << pct(d.errorBefore) << " (worst probe " << pct(d.errorWorst) << ", budget "
-              << pct(d.budget)
+            s << "Does not match: the program differs from the reference by " << pct(d.errorBefore)
+              << " (worst probe " << pct(d.errorWorst) << ", budget " << pct(d.budget)
               << ") and no entry of the catalogue explains it (see the ranking in the "
                  "report).\n";
     } else {
@@ -219,8 +223,8 @@ std::string diagnosisSummary(const Diagnosis &d) {
         if (!f.detail.empty()) s << " [" << f.detail << "]";
         if (partial) {
             s << " explains " << pct(1.0 - f.errorAfter / std::max(f.errorBefore, 1e-30))
-              << " of the error; " << pct(f.errorAfter) << " is left (error "
-              << pct(f.errorBefore) << " before)";
+              << " of the error; " << pct(f.errorAfter) << " is left (error " << pct(f.errorBefore)
+              << " before)";
             if (!f.worsens.empty()) {
                 s << "; it makes probe";
                 for (size_t i = 0; i < f.worsens.size(); ++i)
@@ -229,8 +233,8 @@ std::string diagnosisSummary(const Diagnosis &d) {
             }
             s << ".\n";
         } else {
-            s << ". With this change the reference matches your image to "
-              << pct(f.errorAfter) << " (error " << pct(f.errorBefore) << " before).\n";
+            s << ". With this change the reference matches your image to " << pct(f.errorAfter)
+              << " (error " << pct(f.errorBefore) << " before).\n";
         }
         for (size_t i = 1; i < bugs.size(); ++i)
             s << "Also possible: " << bugs[i]->id
@@ -246,8 +250,7 @@ void writeDiagnosisReport(const std::string &dir, const Diagnosis &d,
                           const std::string &scenePath) {
     std::error_code ec;
     fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir))
-        throw InputError(dir, "cannot create the report folder");
+    if (ec || !fs::is_directory(dir)) throw InputError(dir, "cannot create the report folder");
     const fs::path root(dir);
 
     std::ostringstream h;
@@ -262,9 +265,8 @@ void writeDiagnosisReport(const std::string &dir, const Diagnosis &d,
       << ".top{background:#fff6e0;padding:1em;border-left:4px solid #e8a000}"
       << ".ok{background:#e8f6e8;padding:1em;border-left:4px solid #2a2}"
       << "code{background:#f4f4f4;padding:0 3px}</style></head><body>";
-    h << "<h1>plumb diagnose</h1><p>Scene <code>" << html(scenePath)
-      << "</code>, program <code>" << html(d.program)
-      << "</code>; reference: " << html(d.reads) << ".</p>";
+    h << "<h1>plumb diagnose</h1><p>Scene <code>" << html(scenePath) << "</code>, program <code>"
+      << html(d.program) << "</code>; reference: " << html(d.reads) << ".</p>";
 
     std::vector<const Finding *> bugs;
     for (const Finding &f : d.findings)
@@ -291,10 +293,9 @@ void writeDiagnosisReport(const std::string &dir, const Diagnosis &d,
         for (const Finding &f : d.findings) {
             h << "<tr><td>" << ++i << "</td><td><code>" << html(f.id) << "</code>";
             if (!f.detail.empty()) h << "<br>" << html(f.detail);
-            h << "</td><td>" << html(f.stage) << "</td><td>"
-              << (isBug(f) ? pct(f.errorBefore) : "") << "</td><td>"
-              << (isBug(f) ? pct(f.errorAfter) : "") << "</td><td>" << html(f.evidence)
-              << "</td></tr>";
+            h << "</td><td>" << html(f.stage) << "</td><td>" << (isBug(f) ? pct(f.errorBefore) : "")
+              << "</td><td>" << (isBug(f) ? pct(f.errorAfter) : "") << "</td><td>"
+              << html(f.evidence) << "</td></tr>";
         }
         h << "</table>";
     }
@@ -323,8 +324,8 @@ void writeDiagnosisReport(const std::string &dir, const Diagnosis &d,
         for (const HypothesisScore &s : d.ranking) {
             if (s.error >= d.errorBefore * (1 - 1e-6)) continue;
             h << "<tr><td><code>" << html(s.id) << "</code>"
-              << (s.detail.empty() ? "" : "<br>" + html(s.detail)) << "</td><td>"
-              << pct(s.error) << "</td>";
+              << (s.detail.empty() ? "" : "<br>" + html(s.detail)) << "</td><td>" << pct(s.error)
+              << "</td>";
             for (const std::vector<size_t> &c : columns) {
                 double e = 0;
                 for (size_t i : c) e += i < s.perProbe.size() ? s.perProbe[i] : 0.0;
@@ -339,8 +340,8 @@ void writeDiagnosisReport(const std::string &dir, const Diagnosis &d,
          "white = a quarter of the mean reference value). Black: pixels not measured "
          "(background, clipped, NaN).</p>";
     auto figure = [&](const std::string &file, const std::string &caption) {
-        h << "<figure><img src=\"" << file << "\" alt=\"" << html(caption)
-          << "\"><figcaption>" << html(caption) << "</figcaption></figure>";
+        h << "<figure><img src=\"" << file << "\" alt=\"" << html(caption) << "\"><figcaption>"
+          << html(caption) << "</figcaption></figure>";
     };
     for (const ProbeImages &p : d.probes) {
         const std::string stem = "probe-" + p.name;
@@ -350,11 +351,9 @@ void writeDiagnosisReport(const std::string &dir, const Diagnosis &d,
             continue;
         }
         const int f = enlargement(p.normalTest.empty() ? p.test : p.normalTest);
-        h << "<div class=\"probe\"><h3>" << html(p.name) << "</h3><p>"
-          << html(p.description);
+        h << "<div class=\"probe\"><h3>" << html(p.name) << "</h3><p>" << html(p.description);
         if (!p.summaryOnly)
-            h << ": error " << pct(p.errorBefore) << " before, " << pct(p.errorAfter)
-              << " after";
+            h << ": error " << pct(p.errorBefore) << " before, " << pct(p.errorAfter) << " after";
         h << ".</p><div class=\"row\">";
         if (!p.summaryOnly) {
             writePreview((root / (stem + "-program.png")).string(), enlarge(p.test, f));
@@ -381,9 +380,9 @@ void writeDiagnosisReport(const std::string &dir, const Diagnosis &d,
         }
         h << "</div></div>";
     }
-    h << "<p>" << d.hypotheses << " hypotheses scored; hypothesis renders: "
-      << d.cachedRenders << " from the cache, " << d.computedRenders << " computed; "
-      << d.seconds << " s.</p></body></html>";
+    h << "<p>" << d.hypotheses << " hypotheses scored; hypothesis renders: " << d.cachedRenders
+      << " from the cache, " << d.computedRenders << " computed; " << d.seconds
+      << " s.</p></body></html>";
     writeText((root / "index.html").string(), h.str());
     writeText((root / "diagnosis.json").string(), diagnosisToJson(d).dump(2) + "\n");
 }

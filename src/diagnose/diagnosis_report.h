@@ -33,7 +33,6 @@ std::string diagnosisSummary(const Diagnosis &d);
 
 // Writes dir/index.html, dir/diagnosis.json and the probe images (PNG). Throws InputError
 // naming the folder when it cannot be written.
-void writeDiagnosisReport(const std::string &dir, const Diagnosis &d,
-                          const std::string &scenePath);
+void writeDiagnosisReport(const std::string &dir, const Diagnosis &d, const std::string &scenePath);
 
 }  // namespace plumb

@@ -12,16 +12,16 @@ std::string percent(double e) {
     return s.str();
 }
 
-std::string evidence(const Hypothesis &h, const HypothesisScore &s,
-                     const HypothesisScore &baseline, const std::vector<ProbeState> &probes) {
+std::string evidence(const Hypothesis &h, const HypothesisScore &s, const HypothesisScore &baseline,
+                     const std::vector<ProbeState> &probes) {
     std::ostringstream e;
     const MistakeInfo *info = findMistake(h.id);
     if (info) e << "The program behaves as if it does: " << info->wrong << ". ";
     if (!h.detail.empty()) e << "Variant: " << h.detail << ". ";
     e << "Error by probe, before -> after:";
     for (size_t i = 0; i < probes.size(); ++i)
-        e << (i ? "," : "") << " " << probes[i].probe.name << " "
-          << percent(baseline.perProbe[i]) << " -> " << percent(s.perProbe[i]);
+        e << (i ? "," : "") << " " << probes[i].probe.name << " " << percent(baseline.perProbe[i])
+          << " -> " << percent(s.perProbe[i]);
     e << ".";
     if (info) e << " Reference: " << info->right << ".";
     return e.str();
@@ -55,11 +55,11 @@ std::string whereErrorLives(const ProbeState &ps, const Image &hyp,
         if (a.n < 16 || b.n < 16) return;
         const double ra = rel(a), rb = rel(b);
         if (ra > 2 * rb && ra > budget)
-            parts.push_back(std::string(aName) + " (" + percent(ra) + " against " +
-                            percent(rb) + " " + bName + ")");
+            parts.push_back(std::string(aName) + " (" + percent(ra) + " against " + percent(rb) +
+                            " " + bName + ")");
         else if (rb > 2 * ra && rb > budget)
-            parts.push_back(std::string(bName) + " (" + percent(rb) + " against " +
-                            percent(ra) + " " + aName + ")");
+            parts.push_back(std::string(bName) + " (" + percent(rb) + " against " + percent(ra) +
+                            " " + aName + ")");
     };
     compare(grazing, facing, "towards grazing angles, n.v < 0.3", "facing the camera");
     compare(rough, smooth, "on rough surfaces, roughness >= 0.5", "on smooth ones");

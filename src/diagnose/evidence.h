@@ -16,8 +16,8 @@ namespace plumb::diagnose_detail {
 std::string percent(double e);
 
 // The catalogue's words for `h` and its error by probe, `baseline` (the reference) -> `s`.
-std::string evidence(const Hypothesis &h, const HypothesisScore &s,
-                     const HypothesisScore &baseline, const std::vector<ProbeState> &probes);
+std::string evidence(const Hypothesis &h, const HypothesisScore &s, const HypothesisScore &baseline,
+                     const std::vector<ProbeState> &probes);
 
 // Where the error of `hyp` against the program lives on probe `ps` (its reference shading
 // points built), in plain words: grazing versus facing pixels, rough versus smooth, metal

@@ -8,12 +8,12 @@
 namespace plumb {
 
 struct Finding {
-    std::string id;           // the catalogue's stable id: "k-direct-under-ibl"
-    std::string detail;       // the variant, e.g. "lookup vec3(-d.x, d.z, d.y)", "alpha = r^1.02"
-    double errorBefore = 0;   // relative error of the program against the reference
-    double errorAfter = 0;    // ... against the reference with this mistake switched on
-    std::string evidence;     // plain words: where the error lives and what supports the finding
-    std::string stage;        // mistakeStageName()
+    std::string id;          // the catalogue's stable id: "k-direct-under-ibl"
+    std::string detail;      // the variant, e.g. "lookup vec3(-d.x, d.z, d.y)", "alpha = r^1.02"
+    double errorBefore = 0;  // relative error of the program against the reference
+    double errorAfter = 0;   // ... against the reference with this mistake switched on
+    std::string evidence;    // plain words: where the error lives and what supports the finding
+    std::string stage;       // mistakeStageName()
     // The probes this finding makes worse than the reference without it ("" when none):
     // such a finding is at best a partial explanation.
     std::vector<std::string> worsens;

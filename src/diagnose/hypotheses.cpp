@@ -52,9 +52,8 @@ bool applicable(MistakeId id, const ProgramReading &r) {
         case M::NormalMatrixMissing:
             return model != ShadingModel::Unlit;
         case M::UvVFlipped:
-            return in.baseColorTexture || in.normalTexture ||
-                   in.metallicRoughnessTexture || in.occlusionTexture ||
-                   in.emissiveTexture;
+            return in.baseColorTexture || in.normalTexture || in.metallicRoughnessTexture ||
+                   in.occlusionTexture || in.emissiveTexture;
         case M::BasecolorDecodedTwice:
             return in.baseColorTexture;
         case M::DoubleGamma:
@@ -98,10 +97,8 @@ std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding
     };
     // A program that samples one texture in another's place reads the texture it samples,
     // and maybe not the one it should: the condition is on the texture it reads.
-    swap(in.normalTexture, TextureSwap::NormalAsBaseColor,
-         "the normal map read as base colour");
-    swap(in.baseColorTexture, TextureSwap::BaseColorAsNormal,
-         "the base colour read as normal map");
+    swap(in.normalTexture, TextureSwap::NormalAsBaseColor, "the normal map read as base colour");
+    swap(in.baseColorTexture, TextureSwap::BaseColorAsNormal, "the base colour read as normal map");
     swap(in.occlusionTexture, TextureSwap::OcclusionAsRoughness,
          "the occlusion texture read as metallic-roughness");
     return hs;
@@ -120,9 +117,9 @@ Mistakes merged(const Mistakes &a, const Mistakes &b) {
 
 bool touchesShadingPoint(const Mistakes &m) {
     for (MistakeId id :
-         {M::UvVFlipped, M::NormalMatrixMissing, M::NormalGreenFlipped,
-          M::TangentHandednessIgnored, M::NormalMapNotRemapped, M::TbnNotOrthogonalized,
-          M::BasecolorDecodedTwice, M::OcclusionStrengthIgnored, M::EmissiveMissing})
+         {M::UvVFlipped, M::NormalMatrixMissing, M::NormalGreenFlipped, M::TangentHandednessIgnored,
+          M::NormalMapNotRemapped, M::TbnNotOrthogonalized, M::BasecolorDecodedTwice,
+          M::OcclusionStrengthIgnored, M::EmissiveMissing})
         if (m[id]) return true;
     return m.textureSwap != TextureSwap::None;
 }
@@ -132,8 +129,7 @@ std::string renderKey(const Mistakes &m) {
     for (int i = 0; i < int(MistakeId::Count); ++i)
         if (m.on[i] && !outputOnly(MistakeId(i))) s += std::to_string(i) + ",";
     s += " perm=" + std::to_string(m.cubePermutation) +
-         " swap=" + std::to_string(int(m.textureSwap)) +
-         " alpha=" + std::to_string(m.alphaPower);
+         " swap=" + std::to_string(int(m.textureSwap)) + " alpha=" + std::to_string(m.alphaPower);
     return s;
 }
 
@@ -151,12 +147,11 @@ bool mayChange(const Mistakes &m, const Scene &probe) {
         if (!m.on[i]) continue;
         anyOn = true;
         const MistakeId id = MistakeId(i);
-        const bool light =
-            id == M::KIblForLights || id == M::DiffuseMissingInvPi ||
-            id == M::MissingNdotL || id == M::FresnelUsesNdotV ||
-            id == M::OcclusionAppliedToDirect || id == M::LightAttenuationMissing ||
-            id == M::LightDirectionFlipped || id == M::RoughnessNotSquared ||
-            id == M::RoughnessSquaredTwice || id == M::SpecularMissing4NdotVNdotL;
+        const bool light = id == M::KIblForLights || id == M::DiffuseMissingInvPi ||
+                           id == M::MissingNdotL || id == M::FresnelUsesNdotV ||
+                           id == M::OcclusionAppliedToDirect || id == M::LightAttenuationMissing ||
+                           id == M::LightDirectionFlipped || id == M::RoughnessNotSquared ||
+                           id == M::RoughnessSquaredTwice || id == M::SpecularMissing4NdotVNdotL;
         const bool cube = id == M::CubemapLookupRemapped || id == M::ReflectWrongIncident;
         lightOnly = lightOnly && light;
         cubeOnly = cubeOnly && cube;

@@ -91,9 +91,8 @@ uint64_t hashSceneContent(const Scene &scene) {
         f.pod(m.emissiveFactor);
         f.pod(m.emissiveStrength);
         f.pod(m.specularFactor);
-        for (const TextureRef &t :
-             {m.baseColorTexture, m.metallicRoughnessTexture, m.normalTexture,
-              m.occlusionTexture, m.emissiveTexture})
+        for (const TextureRef &t : {m.baseColorTexture, m.metallicRoughnessTexture, m.normalTexture,
+                                    m.occlusionTexture, m.emissiveTexture})
             f.pod(t.texture);
         f.pod(m.doubleSided);
         f.pod(m.alphaMode);
@@ -176,8 +175,7 @@ std::optional<Image> HypothesisCache::load(const std::string &key, int width, in
         return img;
     }
     std::vector<Imath::half> h(img.pixels.size());
-    in.read(reinterpret_cast<char *>(h.data()),
-            std::streamsize(h.size() * sizeof(Imath::half)));
+    in.read(reinterpret_cast<char *>(h.data()), std::streamsize(h.size() * sizeof(Imath::half)));
     if (!in) return std::nullopt;
     for (size_t i = 0; i < h.size(); ++i) img.pixels[i] = decodeStored(float(h[i]));
     return img;
@@ -197,8 +195,7 @@ void HypothesisCache::store(const std::string &key, const Image &rgb, Stored sto
                       std::streamsize(rgb.pixels.size() * sizeof(float)));
         } else {
             std::vector<Imath::half> h(rgb.pixels.size());
-            for (size_t i = 0; i < h.size(); ++i)
-                h[i] = Imath::half(encodeStored(rgb.pixels[i]));
+            for (size_t i = 0; i < h.size(); ++i) h[i] = Imath::half(encodeStored(rgb.pixels[i]));
             out.write(reinterpret_cast<const char *>(h.data()),
                       std::streamsize(h.size() * sizeof(Imath::half)));
         }

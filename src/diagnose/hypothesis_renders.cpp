@@ -7,8 +7,8 @@
 
 #include "accel/embree_scene.h"
 #include "diagnose/hypotheses.h"
-#include "env/ibl_tables.h"
 #include "diagnose/hypothesis_shading.h"
+#include "env/ibl_tables.h"
 
 namespace plumb::diagnose_detail {
 
@@ -29,14 +29,12 @@ HypothesisRenderer::HypothesisRenderer(const Scene &scene, const Camera &camera,
     traceSubsamples();
     const RenderOptions &ro = options_;
     std::ostringstream key;
-    key << "plumb-diagnose v" << kDiagnoseCacheVersion
-        << " build=" << hypothesisBuildStamp() << " scene=" << std::hex
-        << hashSceneContent(scene_) << std::dec << " size=" << w_ << "x" << h_
-        << " k=" << k_ << " model=" << shadingModelName(ro.model)
-        << " inputs=" << ro.inputs.punctualLights << ro.inputs.diffuseIBL
-        << ro.inputs.specularIBL << ro.inputs.emission << ro.inputs.baseColorTexture
-        << ro.inputs.metallicRoughnessTexture << ro.inputs.normalTexture
-        << ro.inputs.occlusionTexture << ro.inputs.emissiveTexture
+    key << "plumb-diagnose v" << kDiagnoseCacheVersion << " build=" << hypothesisBuildStamp()
+        << " scene=" << std::hex << hashSceneContent(scene_) << std::dec << " size=" << w_ << "x"
+        << h_ << " k=" << k_ << " model=" << shadingModelName(ro.model)
+        << " inputs=" << ro.inputs.punctualLights << ro.inputs.diffuseIBL << ro.inputs.specularIBL
+        << ro.inputs.emission << ro.inputs.baseColorTexture << ro.inputs.metallicRoughnessTexture
+        << ro.inputs.normalTexture << ro.inputs.occlusionTexture << ro.inputs.emissiveTexture
         << " ibl=" << kIblTablesVersion;
     keyBase_ = key.str();
 
@@ -62,10 +60,9 @@ void HypothesisRenderer::traceSubsamples() {
 // k-direct-under-ibl's (A, B), cached with the renders (as RGB, B = 0).
 void HypothesisRenderer::prepareLutKDirect() {
     const int n = 128;
-    const std::string key =
-        "plumb-diagnose v" + std::to_string(kDiagnoseCacheVersion) +
-        " ibl=" + std::to_string(kIblTablesVersion) + " lut-k-direct " +
-        profileName(scene_.profile) + " " + std::to_string(n);
+    const std::string key = "plumb-diagnose v" + std::to_string(kDiagnoseCacheVersion) +
+                            " ibl=" + std::to_string(kIblTablesVersion) + " lut-k-direct " +
+                            profileName(scene_.profile) + " " + std::to_string(n);
     // Stored exactly: the table enters the findings' figures.
     if (auto rgb = cache_.load(key, n, n, HypothesisCache::Stored::Exact)) {
         lutKDirect_ = Image(n, n, 2);
@@ -91,8 +88,8 @@ const Image &HypothesisRenderer::render(ProbeState &ps, const Mistakes &m, bool 
     auto it = ps.renders.find(rk);
     if (it != ps.renders.end() && (it->second.exact || !exact)) return it->second.image;
     // The mask is part of the key: only measured pixels are shaded.
-    const std::string key = keyBase_ + " probe=" + ps.probe.name +
-                            " mask=" + std::to_string(ps.mask.count) + " " + rk;
+    const std::string key =
+        keyBase_ + " probe=" + ps.probe.name + " mask=" + std::to_string(ps.mask.count) + " " + rk;
     if (!exact)
         if (auto img = cache_.load(key, w_, h_)) {
             ++cached_;
@@ -117,8 +114,7 @@ void HypothesisRenderer::buildReferencePoints(ProbeState &ps) const {
 
 Image HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes &m) const {
     const Scene &s = ps.probe.scene;
-    const RenderContext ctx{s, camera_, accel_, nullptr,
-                            ps.hasTables ? &ps.tables : nullptr};
+    const RenderContext ctx{s, camera_, accel_, nullptr, ps.hasTables ? &ps.tables : nullptr};
     RenderOptions ro = options_;
     if (withEmission_) ro.inputs.emission = ro.inputs.emissiveTexture = true;
     FrameInputs frame = frameInputs(ctx, ro.inputs);
@@ -134,9 +130,9 @@ Image HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes &m) const {
             glm::vec3 sum(0.f);
             for (size_t j = 0; j < kk; ++j) {
                 const SubSample &sub = subs_[i * kk + j];
-                const ShadingPoint sp =
-                    remake ? makeShadingPoint(s, sub.hit, sub.dir, ro.inputs, &m)
-                           : ps.refPoints[i * kk + j];
+                const ShadingPoint sp = remake
+                                            ? makeShadingPoint(s, sub.hit, sub.dir, ro.inputs, &m)
+                                            : ps.refPoints[i * kk + j];
                 sum += shadeHypothesis(ro.model, frame, sp, -sub.dir, m);
             }
             sum /= float(kk);

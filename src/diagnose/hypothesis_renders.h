@@ -1,8 +1,8 @@
 // The hypothesis renders (docs/DIAGNOSIS.md "Diagnosis", step 3): the reference with a set
 // of catalogue switches on, re-shading one buffer of camera hits per probe; from memory,
 // else from the disk cache (hypothesis_cache.h), else shaded. Every call the diagnosis
-// makes into the hypothesis shading (hypothesis_shading.h: the kernels with a run-time Mistakes) is in this file's
-// .cpp, so a change of that interface is one edit here.
+// makes into the hypothesis shading (hypothesis_shading.h: the kernels with a run-time Mistakes) is
+// in this file's .cpp, so a change of that interface is one edit here.
 #pragma once
 
 #include <string>

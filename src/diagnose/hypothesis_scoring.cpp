@@ -10,8 +10,8 @@ float outputCap(OutputEncoding e) {
                                        : decodeOutput(e, 1.f);
 }
 
-double relativeError(const Image &test, const Image &hyp, const ProbeMask &mask,
-                     const Mistakes &m, float cap) {
+double relativeError(const Image &test, const Image &hyp, const ProbeMask &mask, const Mistakes &m,
+                     float cap) {
     double num = 0, den = 0;
     for (size_t i = 0; i < mask.on.size(); ++i) {
         if (!mask.on[i]) continue;

@@ -25,8 +25,7 @@ float outputCap(OutputEncoding e);
 
 // Relative L1 error of `test` against outputView(`hyp`) over the mask (RGB).
 double relativeError(const Image &test, const Image &hyp, const ProbeMask &mask,
-                     const Mistakes &m = {},
-                     float cap = std::numeric_limits<float>::infinity());
+                     const Mistakes &m = {}, float cap = std::numeric_limits<float>::infinity());
 
 // `ref` through outputView, every pixel.
 Image withOutput(const Image &ref, const Mistakes &m, float cap);

@@ -13,7 +13,9 @@ glm::vec3 shadeHypothesis(ShadingModel model, const FrameInputs &frame, const Sh
     return shadeProgram(model, frame, sp, v, m);
 }
 
-const char *hypothesisBuildStamp() { return __DATE__ " " __TIME__; }
+const char *hypothesisBuildStamp() {
+    return __DATE__ " " __TIME__;
+}
 
 bool hasOutputMistakes(const Mistakes &m) {
     return m[M::DoubleGamma] || m[M::Gamma22VsSrgb] || m[M::TonemapNotDisabled] ||

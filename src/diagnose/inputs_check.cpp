@@ -72,7 +72,8 @@ std::vector<Finding> checkInputs(const GlContext &gl, const Scene &scene, const 
             if (TG && TR) {
                 double e = angleDegrees(TG->at(x, y), TR->at(x, y));
                 if (TG->at(x, y)[3] * TR->at(x, y)[3] < 0) e = 180.0;  // handedness differs
-                if (e > tol.tangentDegrees) ++tangent.bad, tangent.worst = std::max(tangent.worst, e);
+                if (e > tol.tangentDegrees)
+                    ++tangent.bad, tangent.worst = std::max(tangent.worst, e);
             }
             if (UG && UR) {
                 const double e = std::max(std::abs(UG->at(x, y)[0] - UR->at(x, y)[0]),

@@ -157,8 +157,7 @@ const std::vector<Entry> &entries() {
 
 const Entry &entryOf(const Mutation &m) {
     for (const Entry &e : entries())
-        if (e.m.id == m.id && e.m.precompute == m.precompute && e.m.variant == m.variant)
-            return e;
+        if (e.m.id == m.id && e.m.precompute == m.precompute && e.m.variant == m.variant) return e;
     throw InputError("", "no mutation plants \"" + m.id + "\"" +
                              (m.variant.empty() ? "" : " (variant " + m.variant + ")"));
 }

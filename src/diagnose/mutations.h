@@ -11,13 +11,13 @@
 namespace plumb {
 
 struct Mutation {
-    std::string id;        // catalogue id ("lut-axes-swapped" twice: surface and precompute)
+    std::string id;           // catalogue id ("lut-axes-swapped" twice: surface and precompute)
     bool precompute = false;  // a --irradiance / --prefilter / --brdf-lut shader's mistake
-    std::string variant;   // "" or the variant planted ("NormalAsBaseColor", permutation "5")
-    std::string shader;    // the reference program it mutates: "pbr-ibl", "pbr-direct", ...,
-                           // or "precompute_irradiance" / "precompute_prefilter" /
-                           // "precompute_brdf_lut"
-    std::string scene;     // the scene, relative to the source tree, chosen to show it
+    std::string variant;      // "" or the variant planted ("NormalAsBaseColor", permutation "5")
+    std::string shader;       // the reference program it mutates: "pbr-ibl", "pbr-direct", ...,
+                              // or "precompute_irradiance" / "precompute_prefilter" /
+                              // "precompute_brdf_lut"
+    std::string scene;        // the scene, relative to the source tree, chosen to show it
     std::string outputEncoding = "linear";  // what the mutated program declares
 };
 
@@ -28,9 +28,9 @@ const Mutation *findMutation(const std::string &id, bool precompute = false,
 
 // A mutated program written to files.
 struct PlantedProgram {
-    std::string vert, frag;                          // surface programs
-    std::string irradiance, prefilter, brdfLut;      // precompute shaders ("" = reference)
-    std::string outputEncoding;                      // the declared --output-encoding
+    std::string vert, frag;                      // surface programs
+    std::string irradiance, prefilter, brdfLut;  // precompute shaders ("" = reference)
+    std::string outputEncoding;                  // the declared --output-encoding
 };
 
 // Writes the mutation's program(s) into `dir` (created), flattened (#includes inlined):

@@ -74,27 +74,31 @@ std::vector<Finding> explainPrecomputeTables(const IblTables &user, const IblTab
         std::vector<Candidate> candidates;
         if (check.table == "irradiance") {
             candidates.push_back({MistakeId::IrradianceMissingInvPi, [&] {
-                return compareCubemaps("irradiance", user.irradiance,
-                                       scaled(reference.irradiance, float(kPi)),
-                                       t.irradianceMax, t.irradianceMean);
-            }});
+                                      return compareCubemaps(
+                                          "irradiance", user.irradiance,
+                                          scaled(reference.irradiance, float(kPi)), t.irradianceMax,
+                                          t.irradianceMean);
+                                  }});
         } else if (check.table == "prefilter") {
             candidates.push_back({MistakeId::PrefilterWeightingWrong, [&] {
-                return compareCubemaps("prefilter", user.prefilter,
-                                       unweightedPrefilter(env, reference.prefilter),
-                                       t.prefilterMax, t.prefilterMean);
-            }});
+                                      return compareCubemaps(
+                                          "prefilter", user.prefilter,
+                                          unweightedPrefilter(env, reference.prefilter),
+                                          t.prefilterMax, t.prefilterMean);
+                                  }});
         } else if (check.table == "brdfLUT") {
             candidates.push_back({MistakeId::LutUsesKDirect, [&] {
-                return compareImages("brdfLUT", user.brdfLut,
-                                     computeBrdfLut(reference.profile, reference.brdfLut.width,
-                                                    true, LutSmith::KDirect),
-                                     t.brdfLutMax, t.brdfLutMean);
-            }});
+                                      return compareImages(
+                                          "brdfLUT", user.brdfLut,
+                                          computeBrdfLut(reference.profile, reference.brdfLut.width,
+                                                         true, LutSmith::KDirect),
+                                          t.brdfLutMax, t.brdfLutMean);
+                                  }});
             candidates.push_back({MistakeId::LutAxesSwappedPrecompute, [&] {
-                return compareImages("brdfLUT", user.brdfLut, transposed(reference.brdfLut),
-                                     t.brdfLutMax, t.brdfLutMean);
-            }});
+                                      return compareImages("brdfLUT", user.brdfLut,
+                                                           transposed(reference.brdfLut),
+                                                           t.brdfLutMax, t.brdfLutMean);
+                                  }});
         }
         const double before = check.meanError;
         for (const Candidate &c : candidates) {

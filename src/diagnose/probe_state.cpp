@@ -29,8 +29,10 @@ void readProgramImage(ProbeState &ps, const Image &beauty, const Image *clipped,
             // sub-sample counts differ, or the program wrote NaN, Inf or a negative value
             // where the reference has a surface.
             ps.failure.referencePixels += surfaces > 0;
-            if (std::lround(double(p[3]) * k * k) != surfaces) ++ps.failure.coverage;
-            else if (surfaces > 0 && (!finite || negative)) ++ps.failure.nonFinite;
+            if (std::lround(double(p[3]) * k * k) != surfaces)
+                ++ps.failure.coverage;
+            else if (surfaces > 0 && (!finite || negative))
+                ++ps.failure.nonFinite;
             if (geometry && finite && !negative && !clip) {
                 ps.mask.on[i] = 1;
                 ++ps.mask.count;

@@ -11,8 +11,7 @@ namespace plumb {
 
 namespace {
 
-Environment cubeEnvironment(int size,
-                            const std::function<glm::vec3(int, float, float)> &f,
+Environment cubeEnvironment(int size, const std::function<glm::vec3(int, float, float)> &f,
                             const std::string &name) {
     std::array<Image, 6> faces;
     for (int face = 0; face < 6; ++face) {
@@ -92,8 +91,7 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
     probes.push_back({"scene", "the scene as given", scene, false});
 
     if (needs.lights) {
-        Probe p{"lights", "environment black, the scene's punctual lights only", scene,
-                false};
+        Probe p{"lights", "environment black, the scene's punctual lights only", scene, false};
         p.scene.environment = constantEnvironment(glm::vec3(0.f));
         if (p.scene.lights.empty()) {
             p.scene.lights.push_back(defaultLight(scene));
@@ -113,9 +111,9 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
         const float tilt = glm::radians(35.f), distance = 6.f * radius;
         for (int k = 0; k < 6; ++k) {
             const float phi = glm::radians(60.f * float(k));
-            const glm::vec3 d = glm::normalize(
-                toEye * std::cos(tilt) +
-                (up * std::cos(phi) + right * std::sin(phi)) * std::sin(tilt));
+            const glm::vec3 d =
+                glm::normalize(toEye * std::cos(tilt) +
+                               (up * std::cos(phi) + right * std::sin(phi)) * std::sin(tilt));
             Probe q{"stereo-" + std::to_string(k + 1),
                     "photometric stereo: one point light 35 degrees off the view axis "
                     "(azimuth " +
@@ -141,11 +139,10 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
                 return 0.5f + 0.5f * glm::normalize(cubeDirection(f, s, t));
             },
             "probe:linear-env");
-        Probe p{
-            "linear-env",
-            "radiance 0.5 + 0.5 d (RGB = XYZ) on white rough materials: colour shows the "
-            "shading normal",
-            scene, needs.specularFactor};
+        Probe p{"linear-env",
+                "radiance 0.5 + 0.5 d (RGB = XYZ) on white rough materials: colour shows the "
+                "shading normal",
+                scene, needs.specularFactor};
         p.scene.environment = linear;
         p.scene.lights.clear();
         makeWhiteRough(p.scene, needs.specularFactor);
@@ -156,12 +153,11 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
                                         {0.5f, 0.5f + 0.5f * s, 0.5f + 0.5f * c}};
             const char *names[2] = {"tilt-u", "tilt-v"};
             for (int i = 0; i < 2; ++i) {
-                Probe q{
-                    names[i],
-                    std::string("linear-env with every normal map one texel tilted 30 "
-                                "degrees along +") +
-                        (i == 0 ? "U" : "V"),
-                    p.scene, p.decodesNormals};
+                Probe q{names[i],
+                        std::string("linear-env with every normal map one texel tilted 30 "
+                                    "degrees along +") +
+                            (i == 0 ? "U" : "V"),
+                        p.scene, p.decodesNormals};
                 q.scene.textures.push_back(
                     constantNormalTexture(tilts[i], std::string("probe:") + names[i]));
                 const int t = int(q.scene.textures.size()) - 1;
@@ -178,18 +174,15 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
     if (needs.reflections) {
         // Face colours: +X red, -X cyan, +Y green, -Y magenta, +Z blue, -Z yellow, graded
         // along s and t so that a lookup that stays on its face but turns or flips shows.
-        static const glm::vec3 faceColor[6] = {{1, .1f, .1f}, {.1f, 1, 1},
-                                               {.1f, 1, .1f}, {1, .1f, 1},
-                                               {.1f, .1f, 1}, {1, 1, .1f}};
+        static const glm::vec3 faceColor[6] = {{1, .1f, .1f}, {.1f, 1, 1},   {.1f, 1, .1f},
+                                               {1, .1f, 1},   {.1f, .1f, 1}, {1, 1, .1f}};
         Probe p{"face-cube",
                 "an environment with one colour per cube face, graded along s and t, on "
                 "mirror-like metals",
                 scene, false};
         p.scene.environment = cubeEnvironment(
             32,
-            [](int f, float s, float t) {
-                return faceColor[f] * (0.25f + 0.6f * s + 0.15f * t);
-            },
+            [](int f, float s, float t) { return faceColor[f] * (0.25f + 0.6f * s + 0.15f * t); },
             "probe:face-cube");
         p.scene.lights.clear();
         for (Material &m : p.scene.materials) {
@@ -204,8 +197,7 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
     }
 
     if (needs.ibl) {
-        Probe p{"white",
-                "constant white environment (the furnace), the scene's materials", scene,
+        Probe p{"white", "constant white environment (the furnace), the scene's materials", scene,
                 false};
         p.scene.environment = constantEnvironment(glm::vec3(1.f));
         p.scene.lights.clear();

@@ -45,12 +45,11 @@ struct ProbeNeeds {
 };
 
 struct Probe {
-    std::string name;         // "scene", "lights", ...
-    std::string description;  // one line for the report
-    Scene scene;              // the probe's scene (geometry and camera are the user's)
-    bool decodesNormals =
-        false;            // linear-env family with specularFactor 0: n = 3 (c - 0.5)
-    bool stereo = false;  // one of the photometric-stereo set (scene.lights[0])
+    std::string name;             // "scene", "lights", ...
+    std::string description;      // one line for the report
+    Scene scene;                  // the probe's scene (geometry and camera are the user's)
+    bool decodesNormals = false;  // linear-env family with specularFactor 0: n = 3 (c - 0.5)
+    bool stereo = false;          // one of the photometric-stereo set (scene.lights[0])
 };
 
 // The probes for a program that reads `needs`, on `scene` (copied into each).

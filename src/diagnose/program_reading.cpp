@@ -22,8 +22,8 @@ std::string glslPathOf(const std::string &file) {
 }  // namespace
 
 // docs/CONTRACT.md "The reference shades with exactly the inputs the program reads".
-ProgramReading readProgram(const GlContext &gl, const RasterOptions &raster,
-                           bool modelGiven, ShadingModel model) {
+ProgramReading readProgram(const GlContext &gl, const RasterOptions &raster, bool modelGiven,
+                           ShadingModel model) {
     gl.makeCurrent();
     ProgramReading r;
     std::string vert = raster.vertPath, frag = raster.fragPath;
@@ -33,8 +33,7 @@ ProgramReading readProgram(const GlContext &gl, const RasterOptions &raster,
     }
     GlProgram program(vert, frag);
     Warnings quiet;  // renderRaster warns about the same program
-    const ProgramInterface pi =
-        checkProgramInterface(program, frag, raster.bindings, quiet);
+    const ProgramInterface pi = checkProgramInterface(program, frag, raster.bindings, quiet);
     r.reads = pi.reads;
     r.programName = program.name();
     auto has = [&](const char *n) { return r.reads_(n); };
@@ -45,15 +44,13 @@ ProgramReading readProgram(const GlContext &gl, const RasterOptions &raster,
     n.reflections = has("prefilterMap") || has("skybox");
     n.normalTexture = has("normalTexture");
     n.specularFactor = has("specularFactor");
-    n.ibl =
-        has("irradianceMap") || has("prefilterMap") || has("brdfLUT") || has("skybox");
+    n.ibl = has("irradianceMap") || has("prefilterMap") || has("brdfLUT") || has("skybox");
 
     RenderOptions &ro = r.options;
     if (modelGiven) {
         ro.model = model;
     } else if (has("irradianceMap") || has("prefilterMap") || has("brdfLUT") ||
-               has("metallicFactor") || has("roughnessFactor") ||
-               has("metallicRoughnessTexture")) {
+               has("metallicFactor") || has("roughnessFactor") || has("metallicRoughnessTexture")) {
         ro.model = ShadingModel::Pbr;
     } else if (has("skybox")) {
         ro.model = ShadingModel::Mirror;

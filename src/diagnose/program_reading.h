@@ -30,8 +30,8 @@ struct ProgramReading {
 // Links the program of `raster` (the user's files, or the reference program
 // raster.shader) and reads it. Throws InputError naming the file when it does not compile
 // or link, or a uniform has a contract type mismatch.
-ProgramReading readProgram(const GlContext &gl, const RasterOptions &raster,
-                           bool modelGiven, ShadingModel model);
+ProgramReading readProgram(const GlContext &gl, const RasterOptions &raster, bool modelGiven,
+                           ShadingModel model);
 
 // One line: "pbr model; lights diffuse-IBL ... colorTexture".
 std::string readsLine(const ProgramReading &r);

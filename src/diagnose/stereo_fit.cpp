@@ -70,8 +70,7 @@ double meanAngle(const StereoNormals &a, const StereoNormals &b) {
     size_t n = 0;
     for (size_t i = 0; i < a.n.size(); ++i) {
         if (a.n[i] == glm::vec3(0.f) || b.n[i] == glm::vec3(0.f)) continue;
-        sum += glm::degrees(
-            std::acos(double(glm::clamp(glm::dot(a.n[i], b.n[i]), -1.f, 1.f))));
+        sum += glm::degrees(std::acos(double(glm::clamp(glm::dot(a.n[i], b.n[i]), -1.f, 1.f))));
         ++n;
     }
     return n ? sum / double(n) : 0.0;
@@ -84,8 +83,8 @@ double meanAngle(const StereoNormals &a, const StereoNormals &b) {
 // c_k = g . (E_k l_k) with g = albedo n / pi; an ambient term a (Blinn-Phong's) makes it
 // c_k = g . (E_k l_k) + a, four unknowns from six lights, solved by least squares on the
 // mean of RGB, robustly (robustFit). Fewer than four lights left: no normal.
-StereoNormals fitStereoNormals(std::vector<ProbeState> &probes,
-                               const std::vector<SubSample> &subs, int w, int h, int k,
+StereoNormals fitStereoNormals(std::vector<ProbeState> &probes, const std::vector<SubSample> &subs,
+                               int w, int h, int k,
                                const std::function<Image(ProbeState &)> &image) {
     std::vector<ProbeState *> set;
     for (ProbeState &ps : probes)
@@ -125,10 +124,9 @@ std::string stereoEvidence(const StereoNormals &test, const StereoNormals &ref,
     const double before = meanAngle(test, ref), after = meanAngle(test, hyp);
     std::ostringstream e;
     e.precision(2);
-    e << std::fixed
-      << "Photometric stereo (six point lights) recovers the program's shading "
-      << "normals on " << test.valid << " pixels: they differ from the reference's by "
-      << before << " degrees on average";
+    e << std::fixed << "Photometric stereo (six point lights) recovers the program's shading "
+      << "normals on " << test.valid << " pixels: they differ from the reference's by " << before
+      << " degrees on average";
     if (!name.empty()) e << ", by " << after << " degrees with " << name;
     e << ".";
     return e.str();

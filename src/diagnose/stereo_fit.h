@@ -19,8 +19,8 @@ struct StereoNormals {
 
 // The normals of the images `image` gives for the stereo probes among `probes`, on a w x h
 // image whose camera sub-samples (k x k per pixel) are `subs`.
-StereoNormals fitStereoNormals(std::vector<ProbeState> &probes,
-                               const std::vector<SubSample> &subs, int w, int h, int k,
+StereoNormals fitStereoNormals(std::vector<ProbeState> &probes, const std::vector<SubSample> &subs,
+                               int w, int h, int k,
                                const std::function<Image(ProbeState &)> &image);
 
 // The mean angle between the program's normals `test` and the reference's `ref`, and

@@ -25,11 +25,10 @@ std::vector<Finding> unusedInputs(const Scene &scene, const ProgramReading &read
     auto texture = [&](bool read, TextureRef Material::*slot, const char *uniform) {
         const int n = count([&](const Material &m) { return (m.*slot).valid(); });
         if (!read && n > 0)
-            add(uniform,
-                std::to_string(n) + " of " + std::to_string(materials) +
-                    " materials have a " + uniform +
-                    " but the program does not sample it: the reference leaves it "
-                    "out too, so its absence is not scored as a wrong formula");
+            add(uniform, std::to_string(n) + " of " + std::to_string(materials) +
+                             " materials have a " + uniform +
+                             " but the program does not sample it: the reference leaves it "
+                             "out too, so its absence is not scored as a wrong formula");
     };
     if (!scene.lights.empty() && !reading.needs.lights && model != ShadingModel::Unlit)
         add("lights", "the scene has " + std::to_string(scene.lights.size()) +

@@ -150,7 +150,9 @@ Cubemap::Cubemap(std::array<Image, 6> faces) {
     levels_.push_back(std::move(faces));
 }
 
-int Cubemap::levelSize(int level) const { return std::max(1, size_ >> level); }
+int Cubemap::levelSize(int level) const {
+    return std::max(1, size_ >> level);
+}
 
 void Cubemap::buildMipChain() {
     PLUMB_CHECK(!levels_.empty(), "buildMipChain on an empty cube map");
@@ -172,7 +174,8 @@ void Cubemap::buildMipChain() {
                     for (int i = 0; i < 3 * m; i += 3) {
                         const int j = 2 * i;
                         for (int k = 0; k < 3; ++k)
-                            q[i + k] = 0.25f * ((r0[j + k] + r0[j + 3 + k]) + (r1[j + k] + r1[j + 3 + k]));
+                            q[i + k] =
+                                0.25f * ((r0[j + k] + r0[j + 3 + k]) + (r1[j + k] + r1[j + 3 + k]));
                     }
                     continue;
                 }
@@ -221,7 +224,8 @@ glm::vec3 Cubemap::seamlessTexel(int face, int level, int x, int y) const {
     const auto [fx, tx] = acrossEdge(face, x, cy, n);
     const auto [fy, ty] = acrossEdge(face, cx, y, n);
     return (texel(face, level, cx, cy) + texel(fx, level, tx.x, tx.y) +
-            texel(fy, level, ty.x, ty.y)) / 3.f;
+            texel(fy, level, ty.x, ty.y)) /
+           3.f;
 }
 
 // GL 4.6 section 8.14.2: u' = s N - 1/2, i0 = floor(u'), alpha = frac(u'), likewise for t;

@@ -20,8 +20,8 @@ namespace plumb {
 enum CubeFace : int { PosX = 0, NegX = 1, PosY = 2, NegY = 3, PosZ = 4, NegZ = 5 };
 
 struct CubeCoord {
-    int face;      // 0..5 in GL order
-    float s, t;    // in [0, 1] on the face, t = 0 at the face image's top row
+    int face;    // 0..5 in GL order
+    float s, t;  // in [0, 1] on the face, t = 0 at the face image's top row
 };
 
 // GL 4.6 Table 8.19: the major axis of `dir` picks the face, then
@@ -44,7 +44,7 @@ double cubeTexelSolidAngle(int x, int y, int size);
 // A cube map with a mip chain. Every level holds six square RGB float faces; level 0 has
 // `size` texels on a side, level i has max(1, size >> i).
 class Cubemap {
-public:
+  public:
     Cubemap() = default;
     // Takes six RGB (or RGBA, alpha dropped) faces in GL order; all must be square and of
     // one size (the caller checks and names the file when they are not).
@@ -77,7 +77,7 @@ public:
     // for the environment sampler's 2x2 footprint and for tests.
     glm::vec3 seamlessTexel(int face, int level, int x, int y) const;
 
-private:
+  private:
     int size_ = 0;
     std::vector<std::array<Image, 6>> levels_;
 };

@@ -166,12 +166,13 @@ Environment loadCubemap(const std::array<std::string, 6> &files, int resolution,
     return env;
 }
 
-Environment loadEquirect(const std::string &file, int resolution, bool clamp,
-                         Warnings *warnings) {
+Environment loadEquirect(const std::string &file, int resolution, bool clamp, Warnings *warnings) {
     const std::string ext = lowerExtension(file);
     if (ext != ".hdr" && ext != ".exr")
-        throw InputError(file, "an equirect environment must be a float .hdr or .exr file "
-                               "(linear radiance), not \"" + ext + "\"");
+        throw InputError(file,
+                         "an equirect environment must be a float .hdr or .exr file "
+                         "(linear radiance), not \"" +
+                             ext + "\"");
     int bits = 0;
     Image img = readImage(file, &bits);
     if (img.width != 2 * img.height)
@@ -212,8 +213,8 @@ Environment loadCubemapEnvironment(const std::array<std::string, 6> &files, int 
     }
 }
 
-Environment loadEquirectEnvironment(const std::string &file, int resolution,
-                                    bool clampBadTexels, Warnings *warnings) {
+Environment loadEquirectEnvironment(const std::string &file, int resolution, bool clampBadTexels,
+                                    Warnings *warnings) {
     if (resolution > 0) checkCubeBudget(file, resolution);
     try {
         return loadEquirect(file, resolution, clampBadTexels, warnings);

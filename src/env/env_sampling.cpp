@@ -28,7 +28,9 @@ double rectSolidAngle(double s0, double s1, double t0, double t1) {
 
 // Rec. 709 Y of a radiance with negative channels (not physical) read as 0.
 // Negative texels (none pass the loaders' radiance check; clamp: true zeroes them) weigh 0.
-float nonNegativeLuminance(glm::vec3 c) { return luminance(glm::max(c, glm::vec3(0.f))); }
+float nonNegativeLuminance(glm::vec3 c) {
+    return luminance(glm::max(c, glm::vec3(0.f)));
+}
 
 // A CDF's entries through one interface: the marginal's plain doubles, a row's Bins.
 struct PlainCdf {
@@ -71,8 +73,8 @@ void buildGuide(const Cdf &cdf, int count, int buckets, int32_t *guide) {
 }
 
 template <class Cdf>
-int guidedUpperBound(const Cdf &cdf, int count, double total, const int32_t *guide,
-                     int buckets, double x) {
+int guidedUpperBound(const Cdf &cdf, int count, double total, const int32_t *guide, int buckets,
+                     double x) {
     const double step = total / double(buckets);
     if (!(step > 0.0 && std::isfinite(step) && x >= 0.0 && x < total))
         return upperBound(cdf, 0, count + 1, x);  // not a case the guide covers
@@ -88,8 +90,8 @@ int guidedUpperBound(const Cdf &cdf, int count, double total, const int32_t *gui
 // cdf(count), passed in from a compact copy; `guide` (buckets + 1 entries, buildGuide) only
 // speeds up the search.
 template <class Cdf>
-int pickBin(const Cdf &cdf, int count, double total, const int32_t *guide, int buckets,
-            double x, double &frac) {
+int pickBin(const Cdf &cdf, int count, double total, const int32_t *guide, int buckets, double x,
+            double &frac) {
     int k = guidedUpperBound(cdf, count, total, guide, buckets, x) - 1;
     if (k >= count || k < 0 || !(cdf(k + 1) > cdf(k))) {
         // x rounded onto or past the total (or below 0): the last (first) nonempty bin.
@@ -104,7 +106,9 @@ int pickBin(const Cdf &cdf, int count, double total, const int32_t *guide, int b
 }
 
 // Buckets of a row's guide table (its N + 1 cells: about 8 cells a bucket).
-int rowBuckets(int cellsPerRow) { return std::max(1, cellsPerRow / 8); }
+int rowBuckets(int cellsPerRow) {
+    return std::max(1, cellsPerRow / 8);
+}
 
 }  // namespace
 
@@ -118,7 +122,9 @@ EnvSampler::EnvSampler(const Environment &env) {
     build(*env.cubemap);
 }
 
-EnvSampler::EnvSampler(const Cubemap &cube) { build(cube); }
+EnvSampler::EnvSampler(const Cubemap &cube) {
+    build(cube);
+}
 
 void EnvSampler::cellRect(int i, int j, float &s0, float &s1, float &t0, float &t1) const {
     const float n = float(n_);

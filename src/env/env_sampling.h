@@ -47,7 +47,7 @@ struct EnvSample {
 };
 
 class EnvSampler {
-public:
+  public:
     EnvSampler() = default;
     // Builds the distribution of `env` (level 0 of its cube map; constant: uniform).
     explicit EnvSampler(const Environment &env);
@@ -77,7 +77,7 @@ public:
     double cellWeight(int face, int i, int j) const;
     void cellRect(int i, int j, float &s0, float &s1, float &t0, float &t1) const;
 
-private:
+  private:
     // Entry k of a row: its CDF up to cell k beside cell k's weight, so that pdf() of a
     // sampled direction reads the cache line the search has just read.
     struct Bin {

@@ -15,12 +15,12 @@ namespace plumb {
 struct Environment {
     enum class Kind { Cubemap, Equirect, Constant };
     Kind kind = Kind::Constant;
-    glm::vec3 constant{1.f};                  // Kind::Constant
-    std::shared_ptr<const Cubemap> cubemap;   // Kind::Cubemap and Kind::Equirect
+    glm::vec3 constant{1.f};                 // Kind::Constant
+    std::shared_ptr<const Cubemap> cubemap;  // Kind::Cubemap and Kind::Equirect
     float intensity = 1.f;
-    std::vector<std::string> sources;         // the files it came from
-    bool sourceIsSrgb = false;                // LDR faces decoded from sRGB
-    int sourceWidth = 0, sourceHeight = 0;    // of the source image(s) before resampling
+    std::vector<std::string> sources;       // the files it came from
+    bool sourceIsSrgb = false;              // LDR faces decoded from sRGB
+    int sourceWidth = 0, sourceHeight = 0;  // of the source image(s) before resampling
 
     // Radiance arriving along -dir, i.e. seen when looking towards `dir` (level 0,
     // seamless bilinear), times intensity.

@@ -31,8 +31,8 @@ glm::vec3 sampleEquirect(const Image &img, glm::vec2 uv) {
         const float *p = img.at(i, j);
         return c >= 3 ? glm::vec3(p[0], p[1], p[2]) : glm::vec3(p[0]);
     };
-    return (1 - a) * (1 - b) * at(x0, y0) + a * (1 - b) * at(x1, y0) +
-           (1 - a) * b * at(x0, y1) + a * b * at(x1, y1);
+    return (1 - a) * (1 - b) * at(x0, y0) + a * (1 - b) * at(x1, y0) + (1 - a) * b * at(x0, y1) +
+           a * b * at(x1, y1);
 }
 
 }  // namespace
@@ -64,17 +64,18 @@ Cubemap equirectToCubemap(const Image &equirect, int faceSize) {
     std::array<Image, 6> faces;
     for (Image &face : faces) face = Image(faceSize, faceSize, 3);
     // One bilinear source lookup at each cube texel's centre direction.
-    tbb::parallel_for(tbb::blocked_range<int>(0, 6 * faceSize), [&](const tbb::blocked_range<int> &r) {
-        for (int job = r.begin(); job < r.end(); ++job) {
-            const int face = job / faceSize, y = job % faceSize;
-            for (int x = 0; x < faceSize; ++x) {
-                const glm::vec3 d = cubeTexelDirection(face, x, y, faceSize);
-                const glm::vec3 c = sampleEquirect(equirect, equirectUV(d));
-                float *p = faces[face].at(x, y);
-                p[0] = c.x, p[1] = c.y, p[2] = c.z;
-            }
-        }
-    });
+    tbb::parallel_for(tbb::blocked_range<int>(0, 6 * faceSize),
+                      [&](const tbb::blocked_range<int> &r) {
+                          for (int job = r.begin(); job < r.end(); ++job) {
+                              const int face = job / faceSize, y = job % faceSize;
+                              for (int x = 0; x < faceSize; ++x) {
+                                  const glm::vec3 d = cubeTexelDirection(face, x, y, faceSize);
+                                  const glm::vec3 c = sampleEquirect(equirect, equirectUV(d));
+                                  float *p = faces[face].at(x, y);
+                                  p[0] = c.x, p[1] = c.y, p[2] = c.z;
+                              }
+                          }
+                      });
     return Cubemap(std::move(faces));
 }
 

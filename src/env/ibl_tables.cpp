@@ -95,10 +95,10 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/luminance.h"
 #include "core/progress.h"
 #include "core/warnings.h"
 #include "image/image_io.h"
-#include "core/luminance.h"
 #include "materials/ggx.h"
 
 namespace plumb {
@@ -110,17 +110,17 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // ---- Quadrature parameters (their accuracy is measured in tests/ibl_tables_test.cpp) -------
-constexpr int kLeafLevel = 8;                 // leaves: 256 x 256 cells per face
+constexpr int kLeafLevel = 8;  // leaves: 256 x 256 cells per face
 constexpr int kLeafCells = 1 << kLeafLevel;
 // Cell acceptance dmu |b| <= kappa q(mu_max): kKappa for roughness <= 0.5, kKappaBroad above
 // (the broad lobes' error constant is larger; they have few texels).
 constexpr double kKappa = 0.35;
 constexpr double kKappaBroad = 0.2;
-constexpr double kDominantShare = 0.02;       // cells above this share of the value ...
-constexpr double kDominantRefine = 4;         // ... are redone at kappa / this
-constexpr int kDeferLevel = 4;                // horizon cells coarser than this always split
-constexpr double kHorizonTolerance = 1e-3;    // horizon cells: budget of their bound
-constexpr double kBrightFactor = 10;          // above this x the budget: exact bilinear
+constexpr double kDominantShare = 0.02;     // cells above this share of the value ...
+constexpr double kDominantRefine = 4;       // ... are redone at kappa / this
+constexpr int kDeferLevel = 4;              // horizon cells coarser than this always split
+constexpr double kHorizonTolerance = 1e-3;  // horizon cells: budget of their bound
+constexpr double kBrightFactor = 10;        // above this x the budget: exact bilinear
 
 // Gauss-Legendre nodes and weights on [0, 1] (Newton on P_n from Tricomi's guesses).
 struct GaussRule {
@@ -157,8 +157,8 @@ struct Kernel {
     // prefilter-weighting-wrong mistake; its jump at the horizon is met by the horizon
     // cells' moment estimate, step 3).
     bool weightNoL = true;
-    explicit Kernel(double alpha) : alpha2(alpha * alpha), a(0.5 * (1 + alpha2)),
-                                    b(0.5 * (alpha2 - 1)) {}
+    explicit Kernel(double alpha)
+        : alpha2(alpha * alpha), a(0.5 * (1 + alpha2)), b(0.5 * (alpha2 - 1)) {}
     double q(double mu) const { return a + b * mu; }
     double w(double mu) const {
         const double qq = q(mu);
@@ -214,14 +214,14 @@ Kernel prefilterKernel(double r, PrefilterWeighting weighting = PrefilterWeighti
 // ---- The moment tree ---------------------------------------------------------------------------
 
 struct CellMoments {
-    float E[3];       // int L dw, per channel
-    float M[3][3];    // int L (l - c) dw
-    float S[3][6];    // int L (l - c)(l - c)^T dw: xx yy zz xy xz yz
+    float E[3];     // int L dw, per channel
+    float M[3][3];  // int L (l - c) dw
+    float S[3][6];  // int L (l - c)(l - c)^T dw: xx yy zz xy xz yz
 };
 struct CellGeom {
-    glm::vec3 c;                  // the centre direction (unit)
-    float cosRho, sinRho, rho;    // the bounding cap about c (through the corners)
-    float omega;                  // solid angle
+    glm::vec3 c;                // the centre direction (unit)
+    float cosRho, sinRho, rho;  // the bounding cap about c (through the corners)
+    float omega;                // solid angle
 };
 
 // cubeDirection in double: it is affine in (s, t), p = p(1/2, 1/2) + (s - 1/2) ds + (t - 1/2) dt.
@@ -247,9 +247,15 @@ struct MomentSum {
     // Adds the geometric weights g = dw {1, d, d d^T} times radiance L.
     void add(const glm::dvec3 &L, double dw, const glm::dvec3 &d) {
         const double g[10] = {dw,
-                              dw * d.x,       dw * d.y,       dw * d.z,
-                              dw * d.x * d.x, dw * d.y * d.y, dw * d.z * d.z,
-                              dw * d.x * d.y, dw * d.x * d.z, dw * d.y * d.z};
+                              dw * d.x,
+                              dw * d.y,
+                              dw * d.z,
+                              dw * d.x * d.x,
+                              dw * d.y * d.y,
+                              dw * d.z * d.z,
+                              dw * d.x * d.y,
+                              dw * d.x * d.z,
+                              dw * d.y * d.z};
         for (int k = 0; k < 3; ++k) {
             E[k] += L[k] * g[0];
             for (int i = 0; i < 3; ++i) M[k][i] += L[k] * g[1 + i];
@@ -286,7 +292,7 @@ struct CellRef {
 };
 
 class MomentTree {
-public:
+  public:
     MomentTree(const Cubemap &env, int leafLevel) : env_(env), leafLevel_(leafLevel) {
         moments_.resize(leafLevel + 1);
         geom_.resize(leafLevel + 1);
@@ -296,8 +302,8 @@ public:
             geom_[l].resize(size_t(6) * n * n);
             tbb::parallel_for(tbb::blocked_range<int>(0, 6 * n), [&](const auto &r) {
                 for (int row = r.begin(); row < r.end(); ++row)
-                    for (int x = 0; x < n; ++x) geom_[l][index(l, row / n, x, row % n)] =
-                                                    makeGeom(row / n, x, row % n, n);
+                    for (int x = 0; x < n; ++x)
+                        geom_[l][index(l, row / n, x, row % n)] = makeGeom(row / n, x, row % n, n);
             });
         }
         buildLeaves();
@@ -317,16 +323,16 @@ public:
         return geom_[c.level][index(c.level, c.face, c.x, c.y)];
     }
 
-private:
+  private:
     static CellGeom makeGeom(int face, int x, int y, int n) {
         CellGeom g;
         g.c = glm::normalize(cubeDirection(face, (x + 0.5f) / n, (y + 0.5f) / n));
         float minDot = 1.f;
         for (int cy = 0; cy <= 1; ++cy)
             for (int cx = 0; cx <= 1; ++cx)
-                minDot = std::min(minDot, glm::dot(g.c, glm::normalize(cubeDirection(
-                                                            face, float(x + cx) / n,
-                                                            float(y + cy) / n))));
+                minDot = std::min(
+                    minDot, glm::dot(g.c, glm::normalize(cubeDirection(face, float(x + cx) / n,
+                                                                       float(y + cy) / n))));
         // A little margin for float rounding of the corners.
         g.rho = std::min(float(kPi), std::acos(std::clamp(minDot, -1.f, 1.f)) * 1.0001f + 1e-6f);
         g.cosRho = std::cos(g.rho);
@@ -370,8 +376,8 @@ private:
         out.push_back(s1);
     }
 
-    void integratePiece(int face, double s0, double s1, double t0, double t1,
-                        const glm::dvec3 &c, MomentSum &sum) const {
+    void integratePiece(int face, double s0, double s1, double t0, double t1, const glm::dvec3 &c,
+                        MomentSum &sum) const {
         const int N = env_.size();
         const double sm = 0.5 * (s0 + s1), tm = 0.5 * (t0 + t1);
         const int i0 = int(std::floor(sm * N - 0.5)), j0 = int(std::floor(tm * N - 0.5));
@@ -408,8 +414,7 @@ private:
                     for (int b = 0; b < 2; ++b)
                         for (int a = 0; a < 2; ++a) {
                             const size_t ci = index(l + 1, face, 2 * x + a, 2 * y + b);
-                            sum.addShifted(moments_[l + 1][ci],
-                                           glm::dvec3(geom_[l + 1][ci].c) - c);
+                            sum.addShifted(moments_[l + 1][ci], glm::dvec3(geom_[l + 1][ci].c) - c);
                         }
                     moments_[l][index(l, face, x, y)] = sum.toFloat();
                 }
@@ -423,7 +428,8 @@ private:
     std::vector<std::vector<CellGeom>> geom_;
 };
 
-// ---- The quadrature for one direction ------------------------------------------------------------
+// ---- The quadrature for one direction
+// ------------------------------------------------------------
 
 // A cell used by the expansion, kept when it may dominate the texel (step 4).
 struct UsedCell {
@@ -437,7 +443,9 @@ struct Scratch {
 };
 
 using plumb::luminance;  // core/luminance.h, beside the texel overload below
-float luminance(const float e[3]) { return luminance(e[0], e[1], e[2]); }
+float luminance(const float e[3]) {
+    return luminance(e[0], e[1], e[2]);
+}
 
 // int L(l) w(n.l) dl over the sphere (w = 0 below the horizon), per channel: steps 2 to 4
 // of the file comment.
@@ -491,18 +499,18 @@ glm::dvec3 integrateZonal(const MomentTree &tree, const Kernel &kernel, const gl
     // with the radiance-weighted mean and variance of mu, w integrated over its part above
     // the horizon by 4-point Gauss-Legendre).
     auto horizonEstimate = [&](const CellMoments &m, double muC) {
-        static constexpr double gx[4] = {0.0694318442029737, 0.3300094782075719,
-                                         0.6699905217924281, 0.9305681557970263};
-        static constexpr double gw[4] = {0.1739274225687269, 0.3260725774312731,
-                                         0.3260725774312731, 0.1739274225687269};
+        static constexpr double gx[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
+                                         0.9305681557970263};
+        static constexpr double gw[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
+                                         0.1739274225687269};
         glm::dvec3 v(0.0);
         for (int k = 0; k < 3; ++k) {
             if (!(m.E[k] > 0)) continue;
             const double m1 = (n.x * m.M[k][0] + n.y * m.M[k][1] + n.z * m.M[k][2]) / m.E[k];
-            const double m2 = (n.x * n.x * m.S[k][0] + n.y * n.y * m.S[k][1] +
-                               n.z * n.z * m.S[k][2] +
-                               2 * (n.x * n.y * m.S[k][3] + n.x * n.z * m.S[k][4] +
-                                    n.y * n.z * m.S[k][5])) / m.E[k];
+            const double m2 =
+                (n.x * n.x * m.S[k][0] + n.y * n.y * m.S[k][1] + n.z * n.z * m.S[k][2] +
+                 2 * (n.x * n.y * m.S[k][3] + n.x * n.z * m.S[k][4] + n.y * n.z * m.S[k][5])) /
+                m.E[k];
             const double mean = muC + m1, half = std::sqrt(3 * std::max(0.0, m2 - m1 * m1));
             const double lo = mean - half, hi = mean + half;
             if (hi <= 0) continue;
@@ -530,8 +538,10 @@ glm::dvec3 integrateZonal(const MomentTree &tree, const Kernel &kernel, const gl
             muRange(g, muC, muMin, muMax);
             if (muMax <= 0) continue;
             if (muMin < 0) {
-                if (c.level < kDeferLevel && c.level < leaf) pushChildren(c);
-                else deferred.push_back(c);
+                if (c.level < kDeferLevel && c.level < leaf)
+                    pushChildren(c);
+                else
+                    deferred.push_back(c);
                 continue;
             }
             if (c.level < leaf && !kernel.accept(muMin, muMax, kappa)) {
@@ -666,9 +676,9 @@ float prefilterRoughness(int level, int levels) {
 // ---- The LUT ------------------------------------------------------------------------------------
 
 struct LutRules {
-    GaussRule theta = gaussLegendre01(6);    // per graded theta panel
-    GaussRule band = gaussLegendre01(8);    // per cut-band panel (after clustering)
-    GaussRule phi = gaussLegendre01(10);     // per phi range
+    GaussRule theta = gaussLegendre01(6);  // per graded theta panel
+    GaussRule band = gaussLegendre01(8);   // per cut-band panel (after clustering)
+    GaussRule phi = gaussLegendre01(10);   // per phi range
 };
 
 const LutRules &lutRules() {
@@ -684,8 +694,7 @@ glm::dvec2 lutTexel(Profile profile, double NoV, double roughness,
     const LutRules &R = lutRules();
     const double alpha = alphaFromRoughness(roughness), alpha2 = alpha * alpha;
     const bool kDirect = smith == LutSmith::KDirect;
-    const float alphaF = float(alpha),
-                kF = kDirect ? k_Direct(float(roughness)) : k_IBL(alphaF);
+    const float alphaF = float(alpha), kF = kDirect ? k_Direct(float(roughness)) : k_IBL(alphaF);
     const double sinV = std::sqrt(std::max(0.0, 1 - NoV * NoV));
     const double thetaV = std::acos(std::clamp(NoV, -1.0, 1.0));
     double A = 0, B = 0;
@@ -706,8 +715,8 @@ glm::dvec2 lutTexel(Profile profile, double NoV, double roughness,
             if (!(NoL > 0) || !(VoH > 0)) continue;
             double g;  // G_vis NoL dl / (p dtheta dphi)
             if (profile == Profile::Gltf && !kDirect) {
-                g = 4 * double(V_SmithGGXCorrelated(float(NoV), float(NoL), alphaF)) * NoL *
-                    VoH / ct;
+                g = 4 * double(V_SmithGGXCorrelated(float(NoV), float(NoL), alphaF)) * NoL * VoH /
+                    ct;
             } else {
                 g = double(G_Smith_Schlick(float(NoV), float(NoL), kF)) * VoH / (ct * NoV);
             }
@@ -756,7 +765,8 @@ glm::dvec2 lutTexel(Profile profile, double NoV, double roughness,
     return glm::dvec2(A, B);
 }
 
-// ---- Cache files ----------------------------------------------------------------------------------
+// ---- Cache files
+// ----------------------------------------------------------------------------------
 
 constexpr const char *kFaceNames[6] = {"px", "nx", "py", "ny", "pz", "nz"};
 
@@ -773,20 +783,23 @@ std::string hex64(uint64_t h) {
 }
 
 void warn(const IblOptions &opt, const std::string &message) {
-    if (opt.warnings) opt.warnings->add(message);
-    else std::cerr << "plumb: warning: " << message << "\n";
+    if (opt.warnings)
+        opt.warnings->add(message);
+    else
+        std::cerr << "plumb: warning: " << message << "\n";
 }
 
 std::vector<ExrLayer> faceLayers(const Cubemap &cube, int level) {
     std::vector<ExrLayer> layers;
-    for (int f = 0; f < 6; ++f) layers.push_back({kFaceNames[f], {"R", "G", "B"}, cube.face(f, level)});
+    for (int f = 0; f < 6; ++f)
+        layers.push_back({kFaceNames[f], {"R", "G", "B"}, cube.face(f, level)});
     return layers;
 }
 
 // The layers of cache file `path`; nullopt (with `why`) when it cannot be read or its
 // "key" attribute is not `key`.
 std::optional<std::vector<ExrLayer>> readKeyedLayers(const std::string &path,
-                                                      const std::string &key, std::string &why) {
+                                                     const std::string &key, std::string &why) {
     std::map<std::string, std::string> meta;
     std::vector<ExrLayer> layers;
     try {
@@ -835,8 +848,8 @@ std::optional<Image> readLut(const std::string &path, const std::string &key, in
     if (!read) return std::nullopt;
     std::vector<ExrLayer> &layers = *read;
     if (layers.empty() || !layers[0].name.empty() ||
-        layers[0].channels != std::vector<std::string>{"R", "G"} ||
-        layers[0].image.width != size || layers[0].image.height != size) {
+        layers[0].channels != std::vector<std::string>{"R", "G"} || layers[0].image.width != size ||
+        layers[0].image.height != size) {
         why = "it is not a " + std::to_string(size) + "x" + std::to_string(size) + " RG table";
         return std::nullopt;
     }
@@ -895,9 +908,8 @@ Cubemap irradianceFromTree(const MomentTree &tree, int size, bool quiet) {
     const Kernel cosine(1.0);  // D = 1/pi: w = mu / pi, the (1/pi) int L max(n.l, 0) dl
     std::array<Image, 6> faces = makeFaces(size);
     Progress progress("irradiance map", uint64_t(6) * size * size, quiet);
-    fillFaces(faces, size, progress, [&](const glm::dvec3 &n, Scratch &s) {
-        return integrateZonal(tree, cosine, n, s);
-    });
+    fillFaces(faces, size, progress,
+              [&](const glm::dvec3 &n, Scratch &s) { return integrateZonal(tree, cosine, n, s); });
     progress.done();
     return Cubemap(std::move(faces));
 }
@@ -913,7 +925,8 @@ Cubemap prefilterFromTree(const Cubemap &env, const std::function<const MomentTr
     if (levels > 1) {
         const MomentTree &built = tree();  // built here, once, before the threads read it
         uint64_t work = 0;
-        for (int l = 1; l < levels; ++l) work += uint64_t(6) * std::max(1, base >> l) * std::max(1, base >> l);
+        for (int l = 1; l < levels; ++l)
+            work += uint64_t(6) * std::max(1, base >> l) * std::max(1, base >> l);
         Progress progress("prefilter map", work, quiet);
         for (int l = 1; l < levels; ++l) {
             const int n = std::max(1, base >> l);
@@ -944,10 +957,13 @@ Cubemap computeIrradianceMap(const Cubemap &env, int size, bool quiet) {
 Cubemap computePrefilterMap(const Cubemap &env, int baseSize, int levels, bool quiet,
                             PrefilterWeighting weighting) {
     std::unique_ptr<MomentTree> tree;
-    return prefilterFromTree(env, [&]() -> const MomentTree & {
-        if (!tree) tree = std::make_unique<MomentTree>(env, kLeafLevel);
-        return *tree;
-    }, baseSize, levels, quiet, weighting);
+    return prefilterFromTree(
+        env,
+        [&]() -> const MomentTree & {
+            if (!tree) tree = std::make_unique<MomentTree>(env, kLeafLevel);
+            return *tree;
+        },
+        baseSize, levels, quiet, weighting);
 }
 
 glm::vec3 irradianceAt(const Cubemap &env, glm::vec3 n) {
@@ -988,7 +1004,8 @@ Image computeBrdfLut(Profile profile, int size, bool quiet, LutSmith smith) {
     return lut;
 }
 
-// ---- Sampling ------------------------------------------------------------------------------------
+// ---- Sampling
+// ------------------------------------------------------------------------------------
 
 glm::vec3 sampleIrradiance(const IblTables &t, glm::vec3 n) {
     return t.irradiance.sampleBilinear(n, 0);
@@ -1043,9 +1060,10 @@ IblTables buildIblTables(const Environment &env, Profile profile, const IblOptio
         const std::string key = version + " brdf-lut profile=" + profileName(profile) +
                                 " size=" + std::to_string(opt.brdfLutSize);
         const std::string path =
-            dir.empty() ? "" : (fs::path(dir) / ("brdflut-" + std::string(profileName(profile)) +
-                                                 "-" + hex64(fnv1a(key.data(), key.size())) +
-                                                 ".exr")).string();
+            dir.empty() ? ""
+                        : (fs::path(dir) / ("brdflut-" + std::string(profileName(profile)) + "-" +
+                                            hex64(fnv1a(key.data(), key.size())) + ".exr"))
+                              .string();
         std::string why;
         if (!path.empty() && fs::exists(path)) {
             if (auto lut = readLut(path, key, opt.brdfLutSize, why)) {
@@ -1059,7 +1077,9 @@ IblTables buildIblTables(const Environment &env, Profile profile, const IblOptio
             t.brdfLut = computeBrdfLut(profile, opt.brdfLutSize, opt.quiet);
             if (!path.empty())
                 tryWrite(opt, path, {{"", {"R", "G"}, t.brdfLut}},
-                         {{"key", key}, {"table", "brdfLUT"}, {"profile", profileName(profile)},
+                         {{"key", key},
+                          {"table", "brdfLUT"},
+                          {"profile", profileName(profile)},
                           {"rows", "row j = roughness (j + 0.5) / size; column i = NoV"}});
         }
     }
@@ -1086,8 +1106,10 @@ IblTables buildIblTables(const Environment &env, Profile profile, const IblOptio
         const std::string key = version + " irradiance size=" + std::to_string(opt.irradianceSize) +
                                 " env=" + envHash + " envSize=" + std::to_string(cube.size());
         const std::string path =
-            dir.empty() ? "" : (fs::path(dir) / ("irradiance-" + hex64(fnv1a(key.data(), key.size())) +
-                                                 ".exr")).string();
+            dir.empty()
+                ? ""
+                : (fs::path(dir) / ("irradiance-" + hex64(fnv1a(key.data(), key.size())) + ".exr"))
+                      .string();
         std::string why;
         if (!path.empty() && fs::exists(path)) {
             if (auto faces = readFaces(path, key, opt.irradianceSize, why)) {
@@ -1108,13 +1130,14 @@ IblTables buildIblTables(const Environment &env, Profile profile, const IblOptio
     // Prefilter: one file per level (EXR layers of one part share a size).
     {
         const std::string key = version + " prefilter base=" + std::to_string(base) +
-                                " levels=" + std::to_string(opt.prefilterLevels) + " env=" +
-                                envHash + " envSize=" + std::to_string(cube.size());
+                                " levels=" + std::to_string(opt.prefilterLevels) +
+                                " env=" + envHash + " envSize=" + std::to_string(cube.size());
         const std::string stem = "prefilter-" + hex64(fnv1a(key.data(), key.size()));
         std::vector<std::array<Image, 6>> levels;
         if (!dir.empty()) {
             for (int l = 0; l < opt.prefilterLevels; ++l) {
-                const std::string path = (fs::path(dir) / (stem + "-" + std::to_string(l) + ".exr")).string();
+                const std::string path =
+                    (fs::path(dir) / (stem + "-" + std::to_string(l) + ".exr")).string();
                 if (!fs::exists(path)) break;
                 std::string why;
                 auto faces = readFaces(path, key + " level=" + std::to_string(l),
@@ -1133,11 +1156,13 @@ IblTables buildIblTables(const Environment &env, Profile profile, const IblOptio
             t.prefilter = prefilterFromTree(cube, getTree, base, opt.prefilterLevels, opt.quiet);
             if (!dir.empty())
                 for (int l = 0; l < opt.prefilterLevels; ++l)
-                    tryWrite(opt, (fs::path(dir) / (stem + "-" + std::to_string(l) + ".exr")).string(),
+                    tryWrite(opt,
+                             (fs::path(dir) / (stem + "-" + std::to_string(l) + ".exr")).string(),
                              faceLayers(t.prefilter, l),
                              {{"key", key + " level=" + std::to_string(l)},
                               {"table", "prefilterMap"},
-                              {"roughness", std::to_string(prefilterRoughness(l, opt.prefilterLevels))}});
+                              {"roughness",
+                               std::to_string(prefilterRoughness(l, opt.prefilterLevels))}});
         }
     }
     return t;
@@ -1146,7 +1171,8 @@ IblTables buildIblTables(const Environment &env, Profile profile, const IblOptio
 void writeIblTables(const IblTables &t, const std::string &dir) {
     std::error_code ec;
     fs::create_directories(dir, ec);
-    if (!fs::is_directory(dir, ec)) throw InputError(dir, "cannot create the folder for the IBL tables");
+    if (!fs::is_directory(dir, ec))
+        throw InputError(dir, "cannot create the folder for the IBL tables");
     const std::string conv = "GL cube face order +X -X +Y -Y +Z -Z; t = 0 is the face's top row";
     if (t.irradiance.levels() > 0)
         writeExr((fs::path(dir) / "irradiance.exr").string(), faceLayers(t.irradiance, 0),
@@ -1154,13 +1180,16 @@ void writeIblTables(const IblTables &t, const std::string &dir) {
     for (int l = 0; l < t.prefilter.levels(); ++l)
         writeExr((fs::path(dir) / ("prefilter_" + std::to_string(l) + ".exr")).string(),
                  faceLayers(t.prefilter, l),
-                 {{"table", "prefilterMap"}, {"convention", conv},
+                 {{"table", "prefilterMap"},
+                  {"convention", conv},
                   {"roughness", std::to_string(prefilterRoughness(l, t.prefilter.levels()))}});
     if (!t.brdfLut.empty())
-        writeExr((fs::path(dir) / ("brdf_lut_" + std::string(profileName(t.profile)) + ".exr")).string(),
-                 {{"", {"R", "G"}, t.brdfLut}},
-                 {{"table", "brdfLUT"}, {"profile", profileName(t.profile)},
-                  {"rows", "file row 0 (top) = roughness 0; R = A, G = B"}});
+        writeExr(
+            (fs::path(dir) / ("brdf_lut_" + std::string(profileName(t.profile)) + ".exr")).string(),
+            {{"", {"R", "G"}, t.brdfLut}},
+            {{"table", "brdfLUT"},
+             {"profile", profileName(t.profile)},
+             {"rows", "file row 0 (top) = roughness 0; R = A, G = B"}});
 }
 
 }  // namespace plumb

@@ -63,9 +63,9 @@ inline float prefilterLod(float perceptualRoughness, int levels) {
 inline constexpr int kBrdfLutSize = 512;
 
 struct IblOptions {
-    std::string cacheDir;    // "" = defaultIblCacheDir()
-    bool useCache = true;    // read and write the cache
-    bool quiet = false;      // no progress bar
+    std::string cacheDir;          // "" = defaultIblCacheDir()
+    bool useCache = true;          // read and write the cache
+    bool quiet = false;            // no progress bar
     Warnings *warnings = nullptr;  // where cache warnings go (stderr when null)
     // Table parameters (docs/CONVENTIONS.md's values; tests shrink them).
     int irradianceSize = kIrradianceSize;
@@ -107,8 +107,7 @@ enum class LutSmith {
 
 // The tables' computations, uncached. `env` is the radiance (level 0 is used; its mip levels
 // are ignored).
-Cubemap computeIrradianceMap(const Cubemap &env, int size = kIrradianceSize,
-                             bool quiet = true);
+Cubemap computeIrradianceMap(const Cubemap &env, int size = kIrradianceSize, bool quiet = true);
 Cubemap computePrefilterMap(const Cubemap &env, int baseSize = kPrefilterBaseSize,
                             int levels = kPrefilterLevels, bool quiet = true,
                             PrefilterWeighting weighting = PrefilterWeighting::NoL);

@@ -8,7 +8,9 @@ namespace plumb {
 
 namespace {
 
-bool bad(float v) { return !std::isfinite(v) || v < 0.f; }
+bool bad(float v) {
+    return !std::isfinite(v) || v < 0.f;
+}
 
 std::string valueText(float v) {
     if (std::isnan(v)) return "nan";
@@ -20,7 +22,9 @@ std::string valueText(float v) {
 
 }  // namespace
 
-int radianceChannels(const Image &image) { return image.channels >= 3 ? 3 : 1; }
+int radianceChannels(const Image &image) {
+    return image.channels >= 3 ? 3 : 1;
+}
 
 BadTexels findBadTexels(const Image &image) {
     BadTexels b;
@@ -65,8 +69,10 @@ BadTexels clampBadTexels(Image &image) {
     for (size_t p = 0; p < n; ++p)
         for (int k = 0; k < used; ++k) {
             float &v = image.pixels[p * c + k];
-            if (std::isnan(v) || v < 0.f) v = 0.f;
-            else if (std::isinf(v)) v = brightest;
+            if (std::isnan(v) || v < 0.f)
+                v = 0.f;
+            else if (std::isinf(v))
+                v = brightest;
         }
     return found;
 }

@@ -16,10 +16,10 @@ namespace plumb {
 // The texels of `image` with a NaN, an Inf or a negative value in a channel plumb reads:
 // RGB of 3 and 4 channels (alpha is dropped), channel 0 of 1 and 2 (grey is replicated).
 struct BadTexels {
-    size_t count = 0;           // texels with at least one bad channel value
-    int x = -1, y = -1;         // the first one in row-major order (row 0 = the top row)
-    int channel = -1;           // its first bad channel
-    float value = 0.f;          // and that channel's value
+    size_t count = 0;    // texels with at least one bad channel value
+    int x = -1, y = -1;  // the first one in row-major order (row 0 = the top row)
+    int channel = -1;    // its first bad channel
+    float value = 0.f;   // and that channel's value
     bool any() const { return count > 0; }
 };
 

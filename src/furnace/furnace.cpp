@@ -29,7 +29,7 @@ namespace {
 
 constexpr float kSphereDistance = 4.f;  // camera on +Z, looking at the unit sphere
 constexpr float kYfovDeg = 35.f;
-constexpr int kPathGrid = 8;  // path's jitter stood for by an 8 x 8 grid per pixel
+constexpr int kPathGrid = 8;        // path's jitter stood for by an 8 x 8 grid per pixel
 constexpr int kWhiteCubeSize = 32;  // the white environment given to the GPU precompute
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -134,7 +134,8 @@ CurveCheck judge(const Image &beauty, const Image *variance, const Camera &camer
         }
     c.pass = c.pixels > 0 && c.nonFinite == 0;
     if (c.pixels == 0) c.note = "no judged pixel: the sphere is not drawn";
-    if (c.nonFinite > 0) c.note = std::to_string(c.nonFinite) + " judged pixels are NaN or infinite";
+    if (c.nonFinite > 0)
+        c.note = std::to_string(c.nonFinite) + " judged pixels are NaN or infinite";
     c.meanError = c.pixels ? sumRel / c.pixels : 0;
     for (int b = 0; b < nBins; ++b) {
         const Acc &a = acc[b];
@@ -164,7 +165,9 @@ std::vector<glm::vec2> glOffsets(int k) {
     return o;
 }
 
-std::vector<glm::vec2> pathOffsets() { return glOffsets(kPathGrid); }
+std::vector<glm::vec2> pathOffsets() {
+    return glOffsets(kPathGrid);
+}
 
 const Image &layer(const std::vector<ExrLayer> &layers, const std::string &name) {
     for (const ExrLayer &l : layers)
@@ -176,7 +179,7 @@ const Image &layer(const std::vector<ExrLayer> &layers, const std::string &name)
 // Which tables a failing user curve depends on, for naming its cause: the irradiance for
 // a diffuse lobe, the prefilter and the LUT for a specular one.
 bool dependsOn(const FurnaceMaterial &m, const std::string &table) {
-    const bool diffuse = m.metallic < 1, specular = m.specularFactor > 0;
+    const bool diffuse = m.metallic<1, specular = m.specularFactor> 0;
     if (table == "irradiance") return diffuse;
     return specular;
 }
@@ -191,8 +194,8 @@ std::vector<FurnaceMaterial> furnaceMaterials() {
         std::snprintf(label, sizeof label, "F0 = 1 metal, roughness %.2f", r);
         m.push_back({name, label, 1.f, 1.f, r, 1.f});
     }
-    m.push_back({"dielectric-r0.50", "white dielectric (F0 0.04), roughness 0.50", 1.f, 0.f,
-                 0.5f, 1.f});
+    m.push_back(
+        {"dielectric-r0.50", "white dielectric (F0 0.04), roughness 0.50", 1.f, 0.f, 0.5f, 1.f});
     m.push_back({"lambert", "white Lambertian (specularFactor 0)", 1.f, 0.f, 1.f, 0.f});
     return m;
 }
@@ -212,9 +215,9 @@ std::string CurveCheck::toString(const std::string &material) const {
         s << note;
         return s.str();
     }
-    std::snprintf(buf, sizeof buf, "worst bin mu %.2f: %s, mean %s over %d pixels (tolerance %.1f%%",
-                  worstMu, pct(worstError).c_str(), pct(meanError).c_str(), pixels,
-                  100 * tolerance);
+    std::snprintf(buf, sizeof buf,
+                  "worst bin mu %.2f: %s, mean %s over %d pixels (tolerance %.1f%%", worstMu,
+                  pct(worstError).c_str(), pct(meanError).c_str(), pixels, 100 * tolerance);
     s << buf;
     if (sigmas > 0) s << " + " << sigmas << " sigma";
     s << ")";
@@ -315,11 +318,13 @@ FurnaceResult runFurnace(const FurnaceOptions &o) {
             const std::unique_ptr<Integrator> path = makeIntegrator("path", ro);
             const EmbreeScene accel(scene);
             std::unique_ptr<EnvSampler> envSampler;
-            if (path->needsEnvSampler()) envSampler = std::make_unique<EnvSampler>(scene.environment);
+            if (path->needsEnvSampler())
+                envSampler = std::make_unique<EnvSampler>(scene.environment);
             const RenderContext ctx{scene, camera, accel, envSampler.get(), &cpu};
             RenderStats stats;
             const Film film = path->render(ctx, ro, stats);
-            const Image &beauty = layer(film.layers(), ""), &variance = layer(film.layers(), "variance");
+            const Image &beauty = layer(film.layers(), ""),
+                        &variance = layer(film.layers(), "variance");
             CurveCheck c = judge(beauty, &variance, camera, run.curves.exact, pathOffsets(),
                                  kPathTolerance, kPathSigmas);
             c.renderer = "path";
@@ -354,8 +359,9 @@ FurnaceResult runFurnace(const FurnaceOptions &o) {
                 !r.userReadsSpecularFactor) {
                 c.judged = false;
                 c.pass = true;
-                c.note = "your program does not read specularFactor: it cannot draw the "
-                         "Lambertian";
+                c.note =
+                    "your program does not read specularFactor: it cannot draw the "
+                    "Lambertian";
             }
             run.checks.push_back(c);
             run.beauty[renderer] = beauty;
@@ -363,8 +369,7 @@ FurnaceResult runFurnace(const FurnaceOptions &o) {
             progress.advance();
         };
         raster("reference", &cpu, false);
-        if (user)
-            raster("user", userTables ? &userTables->tables : &cpu, o.hasUserProgram());
+        if (user) raster("user", userTables ? &userTables->tables : &cpu, o.hasUserProgram());
         r.materials.push_back(std::move(run));
     }
     progress.done();

@@ -57,9 +57,9 @@ struct FurnaceOptions {
     OutputEncoding outputEncoding = OutputEncoding::Linear;
     // The user's precompute shaders; "" = none.
     std::string irradiance, prefilter, brdfLut;
-    int size = 128;   // image width and height
-    int ssaa = 4;     // GL's k x k
-    int spp = 128;    // path samples per pixel
+    int size = 128;              // image width and height
+    int ssaa = 4;                // GL's k x k
+    int spp = 128;               // path samples per pixel
     int lutSize = kBrdfLutSize;  // the LUT's size (CPU and GPU tables)
     uint64_t seed = 1;
     bool quiet = false;
@@ -76,11 +76,11 @@ std::vector<FurnaceMaterial> furnaceMaterials();
 
 struct ProfileBin {
     double muLow = 0, muHigh = 0;
-    double mu = 0;         // mean mu of its pixels
-    double value = 0;      // mean pixel value (RGB mean)
-    double expected = 0;   // mean expected value
-    double sigma = 0;      // standard error of `value` (path), 0 for GL
-    double allowed = 0;    // the allowed |value - expected|
+    double mu = 0;        // mean mu of its pixels
+    double value = 0;     // mean pixel value (RGB mean)
+    double expected = 0;  // mean expected value
+    double sigma = 0;     // standard error of `value` (path), 0 for GL
+    double allowed = 0;   // the allowed |value - expected|
     int pixels = 0;
     double relativeError() const { return expected != 0 ? (value - expected) / expected : 0; }
     bool pass() const { return !(std::abs(value - expected) > allowed); }
@@ -90,14 +90,14 @@ struct CurveCheck {
     std::string renderer;  // "path", "reference", "user"
     std::string curve;     // "exact" or "split-sum"
     double tolerance = 0, sigmas = 0;
-    bool judged = true;    // false: left out (see note)
-    std::string note;      // why it is not judged, or what it failed on
+    bool judged = true;  // false: left out (see note)
+    std::string note;    // why it is not judged, or what it failed on
     bool pass = false;
     int pixels = 0, nonFinite = 0;
     double worstError = 0, worstMu = 0;  // the bin of largest |relative error|
     double meanError = 0;                // mean relative error over the judged pixels
     std::vector<ProfileBin> bins;
-    std::vector<std::string> causes;     // finding ids that explain a failure (user side)
+    std::vector<std::string> causes;  // finding ids that explain a failure (user side)
     // "metal-r0.25  user split-sum  FAIL  worst bin mu 0.12: -12.3% (tolerance 0.5%)"
     std::string toString(const std::string &material) const;
 };
@@ -118,10 +118,10 @@ struct FurnaceResult {
     FurnaceOptions options;
     std::vector<MaterialRun> materials;
     std::vector<TableRun> tables;
-    std::vector<Finding> findings;  // explaining the user's failing tables
-    std::string gl;                 // the GL context's description
+    std::vector<Finding> findings;                    // explaining the user's failing tables
+    std::string gl;                                   // the GL context's description
     std::string referencePrecompute, userPrecompute;  // programs run
-    std::string userProgram;        // "vert + frag" of the user's program, "" = none
+    std::string userProgram;  // "vert + frag" of the user's program, "" = none
     bool userReadsSpecularFactor = true;
     double seconds = 0, quadratureSeconds = 0, pathSeconds = 0, rasterSeconds = 0,
            precomputeSeconds = 0;

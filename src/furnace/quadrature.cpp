@@ -82,8 +82,7 @@ Interval kronrod15(F &f, double a, double b) {
 }
 
 template <class F>
-double integrate(F &&f, double a, double b, double relTol, double absTol,
-                 int maxIntervals = 400) {
+double integrate(F &&f, double a, double b, double relTol, double absTol, int maxIntervals = 400) {
     if (!(b > a)) return 0;
     std::vector<Interval> parts = {kronrod15(f, a, b)};
     for (;;) {
@@ -129,7 +128,8 @@ double smithSchlickSeparable(double NoV, double NoL, double alpha) {
 double smithHeightCorrelated(double NoV, double NoL, double alpha) {
     const double a2 = alpha * alpha;
     return 2 * NoV * NoL /
-           (NoL * std::sqrt(a2 + (1 - a2) * NoV * NoV) + NoV * std::sqrt(a2 + (1 - a2) * NoL * NoL));
+           (NoL * std::sqrt(a2 + (1 - a2) * NoV * NoV) +
+            NoV * std::sqrt(a2 + (1 - a2) * NoL * NoL));
 }
 
 double smithG(Profile profile, double NoV, double NoL, double alpha) {
@@ -168,7 +168,8 @@ DfgIntegrals dfgIntegrals(Profile profile, double mu, double roughness) {
         return integrate(g, 0.0, uStar, kInnerTol, 1e-14);
     };
     DfgIntegrals r;
-    r.A = integrate([&](double phi) { return inner(phi, false); }, 0.0, kPi, kOuterTol, 1e-13) / kPi;
+    r.A =
+        integrate([&](double phi) { return inner(phi, false); }, 0.0, kPi, kOuterTol, 1e-13) / kPi;
     r.B = integrate([&](double phi) { return inner(phi, true); }, 0.0, kPi, kOuterTol, 1e-13) / kPi;
     return r;
 }
@@ -218,7 +219,9 @@ double splitSumValue(Profile profile, const FurnaceMaterial &m, const DfgIntegra
     return kD * irradiance * c + s * prefiltered * (Fr * dfg.A + dfg.B);
 }
 
-double Curve::node(int i) { return i == 0 ? 1e-4 : double(i) / (kCurveNodes - 1); }
+double Curve::node(int i) {
+    return i == 0 ? 1e-4 : double(i) / (kCurveNodes - 1);
+}
 
 double Curve::operator()(double mu) const {
     if (values_.empty()) return 0;
@@ -263,8 +266,10 @@ std::vector<ExpectedCurves> expectedCurves(Profile profile,
     const size_t P = points.size();
     tbb::parallel_for(tbb::blocked_range<size_t>(0, P + kCurveNodes), [&](const auto &range) {
         for (size_t k = range.begin(); k < range.end(); ++k) {
-            if (k >= P) Dd[k - P] = diffuseFresnelMoment(Curve::node(int(k - P)));
-            else dfg[k] = dfgIntegrals(profile, points[k].second, points[k].first);
+            if (k >= P)
+                Dd[k - P] = diffuseFresnelMoment(Curve::node(int(k - P)));
+            else
+                dfg[k] = dfgIntegrals(profile, points[k].second, points[k].first);
         }
     });
     std::vector<ExpectedCurves> out;

@@ -49,30 +49,29 @@ double diffuseFresnelMoment(double mu);
 
 // A grey furnace material (the scene's Material with baseColor (c, c, c, 1)).
 struct FurnaceMaterial {
-    std::string name;  // "metal-r0.25", "dielectric-r0.50", "lambert"
+    std::string name;   // "metal-r0.25", "dielectric-r0.50", "lambert"
     std::string label;  // "F0 = 1 metal, roughness 0.25"
     float baseColor = 1.f, metallic = 1.f, roughness = 0.5f, specularFactor = 1.f;
 };
 
 // The three integrals at one mu, combined (see the file comment).
-double exactAlbedo(Profile profile, const FurnaceMaterial &m, const DfgIntegrals &dfg,
-                   double Dd);
-double splitSumValue(Profile profile, const FurnaceMaterial &m, const DfgIntegrals &dfg,
-                     double mu, double irradiance = 1, double prefiltered = 1);
+double exactAlbedo(Profile profile, const FurnaceMaterial &m, const DfgIntegrals &dfg, double Dd);
+double splitSumValue(Profile profile, const FurnaceMaterial &m, const DfgIntegrals &dfg, double mu,
+                     double irradiance = 1, double prefiltered = 1);
 
 // A curve of mu tabulated at kCurveNodes nodes mu_i = i / (kCurveNodes - 1) (mu_0 = 1e-4
 // instead of 0) and read with 4-point Lagrange interpolation (error below 2e-6 for mu >=
 // kMinMu = 0.1; 1e-5 at 0.05 for roughness 0.25; tests/furnace_cli_test.cpp).
 inline constexpr int kCurveNodes = 129;
 class Curve {
-public:
+  public:
     Curve() = default;
     explicit Curve(std::vector<double> values) : values_(std::move(values)) {}
     double operator()(double mu) const;
     static double node(int i);
     bool empty() const { return values_.empty(); }
 
-private:
+  private:
     std::vector<double> values_;
 };
 

@@ -19,7 +19,9 @@ namespace plumb::furnace {
 
 namespace {
 
-std::string html(const std::string &s) { return escapeHtml(s); }
+std::string html(const std::string &s) {
+    return escapeHtml(s);
+}
 
 std::string fmt(double v, const char *f = "%.4g") {
     if (std::isnan(v)) return "&ndash;";
@@ -28,7 +30,9 @@ std::string fmt(double v, const char *f = "%.4g") {
     return buf;
 }
 
-std::string pct(double v) { return fmt(100 * v, "%+.2f") + "%"; }
+std::string pct(double v) {
+    return fmt(100 * v, "%+.2f") + "%";
+}
 
 const char *kFaces[6] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
 
@@ -51,10 +55,14 @@ std::string verdictSpan(bool judged, bool pass) {
 
 std::string userSideLabel(const FurnaceResult &r) {
     std::string s;
-    if (r.options.hasUserProgram()) s = "your program";
-    else s = "pbr-ibl";
-    if (r.options.hasUserPrecompute()) s += " on your precomputed tables";
-    else s += " on the CPU tables";
+    if (r.options.hasUserProgram())
+        s = "your program";
+    else
+        s = "pbr-ibl";
+    if (r.options.hasUserPrecompute())
+        s += " on your precomputed tables";
+    else
+        s += " on the CPU tables";
     return s;
 }
 
@@ -87,16 +95,23 @@ Plot materialPlot(const FurnaceResult &r, const MaterialRun &run) {
     band.yLow = exact;
     band.yHigh = one;
     p.series.push_back(band);
-    p.series.push_back({PlotSeries::Kind::Line, "exact E(mu) (quadrature; for path)", "#000000",
-                        xs, exact, {}, {}});
-    p.series.push_back({PlotSeries::Kind::Dashed, "split-sum (quadrature; for GL)", "#1f77b4",
-                        xs, split, {}, {}});
+    p.series.push_back({PlotSeries::Kind::Line,
+                        "exact E(mu) (quadrature; for path)",
+                        "#000000",
+                        xs,
+                        exact,
+                        {},
+                        {}});
+    p.series.push_back(
+        {PlotSeries::Kind::Dashed, "split-sum (quadrature; for GL)", "#1f77b4", xs, split, {}, {}});
     for (const CurveCheck &c : run.checks) {
         PlotSeries s;
         s.kind = PlotSeries::Kind::Markers;
         s.color = rendererColor(c.renderer);
         s.label = (c.renderer == "user" ? userSideLabel(r) : rendererLabel(c.renderer)) + ": " +
-                  (!c.judged ? "n/a" : c.pass ? "PASS" : "FAIL");
+                  (!c.judged ? "n/a"
+                   : c.pass  ? "PASS"
+                             : "FAIL");
         for (const ProfileBin &b : c.bins) {
             s.x.push_back(b.mu);
             s.y.push_back(b.value);
@@ -152,7 +167,8 @@ void writeFurnaceReport(const std::string &dir, const FurnaceResult &r) {
       << "</p>\n";
     o << "<p>Spheres of chosen materials alone in a constant white environment (radiance 1), "
          "profile <b>"
-      << profileName(r.options.profile) << "</b>: the path tracer is held to the exact "
+      << profileName(r.options.profile)
+      << "</b>: the path tracer is held to the exact "
          "directional albedo E(&mu;) = &int; f NoL dl (a convex object never sees itself), the GL "
          "programs to the split-sum value a correct program computes on correct tables "
          "(irradiance 1, prefiltered 1, the DFG integrals A, B). Both curves come from "
@@ -162,8 +178,8 @@ void writeFurnaceReport(const std::string &dir, const FurnaceResult &r) {
       << kBinWidth << "), and a curve passes when every bin's mean is within its tolerance.</p>\n";
     o << "<p>" << r.options.size << " x " << r.options.size << " pixels; GL " << r.options.ssaa
       << " x " << r.options.ssaa << " sub-samples; path " << r.options.spp
-      << " spp, max depth 1, seed " << r.options.seed << "; LUT " << r.options.lutSize << "<sup>2</sup>; "
-      << html(r.gl) << "<br>";
+      << " spp, max depth 1, seed " << r.options.seed << "; LUT " << r.options.lutSize
+      << "<sup>2</sup>; " << html(r.gl) << "<br>";
     if (!r.userProgram.empty()) o << "your program: <code>" << html(r.userProgram) << "</code><br>";
     if (!r.userPrecompute.empty())
         o << "your precompute: <code>" << html(r.userPrecompute) << "</code><br>";
@@ -194,14 +210,15 @@ void writeFurnaceReport(const std::string &dir, const FurnaceResult &r) {
         o << "<h3 id=\"" << html(m.name) << "\">" << html(m.label) << "</h3>\n";
         o << "<p>baseColor " << m.baseColor << ", metallic " << m.metallic << ", roughness "
           << m.roughness << ", specularFactor " << m.specularFactor << "</p>\n";
-        o << "<img src=\"plot_" << html(m.name) << ".svg\" alt=\"radial profile of "
-          << html(m.name) << "\" width=\"640\" height=\"380\">\n<div class=\"renders\">";
+        o << "<img src=\"plot_" << html(m.name) << ".svg\" alt=\"radial profile of " << html(m.name)
+          << "\" width=\"640\" height=\"380\">\n<div class=\"renders\">";
         const int zoom = std::max(1, 128 / std::max(1, r.options.size));
         for (const auto &b : run.beauty)
             o << "<figure><img src=\"" << html(b.first) << "_" << html(m.name) << ".png\" width=\""
               << r.options.size * zoom << "\" alt=\"" << html(b.first) << "\"><figcaption>"
               << html(b.first) << "</figcaption></figure>";
-        o << "</div><p>Previews one stop down (the background is the environment, 1).</p>\n<table><tr><th>renderer</th><th>curve</th><th>tolerance</th><th>pixels</th>"
+        o << "</div><p>Previews one stop down (the background is the environment, "
+             "1).</p>\n<table><tr><th>renderer</th><th>curve</th><th>tolerance</th><th>pixels</th>"
              "<th>worst bin &mu;</th><th>its error</th><th>mean error</th><th>verdict</th>"
              "<th>note</th></tr>\n";
         for (const CurveCheck &c : run.checks) {
@@ -210,9 +227,10 @@ void writeFurnaceReport(const std::string &dir, const FurnaceResult &r) {
                 note += note.empty() ? "named: " : "; named: ";
                 for (size_t i = 0; i < c.causes.size(); ++i) note += (i ? ", " : "") + c.causes[i];
             }
-            o << "<tr><td>" << html(c.renderer == "user" ? userSideLabel(r) : rendererLabel(c.renderer))
-              << "</td><td>" << html(c.curve) << "</td><td>" << fmt(100 * c.tolerance, "%.2g") << "%"
-              << (c.sigmas > 0 ? " + " + fmt(c.sigmas, "%g") + "&sigma;" : "") << "</td><td>"
+            o << "<tr><td>"
+              << html(c.renderer == "user" ? userSideLabel(r) : rendererLabel(c.renderer))
+              << "</td><td>" << html(c.curve) << "</td><td>" << fmt(100 * c.tolerance, "%.2g")
+              << "%" << (c.sigmas > 0 ? " + " + fmt(c.sigmas, "%g") + "&sigma;" : "") << "</td><td>"
               << c.pixels << "</td><td>" << fmt(c.worstMu, "%.3f") << "</td><td>"
               << pct(c.worstError) << "</td><td>" << pct(c.meanError) << "</td><td>"
               << verdictSpan(c.judged, c.pass) << "</td><td style=\"text-align:left\">"
@@ -223,12 +241,12 @@ void writeFurnaceReport(const std::string &dir, const FurnaceResult &r) {
              "</th><th>&sigma;</th></tr>\n";
         for (const CurveCheck &c : run.checks)
             for (const ProfileBin &b : c.bins)
-                o << "<tr><td>" << html(c.renderer) << "</td><td>" << fmt(b.muLow, "%.2f") << "&ndash;"
-                  << fmt(b.muHigh, "%.2f") << "</td><td>" << b.pixels << "</td><td>"
+                o << "<tr><td>" << html(c.renderer) << "</td><td>" << fmt(b.muLow, "%.2f")
+                  << "&ndash;" << fmt(b.muHigh, "%.2f") << "</td><td>" << b.pixels << "</td><td>"
                   << fmt(b.value, "%.5f") << "</td><td>" << fmt(b.expected, "%.5f") << "</td><td"
-                  << (b.pass() ? "" : " class=\"fail\"") << ">" << fmt(b.value - b.expected, "%+.5f")
-                  << "</td><td>" << fmt(b.allowed, "%.5f") << "</td><td>" << fmt(b.sigma, "%.2g")
-                  << "</td></tr>\n";
+                  << (b.pass() ? "" : " class=\"fail\"") << ">"
+                  << fmt(b.value - b.expected, "%+.5f") << "</td><td>" << fmt(b.allowed, "%.5f")
+                  << "</td><td>" << fmt(b.sigma, "%.2g") << "</td></tr>\n";
         o << "</table></details>\n";
     }
 
@@ -236,7 +254,8 @@ void writeFurnaceReport(const std::string &dir, const FurnaceResult &r) {
     o << "<h2>White environment: the IBL precomputation, texel by texel</h2>\n"
          "<p>In a constant environment of radiance 1 the irradiance map and every prefiltered "
          "level must be 1 and the LUT must equal the CPU table (docs/CONVENTIONS.md "
-         "&ldquo;Image-based lighting&rdquo;). Cubes: relative error per texel; LUT: absolute. Reference: "
+         "&ldquo;Image-based lighting&rdquo;). Cubes: relative error per texel; LUT: absolute. "
+         "Reference: "
          "<code>"
       << html(r.referencePrecompute) << "</code>.</p>\n";
     o << "<table><tr><th>program</th><th>table</th><th>texels</th><th>max error</th>"
@@ -244,7 +263,9 @@ void writeFurnaceReport(const std::string &dir, const FurnaceResult &r) {
          "<th>worst texels</th></tr>\n";
     for (const TableRun &t : r.tables) {
         const TableCheck &c = t.check;
-        auto tol = [](double v) { return v >= kNoTolerance ? std::string("not judged") : fmt(v, "%.3g"); };
+        auto tol = [](double v) {
+            return v >= kNoTolerance ? std::string("not judged") : fmt(v, "%.3g");
+        };
         o << "<tr><td>" << html(t.program) << "</td><td>" << html(c.table) << "</td><td>"
           << c.texels << "</td><td>" << fmt(c.maxError, "%.3g") << "</td><td>" << tol(c.tolerance)
           << "</td><td>" << fmt(c.meanError, "%.3g") << "</td><td>" << tol(c.meanTolerance)
@@ -279,42 +300,63 @@ std::string furnaceJson(const FurnaceResult &r) {
     json j;
     j["pass"] = r.pass;
     j["profile"] = profileName(r.options.profile);
-    j["settings"] = {{"size", r.options.size}, {"ssaa", r.options.ssaa}, {"spp", r.options.spp},
-                     {"lutSize", r.options.lutSize}, {"seed", r.options.seed}, {"gl", r.gl},
-                     {"userProgram", r.userProgram}, {"userPrecompute", r.userPrecompute},
-                     {"minMu", kMinMu}, {"binWidth", kBinWidth}};
-    j["seconds"] = {{"total", r.seconds}, {"quadrature", r.quadratureSeconds},
-                    {"precompute", r.precomputeSeconds}, {"path", r.pathSeconds},
+    j["settings"] = {{"size", r.options.size},
+                     {"ssaa", r.options.ssaa},
+                     {"spp", r.options.spp},
+                     {"lutSize", r.options.lutSize},
+                     {"seed", r.options.seed},
+                     {"gl", r.gl},
+                     {"userProgram", r.userProgram},
+                     {"userPrecompute", r.userPrecompute},
+                     {"minMu", kMinMu},
+                     {"binWidth", kBinWidth}};
+    j["seconds"] = {{"total", r.seconds},
+                    {"quadrature", r.quadratureSeconds},
+                    {"precompute", r.precomputeSeconds},
+                    {"path", r.pathSeconds},
                     {"raster", r.rasterSeconds}};
     auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
     json materials = json::array();
     for (const MaterialRun &run : r.materials) {
         const FurnaceMaterial &m = run.material;
-        json jm = {{"name", m.name}, {"label", m.label}, {"baseColor", m.baseColor},
-                   {"metallic", m.metallic}, {"roughness", m.roughness},
-                   {"specularFactor", m.specularFactor}};
+        json jm = {{"name", m.name},           {"label", m.label},
+                   {"baseColor", m.baseColor}, {"metallic", m.metallic},
+                   {"roughness", m.roughness}, {"specularFactor", m.specularFactor}};
         json curves = json::array();
         for (const CurveCheck &c : run.checks) {
             json bins = json::array();
             for (const ProfileBin &b : c.bins)
-                bins.push_back({{"muLow", b.muLow}, {"muHigh", b.muHigh}, {"mu", b.mu},
-                                {"pixels", b.pixels}, {"value", num(b.value)},
-                                {"expected", b.expected}, {"sigma", b.sigma},
-                                {"allowed", b.allowed}, {"pass", b.pass()}});
-            curves.push_back({{"renderer", c.renderer}, {"curve", c.curve},
-                              {"judged", c.judged}, {"pass", c.pass},
-                              {"tolerance", c.tolerance}, {"sigmas", c.sigmas},
-                              {"pixels", c.pixels}, {"nonFinite", c.nonFinite},
-                              {"worstError", num(c.worstError)}, {"worstMu", c.worstMu},
-                              {"meanError", num(c.meanError)}, {"note", c.note},
-                              {"causes", c.causes}, {"bins", bins}});
+                bins.push_back({{"muLow", b.muLow},
+                                {"muHigh", b.muHigh},
+                                {"mu", b.mu},
+                                {"pixels", b.pixels},
+                                {"value", num(b.value)},
+                                {"expected", b.expected},
+                                {"sigma", b.sigma},
+                                {"allowed", b.allowed},
+                                {"pass", b.pass()}});
+            curves.push_back({{"renderer", c.renderer},
+                              {"curve", c.curve},
+                              {"judged", c.judged},
+                              {"pass", c.pass},
+                              {"tolerance", c.tolerance},
+                              {"sigmas", c.sigmas},
+                              {"pixels", c.pixels},
+                              {"nonFinite", c.nonFinite},
+                              {"worstError", num(c.worstError)},
+                              {"worstMu", c.worstMu},
+                              {"meanError", num(c.meanError)},
+                              {"note", c.note},
+                              {"causes", c.causes},
+                              {"bins", bins}});
         }
         jm["curves"] = curves;
         // The expected curves at the bins' centres and on a grid, for plotting elsewhere.
         json grid = json::array();
         for (int i = 1; i <= 20; ++i) {
             const double mu = i / 20.0;
-            grid.push_back({{"mu", mu}, {"exact", run.curves.exact(mu)},
+            grid.push_back({{"mu", mu},
+                            {"exact", run.curves.exact(mu)},
                             {"splitSum", run.curves.splitSum(mu)}});
         }
         jm["expected"] = grid;
@@ -326,24 +368,35 @@ std::string furnaceJson(const FurnaceResult &r) {
         const TableCheck &c = t.check;
         json worst = json::array();
         for (const TexelError &w : c.worst)
-            worst.push_back({{"face", w.face}, {"level", w.level}, {"x", w.x}, {"y", w.y},
+            worst.push_back({{"face", w.face},
+                             {"level", w.level},
+                             {"x", w.x},
+                             {"y", w.y},
                              {"error", num(w.error)},
                              {"value", {num(w.value.x), num(w.value.y), num(w.value.z)}},
                              {"reference", {w.reference.x, w.reference.y, w.reference.z}}});
-        tables.push_back({{"program", t.program}, {"table", c.table}, {"measure", c.measure},
-                          {"pass", c.pass}, {"maxError", num(c.maxError)},
-                          {"meanError", num(c.meanError)},
-                          {"tolerance", c.tolerance >= kNoTolerance ? json(nullptr) : json(c.tolerance)},
-                          {"meanTolerance", c.meanTolerance >= kNoTolerance ? json(nullptr)
-                                                                            : json(c.meanTolerance)},
-                          {"texels", c.texels}, {"levelMaxError", c.levelMaxError},
-                          {"worst", worst}});
+        tables.push_back(
+            {{"program", t.program},
+             {"table", c.table},
+             {"measure", c.measure},
+             {"pass", c.pass},
+             {"maxError", num(c.maxError)},
+             {"meanError", num(c.meanError)},
+             {"tolerance", c.tolerance >= kNoTolerance ? json(nullptr) : json(c.tolerance)},
+             {"meanTolerance",
+              c.meanTolerance >= kNoTolerance ? json(nullptr) : json(c.meanTolerance)},
+             {"texels", c.texels},
+             {"levelMaxError", c.levelMaxError},
+             {"worst", worst}});
     }
     j["tables"] = tables;
     json findings = json::array();
     for (const Finding &f : r.findings)
-        findings.push_back({{"id", f.id}, {"detail", f.detail}, {"errorBefore", f.errorBefore},
-                            {"errorAfter", f.errorAfter}, {"evidence", f.evidence},
+        findings.push_back({{"id", f.id},
+                            {"detail", f.detail},
+                            {"errorBefore", f.errorBefore},
+                            {"errorAfter", f.errorAfter},
+                            {"evidence", f.evidence},
                             {"stage", f.stage}});
     j["findings"] = findings;
     // What failed, one object each (for scripts and tests): curves, then tables.
@@ -351,8 +404,10 @@ std::string furnaceJson(const FurnaceResult &r) {
     for (const MaterialRun &run : r.materials)
         for (const CurveCheck &c : run.checks)
             if (c.judged && !c.pass)
-                failed.push_back({{"kind", "curve"}, {"material", run.material.name},
-                                  {"renderer", c.renderer}, {"curve", c.curve},
+                failed.push_back({{"kind", "curve"},
+                                  {"material", run.material.name},
+                                  {"renderer", c.renderer},
+                                  {"curve", c.curve},
                                   {"causes", c.causes}});
     for (const TableRun &t : r.tables)
         if (!t.check.pass)

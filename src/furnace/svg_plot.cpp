@@ -11,7 +11,9 @@ namespace plumb::furnace {
 
 namespace {
 
-std::string esc(const std::string &s) { return escapeHtml(s); }
+std::string esc(const std::string &s) {
+    return escapeHtml(s);
+}
 
 std::string num(double v) {
     char buf[32];
@@ -54,16 +56,15 @@ std::string Plot::svg(int width, int height) const {
         return bottom - (c - yMin) / (yMax - yMin) * (bottom - top);
     };
     std::ostringstream o;
-    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
-      << height << "\" viewBox=\"0 0 " << width << " " << height
+    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+      << "\" viewBox=\"0 0 " << width << " " << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
     o << "<rect x=\"0\" y=\"0\" width=\"" << width << "\" height=\"" << height
       << "\" fill=\"white\"/>\n";
     o << "<text x=\"" << num(left) << "\" y=\"20\" font-size=\"14\" font-weight=\"bold\">"
       << esc(title) << "</text>\n";
-    o << "<clipPath id=\"area\"><rect x=\"" << num(left) << "\" y=\"" << num(top)
-      << "\" width=\"" << num(right - left) << "\" height=\"" << num(bottom - top)
-      << "\"/></clipPath>\n";
+    o << "<clipPath id=\"area\"><rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\""
+      << num(right - left) << "\" height=\"" << num(bottom - top) << "\"/></clipPath>\n";
     // Grey x ranges.
     for (const auto &g : greyX) {
         const double x0 = X(std::max(g.first, xMin)), x1 = X(std::min(g.second, xMax));
@@ -76,7 +77,8 @@ std::string Plot::svg(int width, int height) const {
     }
     // Grid and ticks.
     const std::vector<double> xt = niceTicks(xMin, xMax, 10), yt = niceTicks(yMin, yMax, 6);
-    const double xStep = xt.size() > 1 ? xt[1] - xt[0] : 1, yStep = yt.size() > 1 ? yt[1] - yt[0] : 1;
+    const double xStep = xt.size() > 1 ? xt[1] - xt[0] : 1,
+                 yStep = yt.size() > 1 ? yt[1] - yt[0] : 1;
     for (double t : xt) {
         o << "<line x1=\"" << num(X(t)) << "\" y1=\"" << num(top) << "\" x2=\"" << num(X(t))
           << "\" y2=\"" << num(bottom) << "\" stroke=\"#e4e4e4\"/>\n";
@@ -88,8 +90,8 @@ std::string Plot::svg(int width, int height) const {
     for (double t : yt) {
         o << "<line x1=\"" << num(left) << "\" y1=\"" << num(Y(t)) << "\" x2=\"" << num(right)
           << "\" y2=\"" << num(Y(t)) << "\" stroke=\"#e4e4e4\"/>\n";
-        o << "<line x1=\"" << num(left - 5) << "\" y1=\"" << num(Y(t)) << "\" x2=\""
-          << num(left) << "\" y2=\"" << num(Y(t)) << "\" stroke=\"#333\"/>\n";
+        o << "<line x1=\"" << num(left - 5) << "\" y1=\"" << num(Y(t)) << "\" x2=\"" << num(left)
+          << "\" y2=\"" << num(Y(t)) << "\" stroke=\"#333\"/>\n";
         o << "<text x=\"" << num(left - 8) << "\" y=\"" << num(Y(t) + 4)
           << "\" text-anchor=\"end\">" << tickLabel(t, yStep) << "</text>\n";
     }
@@ -99,7 +101,8 @@ std::string Plot::svg(int width, int height) const {
         switch (s.kind) {
             case PlotSeries::Kind::Band: {
                 if (s.x.empty()) break;
-                o << "<polygon fill=\"" << s.color << "\" fill-opacity=\"0.35\" stroke=\"none\" points=\"";
+                o << "<polygon fill=\"" << s.color
+                  << "\" fill-opacity=\"0.35\" stroke=\"none\" points=\"";
                 for (size_t i = 0; i < s.x.size(); ++i)
                     o << num(X(s.x[i])) << "," << num(Y(s.yHigh[i])) << " ";
                 for (size_t i = s.x.size(); i-- > 0;)
@@ -151,8 +154,8 @@ std::string Plot::svg(int width, int height) const {
                   << "height=\"12\" fill=\"" << s.color << "\" fill-opacity=\"0.35\"/>\n";
                 break;
             case PlotSeries::Kind::Markers:
-                o << "<circle cx=\"" << num(lx + 12) << "\" cy=\"" << num(ly) << "\" r=\"3\" fill=\""
-                  << s.color << "\"/>\n";
+                o << "<circle cx=\"" << num(lx + 12) << "\" cy=\"" << num(ly)
+                  << "\" r=\"3\" fill=\"" << s.color << "\"/>\n";
                 break;
             default:
                 o << "<line x1=\"" << num(lx) << "\" y1=\"" << num(ly) << "\" x2=\"" << num(lx + 24)

@@ -41,7 +41,9 @@ float linearToSrgb(float l) {
     return l <= 0.0031308f ? 12.92f * l : 1.055f * std::pow(l, 1.f / 2.4f) - 0.055f;
 }
 
-Image decodeSrgb(const Image &stored) { return decodeSrgb(Image(stored)); }
+Image decodeSrgb(const Image &stored) {
+    return decodeSrgb(Image(stored));
+}
 
 Image decodeSrgb(Image &&stored) {
     static const Srgb8Table table;

@@ -12,9 +12,9 @@
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "core/interrupt.h"
 #include "core/memory_budget.h"
 #include "image/quiet_stderr.h"
-#include "core/interrupt.h"
 
 namespace plumb {
 
@@ -24,10 +24,16 @@ namespace {
 
 int bitsOf(const OIIO::ImageSpec &spec) {
     switch (spec.format.basetype) {
-        case OIIO::TypeDesc::UINT8: case OIIO::TypeDesc::INT8: return 8;
-        case OIIO::TypeDesc::UINT16: case OIIO::TypeDesc::INT16: return 16;
-        case OIIO::TypeDesc::HALF: return 16;
-        default: return 32;
+        case OIIO::TypeDesc::UINT8:
+        case OIIO::TypeDesc::INT8:
+            return 8;
+        case OIIO::TypeDesc::UINT16:
+        case OIIO::TypeDesc::INT16:
+            return 16;
+        case OIIO::TypeDesc::HALF:
+            return 16;
+        default:
+            return 32;
     }
 }
 
@@ -44,8 +50,8 @@ Image readFrom(OIIO::ImageInput &in, const std::string &name, int *bitsPerChanne
     const uint64_t bytes = saturatingProduct(
         {uint64_t(spec.width), uint64_t(spec.height), uint64_t(spec.nchannels), sizeof(float)});
     const std::string what = "image " + std::to_string(spec.width) + "x" +
-                             std::to_string(spec.height) + " x " +
-                             std::to_string(spec.nchannels) + " channels, decoded as float,";
+                             std::to_string(spec.height) + " x " + std::to_string(spec.nchannels) +
+                             " channels, decoded as float,";
     checkMemoryBudget(name, what, bytes);
     // OpenImageIO 2.4's read_image converts through a buffer of at least 256 native
     // scanlines whatever the height (ImageInput::read_scanlines, "read_chunk"): a
@@ -59,12 +65,11 @@ Image readFrom(OIIO::ImageInput &in, const std::string &name, int *bitsPerChanne
         img = Image(spec.width, spec.height, spec.nchannels);
         if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
             std::string err = oneLine(in.geterror());
-            throw InputError(name,
-                             "cannot decode image: " + (err.empty() ? "unknown error" : err));
+            throw InputError(name, "cannot decode image: " + (err.empty() ? "unknown error" : err));
         }
     } catch (const std::bad_alloc &) {
-        throw InputError(name, "out of memory while loading (" + what + " " +
-                                   formatBytes(bytes) + ")");
+        throw InputError(name,
+                         "out of memory while loading (" + what + " " + formatBytes(bytes) + ")");
     }
     if (bitsPerChannel) *bitsPerChannel = bitsOf(spec);
     return img;
@@ -113,8 +118,8 @@ Image readImageFromMemory(const void *data, size_t size, const std::string &name
     }
     if (!in) {
         std::string err = oneLine(OIIO::geterror());
-        throw InputError(name, "cannot decode embedded image: " +
-                                   (err.empty() ? "unknown format" : err));
+        throw InputError(name,
+                         "cannot decode embedded image: " + (err.empty() ? "unknown format" : err));
     }
     return readFrom(*in, name, bitsPerChannel);
 }
@@ -205,9 +210,8 @@ void writeExr(const std::string &path, const std::vector<ExrLayer> &layers,
         if (names[i] == "A") spec.alpha_channel = i;
     spec.attribute("compression", "zip");
     for (const auto &[key, value] : metadata) spec.attribute("plumb/" + key, value);
-    writeAtomically(path, [&](const std::string &tmp) {
-        writeSpec(tmp, path, spec, interleaved.data());
-    });
+    writeAtomically(
+        path, [&](const std::string &tmp) { writeSpec(tmp, path, spec, interleaved.data()); });
 }
 
 namespace {
@@ -269,22 +273,19 @@ std::vector<ExrLayer> readExrLayers(const std::string &path,
                                    "raster write EXR)");
     const OIIO::ImageSpec spec = in->spec();
     // The decode, then its copy split into layers: twice the decoded size at the peak.
-    checkMemoryBudget(path,
-                      "EXR " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                          " x " + std::to_string(spec.nchannels) +
-                          " channels, decoded and split into layers,",
-                      saturatingProduct({uint64_t(std::max(spec.width, 0)),
-                                         uint64_t(std::max(spec.height, 0)),
-                                         uint64_t(std::max(spec.nchannels, 0)),
-                                         2 * sizeof(float)}));
+    checkMemoryBudget(
+        path,
+        "EXR " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " x " +
+            std::to_string(spec.nchannels) + " channels, decoded and split into layers,",
+        saturatingProduct({uint64_t(std::max(spec.width, 0)), uint64_t(std::max(spec.height, 0)),
+                           uint64_t(std::max(spec.nchannels, 0)), 2 * sizeof(float)}));
     Image all = readFrom(*in, path, nullptr);
     try {
         return splitLayers(all, spec, metadata);
     } catch (const std::bad_alloc &) {
         throw InputError(path, "out of memory while splitting the EXR into layers (" +
-                                   std::to_string(spec.width) + "x" +
-                                   std::to_string(spec.height) + " x " +
-                                   std::to_string(spec.nchannels) + " channels)");
+                                   std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                                   " x " + std::to_string(spec.nchannels) + " channels)");
     }
 }
 
@@ -295,16 +296,14 @@ void writeImage8(const std::string &path, const Image &image) {
         float v = image.pixels[i];
         clamped[i] = std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : 0.f;
     }
-    writeAtomically(path, [&](const std::string &tmp) {
-        writeSpec(tmp, path, spec, clamped.data());
-    });
+    writeAtomically(path,
+                    [&](const std::string &tmp) { writeSpec(tmp, path, spec, clamped.data()); });
 }
 
 void writeImageFloat(const std::string &path, const Image &image) {
     OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
-    writeAtomically(path, [&](const std::string &tmp) {
-        writeSpec(tmp, path, spec, image.pixels.data());
-    });
+    writeAtomically(
+        path, [&](const std::string &tmp) { writeSpec(tmp, path, spec, image.pixels.data()); });
 }
 
 }  // namespace plumb

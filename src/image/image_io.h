@@ -29,9 +29,9 @@ Image readImageFromMemory(const void *data, size_t size, const std::string &name
 // One named layer of an EXR: channel names are written as "<layer>.<channel>" (or just
 // "<channel>" for the unnamed beauty layer: R G B A).
 struct ExrLayer {
-    std::string name;                    // "" for beauty, else "N", "uv", "brdf.D", ...
-    std::vector<std::string> channels;   // "R", "G", "B", "A" / "X", "Y", "Z" / "U", "V"
-    Image image;                         // channels.size() channels
+    std::string name;                   // "" for beauty, else "N", "uv", "brdf.D", ...
+    std::vector<std::string> channels;  // "R", "G", "B", "A" / "X", "Y", "Z" / "U", "V"
+    Image image;                        // channels.size() channels
 };
 
 // Writes a multi-layer float32 EXR atomically: the file is written under a temporary name

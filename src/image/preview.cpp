@@ -37,7 +37,8 @@ OCIO::ConstConfigRcPtr loadConfig(const std::string &path) {
 
 std::vector<std::string> viewsOf(const OCIO::Config &config, const char *display) {
     std::vector<std::string> views;
-    for (int i = 0; i < config.getNumViews(display); ++i) views.push_back(config.getView(display, i));
+    for (int i = 0; i < config.getNumViews(display); ++i)
+        views.push_back(config.getView(display, i));
     return views;
 }
 
@@ -91,7 +92,8 @@ Image makePreview(const Image &image, const PreviewOptions &options) {
                                    "\": " + e.what());
     }
     // Display-referred values for 8 bits: [0, 1], NaN as 0.
-    for (float &v : out.pixels) v = std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : (v > 0 ? 1.f : 0.f);
+    for (float &v : out.pixels)
+        v = std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : (v > 0 ? 1.f : 0.f);
     return out;
 }
 

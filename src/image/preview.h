@@ -22,8 +22,7 @@ struct PreviewOptions {
 Image makePreview(const Image &image, const PreviewOptions &options = {});
 
 // Writes makePreview(image) as PNG, atomically.
-void writePreview(const std::string &path, const Image &image,
-                  const PreviewOptions &options = {});
+void writePreview(const std::string &path, const Image &image, const PreviewOptions &options = {});
 
 // The views of the active config's default display (for --help and errors).
 std::vector<std::string> previewViews();

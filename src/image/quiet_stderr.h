@@ -13,7 +13,7 @@ namespace plumb {
 // last one out restores. Decoding is the only work in flight while images load, so no
 // message of plumb's own is lost; warnings are collected and printed afterwards.
 class QuietStderr {
-public:
+  public:
     QuietStderr();
     ~QuietStderr();
     QuietStderr(const QuietStderr &) = delete;

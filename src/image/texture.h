@@ -19,13 +19,13 @@ enum class Wrap { Repeat = 10497, ClampToEdge = 33071, MirroredRepeat = 33648 };
 enum class TextureEncoding { Srgb, Linear };
 
 struct Texture {
-    std::string name;          // source file, or "<file>#image N" for embedded images
+    std::string name;                    // source file, or "<file>#image N" for embedded images
     std::shared_ptr<const Image> image;  // RGBA, linear, decoded on the CPU
     // The stored 8-bit (or 16-bit) texels as read from the file, before any sRGB
     // decoding, scaled to [0, 1]; kept for `--texture-format native` uploads.
     std::shared_ptr<const Image> stored;
     TextureEncoding encoding = TextureEncoding::Linear;
-    int bitsPerChannel = 8;   // of the source file
+    int bitsPerChannel = 8;  // of the source file
     Wrap wrapS = Wrap::Repeat, wrapT = Wrap::Repeat;
     int minFilter = -1, magFilter = -1;  // glTF values, -1 when unset; not honoured
 };

@@ -76,8 +76,8 @@ bool createContext(GlContext::Impl &m, const char *platform, std::string &why) {
     const bool surfaceless = hasExtension(ext, "EGL_KHR_surfaceless_context");
     // A config for GL rendering; the render targets are FBOs, so the config's own buffers
     // do not matter. A 1x1 pbuffer is the fallback when surfaceless contexts are missing.
-    const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
-                                    EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
+                                    EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig config = nullptr;
     EGLint count = 0;
     if (!eglChooseConfig(m.display, configAttribs, &config, 1, &count) || count < 1) {
@@ -115,8 +115,8 @@ bool createContext(GlContext::Impl &m, const char *platform, std::string &why) {
         }
     }
     if (!eglMakeCurrent(m.display, m.surface, m.surface, m.context)) {
-        why += std::string(platform) + ": eglMakeCurrent failed (" +
-               eglErrorName(eglGetError()) + "); ";
+        why += std::string(platform) + ": eglMakeCurrent failed (" + eglErrorName(eglGetError()) +
+               "); ";
         if (m.surface != EGL_NO_SURFACE) eglDestroySurface(m.display, m.surface);
         eglDestroyContext(m.display, m.context);
         m.surface = EGL_NO_SURFACE;
@@ -143,28 +143,25 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
     const char *client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
         eglGetProcAddress("eglGetPlatformDisplayEXT"));
-    auto queryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(
-        eglGetProcAddress("eglQueryDevicesEXT"));
+    auto queryDevices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
     const char *force = std::getenv("PLUMB_EGL_PLATFORM");
     const std::string forced = force ? force : "";
     std::string why;
     std::string platform;
     if (!forced.empty() && forced != "surfaceless" && forced != "device")
-        why += "PLUMB_EGL_PLATFORM=" + forced +
-               " names no platform (surfaceless or device); ";
+        why += "PLUMB_EGL_PLATFORM=" + forced + " names no platform (surfaceless or device); ";
 
     // 2. Surfaceless (Mesa).
     if (forced.empty() || forced == "surfaceless") {
-        if (!getPlatformDisplay ||
-            !hasExtension(client, "EGL_MESA_platform_surfaceless")) {
+        if (!getPlatformDisplay || !hasExtension(client, "EGL_MESA_platform_surfaceless")) {
             why += "surfaceless: EGL_MESA_platform_surfaceless is missing; ";
         } else {
-            m.display = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA,
-                                           EGL_DEFAULT_DISPLAY, nullptr);
+            m.display =
+                getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
             EGLint maj = 0, min = 0;
             if (m.display == EGL_NO_DISPLAY || !eglInitialize(m.display, &maj, &min)) {
-                why += "surfaceless: eglInitialize failed (" +
-                       eglErrorName(eglGetError()) + "); ";
+                why += "surfaceless: eglInitialize failed (" + eglErrorName(eglGetError()) + "); ";
                 m.display = EGL_NO_DISPLAY;
             } else if (createContext(m, "surfaceless", why)) {
                 platform = "EGL surfaceless";
@@ -186,11 +183,9 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
             if (!queryDevices(EGLint(devices.size()), devices.data(), &n) || n == 0)
                 why += "device: eglQueryDevicesEXT found no device; ";
             for (EGLint i = 0; i < n && platform.empty(); ++i) {
-                m.display =
-                    getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+                m.display = getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
                 EGLint maj = 0, min = 0;
-                if (m.display == EGL_NO_DISPLAY ||
-                    !eglInitialize(m.display, &maj, &min)) {
+                if (m.display == EGL_NO_DISPLAY || !eglInitialize(m.display, &maj, &min)) {
                     why += "device " + std::to_string(i) + ": eglInitialize failed (" +
                            eglErrorName(eglGetError()) + "); ";
                     m.display = EGL_NO_DISPLAY;
@@ -205,11 +200,12 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
     }
     if (platform.empty()) {
         if (why.size() >= 2) why.resize(why.size() - 2);
-        throw DeviceError("no headless OpenGL 4.1+ core context is available (needs EGL "
-                          "with EGL_MESA_platform_surfaceless or EGL_EXT_platform_device "
-                          "and a GL driver, e.g. Debian's libegl-mesa0 and "
-                          "libgl1-mesa-dri): " +
-                          why);
+        throw DeviceError(
+            "no headless OpenGL 4.1+ core context is available (needs EGL "
+            "with EGL_MESA_platform_surfaceless or EGL_EXT_platform_device "
+            "and a GL driver, e.g. Debian's libegl-mesa0 and "
+            "libgl1-mesa-dri): " +
+            why);
     }
     // The driver's own words for GL errors, where it has KHR_debug (gl_errors.h).
     installGlDebugMessages();
@@ -220,8 +216,8 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
     const char *version = reinterpret_cast<const char *>(glGetString(GL_VERSION));
     const char *renderer = reinterpret_cast<const char *>(glGetString(GL_RENDERER));
     renderer_ = renderer ? renderer : "?";
-    description_ = std::string("OpenGL ") + (version ? version : "?") + ", " + renderer_ +
-                   " via " + platform;
+    description_ =
+        std::string("OpenGL ") + (version ? version : "?") + ", " + renderer_ + " via " + platform;
 }
 
 GlContext::~GlContext() {

@@ -74,8 +74,7 @@ void installGlDebugMessages() {
     // Errors only: performance and shader-compiler notes would cost time and say nothing
     // about whether a frame can be judged.
     glDebugMessageControl(GL_DONT_CARE, GL_DONT_CARE, GL_DONT_CARE, 0, nullptr, GL_FALSE);
-    glDebugMessageControl(GL_DONT_CARE, GL_DEBUG_TYPE_ERROR, GL_DONT_CARE, 0, nullptr,
-                          GL_TRUE);
+    glDebugMessageControl(GL_DONT_CARE, GL_DEBUG_TYPE_ERROR, GL_DONT_CARE, 0, nullptr, GL_TRUE);
     glDebugMessageCallback(debugMessage, nullptr);
     glGetError();  // nothing of the set-up counts
 }

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <memory>
 #include <regex>
-#include <stdexcept>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "raster/glsl_tokens.h"
@@ -30,8 +30,8 @@ std::string readText(const std::string &path, const std::string &from, int fromL
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         if (from.empty()) throw InputError(path, "cannot read the shader file");
-        throw InputError(from, "line " + std::to_string(fromLine) + ": #include names " +
-                                   path + ", which cannot be read");
+        throw InputError(from, "line " + std::to_string(fromLine) + ": #include names " + path +
+                                   ", which cannot be read");
     }
     std::ostringstream s;
     s << in.rdbuf();
@@ -49,10 +49,9 @@ struct Preprocessor {
 
     // Appends `path` (string number `index`) to out.text; `defines` go right after its
     // #version line (or before its first line when it has none).
-    void process(const std::string &path, int index,
-                 const std::vector<std::string> &defines, bool topLevel) {
-        static const std::regex includeRe(
-            R"re(^\s*#\s*include\s+"([^"]+)"\s*(//.*)?$)re");
+    void process(const std::string &path, int index, const std::vector<std::string> &defines,
+                 bool topLevel) {
+        static const std::regex includeRe(R"re(^\s*#\s*include\s+"([^"]+)"\s*(//.*)?$)re");
         static const std::regex versionRe(R"(^\s*#\s*version\b.*$)");
         std::vector<std::string> lines;
         {
@@ -70,8 +69,7 @@ struct Preprocessor {
         auto emitDefines = [&](int nextLine) {
             if (!topLevel || defines.empty()) return;
             for (const std::string &d : defines) out.text += "#define " + d + "\n";
-            out.text +=
-                "#line " + std::to_string(nextLine) + " " + std::to_string(index) + "\n";
+            out.text += "#line " + std::to_string(nextLine) + " " + std::to_string(index) + "\n";
         };
         if (versionLine < 0) emitDefines(1);
         for (size_t i = 0; i < lines.size(); ++i) {
@@ -85,8 +83,7 @@ struct Preprocessor {
                 if (!fs::exists(found))
                     throw InputError(
                         path, "line " + std::to_string(lineNo) + ": #include \"" + name +
-                                  "\" is found neither beside the file nor in " +
-                                  materialsDir());
+                                  "\" is found neither beside the file nor in " + materialsDir());
                 const std::string canonical = fs::weakly_canonical(found).string();
                 if (included.insert(canonical).second) {
                     const std::string file = found.lexically_normal().string();
@@ -94,8 +91,8 @@ struct Preprocessor {
                     out.text += "#line 1 " + std::to_string(child) + "\n";
                     process(file, child, {}, false);
                 }
-                out.text += "#line " + std::to_string(lineNo + 1) + " " +
-                            std::to_string(index) + "\n";
+                out.text +=
+                    "#line " + std::to_string(lineNo + 1) + " " + std::to_string(index) + "\n";
                 continue;
             }
             out.text += lines[i] + "\n";
@@ -106,8 +103,7 @@ struct Preprocessor {
 
 }  // namespace
 
-GlslSource preprocessGlsl(const std::string &path,
-                          const std::vector<std::string> &defines) {
+GlslSource preprocessGlsl(const std::string &path, const std::vector<std::string> &defines) {
     Preprocessor p;
     p.included.insert(fs::weakly_canonical(path).string());
     const int index = p.fileIndex(path);
@@ -128,11 +124,10 @@ std::string mapGlslLog(const std::string &log, const std::vector<std::string> &f
     while (std::getline(in, line)) {
         std::smatch m;
         if (std::regex_match(line, m, mesaRe))
-            out += fileName(m[1]) + ":" + std::string(m[2]) + ":" + std::string(m[3]) +
-                   ": " + std::string(m[4]) + "\n";
+            out += fileName(m[1]) + ":" + std::string(m[2]) + ":" + std::string(m[3]) + ": " +
+                   std::string(m[4]) + "\n";
         else if (std::regex_match(line, m, nvRe))
-            out += fileName(m[1]) + ":" + std::string(m[2]) + ": " + std::string(m[3]) +
-                   "\n";
+            out += fileName(m[1]) + ":" + std::string(m[2]) + ": " + std::string(m[3]) + "\n";
         else if (!line.empty())
             out += line + "\n";
     }
@@ -230,14 +225,13 @@ struct CompiledStage {
 // errors are always the compiler's messages on the user's own text (the guard keeps the
 // line numbers, but its names would only confuse).
 CompiledStage compile(GLenum stage, const std::string &path,
-                      const std::vector<std::string> &defines, std::string *text,
-                      bool guard) {
+                      const std::vector<std::string> &defines, std::string *text, bool guard) {
     const GlslSource src = preprocessGlsl(path, defines);
     if (text) *text = src.text;
     // One line (the CLI's errors are), every message of the log on it.
     auto userError = [&](const std::string &log) {
-        std::string message = std::string(stageName(stage)) + " shader does not compile: " +
-                              oneLine(mapGlslLog(log, src.files));
+        std::string message = std::string(stageName(stage)) +
+                              " shader does not compile: " + oneLine(mapGlslLog(log, src.files));
         if (!startsWithVersion(src.text))
             message += "; the first line must be `#version 330 core` or later";
         return InputError(path, message);
@@ -251,10 +245,9 @@ CompiledStage compile(GLenum stage, const std::string &path,
     GuardedGlsl guarded{src.text, 0};
     if (guard) {
         try {
-            guarded = guardLoops(src.text,
-                                 stage == GL_VERTEX_SHADER ? ShaderStage::Vertex
-                                                           : ShaderStage::Fragment,
-                                 src.files);
+            guarded = guardLoops(
+                src.text, stage == GL_VERTEX_SHADER ? ShaderStage::Vertex : ShaderStage::Fragment,
+                src.files);
         } catch (const LoopGuardError &e) {
             compilesWithoutGuard();  // a plain compile error comes first
             throw InputError(e.file().empty() ? path : e.file(),
@@ -269,10 +262,9 @@ CompiledStage compile(GLenum stage, const std::string &path,
     if (s) return {s, guarded.loops};
     if (guarded.loops == 0) throw userError(log);
     compilesWithoutGuard();
-    throw std::runtime_error("plumb's loop guard broke the " + std::string(stageName(stage)) +
-                             " shader " + path +
-                             ", which compiles without it (a bug in plumb): " +
-                             oneLine(mapGlslLog(log, src.files)));
+    throw std::runtime_error(
+        "plumb's loop guard broke the " + std::string(stageName(stage)) + " shader " + path +
+        ", which compiles without it (a bug in plumb): " + oneLine(mapGlslLog(log, src.files)));
 }
 
 // A fragment output location the program leaves free, for the loop guard's flag: the
@@ -347,8 +339,7 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
                                      guard == GuardLoops::VertexAndFragment);
     CompiledStage fs_;
     try {
-        fs_ = compile(GL_FRAGMENT_SHADER, fragPath, defines, &fragText_,
-                      guard != GuardLoops::None);
+        fs_ = compile(GL_FRAGMENT_SHADER, fragPath, defines, &fragText_, guard != GuardLoops::None);
         if (fs_.loops > 0) fragmentFlagLocation_ = freeOutputLocation(fragText_, fragPath);
     } catch (...) {
         glDeleteShader(vs.shader);
@@ -389,10 +380,9 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
         if (vs.loops > 0 || fs_.loops > 0) {
             // The user's link error, if the program has one, is the one to report.
             const GlProgram plain(vertPath, fragPath, defines, GuardLoops::None);
-            throw std::runtime_error("plumb's loop guard broke the link of " + vertPath +
-                                     " + " + fragPath +
-                                     ", which links without it (a bug in plumb): " +
-                                     oneLine(log));
+            throw std::runtime_error("plumb's loop guard broke the link of " + vertPath + " + " +
+                                     fragPath +
+                                     ", which links without it (a bug in plumb): " + oneLine(log));
         }
         throw InputError(fragPath, "the program (" + vertPath + " + " + fragPath +
                                        ") does not link: " + oneLine(log));
@@ -418,11 +408,10 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
     for (GLint i = 0; i < count; ++i) {
         ActiveUniform u;
         GLsizei len = 0;
-        glGetActiveUniform(id_, GLuint(i), GLsizei(buf.size()), &len, &u.size, &u.type,
-                           buf.data());
+        glGetActiveUniform(id_, GLuint(i), GLsizei(buf.size()), &len, &u.size, &u.type, buf.data());
         u.name.assign(buf.data(), size_t(len));
         u.location = glGetUniformLocation(id_, u.name.c_str());
-        if (u.location < 0) continue;  // a uniform block member
+        if (u.location < 0) continue;                       // a uniform block member
         if (u.name.compare(0, 6, "plumb_") == 0) continue;  // the loop guard's
         if (u.name.size() > 3 && u.name.compare(u.name.size() - 3, 3, "[0]") == 0)
             u.name.resize(u.name.size() - 3);
@@ -436,8 +425,7 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
     for (GLint i = 0; i < count; ++i) {
         ActiveUniform a;
         GLsizei len = 0;
-        glGetActiveAttrib(id_, GLuint(i), GLsizei(buf.size()), &len, &a.size, &a.type,
-                          buf.data());
+        glGetActiveAttrib(id_, GLuint(i), GLsizei(buf.size()), &len, &a.size, &a.type, buf.data());
         a.name.assign(buf.data(), size_t(len));
         a.location = glGetAttribLocation(id_, a.name.c_str());
         if (a.location < 0) continue;  // built-ins (gl_VertexID)

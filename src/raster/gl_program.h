@@ -31,8 +31,7 @@ struct GlslSource {
 // mapped back (GLSL 4.50 section 3.4: the line after `#line L n` is line L of string n).
 // `defines` ("NAME" or "NAME VALUE") are inserted after #version. Throws InputError
 // naming the file and line of a bad or missing include.
-GlslSource preprocessGlsl(const std::string &path,
-                          const std::vector<std::string> &defines = {});
+GlslSource preprocessGlsl(const std::string &path, const std::vector<std::string> &defines = {});
 
 // Rewrites a compiler log's "0:12(5): error" (Mesa) and "0(12) : error" (NVIDIA) prefixes
 // into "file:12: error".
@@ -63,8 +62,7 @@ class GlProgram {
     // gets its flag output at fragmentLoopFlagLocation(), a guarded vertex stage its flag
     // varying as transform-feedback output 0.
     GlProgram(const std::string &vertPath, const std::string &fragPath,
-              const std::vector<std::string> &defines = {},
-              GuardLoops guard = GuardLoops::None);
+              const std::vector<std::string> &defines = {}, GuardLoops guard = GuardLoops::None);
     ~GlProgram();
     GlProgram(GlProgram &&other) noexcept;
     GlProgram &operator=(GlProgram &&other) noexcept;

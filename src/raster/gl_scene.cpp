@@ -18,8 +18,7 @@ GLint glWrap(Wrap w) {
 // A 2D texture of `rgba` (4 floats per texel, Image row 0 = GL row 0 = uv v = 0), level 0
 // only, GL_LINEAR.
 GLuint upload2D(const Image &img, GLint wrapS, GLint wrapT) {
-    PLUMB_CHECK(img.channels == 4 || img.channels == 2,
-                "2D uploads take RGBA or RG floats");
+    PLUMB_CHECK(img.channels == 4 || img.channels == 2, "2D uploads take RGBA or RG floats");
     GLuint t = 0;
     glGenTextures(1, &t);
     glBindTexture(GL_TEXTURE_2D, t);
@@ -48,8 +47,8 @@ GLuint upload2DNative(const Image &stored, bool srgb, GLint wrapS, GLint wrapT) 
     glGenTextures(1, &t);
     glBindTexture(GL_TEXTURE_2D, t);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, stored.width,
-                 stored.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, stored.width, stored.height,
+                 0, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
@@ -80,8 +79,8 @@ GLuint uploadCube(const Cubemap &cube, int levels, float scale) {
             for (size_t p = 0; p < size_t(face.width) * face.height; ++p)
                 for (int k = 0; k < 3; ++k)
                     rgba[p * 4 + k] = face.pixels[p * face.channels + size_t(k)] * scale;
-            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), level, GL_RGBA32F,
-                         face.width, face.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), level, GL_RGBA32F, face.width,
+                         face.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
         }
     glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER,
                     levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
@@ -115,26 +114,22 @@ GlScene::GlScene(const Scene &scene, const IblTables *tables, TextureFormat form
         glGenVertexArrays(1, &b.vao);
         glBindVertexArray(b.vao);
         glGenBuffers(4, b.vbo);
-        auto attribute = [&](int location, const void *data, size_t bytes,
-                             int components) {
+        auto attribute = [&](int location, const void *data, size_t bytes, int components) {
             glBindBuffer(GL_ARRAY_BUFFER, b.vbo[location]);
             glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), data, GL_STATIC_DRAW);
             glEnableVertexAttribArray(GLuint(location));
-            glVertexAttribPointer(GLuint(location), components, GL_FLOAT, GL_FALSE, 0,
-                                  nullptr);
+            glVertexAttribPointer(GLuint(location), components, GL_FLOAT, GL_FALSE, 0, nullptr);
         };
         const size_t n = mesh.positions.size();
-        PLUMB_CHECK(
-            mesh.normals.size() == n && mesh.tangents.size() == n && mesh.uv0.size() == n,
-            "every mesh attribute has one entry per vertex (scene.h)");
+        PLUMB_CHECK(mesh.normals.size() == n && mesh.tangents.size() == n && mesh.uv0.size() == n,
+                    "every mesh attribute has one entry per vertex (scene.h)");
         attribute(0, mesh.positions.data(), n * sizeof(glm::vec3), 3);
         attribute(1, mesh.normals.data(), n * sizeof(glm::vec3), 3);
         attribute(2, mesh.tangents.data(), n * sizeof(glm::vec4), 4);
         attribute(3, mesh.uv0.data(), n * sizeof(glm::vec2), 2);
         glGenBuffers(1, &b.ebo);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ebo);
-        glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                     GLsizeiptr(mesh.indices.size() * sizeof(uint32_t)),
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * sizeof(uint32_t)),
                      mesh.indices.data(), GL_STATIC_DRAW);
         b.count = GLsizei(mesh.indices.size());
         glBindVertexArray(0);
@@ -145,14 +140,12 @@ GlScene::GlScene(const Scene &scene, const IblTables *tables, TextureFormat form
     bool nativeFellBack = false;
     std::vector<bool> baseColor(scene.textures.size(), false);
     for (const Material &m : scene.materials)
-        if (m.baseColorTexture.valid())
-            baseColor[size_t(m.baseColorTexture.texture)] = true;
+        if (m.baseColorTexture.valid()) baseColor[size_t(m.baseColorTexture.texture)] = true;
     for (size_t i = 0; i < scene.textures.size(); ++i) {
         const Texture &t = scene.textures[i];
         const GLint s = glWrap(t.wrapS), tt = glWrap(t.wrapT);
         if (!decodeSrgb && baseColor[i] && t.stored && format == TextureFormat::Float) {
-            textures_.push_back(
-                upload2D(*t.stored, s, tt));  // as stored: the program decodes
+            textures_.push_back(upload2D(*t.stored, s, tt));  // as stored: the program decodes
         } else if (!decodeSrgb && baseColor[i] && t.stored) {
             textures_.push_back(upload2DNative(*t.stored, false, s, tt));
         } else if (format == TextureFormat::Native && t.stored && t.bitsPerChannel <= 8) {
@@ -175,9 +168,9 @@ GlScene::GlScene(const Scene &scene, const IblTables *tables, TextureFormat form
     // 3. The environment and the split-sum tables, times intensity.
     const Environment &env = scene.environment;
     if (env.kind == Environment::Kind::Constant || !env.cubemap)
-        environment_ = constantCube(
-            (env.kind == Environment::Kind::Constant ? env.constant : glm::vec3(0.f)) *
-            env.intensity);
+        environment_ =
+            constantCube((env.kind == Environment::Kind::Constant ? env.constant : glm::vec3(0.f)) *
+                         env.intensity);
     else
         environment_ = uploadCube(*env.cubemap, 1, env.intensity);
     if (tables) {
@@ -204,8 +197,8 @@ GlScene::GlScene(const Scene &scene, const IblTables *tables, TextureFormat form
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
     glBindVertexArray(0);
     // GL_OUT_OF_MEMORY from any upload above ends the command (a device error).
-    checkGlErrors("uploading the scene (" + std::to_string(scene.meshes.size()) +
-                  " meshes, " + std::to_string(scene.textures.size()) +
+    checkGlErrors("uploading the scene (" + std::to_string(scene.meshes.size()) + " meshes, " +
+                  std::to_string(scene.textures.size()) +
                   " textures, the environment and its tables)");
 }
 
@@ -231,8 +224,7 @@ GlScene::~GlScene() {
 
 void GlScene::drawInstance(int i) const {
     const Instance &inst = scene_.instances[size_t(i)];
-    const Material &mat =
-        scene_.materials[size_t(scene_.meshes[size_t(inst.mesh)].material)];
+    const Material &mat = scene_.materials[size_t(scene_.meshes[size_t(inst.mesh)].material)];
     // A mirroring model matrix turns the object's counter-clockwise triangles clockwise
     // on screen: GL's front face follows sign(det M) (docs/CONVENTIONS.md "Transforms, normals,
     // tangents").

@@ -38,8 +38,8 @@ class GlScene {
     // current. `decodeSrgb` false (--texture-decode manual) uploads the textures of
     // baseColor slots as stored (sRGB values as floats), for programs that apply pow(2.2)
     // themselves.
-    GlScene(const Scene &scene, const IblTables *tables, TextureFormat format,
-            Warnings &warnings, bool decodeSrgb = true);
+    GlScene(const Scene &scene, const IblTables *tables, TextureFormat format, Warnings &warnings,
+            bool decodeSrgb = true);
     ~GlScene();
     GlScene(const GlScene &) = delete;
     GlScene &operator=(const GlScene &) = delete;

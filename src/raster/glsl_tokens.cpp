@@ -89,7 +89,8 @@ std::vector<GlslToken> tokenizeGlsl(const std::string &text) {
             out.push_back(t);
             lineHasToken = true;
         } else if (std::isdigit(static_cast<unsigned char>(c)) ||
-                   (c == '.' && p + 1 < n && std::isdigit(static_cast<unsigned char>(text[p + 1])))) {
+                   (c == '.' && p + 1 < n &&
+                    std::isdigit(static_cast<unsigned char>(text[p + 1])))) {
             // A number: digits, '.', suffixes and exponents (with their sign).
             GlslToken t{GlslToken::Kind::Number, p, p, line};
             const bool hex = c == '0' && p + 1 < n && (text[p + 1] == 'x' || text[p + 1] == 'X');

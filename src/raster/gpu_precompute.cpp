@@ -4,9 +4,9 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <memory>
-#include <cmath>
 
 #include "core/error.h"
 #include "core/warnings.h"
@@ -31,8 +31,8 @@ GLuint uploadEnvironment(const Environment &env) {
     for (int f = 0; f < 6; ++f) {
         if (env.kind == Environment::Kind::Constant || !env.cubemap) {
             faces[f] = Image(1, 1, 3);
-            const glm::vec3 c = env.kind == Environment::Kind::Constant ? env.constant
-                                                                        : glm::vec3(0.f);
+            const glm::vec3 c =
+                env.kind == Environment::Kind::Constant ? env.constant : glm::vec3(0.f);
             faces[f].pixels = {c.x, c.y, c.z};
         } else {
             faces[f] = env.cubemap->face(f, 0);
@@ -52,8 +52,8 @@ GLuint uploadEnvironment(const Environment &env) {
             for (size_t p = 0; p < size_t(face.width) * face.height; ++p)
                 for (int k = 0; k < 3; ++k)
                     rgba[p * 4 + size_t(k)] = face.pixels[p * size_t(face.channels) + size_t(k)];
-            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), level, GL_RGBA32F,
-                         face.width, face.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), level, GL_RGBA32F, face.width,
+                         face.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
         }
     glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -86,8 +86,8 @@ Pass makePass(const std::string &userFrag, const char *referenceFrag) {
 // and reads the result back as `channels`-channel Images (row 0 = GL row 0). A guarded
 // program's loop flags go to a target of their own at its flag location for the draw: a
 // flagged texel ends the command (ProgramDidNotFinish) before any table is compared.
-Image renderTexel(const Pass &pass, GLuint fbo, GLenum target, GLuint texture, int level,
-                  int size, int channels) {
+Image renderTexel(const Pass &pass, GLuint fbo, GLenum target, GLuint texture, int level, int size,
+                  int channels) {
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, target, texture, level);
     const int flagLocation = pass.program.fragmentLoopFlagLocation();
@@ -125,7 +125,8 @@ Image renderTexel(const Pass &pass, GLuint fbo, GLenum target, GLuint texture, i
     checkGlErrors("reading " + pass.name + "'s table back");
     Image img(size, size, channels);
     for (size_t i = 0; i < size_t(size) * size; ++i)
-        for (int k = 0; k < channels; ++k) img.pixels[i * size_t(channels) + size_t(k)] = px[i * 4 + size_t(k)];
+        for (int k = 0; k < channels; ++k)
+            img.pixels[i * size_t(channels) + size_t(k)] = px[i * 4 + size_t(k)];
     return img;
 }
 
@@ -154,8 +155,8 @@ Cubemap renderCube(const Pass &pass, GLuint fbo, int base, int levels,
         std::array<Image, 6> faces;
         for (int f = 0; f < 6; ++f) {
             pass.program.set("face", f);
-            faces[size_t(f)] =
-                renderTexel(pass, fbo, GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), tex, level, n, 3);
+            faces[size_t(f)] = renderTexel(pass, fbo, GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f),
+                                           tex, level, n, 3);
         }
         all.push_back(std::move(faces));
     }
@@ -175,7 +176,7 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 void warnUnknownUniforms(const GlProgram &p, const std::string &userFrag, Warnings &warnings) {
     if (userFrag.empty()) return;
     static const char *known[] = {"environmentMap", "resolution", "roughness", "faceSize",
-                                  "face", "mipLevel", "profile", "sampleCount"};
+                                  "face",           "mipLevel",   "profile",   "sampleCount"};
     for (const ActiveUniform &u : p.uniforms()) {
         bool ok = false;
         for (const char *k : known) ok |= u.name == k;

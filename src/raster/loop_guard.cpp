@@ -97,9 +97,9 @@ std::string applyEdits(const std::string &text, std::vector<Edit> edits) {
 // ---- Macros that hold statements, expanded in place ------------------------------------
 
 const std::set<std::string> &statementWords() {
-    static const std::set<std::string> words = {
-        "for",  "while", "do",   "break",   "continue", "return", "discard",
-        "if",   "else",  "switch", "case",  "default",  "main"};
+    static const std::set<std::string> words = {"for",    "while",   "do",  "break", "continue",
+                                                "return", "discard", "if",  "else",  "switch",
+                                                "case",   "default", "main"};
     return words;
 }
 
@@ -117,8 +117,8 @@ struct Macro {
     bool functionLike = false;
     std::vector<std::string> params;
     std::vector<MacroToken> body;
-    bool hashOps = false;           // # or ## (not followed here)
-    bool conditional = false;       // a definition or #undef inside #if: not known here
+    bool hashOps = false;      // # or ## (not followed here)
+    bool conditional = false;  // a definition or #undef inside #if: not known here
 };
 
 // The tokens of a piece of GLSL (a macro body or parameter list).
@@ -166,8 +166,7 @@ class MacroExpander {
                                            "#if/#ifdef, so plumb cannot tell which "
                                            "definition the compiler uses"};
             if (it->second.hashOps)
-                throw Failure{t.begin, "the macro " + name +
-                                           " holds statements and uses # or ##"};
+                throw Failure{t.begin, "the macro " + name + " holds statements and uses # or ##"};
             // The use: the name, and for a function-like macro its parenthesised
             // arguments (which may span lines).
             std::vector<MacroToken> use = {{name, false}};
@@ -178,16 +177,17 @@ class MacroExpander {
                 int parens = 0;
                 for (last = i + 1; last < tokens.size(); ++last) {
                     if (tokens[last].kind == Kind::Directive)
-                        throw Failure{t.begin, "a preprocessor directive inside the "
-                                               "arguments of the macro " + name};
+                        throw Failure{t.begin,
+                                      "a preprocessor directive inside the "
+                                      "arguments of the macro " +
+                                          name};
                     const std::string s = tokenText(text_, tokens[last]);
                     use.push_back({s, tokens[last].begin == tokens[last - 1].end});
                     parens += s == "(" ? 1 : s == ")" ? -1 : 0;
                     if (parens == 0) break;
                 }
                 if (last >= tokens.size())
-                    throw Failure{t.begin, "the arguments of the macro " + name +
-                                               " do not end"};
+                    throw Failure{t.begin, "the arguments of the macro " + name + " do not end"};
             }
             std::set<std::string> disabled;
             const std::vector<MacroToken> expanded = expand(use, disabled, t.begin);
@@ -195,14 +195,16 @@ class MacroExpander {
                 if (macros_.count(e.s) && structural(e.s))
                     throw Failure{t.begin, "the macro " + name +
                                                " expands to a use of a macro that holds "
-                                               "statements (" + e.s + ") that plumb "
+                                               "statements (" +
+                                               e.s +
+                                               ") that plumb "
                                                "cannot expand"};
             // Spaces either side: the expansion never glues onto its neighbours.
             std::string replacement = " " + joinTokens(expanded) + " ";
             const size_t begin = t.begin, end = tokens[last].end;
-            replacement += std::string(size_t(std::count(text_.begin() + long(begin),
-                                                         text_.begin() + long(end), '\n')),
-                                       '\n');
+            replacement += std::string(
+                size_t(std::count(text_.begin() + long(begin), text_.begin() + long(end), '\n')),
+                '\n');
             edits.push_back({begin, end, replacement});
             i = last;
         }
@@ -217,8 +219,8 @@ class MacroExpander {
         if (d.name == "endif") depth = std::max(0, depth - 1);
         if (d.name != "define" && d.name != "undef") return;
         size_t p = 0;
-        while (p < d.rest.size() && (std::isalnum(static_cast<unsigned char>(d.rest[p])) ||
-                                     d.rest[p] == '_'))
+        while (p < d.rest.size() &&
+               (std::isalnum(static_cast<unsigned char>(d.rest[p])) || d.rest[p] == '_'))
             ++p;
         const std::string name = d.rest.substr(0, p);
         if (name.empty()) return;
@@ -402,9 +404,7 @@ class Parser {
         return eof(i) ? std::string() : tokenText(text_, codeToken(i));
     }
     bool is(size_t i, const char *s) const { return text(i) == s; }
-    size_t offset(size_t i) const {
-        return eof(i) ? text_.size() : codeToken(i).begin;
-    }
+    size_t offset(size_t i) const { return eof(i) ? text_.size() : codeToken(i).begin; }
     [[noreturn]] void failAt(size_t i, const std::string &why) const {
         throw Failure{offset(i), why};
     }
@@ -435,8 +435,7 @@ class Parser {
             if (s == "(" || s == "[") ++depth;
             if (s == ")" || s == "]") --depth;
             if (depth < 0) failAt(i, "unbalanced parentheses");
-            if (codeToken(i).kind == Kind::Identifier && statementWords().count(s) &&
-                s != "main")
+            if (codeToken(i).kind == Kind::Identifier && statementWords().count(s) && s != "main")
                 failAt(i, "'" + s + "' where plumb expects an expression (a macro?)");
             if (s == "{") {
                 // Initializer lists (GLSL 4.60 section 4.1.11) and struct bodies.
@@ -476,8 +475,7 @@ class Parser {
                 ++i_;
                 return;
             }
-            if (codeToken(i_).kind == Kind::Identifier && statementWords().count(s) &&
-                s != "main")
+            if (codeToken(i_).kind == Kind::Identifier && statementWords().count(s) && s != "main")
                 failAt(i_, "'" + s + "' outside a function");
             if (s == "}") failAt(i_, "an unexpected '}'");
             if (s != "{") continue;
@@ -628,16 +626,16 @@ class Parser {
                 name != "else" && name != "endif")
                 continue;
             if (!boundaries_.count(nextCode))
-                throw Failure{all_[token].begin,
-                              "#" + name + " inside a statement (each branch of a "
-                                           "conditional must hold whole statements)"};
+                throw Failure{all_[token].begin, "#" + name +
+                                                     " inside a statement (each branch of a "
+                                                     "conditional must hold whole statements)"};
         }
     }
 
     const std::string &text_;
     const std::vector<GlslToken> &all_;
-    std::vector<size_t> code_;                                // indices into all_
-    std::vector<std::pair<size_t, size_t>> directives_;       // (token, next code index)
+    std::vector<size_t> code_;                           // indices into all_
+    std::vector<std::pair<size_t, size_t>> directives_;  // (token, next code index)
     size_t i_ = 0;
     int loops_ = 0;
     std::vector<Edit> edits_;
@@ -650,12 +648,13 @@ class Parser {
 // The guard's declarations, on one line.
 std::string declarations(int loops, ShaderStage stage) {
     const std::string n = std::to_string(loops), limit = std::to_string(kLoopIterationLimit);
-    return "int plumb_loopN[" + n + "]; bool plumb_loopRanPast; uniform int " +
-           kLoopProbeUniform + "; out vec2 " +
-           (stage == ShaderStage::Fragment ? kFragmentLoopFlag : kVertexLoopFlag) +
+    return "int plumb_loopN[" + n + "]; bool plumb_loopRanPast; uniform int " + kLoopProbeUniform +
+           "; out vec2 " + (stage == ShaderStage::Fragment ? kFragmentLoopFlag : kVertexLoopFlag) +
            "; bool plumb_loopGuard(int plumb_k, bool plumb_c) { "
            "if (!plumb_c) { plumb_loopN[plumb_k] = 0; return false; } "
-           "if (plumb_loopN[plumb_k] >= " + limit + ") { plumb_loopN[plumb_k] = 0; "
+           "if (plumb_loopN[plumb_k] >= " +
+           limit +
+           ") { plumb_loopN[plumb_k] = 0; "
            "plumb_loopRanPast = true; return false; } "
            "plumb_loopN[plumb_k] += 1; return true; } ";
 }
@@ -671,7 +670,8 @@ std::string wrapperMain(int loops, ShaderStage stage) {
     const std::string probe = kLoopProbeUniform;
     return std::string("void main() { ") + zero + "plumb_loopRanPast = false; " +
            "plumb_userMain(); int plumb_probe = 0; "
-           "for (int plumb_i = 0; plumb_i < " + probe + " + 2; ++plumb_i) plumb_probe += 1; " +
+           "for (int plumb_i = 0; plumb_i < " +
+           probe + " + 2; ++plumb_i) plumb_probe += 1; " +
            (stage == ShaderStage::Fragment ? kFragmentLoopFlag : kVertexLoopFlag) +
            " = vec2(plumb_loopRanPast ? 1.0 : 0.0, plumb_probe != " + probe +
            " + 2 ? 1.0 : 0.0); }\n";
@@ -712,15 +712,17 @@ GuardedGlsl guardLoops(const std::string &original, ShaderStage stage,
         // as a block that does not end, or a stray brace, later on. Name the first
         // conditional in a function instead.
         const size_t first = parser.firstFunction();
-        const size_t functionStart =
-            first == std::string::npos ? 0 : parser.codeToken(first).begin;
+        const size_t functionStart = first == std::string::npos ? 0 : parser.codeToken(first).begin;
         for (const GlslToken &t : tokens)
             if (t.kind == Kind::Directive && t.begin >= functionStart) {
                 const std::string name = parseDirective(text, t).name;
                 if (name == "if" || name == "ifdef" || name == "ifndef") {
-                    f = {t.begin, "#" + name + " in a function whose statements plumb "
-                                  "cannot follow (" + f.why + "; plumb reads every branch "
-                                  "of #if/#else: each must hold whole statements)"};
+                    f = {t.begin, "#" + name +
+                                      " in a function whose statements plumb "
+                                      "cannot follow (" +
+                                      f.why +
+                                      "; plumb reads every branch "
+                                      "of #if/#else: each must hold whole statements)"};
                     break;
                 }
             }
@@ -747,9 +749,9 @@ GuardedGlsl guardLoops(const std::string &original, ShaderStage stage,
         size_t lineStart = d.begin;
         while (lineStart > 0 && text[lineStart - 1] != '\n') --lineStart;
         const auto [line, string] = lineMap(text, tokens).at(d.line);
-        edits.push_back({lineStart, lineStart,
-                         decls + "\n#line " + std::to_string(line) + " " +
-                             std::to_string(string) + "\n"});
+        edits.push_back(
+            {lineStart, lineStart,
+             decls + "\n#line " + std::to_string(line) + " " + std::to_string(string) + "\n"});
     }
     GuardedGlsl out;
     out.text = applyEdits(text, edits);
@@ -762,13 +764,14 @@ GuardedGlsl guardLoops(const std::string &original, ShaderStage stage,
 void throwIfDidNotFinish(const LoopFlags &flags, const std::string &file) {
     if (flags.ranPastLimit)
         throw ProgramDidNotFinish("the program did not finish: a loop ran past " +
-                                  std::to_string(kLoopIterationLimit) + " iterations (" +
-                                  file + ")");
+                                  std::to_string(kLoopIterationLimit) + " iterations (" + file +
+                                  ")");
     if (flags.cutByDriver)
         throw ProgramDidNotFinish(
             "the program did not finish: the GL driver stopped a loop before its "
             "condition was false (llvmpipe stops the loops of one shader invocation "
-            "after 65535 iterations in all) (" + file + ")");
+            "after 65535 iterations in all) (" +
+            file + ")");
 }
 
 }  // namespace plumb

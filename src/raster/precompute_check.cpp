@@ -14,10 +14,9 @@ const char *kFaceNames[6] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
 void keepWorst(std::vector<TexelError> &worst, const TexelError &e, int count) {
     if (count <= 0) return;
     if (int(worst.size()) == count && e.error <= worst.back().error) return;
-    worst.insert(std::upper_bound(worst.begin(), worst.end(), e,
-                                  [](const TexelError &a, const TexelError &b) {
-                                      return a.error > b.error;
-                                  }),
+    worst.insert(std::upper_bound(
+                     worst.begin(), worst.end(), e,
+                     [](const TexelError &a, const TexelError &b) { return a.error > b.error; }),
                  e);
     if (int(worst.size()) > count) worst.pop_back();
 }
@@ -61,11 +60,11 @@ std::string TableCheck::toString() const {
         if (w.face >= 0)
             std::snprintf(buf, sizeof buf,
                           "; worst %s level %d (%d, %d): %.4g %.4g %.4g vs %.4g %.4g %.4g",
-                          kFaceNames[w.face], w.level, w.x, w.y, w.value.x, w.value.y,
-                          w.value.z, w.reference.x, w.reference.y, w.reference.z);
+                          kFaceNames[w.face], w.level, w.x, w.y, w.value.x, w.value.y, w.value.z,
+                          w.reference.x, w.reference.y, w.reference.z);
         else
-            std::snprintf(buf, sizeof buf, "; worst (%d, %d): %.4g %.4g vs %.4g %.4g", w.x,
-                          w.y, w.value.x, w.value.y, w.reference.x, w.reference.y);
+            std::snprintf(buf, sizeof buf, "; worst (%d, %d): %.4g %.4g vs %.4g %.4g", w.x, w.y,
+                          w.value.x, w.value.y, w.reference.x, w.reference.y);
         s += buf;
     }
     return s;
@@ -75,9 +74,9 @@ TableCheck compareCubemaps(const std::string &table, const Cubemap &gpu, const C
                            double tolerance, double meanTolerance, int worstCount) {
     if (gpu.size() != cpu.size() || gpu.levels() != cpu.levels())
         return failed(table, "relative", tolerance, meanTolerance,
-                      "size " + std::to_string(gpu.size()) + " x " +
-                          std::to_string(gpu.levels()) + " levels, expected " +
-                          std::to_string(cpu.size()) + " x " + std::to_string(cpu.levels()));
+                      "size " + std::to_string(gpu.size()) + " x " + std::to_string(gpu.levels()) +
+                          " levels, expected " + std::to_string(cpu.size()) + " x " +
+                          std::to_string(cpu.levels()));
     TableCheck c;
     c.table = table;
     c.measure = "relative";
@@ -125,9 +124,9 @@ TableCheck compareImages(const std::string &table, const Image &gpu, const Image
                          double tolerance, double meanTolerance, int worstCount) {
     if (gpu.width != cpu.width || gpu.height != cpu.height)
         return failed(table, "absolute", tolerance, meanTolerance,
-                      "size " + std::to_string(gpu.width) + " x " +
-                          std::to_string(gpu.height) + ", expected " +
-                          std::to_string(cpu.width) + " x " + std::to_string(cpu.height));
+                      "size " + std::to_string(gpu.width) + " x " + std::to_string(gpu.height) +
+                          ", expected " + std::to_string(cpu.width) + " x " +
+                          std::to_string(cpu.height));
     TableCheck c;
     c.table = table;
     c.measure = "absolute";
@@ -158,11 +157,11 @@ TableCheck compareImages(const std::string &table, const Image &gpu, const Image
 
 std::vector<TableCheck> checkIblTables(const IblTables &gpu, const IblTables &cpu,
                                        const PrecomputeTolerances &t) {
-    return {compareCubemaps("irradiance", gpu.irradiance, cpu.irradiance, t.irradianceMax,
-                            t.irradianceMean),
-            compareCubemaps("prefilter", gpu.prefilter, cpu.prefilter, t.prefilterMax,
-                            t.prefilterMean),
-            compareImages("brdfLUT", gpu.brdfLut, cpu.brdfLut, t.brdfLutMax, t.brdfLutMean)};
+    return {
+        compareCubemaps("irradiance", gpu.irradiance, cpu.irradiance, t.irradianceMax,
+                        t.irradianceMean),
+        compareCubemaps("prefilter", gpu.prefilter, cpu.prefilter, t.prefilterMax, t.prefilterMean),
+        compareImages("brdfLUT", gpu.brdfLut, cpu.brdfLut, t.brdfLutMax, t.brdfLutMean)};
 }
 
 }  // namespace plumb

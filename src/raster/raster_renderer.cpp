@@ -42,8 +42,8 @@ const ProgramFiles &programFiles(const std::string &shader) {
     std::string list;
     for (const ProgramFiles &p : kPrograms)
         list += (list.empty() ? "" : ", ") + std::string(p.name);
-    throw InputError("", "--shader \"" + shader +
-                             "\" is not a reference program (allowed: " + list + ")");
+    throw InputError(
+        "", "--shader \"" + shader + "\" is not a reference program (allowed: " + list + ")");
 }
 
 std::string glslPath(const char *file) {
@@ -60,10 +60,9 @@ class Framebuffer {
         GLint maxSize = 0;
         glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
         if (w > maxSize || h > maxSize)
-            throw InputError(
-                "", "the supersampled framebuffer (" + std::to_string(w) + " x " +
-                        std::to_string(h) + ") exceeds this GL's limit of " +
-                        std::to_string(maxSize) + ": lower --ssaa or the image size");
+            throw InputError("", "the supersampled framebuffer (" + std::to_string(w) + " x " +
+                                     std::to_string(h) + ") exceeds this GL's limit of " +
+                                     std::to_string(maxSize) + ": lower --ssaa or the image size");
         glGenFramebuffers(1, &fbo_);
         glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
         color_.resize(size_t(colors));
@@ -71,13 +70,12 @@ class Framebuffer {
         std::vector<GLenum> buffers;
         for (int i = 0; i < colors; ++i) {
             glBindTexture(GL_TEXTURE_2D, color_[size_t(i)]);
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT,
-                         nullptr);
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-            glFramebufferTexture2D(GL_FRAMEBUFFER, GLenum(GL_COLOR_ATTACHMENT0 + i),
-                                   GL_TEXTURE_2D, color_[size_t(i)], 0);
+            glFramebufferTexture2D(GL_FRAMEBUFFER, GLenum(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D,
+                                   color_[size_t(i)], 0);
             buffers.push_back(GLenum(GL_COLOR_ATTACHMENT0 + i));
         }
         if (flagLocation >= colors) {
@@ -93,10 +91,9 @@ class Framebuffer {
         glGenRenderbuffers(1, &depth_);
         glBindRenderbuffer(GL_RENDERBUFFER, depth_);
         glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
-        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                                  depth_);
-        checkFramebufferComplete("setting up the " + std::to_string(w) + " x " +
-                                 std::to_string(h) + " RGBA32F + DEPTH32F framebuffer");
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
+        checkFramebufferComplete("setting up the " + std::to_string(w) + " x " + std::to_string(h) +
+                                 " RGBA32F + DEPTH32F framebuffer");
         clear();
         checkGlErrors("setting up the " + std::to_string(w) + " x " + std::to_string(h) +
                       " framebuffer");
@@ -182,8 +179,7 @@ std::vector<SamplerSlot> assignSamplerUnits(const GlProgram &p) {
     return slots;
 }
 
-void bindSamplers(const std::vector<SamplerSlot> &slots, const GlScene &gs,
-                  const Material *mat) {
+void bindSamplers(const std::vector<SamplerSlot> &slots, const GlScene &gs, const Material *mat) {
     for (const SamplerSlot &s : slots) {
         GLuint tex = 0;
         auto materialTexture = [&](const TextureRef &ref, GLuint fallback) {
@@ -191,20 +187,16 @@ void bindSamplers(const std::vector<SamplerSlot> &slots, const GlScene &gs,
         };
         if (s.type == GL_SAMPLER_2D) {
             if (s.name == "colorTexture")
-                tex = materialTexture(mat ? mat->baseColorTexture : TextureRef(),
-                                      gs.white());
+                tex = materialTexture(mat ? mat->baseColorTexture : TextureRef(), gs.white());
             else if (s.name == "normalTexture")
-                tex = materialTexture(mat ? mat->normalTexture : TextureRef(),
-                                      gs.flatNormal());
+                tex = materialTexture(mat ? mat->normalTexture : TextureRef(), gs.flatNormal());
             else if (s.name == "metallicRoughnessTexture")
-                tex = materialTexture(mat ? mat->metallicRoughnessTexture : TextureRef(),
-                                      gs.white());
+                tex =
+                    materialTexture(mat ? mat->metallicRoughnessTexture : TextureRef(), gs.white());
             else if (s.name == "occlusionTexture")
-                tex = materialTexture(mat ? mat->occlusionTexture : TextureRef(),
-                                      gs.white());
+                tex = materialTexture(mat ? mat->occlusionTexture : TextureRef(), gs.white());
             else if (s.name == "emissiveTexture")
-                tex = materialTexture(mat ? mat->emissiveTexture : TextureRef(),
-                                      gs.white());
+                tex = materialTexture(mat ? mat->emissiveTexture : TextureRef(), gs.white());
             else if (s.name == "brdfLUT")
                 tex = gs.brdfLut();
             if (!tex) tex = gs.dummy2D();
@@ -245,8 +237,8 @@ void setInstanceUniforms(const GlProgram &p, const Instance &inst, const Materia
 // environment behind them. A program with a guarded fragment stage writes its loop flags
 // with MAX blending (the framebuffer has their target); one with a guarded vertex stage
 // has its flags captured into `vertexFlags` (loop_flags.h).
-void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
-               const GlProgram *skybox, LoopFlags *vertexFlags = nullptr) {
+void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera, const GlProgram *skybox,
+               LoopFlags *vertexFlags = nullptr) {
     const Scene &scene = gs.scene();
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
@@ -281,8 +273,7 @@ void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
     // A program that does not write the flag output (the skybox, next) leaves its draw
     // buffer undefined (GL 4.6 section 17.4.1): it must not touch the flags.
     const int maskedFlags = p ? p->fragmentLoopFlagLocation() : -1;
-    if (maskedFlags >= 0)
-        glColorMaski(GLuint(maskedFlags), GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    if (maskedFlags >= 0) glColorMaski(GLuint(maskedFlags), GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     if (skybox) {
         // Behind everything: the skybox writes depth = far (gl_Position = clip.xyww),
         // passes where nothing was drawn (LEQUAL against the cleared 1) and never writes
@@ -298,20 +289,17 @@ void drawScene(const GlProgram *p, const GlScene &gs, const Camera &camera,
         glDepthFunc(GL_LESS);
         checkGlErrors("drawing the skybox");
     }
-    if (maskedFlags >= 0)
-        glColorMaski(GLuint(maskedFlags), GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    if (maskedFlags >= 0) glColorMaski(GLuint(maskedFlags), GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 }
 
 }  // namespace
 
 // The contract's light uniforms (docs/CONTRACT.md "Uniforms"): the arrays of up to
 // kMaxLights lights, and the single-light uniforms of the first point light.
-void setLightUniforms(const GlProgram &p, const std::vector<FrameLight> &lights,
-                      int singleLight) {
+void setLightUniforms(const GlProgram &p, const std::vector<FrameLight> &lights, int singleLight) {
     // Unused entries are zero.
     int types[kMaxLights] = {};
-    glm::vec3 positions[kMaxLights] = {}, directions[kMaxLights] = {},
-              colors[kMaxLights] = {};
+    glm::vec3 positions[kMaxLights] = {}, directions[kMaxLights] = {}, colors[kMaxLights] = {};
     float inner[kMaxLights] = {}, outer[kMaxLights] = {};
     const int count = std::min(int(lights.size()), kMaxLights);
     for (int i = 0; i < count; ++i) {
@@ -359,9 +347,8 @@ OutputEncoding parseOutputEncoding(const std::string &name) {
     if (name == "srgb") return OutputEncoding::Srgb;
     if (name == "gamma2.2") return OutputEncoding::Gamma22;
     if (name == "reinhard-gamma2.2") return OutputEncoding::ReinhardGamma22;
-    throw InputError(
-        "", "--output-encoding \"" + name +
-                "\" is unknown (allowed: linear, srgb, gamma2.2, reinhard-gamma2.2)");
+    throw InputError("", "--output-encoding \"" + name +
+                             "\" is unknown (allowed: linear, srgb, gamma2.2, reinhard-gamma2.2)");
 }
 
 float decodeOutput(OutputEncoding e, float v) {
@@ -374,9 +361,8 @@ float decodeOutput(OutputEncoding e, float v) {
     return xc / (1.f - xc);
 }
 
-RasterResult renderRaster(const GlContext &context, const Scene &scene,
-                          const Camera &camera, const IblTables *tables,
-                          const RasterOptions &o, Warnings &warnings) {
+RasterResult renderRaster(const GlContext &context, const Scene &scene, const Camera &camera,
+                          const IblTables *tables, const RasterOptions &o, Warnings &warnings) {
     return renderRaster(
         context, scene, camera, [tables]() { return tables; }, o, warnings);
 }
@@ -394,8 +380,7 @@ struct RasterFrame::Impl {
     Impl(const Camera &c, const RasterOptions &options) : camera(c), o(options) {}
 };
 
-RasterFrame::RasterFrame(const GlContext &context, const Scene &scene,
-                         const Camera &camera,
+RasterFrame::RasterFrame(const GlContext &context, const Scene &scene, const Camera &camera,
                          const std::function<const IblTables *()> &getTables,
                          const RasterOptions &o, Warnings &warnings)
     : impl_(std::make_unique<Impl>(camera, o)) {
@@ -413,12 +398,10 @@ RasterFrame::RasterFrame(const GlContext &context, const Scene &scene,
     // 1. Programs (compile errors name the file and line; the user's loops guarded,
     //    loop_guard.h), the contract check, the tables if the program reads them, and the
     //    scene's upload.
-    f.program = user ? std::make_unique<GlProgram>(o.vertPath, o.fragPath,
-                                                   std::vector<std::string>{},
-                                                   o.guardLoops ? GuardLoops::VertexAndFragment
-                                                                : GuardLoops::None)
-                     : std::make_unique<GlProgram>(glslPath(files.vert),
-                                                   glslPath(files.frag));
+    f.program = user ? std::make_unique<GlProgram>(
+                           o.vertPath, o.fragPath, std::vector<std::string>{},
+                           o.guardLoops ? GuardLoops::VertexAndFragment : GuardLoops::None)
+                     : std::make_unique<GlProgram>(glslPath(files.vert), glslPath(files.frag));
     GlProgram &program = *f.program;
     f.skybox = std::make_unique<GlProgram>(glslPath("skybox.vert"), glslPath("skybox.frag"));
     if (user) {
@@ -431,21 +414,22 @@ RasterFrame::RasterFrame(const GlContext &context, const Scene &scene,
         program.reads("brdfLUT")) {
         tables = getTables ? getTables() : nullptr;
         if (!tables)
-            warnings.add(
-                "the program reads the IBL tables but none were built: it sees black");
+            warnings.add("the program reads the IBL tables but none were built: it sees black");
     }
     if (f.objects && int(scene.lights.size()) > kMaxLights)
         warnings.add("the scene has " + std::to_string(scene.lights.size()) +
                      " lights; GL programs get the first " + std::to_string(kMaxLights));
-    f.gs = std::make_unique<GlScene>(scene, tables, o.textureFormat, warnings,
-                                     o.decodeSrgbTextures);
-    f.fb = std::make_unique<Framebuffer>(f.k * f.w, f.k * f.h, 1,
-                                         program.fragmentLoopFlagLocation());
+    f.gs =
+        std::make_unique<GlScene>(scene, tables, o.textureFormat, warnings, o.decodeSrgbTextures);
+    f.fb =
+        std::make_unique<Framebuffer>(f.k * f.w, f.k * f.h, 1, program.fragmentLoopFlagLocation());
 }
 
 RasterFrame::~RasterFrame() = default;
 
-const GlScene &RasterFrame::glScene() const { return *impl_->gs; }
+const GlScene &RasterFrame::glScene() const {
+    return *impl_->gs;
+}
 
 // 2. Beauty: k x k supersampled, objects then the skybox behind them.
 void RasterFrame::draw() {
@@ -519,8 +503,7 @@ RasterResult RasterFrame::finish() {
     return result;
 }
 
-RasterResult renderRaster(const GlContext &context, const Scene &scene,
-                          const Camera &camera,
+RasterResult renderRaster(const GlContext &context, const Scene &scene, const Camera &camera,
                           const std::function<const IblTables *()> &getTables,
                           const RasterOptions &o, Warnings &warnings) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -562,8 +545,8 @@ RasterResult renderRaster(const GlContext &context, const Scene &scene,
             const int nc = int(out.channels.size());
             ExrLayer layer{out.name, out.channels, Image(w, h, nc)};
             const bool isDepth = std::string(out.name) == "depth";
-            const bool isId = std::string(out.name) == "objectId" ||
-                              std::string(out.name) == "materialId";
+            const bool isId =
+                std::string(out.name) == "objectId" || std::string(out.name) == "materialId";
             const bool isFacing = std::string(out.name) == "frontFacing";  // NaN: no surface
             for (int y = 0; y < h; ++y)
                 for (int x = 0; x < w; ++x) {
@@ -571,8 +554,7 @@ RasterResult renderRaster(const GlContext &context, const Scene &scene,
                     const bool covered = t[0][i * 4 + 3] > 0.5f;
                     float *p = layer.image.at(x, y);
                     for (int c = 0; c < nc; ++c)
-                        p[c] = covered
-                                   ? t[size_t(out.target)][i * 4 + size_t(out.first + c)]
+                        p[c] = covered    ? t[size_t(out.target)][i * 4 + size_t(out.first + c)]
                                : isDepth  ? inf
                                : isId     ? -1.f
                                : isFacing ? nan
@@ -597,15 +579,14 @@ RasterResult renderRaster(const GlContext &context, const Scene &scene,
             std::vector<std::pair<int, int>> from;  // (target, channel) per channel
         };
         const bool gltf = scene.profile == Profile::Gltf;
-        const Out outs[] = {
-            {"brdf.D", {"Y"}, {{0, 0}}},
-            {gltf ? "brdf.V" : "brdf.G", {"Y"}, {{0, 1}}},
-            {"brdf.F", {"R", "G", "B"}, {{1, 0}, {1, 1}, {1, 2}}},
-            {"brdf.kD", {"R", "G", "B"}, {{2, 0}, {2, 1}, {2, 2}}},
-            {"ibl.irradiance", {"R", "G", "B"}, {{3, 0}, {3, 1}, {3, 2}}},
-            {"ibl.prefiltered", {"R", "G", "B"}, {{4, 0}, {4, 1}, {4, 2}}},
-            {"ibl.dfg", {"A", "B"}, {{1, 3}, {2, 3}}},
-            {"ibl.lod", {"Y"}, {{0, 2}}}};
+        const Out outs[] = {{"brdf.D", {"Y"}, {{0, 0}}},
+                            {gltf ? "brdf.V" : "brdf.G", {"Y"}, {{0, 1}}},
+                            {"brdf.F", {"R", "G", "B"}, {{1, 0}, {1, 1}, {1, 2}}},
+                            {"brdf.kD", {"R", "G", "B"}, {{2, 0}, {2, 1}, {2, 2}}},
+                            {"ibl.irradiance", {"R", "G", "B"}, {{3, 0}, {3, 1}, {3, 2}}},
+                            {"ibl.prefiltered", {"R", "G", "B"}, {{4, 0}, {4, 1}, {4, 2}}},
+                            {"ibl.dfg", {"A", "B"}, {{1, 3}, {2, 3}}},
+                            {"ibl.lod", {"Y"}, {{0, 2}}}};
         for (const Out &out : outs) {
             const int nc = int(out.channels.size());
             ExrLayer layer{out.name, out.channels, Image(w, h, nc)};
@@ -623,8 +604,7 @@ RasterResult renderRaster(const GlContext &context, const Scene &scene,
         }
     }
     checkGlErrors("reading the layers back");
-    result.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;
 }
 

@@ -42,16 +42,14 @@ bool rasterShaderDrawsObjects(const std::string &shader);
 // encodings are clamped to [0, 1] (as an 8-bit framebuffer would) and inverted per
 // sub-sample before the box filter; sub-samples at 1 are counted in a `clipped.Y` layer.
 enum class OutputEncoding { Linear, Srgb, Gamma22, ReinhardGamma22 };
-std::vector<std::string>
-outputEncodingNames();  // linear, srgb, gamma2.2, reinhard-gamma2.2
+std::vector<std::string> outputEncodingNames();  // linear, srgb, gamma2.2, reinhard-gamma2.2
 OutputEncoding parseOutputEncoding(const std::string &name);  // InputError when unknown
 // The linear value behind one clamped display-encoded channel value (Reinhard's inverse
 // x / (1 - x) capped at x = 1 - 1/4096, i.e. 4095, where the display value is clipped).
 float decodeOutput(OutputEncoding e, float value);
 
 struct RasterOptions {
-    std::string shader =
-        "pbr-ibl";  // one of rasterShaderNames(), when no vert/frag is given
+    std::string shader = "pbr-ibl";  // one of rasterShaderNames(), when no vert/frag is given
     // The user's own program (docs/CONTRACT.md "Shader contract"), replacing `shader`.
     std::string vertPath, fragPath;
     std::map<std::string, std::string> bindings;  // contract name -> the program's name
@@ -66,11 +64,11 @@ struct RasterOptions {
 };
 
 struct RasterResult {
-    std::vector<ExrLayer> layers;  // beauty first, then the AOV layers
-    std::string program;           // "surface.vert + pbr-ibl.frag"
-    std::string explanation;       // what the program consumes (--explain)
-    bool readsFrontFacing = false; // its fragment shader reads gl_FrontFacing
-    double seconds = 0;            // GL work and readback
+    std::vector<ExrLayer> layers;   // beauty first, then the AOV layers
+    std::string program;            // "surface.vert + pbr-ibl.frag"
+    std::string explanation;        // what the program consumes (--explain)
+    bool readsFrontFacing = false;  // its fragment shader reads gl_FrontFacing
+    double seconds = 0;             // GL work and readback
 };
 
 // renderRaster's beauty pass, for a caller that draws it repeatedly (tools/bench_raster):
@@ -84,8 +82,8 @@ struct RasterResult {
 class RasterFrame {
   public:
     RasterFrame(const GlContext &context, const Scene &scene, const Camera &camera,
-                const std::function<const IblTables *()> &tables,
-                const RasterOptions &options, Warnings &warnings);
+                const std::function<const IblTables *()> &tables, const RasterOptions &options,
+                Warnings &warnings);
     ~RasterFrame();
     RasterFrame(const RasterFrame &) = delete;
     RasterFrame &operator=(const RasterFrame &) = delete;
@@ -113,16 +111,14 @@ class GlProgram;
 // lightPositions = the direction towards a directional light, lightDirections, lightColors =
 // colour x intensity, lightInnerCone, lightOuterCone; lightPosition and lightColor of the
 // first point light); uniforms the program does not declare are skipped.
-void setLightUniforms(const GlProgram &p, const std::vector<FrameLight> &lights,
-                      int singleLight);
+void setLightUniforms(const GlProgram &p, const std::vector<FrameLight> &lights, int singleLight);
 
-RasterResult renderRaster(const GlContext &context, const Scene &scene,
-                          const Camera &camera,
+RasterResult renderRaster(const GlContext &context, const Scene &scene, const Camera &camera,
                           const std::function<const IblTables *()> &tables,
                           const RasterOptions &options, Warnings &warnings);
 // The same with tables already built (or null).
-RasterResult renderRaster(const GlContext &context, const Scene &scene,
-                          const Camera &camera, const IblTables *tables,
-                          const RasterOptions &options, Warnings &warnings);
+RasterResult renderRaster(const GlContext &context, const Scene &scene, const Camera &camera,
+                          const IblTables *tables, const RasterOptions &options,
+                          Warnings &warnings);
 
 }  // namespace plumb

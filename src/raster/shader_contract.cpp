@@ -7,33 +7,27 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "scene/strict_json.h"
 #include "core/warnings.h"
+#include "scene/strict_json.h"
 
 namespace plumb {
 
 const std::vector<ContractUniform> &contractUniforms() {
     static const std::vector<ContractUniform> table = {
-        {"model", GL_FLOAT_MAT4, 1,
-         "the instance's model matrix (per node, not flattened)"},
+        {"model", GL_FLOAT_MAT4, 1, "the instance's model matrix (per node, not flattened)"},
         {"view", GL_FLOAT_MAT4, 1, "the camera's view matrix"},
-        {"projection", GL_FLOAT_MAT4, 1,
-         "the camera's projection (GL clip z in [-1, 1])"},
+        {"projection", GL_FLOAT_MAT4, 1, "the camera's projection (GL clip z in [-1, 1])"},
         {"normalMatrix", GL_FLOAT_MAT3, 1, "transpose(inverse(mat3(model)))"},
         {"cameraPosition", GL_FLOAT_VEC3, 1, "the camera position, world space"},
         {"lightPosition", GL_FLOAT_VEC3, 1, "the first point light's position"},
         {"lightColor", GL_FLOAT_VEC3, 1, "the first point light's colour x intensity"},
         {"lightCount", GL_INT, 1, "the number of punctual lights (at most 8)"},
         {"lightTypes", GL_INT, 8, "0 point, 1 directional, 2 spot"},
-        {"lightPositions", GL_FLOAT_VEC3, 8,
-         "position; directional: direction towards the light"},
-        {"lightDirections", GL_FLOAT_VEC3, 8,
-         "spot axis (the direction the light travels)"},
+        {"lightPositions", GL_FLOAT_VEC3, 8, "position; directional: direction towards the light"},
+        {"lightDirections", GL_FLOAT_VEC3, 8, "spot axis (the direction the light travels)"},
         {"lightColors", GL_FLOAT_VEC3, 8, "colour x intensity (E = lightColor / d^2)"},
-        {"lightInnerCone", GL_FLOAT, 8,
-         "spot inner cone angle, radians (plumb's extension)"},
-        {"lightOuterCone", GL_FLOAT, 8,
-         "spot outer cone angle, radians (plumb's extension)"},
+        {"lightInnerCone", GL_FLOAT, 8, "spot inner cone angle, radians (plumb's extension)"},
+        {"lightOuterCone", GL_FLOAT, 8, "spot outer cone angle, radians (plumb's extension)"},
         {"baseColorFactor", GL_FLOAT_VEC4, 1, "glTF baseColorFactor (x colorTexture)"},
         {"metallicFactor", GL_FLOAT, 1, "glTF metallicFactor (x texture B)"},
         {"roughnessFactor", GL_FLOAT, 1, "glTF roughnessFactor (x texture G)"},
@@ -45,20 +39,15 @@ const std::vector<ContractUniform> &contractUniforms() {
         {"ambientStrength", GL_FLOAT, 1, "Blinn-Phong ambient (0.1)"},
         {"specularStrength", GL_FLOAT, 1, "Blinn-Phong specular (0.2)"},
         {"shininess", GL_FLOAT, 1, "Blinn-Phong exponent (32)"},
-        {"colorTexture", GL_SAMPLER_2D, 1,
-         "baseColor texture (linear float; white if none)"},
+        {"colorTexture", GL_SAMPLER_2D, 1, "baseColor texture (linear float; white if none)"},
         {"normalTexture", GL_SAMPLER_2D, 1, "normal map ((0.5, 0.5, 1) if none)"},
-        {"metallicRoughnessTexture", GL_SAMPLER_2D, 1,
-         "G roughness, B metallic (white if none)"},
+        {"metallicRoughnessTexture", GL_SAMPLER_2D, 1, "G roughness, B metallic (white if none)"},
         {"occlusionTexture", GL_SAMPLER_2D, 1, "R occlusion (white if none)"},
-        {"emissiveTexture", GL_SAMPLER_2D, 1,
-         "emissive texture (linear float; white if none)"},
-        {"brdfLUT", GL_SAMPLER_2D, 1,
-         "split-sum (A, B) at (NoV, roughness), RG32F, clamp"},
+        {"emissiveTexture", GL_SAMPLER_2D, 1, "emissive texture (linear float; white if none)"},
+        {"brdfLUT", GL_SAMPLER_2D, 1, "split-sum (A, B) at (NoV, roughness), RG32F, clamp"},
         {"skybox", GL_SAMPLER_CUBE, 1, "the environment, level 0"},
         {"irradianceMap", GL_SAMPLER_CUBE, 1, "(1/pi) int L max(n.l, 0) dl, 32^2"},
-        {"prefilterMap", GL_SAMPLER_CUBE, 1,
-         "prefiltered radiance, 5 levels (roughness i / 4)"},
+        {"prefilterMap", GL_SAMPLER_CUBE, 1, "prefiltered radiance, 5 levels (roughness i / 4)"},
         {"prefilterMaxLod", GL_FLOAT, 1, "4 (MAX_REFLECTION_LOD)"},
         {"profile", GL_INT, 1, "0 learnopengl, 1 gltf (plumb's reference programs)"},
         {"objectId", GL_INT, 1, "the instance's id (plumb's AOV pass)"},
@@ -91,8 +80,8 @@ std::map<std::string, std::string> readBindings(const std::string &path) {
             for (const ContractUniform &u : contractUniforms())
                 list += (list.empty() ? "" : ", ") + std::string(u.name);
             throw InputError(
-                path, "'" + it.key() +
-                          "' is not a name of the shader contract (known: " + list + ")");
+                path,
+                "'" + it.key() + "' is not a name of the shader contract (known: " + list + ")");
         }
         if (!it.value().is_string())
             throw InputError(path, "'" + it.key() +
@@ -107,8 +96,8 @@ std::map<std::string, std::string> readBindings(const std::string &path) {
 namespace {
 
 bool isColourFactor(const std::string &name) {
-    return name == "baseColorFactor" || name == "emissiveFactor" ||
-           name == "lightColor" || name == "lightColors";
+    return name == "baseColorFactor" || name == "emissiveFactor" || name == "lightColor" ||
+           name == "lightColors";
 }
 
 // The contract's attribute at each location: 0 position vec3, 1 normal vec3, 2 tangent
@@ -164,21 +153,17 @@ ProgramInterface checkProgramInterface(GlProgram &program, const std::string &fr
     for (const auto &[contract, name] : bindings)
         if (!std::any_of(program.uniforms().begin(), program.uniforms().end(),
                          [&bound = name](const ActiveUniform &u) { return u.name == bound; }))
-            warnings.add(
-                "bindings: '" + contract + "' maps to '" + name +
-                "', which the program does not read (not declared, or optimised away)");
+            warnings.add("bindings: '" + contract + "' maps to '" + name +
+                         "', which the program does not read (not declared, or optimised away)");
     for (const ActiveUniform &u : program.uniforms()) {
         const std::string contract = program.contractName(u.name);
-        const ContractUniform *c =
-            contract.empty() ? nullptr : findContractUniform(contract);
-        const std::string shown = contract == u.name
-                                      ? "'" + u.name + "'"
-                                      : "'" + u.name + "' (" + contract + ")";
+        const ContractUniform *c = contract.empty() ? nullptr : findContractUniform(contract);
+        const std::string shown =
+            contract == u.name ? "'" + u.name + "'" : "'" + u.name + "' (" + contract + ")";
         if (!c) {
             pi.unknown.push_back(u.name);
-            warnings.add(
-                "uniform '" + u.name + "' (" + glslTypeName(u.type) +
-                ") is not in the shader contract and stays 0; map it with --bindings");
+            warnings.add("uniform '" + u.name + "' (" + glslTypeName(u.type) +
+                         ") is not in the shader contract and stays 0; map it with --bindings");
             continue;
         }
         if (u.type != c->type) {
@@ -186,16 +171,14 @@ ProgramInterface checkProgramInterface(GlProgram &program, const std::string &fr
                                (c->type == GL_FLOAT_VEC3 || c->type == GL_FLOAT_VEC4);
             if (vec34 && isColourFactor(contract)) {
                 warnings.add("uniform " + shown + " is declared " + glslTypeName(u.type) +
-                             ", the contract has " + glslTypeName(c->type) +
-                             ": adapted (" +
+                             ", the contract has " + glslTypeName(c->type) + ": adapted (" +
                              (u.type == GL_FLOAT_VEC3 ? "rgb" : "alpha = 1") + ")");
             } else {
                 throw InputError(
                     fragPath,
                     "uniform " + shown + " is declared " + glslTypeName(u.type) +
                         " but the shader contract has " + glslTypeName(c->type) +
-                        (c->arraySize > 1 ? "[" + std::to_string(c->arraySize) + "]"
-                                          : "") +
+                        (c->arraySize > 1 ? "[" + std::to_string(c->arraySize) + "]" : "") +
                         " (docs/CONTRACT.md)");
             }
         }
@@ -207,15 +190,14 @@ ProgramInterface checkProgramInterface(GlProgram &program, const std::string &fr
     // Attributes: the contract's locations.
     std::string attrs;
     for (const ActiveUniform &a : program.attributes()) {
-        const std::string at = "'" + a.name + "' (" + glslTypeName(a.type) +
-                               ") at location " + std::to_string(a.location);
+        const std::string at = "'" + a.name + "' (" + glslTypeName(a.type) + ") at location " +
+                               std::to_string(a.location);
         attrs += (attrs.empty() ? "" : ", ") + at;
         if (a.location > 3)
-            warnings.add("attribute " + at +
-                         ": the contract has no data there (locations 0-3)");
+            warnings.add("attribute " + at + ": the contract has no data there (locations 0-3)");
         else if (!attributeTypeOk(a.location, a.type))
-            warnings.add("attribute " + at + ": the contract puts " +
-                         kAttributeNames[a.location] + " there");
+            warnings.add("attribute " + at + ": the contract puts " + kAttributeNames[a.location] +
+                         " there");
     }
     pi.attributes = attrs.empty() ? "none" : attrs;
     // Derivatives (docs/CONVENTIONS.md "Pixels and samples": their values depend on k).
@@ -242,8 +224,7 @@ std::string explainProgram(const GlProgram &program, const ProgramInterface &pi)
         const bool sampler = u.type == GL_SAMPLER_2D || u.type == GL_SAMPLER_CUBE;
         const int myUnit = sampler ? unit++ : -1;
         const std::string contract = program.contractName(u.name);
-        const ContractUniform *c =
-            contract.empty() ? nullptr : findContractUniform(contract);
+        const ContractUniform *c = contract.empty() ? nullptr : findContractUniform(contract);
         if (!c) continue;
         s << "    " << glslTypeName(u.type) << " " << u.name;
         if (u.size > 1) s << "[" << u.size << "]";
@@ -258,14 +239,12 @@ std::string explainProgram(const GlProgram &program, const ProgramInterface &pi)
         s << "\n";
     }
     auto reads = [&](const char *n) { return program.reads(n); };
-    const bool lights = reads("lightCount") || reads("lightPositions") ||
-                        reads("lightColors") || reads("lightPosition") ||
-                        reads("lightColor");
+    const bool lights = reads("lightCount") || reads("lightPositions") || reads("lightColors") ||
+                        reads("lightPosition") || reads("lightColor");
     const bool diffuse = reads("irradianceMap"), specular = reads("prefilterMap");
     const bool mirror = reads("skybox") && !diffuse && !specular && !lights;
-    s << "  the reference shades with: "
-      << (lights ? "punctual lights" : "no punctual lights") << ", "
-      << (diffuse ? "diffuse IBL" : "no diffuse IBL") << ", "
+    s << "  the reference shades with: " << (lights ? "punctual lights" : "no punctual lights")
+      << ", " << (diffuse ? "diffuse IBL" : "no diffuse IBL") << ", "
       << (specular ? "specular IBL" : "no specular IBL")
       << (mirror ? ", the mirror model (reads only skybox)" : "") << "; textures:";
     bool any = false;

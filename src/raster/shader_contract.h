@@ -42,7 +42,7 @@ struct ProgramInterface {
     // gl_FrontFacing in the fragment shader: without it, back faces of double-sided
     // materials are left out of pass/fail (docs/CONVENTIONS.md "Faces"; src/compare/regions.h).
     bool readsFrontFacing = false;
-    std::string attributes;            // one line: what it reads at locations 0-3
+    std::string attributes;  // one line: what it reads at locations 0-3
 };
 
 // Applies `bindings` to `program` (its set() and reads() then take contract names) and

@@ -23,10 +23,7 @@ glm::mat4 rigid(const glm::mat4 &m) {
 }  // namespace
 
 Camera::Camera(const CameraDesc &desc, int width, int height, const Bounds &bounds)
-    : cameraToWorld_(rigid(desc.cameraToWorld)),
-      width_(width),
-      height_(height),
-      yfov_(desc.yfov) {
+    : cameraToWorld_(rigid(desc.cameraToWorld)), width_(width), height_(height), yfov_(desc.yfov) {
     tanHalfFov_ = std::tan(0.5f * yfov_);
     aspect_ = float(width_) / float(height_);
     view_ = glm::inverse(cameraToWorld_);
@@ -47,8 +44,8 @@ Camera::Camera(const CameraDesc &desc, int width, int height, const Bounds &boun
     }
     projection_ = glm::perspective(yfov_, aspect_, znear_, zfar_);
     viewD_ = glm::inverse(glm::dmat4(cameraToWorld_));
-    projectionD_ = glm::perspective(double(yfov_), double(width_) / double(height_),
-                                    double(znear_), double(zfar_));
+    projectionD_ = glm::perspective(double(yfov_), double(width_) / double(height_), double(znear_),
+                                    double(zfar_));
 }
 
 Ray Camera::generateRay(float px, float py) const {

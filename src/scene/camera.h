@@ -19,7 +19,7 @@ struct Ray {
 };
 
 class Camera {
-public:
+  public:
     // Builds the camera from the scene's description at the scene's image size. Near and
     // far not given by the scene are derived from its bounds (see camera.cpp).
     Camera(const CameraDesc &desc, int width, int height, const Bounds &bounds);
@@ -51,7 +51,7 @@ public:
     float zfar() const { return zfar_; }
     const glm::mat4 &cameraToWorld() const { return cameraToWorld_; }
 
-private:
+  private:
     glm::mat4 cameraToWorld_, view_, projection_;
     // The same matrices in double, so that project() and viewDepth() measure the camera
     // model rather than float round-off (tests check agreement to 1e-4 pixel).

@@ -41,12 +41,13 @@ FrameInputs frameInputs(const Scene &scene, const IblTables *tables, int prefilt
     f.tables = tables;
     f.diffuseIbl = inputs.diffuseIBL;
     f.specularIbl = inputs.specularIBL;
-    f.prefilterMaxLod =
-        prefilterLevels > 0 ? prefilterLod(1.f, prefilterLevels) : kPrefilterMaxLod;
+    f.prefilterMaxLod = prefilterLevels > 0 ? prefilterLod(1.f, prefilterLevels) : kPrefilterMaxLod;
     return f;
 }
 
-glm::vec3 FrameInputs::skybox(glm::vec3 d) const { return scene->environment.radiance(d); }
+glm::vec3 FrameInputs::skybox(glm::vec3 d) const {
+    return scene->environment.radiance(d);
+}
 
 glm::vec3 FrameInputs::irradiance(glm::vec3 n) const {
     if (!tables || !diffuseIbl) return glm::vec3(0.f);

@@ -28,14 +28,14 @@ struct IblTables;
 class Image;
 
 struct FrameInputs {
-    Profile profile = Profile::LearnOpenGL;  // profile
-    std::vector<FrameLight> lights;          // lightCount and the light arrays
-    int singleLight = -1;                    // lightPosition, lightColor; -1: none (black)
-    const Scene *scene = nullptr;            // skybox: scene->environment
-    float environmentIntensity = 1.f;        // the factor on every environment read
-    const IblTables *tables = nullptr;       // irradianceMap, prefilterMap, brdfLUT
+    Profile profile = Profile::LearnOpenGL;      // profile
+    std::vector<FrameLight> lights;              // lightCount and the light arrays
+    int singleLight = -1;                        // lightPosition, lightColor; -1: none (black)
+    const Scene *scene = nullptr;                // skybox: scene->environment
+    float environmentIntensity = 1.f;            // the factor on every environment read
+    const IblTables *tables = nullptr;           // irradianceMap, prefilterMap, brdfLUT
     bool diffuseIbl = true, specularIbl = true;  // which tables the program reads
-    float prefilterMaxLod = 4.f;             // prefilterMaxLod: levels - 1
+    float prefilterMaxLod = 4.f;                 // prefilterMaxLod: levels - 1
     float ambientStrength = kBlinnPhongAmbientStrength;  // the phong-normalmap constants
     float specularStrength = kBlinnPhongSpecularStrength;
     float shininess = kBlinnPhongShininess;

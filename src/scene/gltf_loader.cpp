@@ -79,8 +79,8 @@ std::string percentDecode(const std::string &uri) {
 // The image callback given to tinygltf: decode nothing. Images in a bufferView are read,
 // bounds-checked, from their buffer later, and external files by path; only the bytes of
 // a data URI exist nowhere else, so they are kept.
-bool keepEncodedImage(tinygltf::Image *image, const int, std::string *, std::string *,
-                      int, int, const unsigned char *bytes, int size, void *) {
+bool keepEncodedImage(tinygltf::Image *image, const int, std::string *, std::string *, int, int,
+                      const unsigned char *bytes, int size, void *) {
     if (image->bufferView < 0 && image->uri.empty() && bytes && size > 0)
         image->image.assign(bytes, bytes + size);
     image->as_is = true;
@@ -95,18 +95,20 @@ bool fileExists(const std::string &path, void *) {
     return fs::exists(path, ec);
 }
 
-std::string expandNothing(const std::string &path, void *) { return path; }
+std::string expandNothing(const std::string &path, void *) {
+    return path;
+}
 
 // `files` (a std::vector<std::string>, the user data) records every file read.
-bool readRegularFile(std::vector<unsigned char> *out, std::string *err,
-                     const std::string &path, void *files) {
+bool readRegularFile(std::vector<unsigned char> *out, std::string *err, const std::string &path,
+                     void *files) {
     const std::string problem = regularFileProblem(path, "a file");
     std::error_code ec;
     const uint64_t size = problem.empty() ? fs::file_size(path, ec) : 0;
     const std::string over = ec ? "" : overMemoryBudget(size);
     if (!problem.empty() || !over.empty()) {
-        if (err) *err += problem.empty() ? "the file of " + formatBytes(size) + " " + over
-                                         : problem;
+        if (err)
+            *err += problem.empty() ? "the file of " + formatBytes(size) + " " + over : problem;
         return false;
     }
     std::ifstream in(path, std::ios::binary);
@@ -246,8 +248,7 @@ struct UvTransform {
     glm::vec2 apply(glm::vec2 uv) const {
         const double c = std::cos(rotation), s = std::sin(rotation);
         const double x = scale.x * uv.x, y = scale.y * uv.y;
-        return glm::vec2(float(offset.x + c * x + s * y),
-                         float(offset.y - s * x + c * y));
+        return glm::vec2(float(offset.x + c * x + s * y), float(offset.y - s * x + c * y));
     }
 };
 
@@ -277,9 +278,7 @@ class GltfLoader {
     }
 
   private:
-    [[noreturn]] void fail(const std::string &message) const {
-        throw InputError(file_, message);
-    }
+    [[noreturn]] void fail(const std::string &message) const { throw InputError(file_, message); }
     void warn(const std::string &message) { scene_.warnings.add(file_ + ": " + message); }
 
     // ---- Parsing ----------------------------------------------------------------------
@@ -326,13 +325,11 @@ class GltfLoader {
         bool ok = false;
         try {
             const std::string base = baseDir_.string();
-            ok = binary_
-                     ? gltf.LoadBinaryFromMemory(&model_, &err, &warnings, bytes.data(),
-                                                 unsigned(bytes.size()), base)
-                     : gltf.LoadASCIIFromString(
-                           &model_, &err, &warnings,
-                           reinterpret_cast<const char *>(bytes.data()),
-                           unsigned(bytes.size()), base);
+            ok = binary_ ? gltf.LoadBinaryFromMemory(&model_, &err, &warnings, bytes.data(),
+                                                     unsigned(bytes.size()), base)
+                         : gltf.LoadASCIIFromString(&model_, &err, &warnings,
+                                                    reinterpret_cast<const char *>(bytes.data()),
+                                                    unsigned(bytes.size()), base);
         } catch (const std::exception &e) {
             fail("cannot parse glTF: " + oneLine(e.what()));
         }
@@ -361,33 +358,28 @@ class GltfLoader {
 
     std::string accessorName(int index) const {
         const tinygltf::Accessor &a = model_.accessors[size_t(index)];
-        return "accessor " + std::to_string(index) +
-               (a.name.empty() ? "" : " " + quoted(a.name));
+        return "accessor " + std::to_string(index) + (a.name.empty() ? "" : " " + quoted(a.name));
     }
 
     // The bytes of `count` elements of `elementSize` bytes at `byteOffset` in bufferView
     // `view`, `stride` apart (0: the view's byteStride, else tightly packed when that is
     // 0; tight: always packed, as sparse arrays are). Fails unless every byte is in
     // range.
-    const uint8_t *viewBytes(int view, size_t byteOffset, size_t elementSize,
-                             size_t count, bool tight, const std::string &what,
-                             size_t *stride) const {
+    const uint8_t *viewBytes(int view, size_t byteOffset, size_t elementSize, size_t count,
+                             bool tight, const std::string &what, size_t *stride) const {
         if (view < 0 || size_t(view) >= model_.bufferViews.size())
-            fail(what + ": bufferView " + std::to_string(view) +
-                 " does not exist (the file has " +
+            fail(what + ": bufferView " + std::to_string(view) + " does not exist (the file has " +
                  std::to_string(model_.bufferViews.size()) + ")");
         const tinygltf::BufferView &bv = model_.bufferViews[size_t(view)];
         if (bv.buffer < 0 || size_t(bv.buffer) >= model_.buffers.size())
             fail(what + ": bufferView " + std::to_string(view) + " names buffer " +
                  std::to_string(bv.buffer) + ", which does not exist");
         const tinygltf::Buffer &buf = model_.buffers[size_t(bv.buffer)];
-        if (bv.byteOffset > buf.data.size() ||
-            bv.byteLength > buf.data.size() - bv.byteOffset)
+        if (bv.byteOffset > buf.data.size() || bv.byteLength > buf.data.size() - bv.byteOffset)
             fail(what + ": bufferView " + std::to_string(view) + " (bytes " +
                  std::to_string(bv.byteOffset) + " to " +
                  std::to_string(bv.byteOffset + bv.byteLength) + ") exceeds buffer " +
-                 std::to_string(bv.buffer) + " (" + std::to_string(buf.data.size()) +
-                 " bytes)");
+                 std::to_string(bv.buffer) + " (" + std::to_string(buf.data.size()) + " bytes)");
         *stride = (tight || bv.byteStride == 0) ? elementSize : bv.byteStride;
         if (*stride < elementSize)
             fail(what + ": bufferView " + std::to_string(view) + " has byteStride " +
@@ -396,22 +388,18 @@ class GltfLoader {
         // Checked even when nothing is read (count 0): the pointer returned below is
         // formed either way, and forming it past the view's end is undefined behaviour.
         if (byteOffset > bv.byteLength)
-            fail(what + ": byteOffset " + std::to_string(byteOffset) +
-                 " exceeds bufferView " + std::to_string(view) + " (" +
-                 std::to_string(bv.byteLength) + " bytes)");
+            fail(what + ": byteOffset " + std::to_string(byteOffset) + " exceeds bufferView " +
+                 std::to_string(view) + " (" + std::to_string(bv.byteLength) + " bytes)");
         if (count > 0) {
             // count <= byteLength and stride <= byteLength keep the product in range.
-            const bool fits =
-                count <= bv.byteLength && *stride <= bv.byteLength &&
-                byteOffset <= bv.byteLength &&
-                *stride * (count - 1) + elementSize <= bv.byteLength - byteOffset;
+            const bool fits = count <= bv.byteLength && *stride <= bv.byteLength &&
+                              byteOffset <= bv.byteLength &&
+                              *stride * (count - 1) + elementSize <= bv.byteLength - byteOffset;
             if (!fits)
                 fail(what + ": " + std::to_string(count) + " elements of " +
-                     std::to_string(elementSize) + " bytes (stride " +
-                     std::to_string(*stride) + ") from byte " +
-                     std::to_string(byteOffset) + " exceed bufferView " +
-                     std::to_string(view) + " (" + std::to_string(bv.byteLength) +
-                     " bytes)");
+                     std::to_string(elementSize) + " bytes (stride " + std::to_string(*stride) +
+                     ") from byte " + std::to_string(byteOffset) + " exceed bufferView " +
+                     std::to_string(view) + " (" + std::to_string(bv.byteLength) + " bytes)");
         }
         return buf.data.data() + bv.byteOffset + byteOffset;
     }
@@ -419,17 +407,14 @@ class GltfLoader {
     // Accessor `index` as `components` reals per element (glTF: Accessors), sparse values
     // applied (glTF: Sparse Accessors). `allowed` lists the component types the attribute
     // may use.
-    std::vector<double> readAccessor(int index, int components,
-                                     const std::vector<int> &allowed,
+    std::vector<double> readAccessor(int index, int components, const std::vector<int> &allowed,
                                      const std::string &what) const {
         if (index < 0 || size_t(index) >= model_.accessors.size())
-            fail(what + ": accessor " + std::to_string(index) +
-                 " does not exist (the file has " +
+            fail(what + ": accessor " + std::to_string(index) + " does not exist (the file has " +
                  std::to_string(model_.accessors.size()) + ")");
         const tinygltf::Accessor &a = model_.accessors[size_t(index)];
         const std::string name = what + ": " + accessorName(index);
-        if (a.type != vectorType(components))
-            fail(name + " is not " + typeName(components));
+        if (a.type != vectorType(components)) fail(name + " is not " + typeName(components));
         if (std::find(allowed.begin(), allowed.end(), a.componentType) == allowed.end()) {
             std::string list;
             for (int t : allowed)
@@ -443,29 +428,27 @@ class GltfLoader {
         std::vector<double> out;
         if (a.bufferView >= 0) {
             size_t stride = 0;
-            const uint8_t *p = viewBytes(a.bufferView, a.byteOffset, elementSize, count,
-                                         false, name, &stride);
+            const uint8_t *p =
+                viewBytes(a.bufferView, a.byteOffset, elementSize, count, false, name, &stride);
             out.resize(count * components);
             for (size_t i = 0; i < count; ++i)
                 for (int c = 0; c < components; ++c)
-                    out[i * components + c] = readComponent(
-                        p + i * stride + c * cs, a.componentType, a.normalized);
+                    out[i * components + c] =
+                        readComponent(p + i * stride + c * cs, a.componentType, a.normalized);
         } else {
             // No bufferView: zeros (glTF: Sparse Accessors), to be replaced by sparse
             // values.
             constexpr size_t kMaxZeros = size_t(1) << 26;
-            if (!a.sparse.isSparse)
-                fail(name + " has neither a bufferView nor sparse values");
+            if (!a.sparse.isSparse) fail(name + " has neither a bufferView nor sparse values");
             if (count > kMaxZeros)
-                fail(name + " has count " + std::to_string(count) +
-                     " without a bufferView");
+                fail(name + " has count " + std::to_string(count) + " without a bufferView");
             out.assign(count * components, 0.0);
         }
         if (a.sparse.isSparse) {
             const auto &s = a.sparse;
             if (s.count < 0 || size_t(s.count) > count)
-                fail(name + ": sparse count " + std::to_string(s.count) +
-                     " is not in [0, " + std::to_string(count) + "]");
+                fail(name + ": sparse count " + std::to_string(s.count) + " is not in [0, " +
+                     std::to_string(count) + "]");
             const int it = s.indices.componentType;
             if (it != kUnsignedByte && it != kUnsignedShort && it != kUnsignedInt)
                 fail(name + ": sparse indices have componentType " + componentName(it) +
@@ -473,10 +456,9 @@ class GltfLoader {
             if (s.indices.byteOffset < 0 || s.values.byteOffset < 0)
                 fail(name + ": sparse byteOffset is negative");
             size_t istride = 0, vstride = 0;
-            const uint8_t *ip =
-                viewBytes(s.indices.bufferView, size_t(s.indices.byteOffset),
-                          size_t(componentSize(it)), size_t(s.count), true,
-                          name + " sparse indices", &istride);
+            const uint8_t *ip = viewBytes(s.indices.bufferView, size_t(s.indices.byteOffset),
+                                          size_t(componentSize(it)), size_t(s.count), true,
+                                          name + " sparse indices", &istride);
             const uint8_t *vp =
                 viewBytes(s.values.bufferView, size_t(s.values.byteOffset), elementSize,
                           size_t(s.count), true, name + " sparse values", &vstride);
@@ -486,8 +468,8 @@ class GltfLoader {
                     fail(name + ": sparse index " + std::to_string(size_t(target)) +
                          " is out of range (count " + std::to_string(count) + ")");
                 for (int c = 0; c < components; ++c)
-                    out[size_t(target) * components + c] = readComponent(
-                        vp + k * vstride + c * cs, a.componentType, a.normalized);
+                    out[size_t(target) * components + c] =
+                        readComponent(vp + k * vstride + c * cs, a.componentType, a.normalized);
             }
         }
         return out;
@@ -512,29 +494,26 @@ class GltfLoader {
         Image raw;
         try {
             if (gi.bufferView >= 0) {
-                const tinygltf::BufferView *bv =
-                    size_t(gi.bufferView) < model_.bufferViews.size()
-                        ? &model_.bufferViews[size_t(gi.bufferView)]
-                        : nullptr;
+                const tinygltf::BufferView *bv = size_t(gi.bufferView) < model_.bufferViews.size()
+                                                     ? &model_.bufferViews[size_t(gi.bufferView)]
+                                                     : nullptr;
                 size_t stride = 0;
-                const uint8_t *p = viewBytes(gi.bufferView, 0, 1, bv ? bv->byteLength : 0,
-                                             true, label, &stride);
+                const uint8_t *p =
+                    viewBytes(gi.bufferView, 0, 1, bv ? bv->byteLength : 0, true, label, &stride);
                 d.name = file_ + "#image " + std::to_string(index);
                 raw = readImageFromMemory(p, bv->byteLength, d.name, &d.bits);
             } else if (!gi.uri.empty()) {
                 const fs::path path = baseDir_ / percentDecode(gi.uri);
                 const std::string problem = regularFileProblem(path.string(), "an image");
                 if (problem == "file not found")
-                    fail(label + " " + quoted(gi.uri) + " not found (" + path.string() +
-                         ")");
+                    fail(label + " " + quoted(gi.uri) + " not found (" + path.string() + ")");
                 if (!problem.empty())
                     fail(label + " " + quoted(gi.uri) + " (" + path.string() + ") " + problem);
                 d.name = path.string();
                 raw = readImage(d.name, &d.bits);
             } else if (!gi.image.empty()) {
                 d.name = file_ + "#image " + std::to_string(index);
-                raw = readImageFromMemory(gi.image.data(), gi.image.size(), d.name,
-                                          &d.bits);
+                raw = readImageFromMemory(gi.image.data(), gi.image.size(), d.name, &d.bits);
             } else {
                 fail(label + " has no data");
             }
@@ -564,24 +543,19 @@ class GltfLoader {
     TextureRef texture(int index, TextureEncoding encoding, const std::string &what) {
         if (index < 0) return {};
         if (size_t(index) >= model_.textures.size())
-            fail(what + ": texture " + std::to_string(index) +
-                 " does not exist (the file has " +
+            fail(what + ": texture " + std::to_string(index) + " does not exist (the file has " +
                  std::to_string(model_.textures.size()) + ")");
         const auto key = std::make_pair(index, int(encoding));
         if (auto it = textures_.find(key); it != textures_.end()) return {it->second};
         const tinygltf::Texture &gt = model_.textures[size_t(index)];
         std::string extNames;
-        for (const auto &e : gt.extensions)
-            extNames += (extNames.empty() ? "" : ", ") + e.first;
+        for (const auto &e : gt.extensions) extNames += (extNames.empty() ? "" : ", ") + e.first;
         if (gt.source < 0)
             fail("texture " + std::to_string(index) + " has no source image" +
-                 (extNames.empty()
-                      ? ""
-                      : " (it uses " + extNames + ", which is not supported)"));
+                 (extNames.empty() ? "" : " (it uses " + extNames + ", which is not supported)"));
         if (size_t(gt.source) >= model_.images.size())
-            fail("texture " + std::to_string(index) + ": image " +
-                 std::to_string(gt.source) + " does not exist (the file has " +
-                 std::to_string(model_.images.size()) + ")");
+            fail("texture " + std::to_string(index) + ": image " + std::to_string(gt.source) +
+                 " does not exist (the file has " + std::to_string(model_.images.size()) + ")");
         if (!extNames.empty())
             warn(extNames + " is not supported (the fallback source image is used)");
         DecodedImage &img = decodeImage(gt.source);
@@ -619,15 +593,14 @@ class GltfLoader {
         if (mode == int(Wrap::Repeat) || mode == int(Wrap::ClampToEdge) ||
             mode == int(Wrap::MirroredRepeat))
             return Wrap(mode);
-        warn("sampler " + std::to_string(sampler) + " has wrap mode " +
-             std::to_string(mode) + " (allowed: 10497, 33071, 33648): REPEAT used");
+        warn("sampler " + std::to_string(sampler) + " has wrap mode " + std::to_string(mode) +
+             " (allowed: 10497, 33071, 33648): REPEAT used");
         return Wrap::Repeat;
     }
 
     // ---- Materials (glTF: Materials) -------------------------------------------------
 
-    UvTransform readUvTransform(const tinygltf::Value &v, const std::string &what,
-                                int *texCoord) {
+    UvTransform readUvTransform(const tinygltf::Value &v, const std::string &what, int *texCoord) {
         UvTransform t;
         auto number = [&](const tinygltf::Value *x, const char *key) {
             if (!x->IsNumber() || !std::isfinite(x->GetNumberAsDouble()))
@@ -643,13 +616,11 @@ class GltfLoader {
         };
         pair("offset", t.offset);
         pair("scale", t.scale);
-        if (const tinygltf::Value *x = member(v, "rotation"))
-            t.rotation = number(x, "rotation");
+        if (const tinygltf::Value *x = member(v, "rotation")) t.rotation = number(x, "rotation");
         if (const tinygltf::Value *x = member(v, "texCoord")) {
             // A set index; checked before the conversion (1e300 has no int: undefined).
             const double set = number(x, "texCoord");
-            if (!(set >= 0 && set <= std::numeric_limits<int>::max()) ||
-                set != std::floor(set))
+            if (!(set >= 0 && set <= std::numeric_limits<int>::max()) || set != std::floor(set))
                 fail(what + ": KHR_texture_transform texCoord must be a whole number >= 0");
             *texCoord = int(set);
         }
@@ -658,8 +629,8 @@ class GltfLoader {
 
     void loadMaterial(int index) {
         const tinygltf::Material &gm = model_.materials[size_t(index)];
-        const std::string label = "material " + std::to_string(index) +
-                                  (gm.name.empty() ? "" : " " + quoted(gm.name));
+        const std::string label =
+            "material " + std::to_string(index) + (gm.name.empty() ? "" : " " + quoted(gm.name));
         Material m;
         m.name = gm.name.empty() ? "material " + std::to_string(index) : gm.name;
         const auto &pbr = gm.pbrMetallicRoughness;
@@ -669,17 +640,14 @@ class GltfLoader {
         };
         if (pbr.baseColorFactor.size() == 4)
             for (int i = 0; i < 4; ++i)
-                m.baseColorFactor[i] =
-                    finite(pbr.baseColorFactor[size_t(i)], "baseColorFactor");
+                m.baseColorFactor[i] = finite(pbr.baseColorFactor[size_t(i)], "baseColorFactor");
         m.metallicFactor = finite(pbr.metallicFactor, "metallicFactor");
         m.roughnessFactor = finite(pbr.roughnessFactor, "roughnessFactor");
         m.normalScale = finite(gm.normalTexture.scale, "normalTexture.scale");
-        m.occlusionStrength =
-            finite(gm.occlusionTexture.strength, "occlusionTexture.strength");
+        m.occlusionStrength = finite(gm.occlusionTexture.strength, "occlusionTexture.strength");
         if (gm.emissiveFactor.size() == 3)
             for (int i = 0; i < 3; ++i)
-                m.emissiveFactor[i] =
-                    finite(gm.emissiveFactor[size_t(i)], "emissiveFactor");
+                m.emissiveFactor[i] = finite(gm.emissiveFactor[size_t(i)], "emissiveFactor");
         m.doubleSided = gm.doubleSided;
         m.alphaCutoff = finite(gm.alphaCutoff, "alphaCutoff");
         if (gm.alphaMode == "OPAQUE" || gm.alphaMode.empty()) {
@@ -690,34 +658,29 @@ class GltfLoader {
             m.alphaMode = AlphaMode::Blend;
             warn("alphaMode BLEND is not matched (both renderers draw it opaque)");
         } else {
-            fail(label + ": alphaMode " + quoted(gm.alphaMode) +
-                 " (allowed: OPAQUE, MASK, BLEND)");
+            fail(label + ": alphaMode " + quoted(gm.alphaMode) + " (allowed: OPAQUE, MASK, BLEND)");
         }
 
         // Extensions on the material.
         for (const auto &[name, value] : gm.extensions) {
             if (name == "KHR_materials_emissive_strength") {
                 if (const tinygltf::Value *s = member(value, "emissiveStrength")) {
-                    if (!s->IsNumber())
-                        fail(label + ": emissiveStrength is not a number");
-                    m.emissiveStrength =
-                        finite(s->GetNumberAsDouble(), "emissiveStrength");
+                    if (!s->IsNumber()) fail(label + ": emissiveStrength is not a number");
+                    m.emissiveStrength = finite(s->GetNumberAsDouble(), "emissiveStrength");
                 }
             } else if (name == "KHR_materials_specular") {
                 m.hasKhrSpecular = true;
-                if (const tinygltf::Value *s = member(value, "specularFactor");
-                    s && s->IsNumber())
-                    m.khrSpecularFactor =
-                        finite(s->GetNumberAsDouble(), "specularFactor");
+                if (const tinygltf::Value *s = member(value, "specularFactor"); s && s->IsNumber())
+                    m.khrSpecularFactor = finite(s->GetNumberAsDouble(), "specularFactor");
                 if (const tinygltf::Value *c = member(value, "specularColorFactor");
                     c && c->IsArray() && c->ArrayLen() == 3)
                     for (int i = 0; i < 3; ++i)
                         m.khrSpecularColorFactor[i] =
                             finite(c->Get(i).GetNumberAsDouble(), "specularColorFactor");
-                const bool textured = member(value, "specularTexture") ||
-                                      member(value, "specularColorTexture");
-                if (m.khrSpecularFactor != 1.f ||
-                    m.khrSpecularColorFactor != glm::vec3(1.f) || textured)
+                const bool textured =
+                    member(value, "specularTexture") || member(value, "specularColorTexture");
+                if (m.khrSpecularFactor != 1.f || m.khrSpecularColorFactor != glm::vec3(1.f) ||
+                    textured)
                     warn(
                         "KHR_materials_specular is loaded but the shading models do not "
                         "apply it");
@@ -728,22 +691,17 @@ class GltfLoader {
 
         // Texture slots, their texCoord sets and KHR_texture_transform.
         const Slot slots[] = {
-            {"baseColorTexture", pbr.baseColorTexture.index,
-             pbr.baseColorTexture.texCoord, &pbr.baseColorTexture.extensions,
-             TextureEncoding::Srgb, &Material::baseColorTexture},
+            {"baseColorTexture", pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+             &pbr.baseColorTexture.extensions, TextureEncoding::Srgb, &Material::baseColorTexture},
             {"metallicRoughnessTexture", pbr.metallicRoughnessTexture.index,
-             pbr.metallicRoughnessTexture.texCoord,
-             &pbr.metallicRoughnessTexture.extensions, TextureEncoding::Linear,
-             &Material::metallicRoughnessTexture},
+             pbr.metallicRoughnessTexture.texCoord, &pbr.metallicRoughnessTexture.extensions,
+             TextureEncoding::Linear, &Material::metallicRoughnessTexture},
             {"normalTexture", gm.normalTexture.index, gm.normalTexture.texCoord,
-             &gm.normalTexture.extensions, TextureEncoding::Linear,
-             &Material::normalTexture},
+             &gm.normalTexture.extensions, TextureEncoding::Linear, &Material::normalTexture},
             {"occlusionTexture", gm.occlusionTexture.index, gm.occlusionTexture.texCoord,
-             &gm.occlusionTexture.extensions, TextureEncoding::Linear,
-             &Material::occlusionTexture},
+             &gm.occlusionTexture.extensions, TextureEncoding::Linear, &Material::occlusionTexture},
             {"emissiveTexture", gm.emissiveTexture.index, gm.emissiveTexture.texCoord,
-             &gm.emissiveTexture.extensions, TextureEncoding::Srgb,
-             &Material::emissiveTexture},
+             &gm.emissiveTexture.extensions, TextureEncoding::Srgb, &Material::emissiveTexture},
         };
         std::vector<UvTransform> used;  // transforms of the slots on TEXCOORD_0
         for (const Slot &s : slots) {
@@ -752,8 +710,7 @@ class GltfLoader {
             m.*(s.ref) = texture(s.index, s.encoding, what);
             int texCoord = s.texCoord;
             UvTransform t;
-            if (const tinygltf::Value *x =
-                    extension(*s.extensions, "KHR_texture_transform"))
+            if (const tinygltf::Value *x = extension(*s.extensions, "KHR_texture_transform"))
                 t = readUvTransform(*x, what, &texCoord);
             if (texCoord != 0) {
                 warn(label + " " + s.name + " uses TEXCOORD_" + std::to_string(texCoord) +
@@ -763,9 +720,8 @@ class GltfLoader {
             used.push_back(t);
         }
         if (!used.empty()) {
-            const bool same =
-                std::all_of(used.begin(), used.end(),
-                            [&](const UvTransform &t) { return t == used[0]; });
+            const bool same = std::all_of(used.begin(), used.end(),
+                                          [&](const UvTransform &t) { return t == used[0]; });
             if (!same)
                 warn(label +
                      ": its textures use different KHR_texture_transforms: not matched "
@@ -789,10 +745,8 @@ class GltfLoader {
     // ---- Meshes (glTF: Meshes) -------------------------------------------------------
 
     template <int N>
-    std::vector<glm::vec<N, float>> readVectors(int accessor,
-                                                const std::vector<int> &allowed,
-                                                const std::string &label,
-                                                const char *attribute) {
+    std::vector<glm::vec<N, float>> readVectors(int accessor, const std::vector<int> &allowed,
+                                                const std::string &label, const char *attribute) {
         const std::vector<double> raw =
             readAccessor(accessor, N, allowed, label + ": " + attribute);
         std::vector<glm::vec<N, float>> out(raw.size() / N);
@@ -819,29 +773,23 @@ class GltfLoader {
     int buildMesh(int meshIndex, int primIndex) {
         const tinygltf::Mesh &gm = model_.meshes[size_t(meshIndex)];
         const tinygltf::Primitive &prim = gm.primitives[size_t(primIndex)];
-        const std::string meshName =
-            gm.name.empty() ? std::to_string(meshIndex) : quoted(gm.name);
-        const std::string label =
-            "mesh " + meshName + " primitive " + std::to_string(primIndex);
+        const std::string meshName = gm.name.empty() ? std::to_string(meshIndex) : quoted(gm.name);
+        const std::string label = "mesh " + meshName + " primitive " + std::to_string(primIndex);
 
         const int mode = prim.mode < 0 ? kTriangles : prim.mode;
-        if (mode == kPoints || mode == kLines || mode == kLineLoop ||
-            mode == kLineStrip) {
+        if (mode == kPoints || mode == kLines || mode == kLineLoop || mode == kLineStrip) {
             static const char *names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
-            warn(std::string("primitive mode ") + names[mode] +
-                 " is not supported (skipped)");
+            warn(std::string("primitive mode ") + names[mode] + " is not supported (skipped)");
             return -1;
         }
         if (mode != kTriangles && mode != kTriangleStrip && mode != kTriangleFan)
             fail(label + ": unknown primitive mode " + std::to_string(mode));
-        if (!prim.targets.empty())
-            warn("morph targets are not supported (the base shape is used)");
+        if (!prim.targets.empty()) warn("morph targets are not supported (the base shape is used)");
         auto attribute = [&](const char *name) {
             auto it = prim.attributes.find(name);
             return it == prim.attributes.end() ? -1 : it->second;
         };
-        if (attribute("COLOR_0") >= 0)
-            warn("COLOR_0 is not matched (vertex colours are ignored)");
+        if (attribute("COLOR_0") >= 0) warn("COLOR_0 is not matched (vertex colours are ignored)");
         if (attribute("TEXCOORD_1") >= 0) warn("TEXCOORD_1 is not matched (ignored)");
         const int posAcc = attribute("POSITION");
         if (posAcc < 0) {
@@ -852,8 +800,7 @@ class GltfLoader {
         Mesh m;
         m.name = gm.name.empty() ? "mesh " + std::to_string(meshIndex) : gm.name;
         if (gm.primitives.size() > 1) m.name += " primitive " + std::to_string(primIndex);
-        const std::vector<int> quantized = {kFloat, kByte, kUnsignedByte, kShort,
-                                            kUnsignedShort};
+        const std::vector<int> quantized = {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort};
         m.positions = readVectors<3>(posAcc, quantized, label, "POSITION");
         const size_t n = m.positions.size();
         if (n > std::numeric_limits<uint32_t>::max()) fail(label + ": too many vertices");
@@ -871,9 +818,8 @@ class GltfLoader {
             checkCount(m.tangents.size(), "TANGENT");
         }
         if (int a = attribute("TEXCOORD_0"); a >= 0) {
-            m.uv0 =
-                readVectors<2>(a, {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort},
-                               label, "TEXCOORD_0");
+            m.uv0 = readVectors<2>(a, {kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort}, label,
+                                   "TEXCOORD_0");
             checkCount(m.uv0.size(), "TEXCOORD_0");
         } else {
             m.uv0.assign(n, glm::vec2(0.f));
@@ -883,15 +829,15 @@ class GltfLoader {
         // Indices (glTF: Meshes), then triangle lists.
         std::vector<uint32_t> idx;
         if (prim.indices >= 0) {
-            const std::vector<double> raw = readAccessor(
-                prim.indices, 1, {kUnsignedByte, kUnsignedShort, kUnsignedInt},
-                label + ": indices");
+            const std::vector<double> raw =
+                readAccessor(prim.indices, 1, {kUnsignedByte, kUnsignedShort, kUnsignedInt},
+                             label + ": indices");
             idx.resize(raw.size());
             for (size_t i = 0; i < raw.size(); ++i) {
                 if (raw[i] >= double(n))
                     fail(label + ": index " + std::to_string(i) + " is " +
-                         std::to_string(uint64_t(raw[i])) + ", out of range (" +
-                         std::to_string(n) + " vertices)");
+                         std::to_string(uint64_t(raw[i])) + ", out of range (" + std::to_string(n) +
+                         " vertices)");
                 idx[i] = uint32_t(raw[i]);
             }
         } else {
@@ -908,8 +854,8 @@ class GltfLoader {
         if (prim.material >= 0) {
             if (size_t(prim.material) >= model_.materials.size())
                 fail(label + ": material " + std::to_string(prim.material) +
-                     " does not exist (the file has " +
-                     std::to_string(model_.materials.size()) + ")");
+                     " does not exist (the file has " + std::to_string(model_.materials.size()) +
+                     ")");
             m.material = materialOffset_ + prim.material;
             if (const auto &t = uvTransforms_[size_t(prim.material)]; t && m.hasUVs)
                 for (glm::vec2 &uv : m.uv0) {
@@ -1014,15 +960,14 @@ class GltfLoader {
 
     glm::dmat4 localMatrix(int index) const {
         const tinygltf::Node &n = model_.nodes[size_t(index)];
-        const std::string label = "node " + std::to_string(index) +
-                                  (n.name.empty() ? "" : " " + quoted(n.name));
+        const std::string label =
+            "node " + std::to_string(index) + (n.name.empty() ? "" : " " + quoted(n.name));
         auto check = [&](const std::vector<double> &v, size_t size, const char *key) {
             if (!v.empty() && v.size() != size)
-                fail(label + ": " + key + " has " + std::to_string(v.size()) +
-                     " numbers, not " + std::to_string(size));
+                fail(label + ": " + key + " has " + std::to_string(v.size()) + " numbers, not " +
+                     std::to_string(size));
             for (double x : v)
-                if (!std::isfinite(x))
-                    fail(label + ": " + key + " has a non-finite value");
+                if (!std::isfinite(x)) fail(label + ": " + key + " has a non-finite value");
         };
         if (!n.matrix.empty()) {
             check(n.matrix, 16, "matrix");
@@ -1033,9 +978,8 @@ class GltfLoader {
         check(n.scale, 3, "scale");
         glm::dmat4 T(1.0), R(1.0), S(1.0);
         if (!n.translation.empty())
-            T = glm::translate(
-                glm::dmat4(1.0),
-                glm::dvec3(n.translation[0], n.translation[1], n.translation[2]));
+            T = glm::translate(glm::dmat4(1.0),
+                               glm::dvec3(n.translation[0], n.translation[1], n.translation[2]));
         if (!n.rotation.empty()) {
             // glTF stores (x, y, z, w); glm's constructor takes (w, x, y, z).
             glm::dquat q(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
@@ -1043,8 +987,7 @@ class GltfLoader {
             R = glm::mat4_cast(glm::normalize(q));
         }
         if (!n.scale.empty())
-            S = glm::scale(glm::dmat4(1.0),
-                           glm::dvec3(n.scale[0], n.scale[1], n.scale[2]));
+            S = glm::scale(glm::dmat4(1.0), glm::dvec3(n.scale[0], n.scale[1], n.scale[2]));
         return T * R * S;  // glTF (Transformations): M = T * R * S
     }
 
@@ -1086,8 +1029,8 @@ class GltfLoader {
                 continue;
             }
             if (item.node < 0 || size_t(item.node) >= nodeCount)
-                fail("node " + std::to_string(item.node) +
-                     " does not exist (the file has " + std::to_string(nodeCount) + ")");
+                fail("node " + std::to_string(item.node) + " does not exist (the file has " +
+                     std::to_string(nodeCount) + ")");
             if (onPath[size_t(item.node)])
                 fail("node " + std::to_string(item.node) +
                      " is its own ancestor (the node hierarchy has a cycle)");
@@ -1105,22 +1048,19 @@ class GltfLoader {
 
     void visitNode(int index, const glm::dmat4 &world) {
         const tinygltf::Node &n = model_.nodes[size_t(index)];
-        const std::string nodeName =
-            n.name.empty() ? "node " + std::to_string(index) : n.name;
+        const std::string nodeName = n.name.empty() ? "node " + std::to_string(index) : n.name;
         const glm::mat4 model(world);
         // A finite double matrix can overflow float (a translation of 1e39): such a node
         // would put a mesh or a camera at infinity.
         bool finiteInFloat = true;
         for (int c = 0; c < 4; ++c)
             for (int k = 0; k < 4; ++k) finiteInFloat = finiteInFloat && std::isfinite(model[c][k]);
-        if (n.skin >= 0)
-            warn("skins are not supported (meshes are drawn in their bind pose)");
+        if (n.skin >= 0) warn("skins are not supported (meshes are drawn in their bind pose)");
 
         if (n.mesh >= 0) {
             if (size_t(n.mesh) >= model_.meshes.size())
-                fail("node " + std::to_string(index) + ": mesh " +
-                     std::to_string(n.mesh) + " does not exist (the file has " +
-                     std::to_string(model_.meshes.size()) + ")");
+                fail("node " + std::to_string(index) + ": mesh " + std::to_string(n.mesh) +
+                     " does not exist (the file has " + std::to_string(model_.meshes.size()) + ")");
             const glm::mat3 m3(model);
             const float det = glm::determinant(m3);
             if (!finiteInFloat || !std::isfinite(det) || std::abs(det) < 1e-30f) {
@@ -1128,8 +1068,7 @@ class GltfLoader {
                      " has a singular transform (its mesh is skipped)");
             } else {
                 const glm::mat3 normalMatrix = glm::transpose(glm::inverse(m3));
-                for (size_t p = 0; p < model_.meshes[size_t(n.mesh)].primitives.size();
-                     ++p) {
+                for (size_t p = 0; p < model_.meshes[size_t(n.mesh)].primitives.size(); ++p) {
                     const int mi = mesh(n.mesh, int(p));
                     if (mi < 0) continue;
                     Instance inst;
@@ -1145,9 +1084,9 @@ class GltfLoader {
 
         if (n.camera >= 0) {
             if (size_t(n.camera) >= model_.cameras.size())
-                fail("node " + std::to_string(index) + ": camera " +
-                     std::to_string(n.camera) + " does not exist (the file has " +
-                     std::to_string(model_.cameras.size()) + ")");
+                fail("node " + std::to_string(index) + ": camera " + std::to_string(n.camera) +
+                     " does not exist (the file has " + std::to_string(model_.cameras.size()) +
+                     ")");
             const tinygltf::Camera &c = model_.cameras[size_t(n.camera)];
             if (c.type == "perspective") {
                 const auto &p = c.perspective;
@@ -1156,38 +1095,33 @@ class GltfLoader {
                     fail("camera " + std::to_string(n.camera) +
                          ": yfov must be a positive number below pi (radians)");
                 if (!finiteInFloat)
-                    fail("node " + std::to_string(index) + ": camera " +
-                         std::to_string(n.camera) +
+                    fail("node " + std::to_string(index) + ": camera " + std::to_string(n.camera) +
                          ": the node's world transform is not finite in float");
                 CameraDesc d;
                 d.cameraToWorld = model;
                 d.yfov = float(p.yfov);
                 d.znear = std::isfinite(p.znear) && p.znear > 0 ? float(p.znear) : 0.f;
                 d.zfar = std::isfinite(p.zfar) && p.zfar > 0 ? float(p.zfar) : 0.f;
-                d.aspectRatio = std::isfinite(p.aspectRatio) && p.aspectRatio > 0
-                                    ? float(p.aspectRatio)
-                                    : 0.f;
+                d.aspectRatio =
+                    std::isfinite(p.aspectRatio) && p.aspectRatio > 0 ? float(p.aspectRatio) : 0.f;
                 d.source = "glTF camera " + std::to_string(n.camera) +
                            (c.name.empty() ? "" : " " + quoted(c.name));
                 scene_.gltfCameras.push_back(d);
             } else {
                 warn(c.type == "orthographic"
                          ? "orthographic cameras are not supported (ignored)"
-                         : "camera type " + quoted(c.type) +
-                               " is not supported (ignored)");
+                         : "camera type " + quoted(c.type) + " is not supported (ignored)");
             }
         }
 
         if (const tinygltf::Value *ext = extension(n.extensions, "KHR_lights_punctual")) {
             const tinygltf::Value *li = member(*ext, "light");
             if (!li || !li->IsNumber())
-                fail("node " + std::to_string(index) +
-                     ": KHR_lights_punctual has no light index");
+                fail("node " + std::to_string(index) + ": KHR_lights_punctual has no light index");
             const int l = li->GetNumberAsInt();
             if (l < 0 || size_t(l) >= model_.lights.size())
                 fail("node " + std::to_string(index) + ": light " + std::to_string(l) +
-                     " does not exist (the file has " +
-                     std::to_string(model_.lights.size()) + ")");
+                     " does not exist (the file has " + std::to_string(model_.lights.size()) + ")");
             placeLight(l, model);
         }
     }
@@ -1196,8 +1130,8 @@ class GltfLoader {
     // -Z.
     void placeLight(int index, const glm::mat4 &world) {
         const tinygltf::Light &gl = model_.lights[size_t(index)];
-        const std::string label = "light " + std::to_string(index) +
-                                  (gl.name.empty() ? "" : " " + quoted(gl.name));
+        const std::string label =
+            "light " + std::to_string(index) + (gl.name.empty() ? "" : " " + quoted(gl.name));
         Light l;
         if (gl.type == "point")
             l.type = Light::Type::Point;
@@ -1211,8 +1145,7 @@ class GltfLoader {
         }
         l.name = gl.name.empty() ? "light " + std::to_string(index) : gl.name;
         if (gl.color.size() == 3)
-            l.color =
-                glm::vec3(float(gl.color[0]), float(gl.color[1]), float(gl.color[2]));
+            l.color = glm::vec3(float(gl.color[0]), float(gl.color[1]), float(gl.color[2]));
         l.intensity = float(gl.intensity);
         if (!std::isfinite(l.color.x + l.color.y + l.color.z + l.intensity))
             fail(label + ": color or intensity is not a finite number");
@@ -1240,8 +1173,8 @@ class GltfLoader {
     int materialOffset_ = 0;
     int defaultMaterial_ = -1;
     std::vector<std::optional<UvTransform>> uvTransforms_;  // per glTF material, to bake
-    std::map<std::pair<int, int>, int> meshes_;    // (mesh, primitive) -> scene mesh, -1
-    std::map<std::pair<int, int>, int> textures_;  // (texture, encoding) -> scene texture
+    std::map<std::pair<int, int>, int> meshes_;             // (mesh, primitive) -> scene mesh, -1
+    std::map<std::pair<int, int>, int> textures_;           // (texture, encoding) -> scene texture
     std::vector<std::optional<DecodedImage>> images_;
 };
 
@@ -1255,8 +1188,7 @@ void loadGltf(const std::string &path, Scene &scene, const glm::mat4 &rootTransf
     } catch (const InputError &) {
         throw;
     } catch (const std::bad_alloc &) {
-        throw InputError(
-            path, "out of memory while loading (a count in the file is too large?)");
+        throw InputError(path, "out of memory while loading (a count in the file is too large?)");
     } catch (const std::exception &e) {
         throw InputError(path, "cannot load: " + oneLine(e.what()));
     }

@@ -25,12 +25,18 @@ void reserve(Mesh &mesh, size_t vertices, size_t triangles) {
     mesh.indices.reserve(3 * triangles);
 }
 
-uint64_t sphereVertices(int rings) { return uint64_t(rings + 1) * uint64_t(2 * rings + 1); }
+uint64_t sphereVertices(int rings) {
+    return uint64_t(rings + 1) * uint64_t(2 * rings + 1);
+}
 // Two per quad, except the one-triangle rows at the poles.
-uint64_t sphereTriangles(int rings) { return uint64_t(2 * rings) * uint64_t(2 * rings - 2); }
+uint64_t sphereTriangles(int rings) {
+    return uint64_t(2 * rings) * uint64_t(2 * rings - 2);
+}
 }  // namespace
 
-uint64_t sphereBytes(int rings) { return meshBytes(sphereVertices(rings), sphereTriangles(rings)); }
+uint64_t sphereBytes(int rings) {
+    return meshBytes(sphereVertices(rings), sphereTriangles(rings));
+}
 
 uint64_t planeBytes(int cells) {
     return meshBytes(uint64_t(cells + 1) * uint64_t(cells + 1), 2 * uint64_t(cells) * cells);

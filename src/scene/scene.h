@@ -22,17 +22,17 @@ namespace plumb {
 struct Mesh {
     std::string name;
     std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;    // unit length
-    std::vector<glm::vec4> tangents;   // xyz unit, perpendicular to the normal; w = +-1
-    std::vector<glm::vec2> uv0;        // glTF convention: (0, 0) top-left of the image
-    std::vector<uint32_t> indices;     // three per triangle
-    int material = 0;                  // index into Scene::materials
+    std::vector<glm::vec3> normals;   // unit length
+    std::vector<glm::vec4> tangents;  // xyz unit, perpendicular to the normal; w = +-1
+    std::vector<glm::vec2> uv0;       // glTF convention: (0, 0) top-left of the image
+    std::vector<uint32_t> indices;    // three per triangle
+    int material = 0;                 // index into Scene::materials
 
     // Provenance, for `plumb info` and for tests.
     bool generatedNormals = false;
     bool generatedTangents = false;
     bool hasUVs = true;
-    int degenerateUVTriangles = 0;     // triangles whose UV area is zero (tangent fallback)
+    int degenerateUVTriangles = 0;  // triangles whose UV area is zero (tangent fallback)
 
     size_t triangleCount() const { return indices.size() / 3; }
 };
@@ -52,17 +52,17 @@ struct Material {
     std::string name;
     glm::vec4 baseColorFactor{1.f};
     float metallicFactor = 1.f;
-    float roughnessFactor = 1.f;        // perceptual roughness; alpha = roughness^2
+    float roughnessFactor = 1.f;  // perceptual roughness; alpha = roughness^2
     float normalScale = 1.f;
     float occlusionStrength = 1.f;
     glm::vec3 emissiveFactor{0.f};
-    float emissiveStrength = 1.f;       // KHR_materials_emissive_strength
-    float specularFactor = 1.f;         // plumb's knob (not KHR_materials_specular)
-    TextureRef baseColorTexture;        // sRGB
+    float emissiveStrength = 1.f;         // KHR_materials_emissive_strength
+    float specularFactor = 1.f;           // plumb's knob (not KHR_materials_specular)
+    TextureRef baseColorTexture;          // sRGB
     TextureRef metallicRoughnessTexture;  // linear; G = roughness, B = metallic
-    TextureRef normalTexture;           // linear, OpenGL (+Y) tangent space
-    TextureRef occlusionTexture;        // linear; R
-    TextureRef emissiveTexture;         // sRGB
+    TextureRef normalTexture;             // linear, OpenGL (+Y) tangent space
+    TextureRef occlusionTexture;          // linear; R
+    TextureRef emissiveTexture;           // sRGB
     bool doubleSided = false;
     AlphaMode alphaMode = AlphaMode::Opaque;
     float alphaCutoff = 0.5f;
@@ -84,8 +84,8 @@ struct Instance {
     int mesh = 0;
     glm::mat4 model{1.f};
     glm::mat3 normalMatrix{1.f};
-    std::string node;   // the glTF node name, or "objects[i]"
-    int objectId = 0;   // unique per instance, written to the objectId layer
+    std::string node;  // the glTF node name, or "objects[i]"
+    int objectId = 0;  // unique per instance, written to the objectId layer
 };
 
 // KHR_lights_punctual light in world space. Units as the extension defines them and
@@ -97,11 +97,11 @@ struct Light {
     std::string name;
     glm::vec3 color{1.f};
     float intensity = 1.f;
-    glm::vec3 position{0.f};            // point, spot
+    glm::vec3 position{0.f};              // point, spot
     glm::vec3 direction{0.f, 0.f, -1.f};  // unit; the direction the light travels
-    float innerConeAngle = 0.f;         // spot, radians
+    float innerConeAngle = 0.f;           // spot, radians
     float outerConeAngle = 0.785398163f;  // spot, radians (pi / 4 default)
-    std::optional<float> range;         // recorded; ignored by both renderers (warning)
+    std::optional<float> range;           // recorded; ignored by both renderers (warning)
 };
 
 // The camera as the scene describes it: a pose and a vertical field of view. Pixel-level
@@ -117,13 +117,16 @@ struct CameraDesc {
 struct Bounds {
     glm::vec3 lo{1e30f}, hi{-1e30f};
     bool empty() const { return lo.x > hi.x; }
-    void extend(glm::vec3 p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
+    void extend(glm::vec3 p) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
     glm::vec3 center() const { return 0.5f * (lo + hi); }
     float radius() const { return 0.5f * glm::length(hi - lo); }
 };
 
 struct Scene {
-    std::string file;   // the scene file (or glTF) it was loaded from
+    std::string file;  // the scene file (or glTF) it was loaded from
     // Every file read while loading (scene file, glTF and its buffers and images, textures,
     // environment sources): what no output may overwrite (cli/command.h).
     std::vector<std::string> inputFiles;

@@ -31,15 +31,15 @@ constexpr double kFloatMax = 3.4028234663852886e38;  // FLT_MAX
 // Reads one JSON object of the scene file, naming the key path in every error
 // ("objects[1].material.roughness"), and rejecting keys it was not asked about.
 class Reader {
-public:
+  public:
     Reader(const std::string &file, const json &j, std::string path)
         : file_(file), j_(j), path_(std::move(path)) {
         if (!j_.is_object()) fail("must be an object");
     }
 
     [[noreturn]] void fail(const std::string &what) const {
-        throw InputError(file_, (path_.empty() ? std::string("scene") : "'" + path_ + "'") +
-                                    " " + what);
+        throw InputError(file_,
+                         (path_.empty() ? std::string("scene") : "'" + path_ + "'") + " " + what);
     }
     [[noreturn]] void failKey(const std::string &key, const std::string &what) const {
         throw InputError(file_, "'" + keyPath(key) + "' " + what);
@@ -135,8 +135,8 @@ public:
     }
     std::string resolve(const std::string &key, const std::string &rel) {
         if (rel.empty()) failKey(key, "must name a file");
-        fs::path p = fs::path(rel).is_absolute() ? fs::path(rel)
-                                                  : fs::path(file_).parent_path() / rel;
+        fs::path p =
+            fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(file_).parent_path() / rel;
         std::error_code ec;
         if (!fs::exists(p, ec)) failKey(key, "names " + p.string() + ", which does not exist");
         // Only regular files are read (core/input_file.h): a FIFO would block forever.
@@ -151,24 +151,28 @@ public:
             if (known_.count(it.key())) continue;
             std::string list;
             for (const std::string &k : known_) list += (list.empty() ? "" : ", ") + k;
-            throw InputError(file_, "unknown key '" + keyPath(it.key()) + "' (known here: " +
-                                        list + ")");
+            throw InputError(file_,
+                             "unknown key '" + keyPath(it.key()) + "' (known here: " + list + ")");
         }
     }
 
     const std::string &file() const { return file_; }
     const std::string &path() const { return path_; }
 
-private:
+  private:
     static std::string typeName(const json &v) {
         return std::string(v.type_name()) + " " + v.dump();
     }
     static std::string range(float lo, float hi) {
         std::ostringstream s;
-        if (std::isinf(lo) && std::isinf(hi)) s << "any finite number";
-        else if (std::isinf(hi)) s << ">= " << lo;
-        else if (std::isinf(lo)) s << "<= " << hi;
-        else s << lo << " to " << hi;
+        if (std::isinf(lo) && std::isinf(hi))
+            s << "any finite number";
+        else if (std::isinf(hi))
+            s << ">= " << lo;
+        else if (std::isinf(lo))
+            s << "<= " << hi;
+        else
+            s << lo << " to " << hi;
         return s.str();
     }
 
@@ -178,8 +182,12 @@ private:
     std::set<std::string> known_;
 };
 
-bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-bool finite(const glm::mat3 &m) { return finite(m[0]) && finite(m[1]) && finite(m[2]); }
+bool finite(glm::vec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+bool finite(const glm::mat3 &m) {
+    return finite(m[0]) && finite(m[1]) && finite(m[2]);
+}
 bool finite(const glm::mat4 &m) {
     for (int c = 0; c < 4; ++c)
         for (int k = 0; k < 4; ++k)
@@ -197,8 +205,7 @@ Bounds meshBounds(const Mesh &mesh, const glm::mat4 &model) {
 // `key` (rings, cells) would make a mesh of `bytes`: held to the memory budget.
 void checkMeshBudget(Reader &r, const std::string &key, int value, uint64_t bytes) {
     const std::string over = overMemoryBudget(bytes);
-    if (!over.empty())
-        r.failKey(key, "is " + std::to_string(value) + ": the mesh " + over);
+    if (!over.empty()) r.failKey(key, "is " + std::to_string(value) + ": the mesh " + over);
 }
 
 int addTexture(Scene &scene, Reader &r, const std::string &key, TextureEncoding encoding,
@@ -216,7 +223,8 @@ int addTexture(Scene &scene, Reader &r, const std::string &key, TextureEncoding 
     Image stored = readImage(path, &bits);
     if (encoding == TextureEncoding::Srgb && isFloatImageFile(path, bits)) {
         // A float file holds linear values already: decoding it as sRGB would be wrong.
-        scene.warnings.add(r.file() + ": '" + r.keyPath(key) + "' is a float image, read as "
+        scene.warnings.add(r.file() + ": '" + r.keyPath(key) +
+                           "' is a float image, read as "
                            "linear colour (not sRGB-decoded)");
         encoding = TextureEncoding::Linear;
     }
@@ -227,8 +235,8 @@ int addTexture(Scene &scene, Reader &r, const std::string &key, TextureEncoding 
         throw InputError(path, "out of memory while loading (texture " +
                                    std::to_string(stored.width) + "x" +
                                    std::to_string(stored.height) + " as RGBA float, " +
-                                   formatBytes(saturatingProduct({uint64_t(stored.width),
-                                                                  uint64_t(stored.height), 16})) +
+                                   formatBytes(saturatingProduct(
+                                       {uint64_t(stored.width), uint64_t(stored.height), 16})) +
                                    " a copy)");
     }
     t.wrapS = t.wrapT = wrap;
@@ -254,15 +262,17 @@ Material readMaterial(Scene &scene, Reader &r, const std::string &defaultName) {
     m.occlusionStrength = r.number("occlusionStrength", 1.f, 0.f, 1.f);
     m.doubleSided = r.boolean("doubleSided", false);
     std::string mode = r.choice("alphaMode", "OPAQUE", {"OPAQUE", "MASK", "BLEND"});
-    m.alphaMode = mode == "MASK" ? AlphaMode::Mask
-                  : mode == "BLEND" ? AlphaMode::Blend : AlphaMode::Opaque;
+    m.alphaMode = mode == "MASK"    ? AlphaMode::Mask
+                  : mode == "BLEND" ? AlphaMode::Blend
+                                    : AlphaMode::Opaque;
     if (m.alphaMode == AlphaMode::Blend)
         scene.warnings.add(r.file() + ": '" + r.path() +
                            ".alphaMode' BLEND is rendered as OPAQUE by both renderers");
     m.alphaCutoff = r.number("alphaCutoff", 0.5f, 0.f, 1.f);
     std::string wrap = r.choice("wrap", "repeat", {"repeat", "clamp", "mirror"});
-    Wrap w = wrap == "clamp" ? Wrap::ClampToEdge
-             : wrap == "mirror" ? Wrap::MirroredRepeat : Wrap::Repeat;
+    Wrap w = wrap == "clamp"    ? Wrap::ClampToEdge
+             : wrap == "mirror" ? Wrap::MirroredRepeat
+                                : Wrap::Repeat;
     const TextureEncoding srgb = TextureEncoding::Srgb, linear = TextureEncoding::Linear;
     m.baseColorTexture.texture = addTexture(scene, r, "baseColorTexture", srgb, w);
     m.emissiveTexture.texture = addTexture(scene, r, "emissiveTexture", srgb, w);
@@ -327,8 +337,9 @@ void readObject(Scene &scene, Reader &r, int index) {
 void readEnvironment(Scene &scene, Reader &r) {
     int kinds = int(r.has("cubemap")) + int(r.has("equirect")) + int(r.has("constant"));
     if (kinds != 1)
-        r.fail("must have exactly one of \"cubemap\" (6 files), \"equirect\" (a file) or "
-               "\"constant\" ([r, g, b])");
+        r.fail(
+            "must have exactly one of \"cubemap\" (6 files), \"equirect\" (a file) or "
+            "\"constant\" ([r, g, b])");
     const int resolution = r.integer("resolution", 0, 0, 16384);
     if (resolution > 0) {
         const std::string over = overMemoryBudget(cubemapBytes(resolution));
@@ -340,13 +351,15 @@ void readEnvironment(Scene &scene, Reader &r) {
     // clamped (env_loader.h), so that a broken HDR is never smoothed over silently.
     const bool clamp = r.boolean("clamp", false);
     if (clamp && r.has("constant"))
-        r.failKey("clamp", "applies to image environments (cubemap, equirect), not to a "
-                           "constant");
+        r.failKey("clamp",
+                  "applies to image environments (cubemap, equirect), not to a "
+                  "constant");
     if (r.has("cubemap")) {
         const json &faces = r.raw("cubemap");
         if (!faces.is_array() || faces.size() != 6)
-            r.failKey("cubemap", "must list 6 files: right, left, top, bottom, front, back "
-                                 "(+X -X +Y -Y +Z -Z)");
+            r.failKey("cubemap",
+                      "must list 6 files: right, left, top, bottom, front, back "
+                      "(+X -X +Y -Y +Z -Z)");
         std::array<std::string, 6> files;
         for (int i = 0; i < 6; ++i) {
             if (!faces[i].is_string())
@@ -373,7 +386,8 @@ Light readLight(Scene &scene, Reader &r, int index) {
     Light l;
     std::string type = r.choice("type", "point", {"point", "directional", "spot"});
     l.type = type == "directional" ? Light::Type::Directional
-             : type == "spot" ? Light::Type::Spot : Light::Type::Point;
+             : type == "spot"      ? Light::Type::Spot
+                                   : Light::Type::Point;
     l.name = r.string("name", "lights[" + std::to_string(index) + "]");
     l.color = r.vec3("color", glm::vec3(1.f));
     l.intensity = r.number("intensity", 1.f, 0.f);
@@ -461,11 +475,11 @@ std::string readText(const std::string &path) {
 // (an extent over about 1e19 overflows the radius) are an InputError, not a camera at
 // infinity.
 CameraDesc framedCamera(const Scene &scene, const std::string &path) {
-    CameraDesc c = frameBounds(scene.worldBounds(), scene.camera.yfov, scene.width,
-                               scene.height);
+    CameraDesc c = frameBounds(scene.worldBounds(), scene.camera.yfov, scene.width, scene.height);
     if (!finite(c.cameraToWorld))
-        throw InputError(path, "the scene is too large to frame a camera on (its bounds "
-                               "overflow float arithmetic); give a \"camera\" in a scene file");
+        throw InputError(path,
+                         "the scene is too large to frame a camera on (its bounds "
+                         "overflow float arithmetic); give a \"camera\" in a scene file");
     return c;
 }
 
@@ -496,7 +510,8 @@ Scene loadSceneFile(const std::string &path) {
         } else if (g.is_array()) {
             for (size_t i = 0; i < g.size(); ++i) {
                 if (!g[i].is_string()) r.failKey("gltf", "must hold file names");
-                files.push_back(r.resolve("gltf[" + std::to_string(i) + "]", g[i].get<std::string>()));
+                files.push_back(
+                    r.resolve("gltf[" + std::to_string(i) + "]", g[i].get<std::string>()));
             }
         } else {
             r.failKey("gltf", "must be a file name or a list of them");
@@ -565,12 +580,13 @@ Scene loadScene(const std::string &path) {
     try {
         return loadSceneFile(path);
     } catch (const std::bad_alloc &) {
-        throw InputError(path, "out of memory while loading the scene (the memory budget "
-                               "per input is " + formatBytes(memoryBudget()) +
-                                   "; --memory-limit SIZE lowers it)");
+        throw InputError(path,
+                         "out of memory while loading the scene (the memory budget "
+                         "per input is " +
+                             formatBytes(memoryBudget()) + "; --memory-limit SIZE lowers it)");
     } catch (const std::length_error &e) {
-        throw InputError(path, std::string("out of memory while loading the scene (") +
-                                   e.what() + ")");
+        throw InputError(path,
+                         std::string("out of memory while loading the scene (") + e.what() + ")");
     }
 }
 

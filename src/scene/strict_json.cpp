@@ -18,7 +18,7 @@ using json = nlohmann::json;
 // names so far, so that every error can name its key path. (nlohmann gives a position only
 // to parse errors; a duplicate key is named by its path alone.)
 class StrictBuilder {
-public:
+  public:
     StrictBuilder(const std::string &file, const std::string &text, json &root)
         : file_(file), text_(text), root_(root) {}
 
@@ -45,8 +45,7 @@ public:
         return true;
     }
 
-    bool parse_error(std::size_t position, const std::string &token,
-                     const json::exception &e) {
+    bool parse_error(std::size_t position, const std::string &token, const json::exception &e) {
         const std::string where = lineColumn(position);
         // nlohmann's messages start "[json.exception.parse_error.101] parse error at line
         // L, column C: ..."; keep the part after "C: " (the position is said here).
@@ -58,16 +57,16 @@ public:
             msg = msg.substr(colon + 2);
         if (e.id == 406)  // out_of_range.406: a number overflows a double
             // At the number's first character: `position` is just past its last one.
-            throw InputError(
-                file_, "number " + printable(token) + " at " +
-                           lineColumn(position - std::min(position, token.size()) + 1) +
-                           pathText("at") +
-                           " does not fit a double (its magnitude is above 1.8e308)");
+            throw InputError(file_,
+                             "number " + printable(token) + " at " +
+                                 lineColumn(position - std::min(position, token.size()) + 1) +
+                                 pathText("at") +
+                                 " does not fit a double (its magnitude is above 1.8e308)");
         throw InputError(file_, "malformed JSON at " + where + pathText("near") + ": " +
                                     printable(oneLine(msg)));
     }
 
-private:
+  private:
     struct Frame {
         json *value;
         std::set<std::string> names;  // objects: the names so far
@@ -147,8 +146,10 @@ private:
     std::string lineColumn(std::size_t position) const {
         size_t line = 1, column = 0;
         for (size_t i = 0; i < position && i < text_.size(); ++i) {
-            if (text_[i] == '\n') ++line, column = 0;
-            else ++column;
+            if (text_[i] == '\n')
+                ++line, column = 0;
+            else
+                ++column;
         }
         return "line " + std::to_string(line) + ", column " + std::to_string(column);
     }

@@ -53,9 +53,7 @@ uint32_t floatKey(float f) {
 // Exact (position, normal, uv) identity, as MikkTSpace welds vertices before grouping.
 struct VertexKey {
     uint32_t v[8];
-    bool operator==(const VertexKey &o) const {
-        return std::memcmp(v, o.v, sizeof v) == 0;
-    }
+    bool operator==(const VertexKey &o) const { return std::memcmp(v, o.v, sizeof v) == 0; }
 };
 struct VertexKeyHash {
     size_t operator()(const VertexKey &k) const {
@@ -128,11 +126,10 @@ void generateNormals(Mesh &mesh) {
         for (int dz = -1; dz <= 1 && !found; ++dz)
             for (int dy = -1; dy <= 1 && !found; ++dy)
                 for (int dx = -1; dx <= 1 && !found; ++dx) {
-                    auto range =
-                        grid.equal_range(cellHash(Cell{c.x + dx, c.y + dy, c.z + dz}));
+                    auto range = grid.equal_range(cellHash(Cell{c.x + dx, c.y + dy, c.z + dz}));
                     for (auto it = range.first; it != range.second; ++it) {
-                        glm::dvec3 d = glm::dvec3(mesh.positions[it->second]) -
-                                       glm::dvec3(mesh.positions[v]);
+                        glm::dvec3 d =
+                            glm::dvec3(mesh.positions[it->second]) - glm::dvec3(mesh.positions[v]);
                         if (glm::dot(d, d) <= eps * eps) {
                             rep[v] = rep[it->second];
                             found = true;
@@ -148,15 +145,14 @@ void generateNormals(Mesh &mesh) {
     std::vector<glm::dvec3> acc(n, glm::dvec3(0.0)), plain(n, glm::dvec3(0.0));
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
         const uint32_t i[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
-        const glm::dvec3 p[3] = {glm::dvec3(mesh.positions[i[0]]),
-                                 glm::dvec3(mesh.positions[i[1]]),
+        const glm::dvec3 p[3] = {glm::dvec3(mesh.positions[i[0]]), glm::dvec3(mesh.positions[i[1]]),
                                  glm::dvec3(mesh.positions[i[2]])};
         const glm::dvec3 fn = glm::cross(p[1] - p[0], p[2] - p[0]);
         if (!(glm::dot(fn, fn) > 0)) continue;  // zero area: no direction to add
         for (int k = 0; k < 3; ++k) {
             glm::dvec3 a = p[(k + 1) % 3] - p[k], c = p[(k + 2) % 3] - p[k];
-            double angle = std::acos(std::clamp(
-                glm::dot(a, c) / (glm::length(a) * glm::length(c)), -1.0, 1.0));
+            double angle = std::acos(
+                std::clamp(glm::dot(a, c) / (glm::length(a) * glm::length(c)), -1.0, 1.0));
             acc[rep[i[k]]] += fn * angle;
             plain[rep[i[k]]] += fn;
         }
@@ -168,8 +164,7 @@ void generateNormals(Mesh &mesh) {
     for (size_t v = 0; v < n; ++v) {
         glm::dvec3 s = acc[rep[v]];
         if (!(glm::length(s) > 0)) s = plain[rep[v]];
-        mesh.normals[v] =
-            glm::length(s) > 0 ? glm::vec3(glm::normalize(s)) : glm::vec3(0, 0, 1);
+        mesh.normals[v] = glm::length(s) > 0 ? glm::vec3(glm::normalize(s)) : glm::vec3(0, 0, 1);
     }
     mesh.generatedNormals = true;
 }
@@ -193,8 +188,8 @@ void generateTangents(Mesh &mesh) {
     for (size_t v = 0; v < nv; ++v) {
         const glm::vec3 &p = mesh.positions[v], &nn = mesh.normals[v];
         const glm::vec2 &uv = mesh.uv0[v];
-        VertexKey k{{floatKey(p.x), floatKey(p.y), floatKey(p.z), floatKey(nn.x),
-                     floatKey(nn.y), floatKey(nn.z), floatKey(uv.x), floatKey(uv.y)}};
+        VertexKey k{{floatKey(p.x), floatKey(p.y), floatKey(p.z), floatKey(nn.x), floatKey(nn.y),
+                     floatKey(nn.z), floatKey(uv.x), floatKey(uv.y)}};
         weld[v] = weldIds.emplace(k, uint32_t(weldIds.size())).first->second;
     }
 
@@ -211,10 +206,8 @@ void generateTangents(Mesh &mesh) {
     int degenerateUV = 0;
     for (size_t t = 0; t < nt; ++t) {
         const uint32_t *i = &mesh.indices[3 * t];
-        const glm::dvec3 e1 =
-            glm::dvec3(mesh.positions[i[1]]) - glm::dvec3(mesh.positions[i[0]]);
-        const glm::dvec3 e2 =
-            glm::dvec3(mesh.positions[i[2]]) - glm::dvec3(mesh.positions[i[0]]);
+        const glm::dvec3 e1 = glm::dvec3(mesh.positions[i[1]]) - glm::dvec3(mesh.positions[i[0]]);
+        const glm::dvec3 e2 = glm::dvec3(mesh.positions[i[2]]) - glm::dvec3(mesh.positions[i[0]]);
         const glm::dvec2 d1 = glm::dvec2(mesh.uv0[i[1]]) - glm::dvec2(mesh.uv0[i[0]]);
         const glm::dvec2 d2 = glm::dvec2(mesh.uv0[i[2]]) - glm::dvec2(mesh.uv0[i[0]]);
         const double det = d1.x * d2.y - d2.x * d1.y;
@@ -250,10 +243,10 @@ void generateTangents(Mesh &mesh) {
             const glm::dvec3 tp = f.dPdu - N * glm::dot(N, f.dPdu);
             const glm::dvec3 bp = -f.dPdv + N * glm::dot(N, f.dPdv);
             if (!(glm::length(tp) > 0)) continue;  // dP/du along N (or zero area)
-            const double angle = cornerAngle(
-                glm::dvec3(mesh.positions[v]),
-                glm::dvec3(mesh.positions[mesh.indices[3 * t + (k + 1) % 3]]),
-                glm::dvec3(mesh.positions[mesh.indices[3 * t + (k + 2) % 3]]), N);
+            const double angle =
+                cornerAngle(glm::dvec3(mesh.positions[v]),
+                            glm::dvec3(mesh.positions[mesh.indices[3 * t + (k + 1) % 3]]),
+                            glm::dvec3(mesh.positions[mesh.indices[3 * t + (k + 2) % 3]]), N);
             if (!(angle > 0)) continue;  // zero-area corner: contributes no direction
             const uint64_t key = (uint64_t(weld[v]) << 1) | (f.orient > 0 ? 1u : 0u);
             auto [it, inserted] = groupIds.emplace(key, uint32_t(groups.size()));
@@ -295,8 +288,7 @@ void generateTangents(Mesh &mesh) {
     std::vector<uint32_t> bestGroupOfWeld(weldIds.size(), kNone);
     for (const auto &[key, g] : groupIds) {
         uint32_t w = uint32_t(key >> 1);
-        if (bestGroupOfWeld[w] == kNone ||
-            groups[g].weight > groups[bestGroupOfWeld[w]].weight)
+        if (bestGroupOfWeld[w] == kNone || groups[g].weight > groups[bestGroupOfWeld[w]].weight)
             bestGroupOfWeld[w] = g;
     }
     for (size_t c = 0; c < nc; ++c) {
@@ -337,8 +329,7 @@ void generateTangents(Mesh &mesh) {
         mesh.indices[c] = it->second;
     }
     for (size_t v = 0; v < nv; ++v)
-        if (slotGroup[v] == kNone)
-            tangents[v] = glm::vec4(anyPerpendicular(mesh.normals[v]), 1.f);
+        if (slotGroup[v] == kNone) tangents[v] = glm::vec4(anyPerpendicular(mesh.normals[v]), 1.f);
     mesh.tangents = std::move(tangents);
     mesh.generatedTangents = true;
     mesh.degenerateUVTriangles = degenerateUV;
