@@ -79,7 +79,8 @@ Film AovIntegrator::render(const RenderContext &ctx, const RenderOptions &o,
         }
         const ShadingPoint sp = makeShadingPoint(scene, hit, ray.dir, o.inputs);
         const glm::vec3 v = -ray.dir, n = sp.n;
-        put(beauty, x, y, {sp.baseColor.r, sp.baseColor.g, sp.baseColor.b, 1.f});
+        const glm::vec3 unlit = shadeUnlitTexture(sp);  // the unlit-texture level's colour
+        put(beauty, x, y, {unlit.r, unlit.g, unlit.b, 1.f});
         put(N, x, y, {n.x, n.y, n.z});
         put(Ng, x, y, {sp.ng.x, sp.ng.y, sp.ng.z});
         put(T, x, y, {sp.tangent.x, sp.tangent.y, sp.tangent.z, sp.tangent.w});
