@@ -14,6 +14,26 @@ glm::vec4 texel(const Scene &scene, const TextureRef &ref, bool enabled, glm::ve
 // The 1x1 texel the harness binds for a missing normal map (docs/CONTRACT.md "Shader contract").
 constexpr glm::vec4 kFlatNormalTexel(0.5f, 0.5f, 1.f, 1.f);
 
+// What a program's sampler of role `t` returns at `uv`: the material's texture of that role
+// when the program reads it, else the 1x1 default the harness binds (white; flat for the
+// normal map).
+glm::vec4 samplerTexel(const Scene &scene, const Material &mat, const ShadeInputs &in,
+                       TextureRole t, glm::vec2 uv) {
+    switch (t) {
+        case TextureRole::BaseColor:
+            return texel(scene, mat.baseColorTexture, in.baseColorTexture, uv);
+        case TextureRole::MetallicRoughness:
+            return texel(scene, mat.metallicRoughnessTexture, in.metallicRoughnessTexture, uv);
+        case TextureRole::Normal:
+            return texel(scene, mat.normalTexture, in.normalTexture, uv, kFlatNormalTexel);
+        case TextureRole::Occlusion:
+            return texel(scene, mat.occlusionTexture, in.occlusionTexture, uv);
+        case TextureRole::Emissive:
+            return texel(scene, mat.emissiveTexture, in.emissiveTexture, uv);
+    }
+    return glm::vec4(1.f);
+}
+
 // The texture and tangent-space switches (materials/mistakes.h) at the lines they change, as
 // in shading_point.glsl; `m` is NoMistakes (the reference) or a hypothesis's Mistakes.
 template <class Policy>
@@ -60,34 +80,27 @@ ShadingPoint makeShadingPointWith(const Scene &scene, const Hit &hit, glm::vec3 
 
     if (m[M::UvVFlipped]) sp.uv.y = 1.f - sp.uv.y;
 
-    // Material inputs. texture-units-swapped reads one role's texture in another's place.
-    const TextureSwap swap = m.textureSwap;
-    glm::vec4 bc = swap == TextureSwap::NormalAsBaseColor
-                       ? texel(scene, mat.normalTexture, in.normalTexture, sp.uv, kFlatNormalTexel)
-                       : texel(scene, mat.baseColorTexture, in.baseColorTexture, sp.uv);
+    // Material inputs. texture-units-swapped: a role reads another role's texture
+    // (m.textureFor(role); the role's own in the reference).
+    using R = TextureRole;
+    auto read = [&](R role) { return samplerTexel(scene, mat, in, m.textureFor(role), sp.uv); };
+    glm::vec4 bc = read(R::BaseColor);
     if (m[M::BasecolorDecodedTwice]) bc = glm::vec4(glm::pow(glm::vec3(bc), glm::vec3(2.2f)), bc.a);
     sp.baseColor = glm::vec3(mat.baseColorFactor) * glm::vec3(bc);
     sp.alpha = mat.baseColorFactor.a * bc.a;
-    const glm::vec4 mr =
-        swap == TextureSwap::OcclusionAsRoughness
-            ? texel(scene, mat.occlusionTexture, in.occlusionTexture, sp.uv)
-            : texel(scene, mat.metallicRoughnessTexture, in.metallicRoughnessTexture, sp.uv);
+    const glm::vec4 mr = read(R::MetallicRoughness);
     sp.metallic = mat.metallicFactor * mr.b;
     sp.perceptualRoughness = mat.roughnessFactor * mr.g;
-    const glm::vec4 ao = texel(scene, mat.occlusionTexture, in.occlusionTexture, sp.uv);
+    const glm::vec4 ao = read(R::Occlusion);
     sp.occlusion =
         m[M::OcclusionStrengthIgnored] ? ao.r : 1.f + mat.occlusionStrength * (ao.r - 1.f);
-    const glm::vec4 em = texel(scene, mat.emissiveTexture, in.emissiveTexture, sp.uv);
+    const glm::vec4 em = read(R::Emissive);
     sp.emission = in.emission ? mat.emissive() * glm::vec3(em) : glm::vec3(0.f);
     sp.specularFactor = mat.specularFactor;
 
     // Shading normal: "no normal map" equals mapping with the default texel (0.5, 0.5, 1),
     // which perturbNormal turns into normalize(N) exactly.
-    glm::vec3 nmap(0.5f, 0.5f, 1.f);
-    if (swap == TextureSwap::BaseColorAsNormal)
-        nmap = glm::vec3(texel(scene, mat.baseColorTexture, in.baseColorTexture, sp.uv));
-    else if (in.normalTexture && mat.normalTexture.valid())
-        nmap = glm::vec3(sampleBilinear(scene.textures[mat.normalTexture.texture], sp.uv));
+    const glm::vec3 nmap(read(R::Normal));
     sp.n = perturbNormal(nmap, mat.normalScale, N, T, w, m);
     sp.nInterp = glm::normalize(N);
     glm::vec3 Tn = glm::normalize(T);

@@ -112,7 +112,8 @@ const std::vector<MistakeInfo> kCatalogue = {
      "albedo = pow(texture(colorTexture, uv).rgb, 2.2) although the texture is decoded already",
      "albedo = texture(colorTexture, uv).rgb (the harness decodes sRGB textures)"},
     {M::TextureUnitsSwapped, "texture-units-swapped", S::Output,
-     "one texture sampled where another belongs (e.g. the normal map as base colour)",
+     "a texture sampled where another belongs: any role reading another role's texture (one "
+     "way, both ways, a cycle, one texture in two roles; the detail names each)",
      "each sampler bound to its texture unit (docs/CONTRACT.md \"Samplers and textures\")"},
 
     {M::IrradianceMissingInvPi, "irradiance-missing-inv-pi", S::Precompute,
@@ -210,11 +211,30 @@ std::string mistakeDefine(const std::string &id) {
     return d;
 }
 
+const char *textureSamplerName(TextureRole r) {
+    static const char *names[kTextureRoles] = {"colorTexture", "metallicRoughnessTexture",
+                                               "normalTexture", "occlusionTexture",
+                                               "emissiveTexture"};
+    return names[int(r)];
+}
+
+const char *textureRoleDefine(TextureRole r) {
+    static const char *names[kTextureRoles] = {"BASE_COLOR", "METALLIC_ROUGHNESS", "NORMAL",
+                                               "OCCLUSION", "EMISSIVE"};
+    return names[int(r)];
+}
+
+bool Mistakes::texturesRebound() const {
+    for (int r = 0; r < kTextureRoles; ++r)
+        if (int(textureRead[r]) != r) return true;
+    return false;
+}
+
 bool Mistakes::any() const {
     for (bool b : on)
         if (b) return true;
-    return cubePermutation != 0 || textureSwap != TextureSwap::None || alphaPower != 2.f ||
-           exposure != 1.f || outputPower != 1.f;
+    return cubePermutation != 0 || texturesRebound() || alphaPower != 2.f || exposure != 1.f ||
+           outputPower != 1.f;
 }
 
 }  // namespace plumb

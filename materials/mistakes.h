@@ -52,7 +52,7 @@ enum class MistakeId {
     Gamma22VsSrgb,          // gamma-2.2-vs-srgb
     TonemapNotDisabled,     // tonemap-not-disabled
     BasecolorDecodedTwice,  // basecolor-decoded-twice
-    TextureUnitsSwapped,    // texture-units-swapped (Mistakes::textureSwap)
+    TextureUnitsSwapped,    // texture-units-swapped (Mistakes::textureRead)
     // ---- The user's precomputation shaders, table against table ----------------------------
     IrradianceMissingInvPi,    // irradiance-missing-inv-pi
     PrefilterWeightingWrong,   // prefilter-weighting-wrong
@@ -100,21 +100,28 @@ AxisPermutation cubePermutation(int p);
 // GLSL of the permuted direction, e.g. "vec3(-d.x, d.z, d.y)" for `d`.
 std::string cubePermutationGlsl(int p, const std::string &d);
 
-// Which texture is sampled where another belongs (texture-units-swapped): the role whose
-// texture is read in place of the base colour, or the normal map's.
-enum class TextureSwap {
-    None,
-    NormalAsBaseColor,     // texture(normalTexture) where texture(colorTexture) belongs
-    BaseColorAsNormal,     // texture(colorTexture) where texture(normalTexture) belongs
-    OcclusionAsRoughness,  // texture(occlusionTexture) where metallicRoughness belongs
-};
+// The five material textures of the contract, each a role a sampler plays
+// (docs/CONTRACT.md "Samplers and textures"). texture-units-swapped is the family of programs
+// that read, in some role, another role's texture: a swap either way, both ways, a cycle, one
+// texture in two roles (Mistakes::textureRead).
+enum class TextureRole { BaseColor, MetallicRoughness, Normal, Occlusion, Emissive };
+inline constexpr int kTextureRoles = 5;
+// The sampler of a role: "colorTexture", "metallicRoughnessTexture", "normalTexture",
+// "occlusionTexture", "emissiveTexture".
+const char *textureSamplerName(TextureRole r);
+// "BASE_COLOR", "METALLIC_ROUGHNESS", ...: the suffix of the role's GLSL switch
+// (PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_BASE_COLOR names the sampler read in its place).
+const char *textureRoleDefine(TextureRole r);
 
 // The switches, all off by default: the reference shading with `Mistakes{}` is the
 // reference, bit for bit (tests/diagnose_test.cpp checks it).
 struct Mistakes {
     bool on[int(MistakeId::Count)] = {};
     int cubePermutation = 0;  // CubemapLookupRemapped: applied to every cube lookup
-    TextureSwap textureSwap = TextureSwap::None;
+    // TextureUnitsSwapped: the texture read in each role (identity: the role's own).
+    TextureRole textureRead[kTextureRoles] = {TextureRole::BaseColor,
+                                              TextureRole::MetallicRoughness, TextureRole::Normal,
+                                              TextureRole::Occlusion, TextureRole::Emissive};
 
     // Continuous forms (fitted by least squares, docs/DIAGNOSIS.md "Diagnosis"):
     float alphaPower = 2.f;   // alpha = roughness^alphaPower in D (and gltf's V); 2 is right
@@ -122,6 +129,9 @@ struct Mistakes {
     float outputPower = 1.f;  // ... raised to this power (1 / 2.2: an extra gamma encode)
 
     bool operator[](MistakeId id) const { return on[int(id)]; }
+    TextureRole textureFor(TextureRole role) const { return textureRead[int(role)]; }
+    // Whether some role reads another role's texture.
+    bool texturesRebound() const;
     Mistakes &set(MistakeId id, bool v = true) {
         on[int(id)] = v;
         return *this;
@@ -135,7 +145,7 @@ struct Mistakes {
 struct NoMistakes {
     constexpr bool operator[](MistakeId) const { return false; }
     static constexpr int cubePermutation = 0;
-    static constexpr TextureSwap textureSwap = TextureSwap::None;
+    static constexpr TextureRole textureFor(TextureRole role) { return role; }
     static constexpr float alphaPower = 2.f;
     static constexpr float exposure = 1.f;
     static constexpr float outputPower = 1.f;

@@ -34,6 +34,35 @@ uniform sampler2D metallicRoughnessTexture;  // G = roughness, B = metallic
 uniform sampler2D occlusionTexture;          // R
 uniform sampler2D emissiveTexture;           // sRGB decoded by the harness
 
+// The sampler each role reads: its own, unless texture-units-swapped names another
+// (PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_<ROLE> = the sampler read in that role's place; C++
+// twin: Mistakes::textureFor, read by makeShadingPoint).
+#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_BASE_COLOR
+#define PLUMB_SAMPLER_BASE_COLOR PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_BASE_COLOR
+#else
+#define PLUMB_SAMPLER_BASE_COLOR colorTexture
+#endif
+#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_METALLIC_ROUGHNESS
+#define PLUMB_SAMPLER_METALLIC_ROUGHNESS PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_METALLIC_ROUGHNESS
+#else
+#define PLUMB_SAMPLER_METALLIC_ROUGHNESS metallicRoughnessTexture
+#endif
+#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_NORMAL
+#define PLUMB_SAMPLER_NORMAL PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_NORMAL
+#else
+#define PLUMB_SAMPLER_NORMAL normalTexture
+#endif
+#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_OCCLUSION
+#define PLUMB_SAMPLER_OCCLUSION PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_OCCLUSION
+#else
+#define PLUMB_SAMPLER_OCCLUSION occlusionTexture
+#endif
+#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_EMISSIVE
+#define PLUMB_SAMPLER_EMISSIVE PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_EMISSIVE
+#else
+#define PLUMB_SAMPLER_EMISSIVE emissiveTexture
+#endif
+
 struct ShadingPoint {
     vec3 p;            // world position
     vec3 nInterp;      // unit interpolated vertex normal (flipped on back faces)
@@ -65,41 +94,29 @@ ShadingPoint makeShadingPoint() {
     sp.frontFacing = gl_FrontFacing;
 
     // Material inputs. texture-units-swapped reads one role's texture in another's place.
-#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_NORMAL_AS_BASE_COLOR
-    vec4 bc = texture(normalTexture, sp.uv);
-#else
-    vec4 bc = texture(colorTexture, sp.uv);
-#endif
+    vec4 bc = texture(PLUMB_SAMPLER_BASE_COLOR, sp.uv);
 #ifdef PLUMB_MISTAKE_BASECOLOR_DECODED_TWICE
     bc.rgb = pow(bc.rgb, vec3(2.2));
 #endif
     sp.baseColor = baseColorFactor.rgb * bc.rgb;
     sp.alpha = baseColorFactor.a * bc.a;
     if (sp.alpha < alphaCutoff) discard;
-#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_OCCLUSION_AS_ROUGHNESS
-    vec4 mr = texture(occlusionTexture, sp.uv);
-#else
-    vec4 mr = texture(metallicRoughnessTexture, sp.uv);
-#endif
+    vec4 mr = texture(PLUMB_SAMPLER_METALLIC_ROUGHNESS, sp.uv);
     sp.metallic = metallicFactor * mr.b;
     sp.perceptualRoughness = roughnessFactor * mr.g;
-    vec4 ao = texture(occlusionTexture, sp.uv);
+    vec4 ao = texture(PLUMB_SAMPLER_OCCLUSION, sp.uv);
 #ifdef PLUMB_MISTAKE_OCCLUSION_STRENGTH_IGNORED
     sp.occlusion = ao.r;
 #else
     sp.occlusion = 1.0 + occlusionStrength * (ao.r - 1.0);
 #endif
-    vec4 em = texture(emissiveTexture, sp.uv);
+    vec4 em = texture(PLUMB_SAMPLER_EMISSIVE, sp.uv);
     sp.emission = emissiveFactor * em.rgb;
     sp.specularFactor = specularFactor;
 
     // Shading normal: "no normal map" is the default texel (0.5, 0.5, 1), which
     // perturbNormal turns into normalize(N) exactly.
-#ifdef PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_BASE_COLOR_AS_NORMAL
-    vec3 nmap = texture(colorTexture, sp.uv).rgb;
-#else
-    vec3 nmap = texture(normalTexture, sp.uv).rgb;
-#endif
+    vec3 nmap = texture(PLUMB_SAMPLER_NORMAL, sp.uv).rgb;
     sp.n = perturbNormal(nmap, normalScale, vNormal, vTangent.xyz, vTangent.w);
     sp.nInterp = normalize(vNormal);
     vec3 Tn = normalize(vTangent.xyz);

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "diagnose/hypotheses.h"
+
 namespace plumb::diagnose_detail {
 
 namespace {
@@ -81,6 +83,37 @@ ScoredHypothesis fitAlphaPower(const ScoreFunction &score) {
         HypothesisScore s = score(h);
         if (s.error < best.second.error) best = {h, s};
     }
+    return best;
+}
+
+std::optional<ScoredHypothesis> fitTextureBindings(const std::vector<ScoredHypothesis> &scored,
+                                                   double errorBefore, const ScoreFunction &score) {
+    std::vector<const ScoredHypothesis *> subs;
+    for (const ScoredHypothesis &h : scored)
+        if (h.first.id == "texture-units-swapped" && h.second.error < errorBefore)
+            subs.push_back(&h);
+    if (subs.size() < 2) return std::nullopt;
+    std::stable_sort(subs.begin(), subs.end(), [](const auto *a, const auto *b) {
+        return a->second.error < b->second.error;
+    });
+    ScoredHypothesis best = *subs[0];
+    bool combined = false;
+    for (size_t i = 1; i < subs.size(); ++i) {
+        const Mistakes &add = subs[i]->first.m;
+        bool freeRole = true;  // its role is not rebound yet
+        for (int r = 0; r < kTextureRoles; ++r)
+            if (int(add.textureRead[r]) != r && int(best.first.m.textureRead[r]) != r)
+                freeRole = false;
+        if (!freeRole) continue;
+        Hypothesis h{"texture-units-swapped", "", merged(best.first.m, add), true};
+        h.detail = textureBindingsDetail(h.m);
+        const HypothesisScore s = score(h);
+        if (s.error < best.second.error) {
+            best = {h, s};
+            combined = true;
+        }
+    }
+    if (!combined) return std::nullopt;
     return best;
 }
 

@@ -246,6 +246,7 @@ std::vector<ScoredHypothesis> Engine::scoreSingles(const std::vector<Hypothesis>
         progress.advance(1);
     }
     const ScoreFunction s = [&](const Hypothesis &h) { return score(h); };
+    if (auto bindings = fitTextureBindings(scored, baseline_.error, s)) scored.push_back(*bindings);
     scored.push_back(fitExposure(probes_, cap_, s));
     scored.push_back(fitOutputPower(s));
     progress.advance(20);

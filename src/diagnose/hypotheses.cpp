@@ -88,27 +88,62 @@ std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding
             h.m.cubePermutation = p;
             hs.push_back(h);
         }
-    auto swap = [&](bool ok, TextureSwap s, const char *what) {
-        if (!ok) return;
-        Hypothesis h{"texture-units-swapped", what, {}, true};
-        h.m.set(M::TextureUnitsSwapped);
-        h.m.textureSwap = s;
-        hs.push_back(h);
-    };
-    // A program that samples one texture in another's place reads the texture it samples,
-    // and maybe not the one it should: the condition is on the texture it reads.
-    swap(in.normalTexture, TextureSwap::NormalAsBaseColor, "the normal map read as base colour");
-    swap(in.baseColorTexture, TextureSwap::BaseColorAsNormal, "the base colour read as normal map");
-    swap(in.occlusionTexture, TextureSwap::OcclusionAsRoughness,
-         "the occlusion texture read as metallic-roughness");
+    // texture-units-swapped, one role at a time: role r reads texture t. A program that
+    // samples t in r's place reads t (its sampler is active), maybe not r: the condition is
+    // on t. Roles the model never reads are left out. Swaps both ways, cycles and one texture
+    // in two roles are combinations of these, fitted by fitTextureBindings.
+    using R = TextureRole;
+    const ShadingModel model = r.options.model;
+    for (int role = 0; role < kTextureRoles; ++role) {
+        const bool used = model == ShadingModel::Pbr ||
+                          (role == int(R::BaseColor) && model != ShadingModel::Mirror) ||
+                          (role == int(R::Normal) && model == ShadingModel::BlinnPhong);
+        if (!used) continue;
+        for (int t = 0; t < kTextureRoles; ++t) {
+            if (t == role || !readsTexture(in, R(t))) continue;
+            Hypothesis h{"texture-units-swapped", "", {}, true};
+            h.m.set(M::TextureUnitsSwapped);
+            h.m.textureRead[role] = R(t);
+            h.detail = textureBindingsDetail(h.m);
+            hs.push_back(h);
+        }
+    }
     return hs;
+}
+
+bool readsTexture(const ShadeInputs &in, TextureRole t) {
+    switch (t) {
+        case TextureRole::BaseColor:
+            return in.baseColorTexture;
+        case TextureRole::MetallicRoughness:
+            return in.metallicRoughnessTexture;
+        case TextureRole::Normal:
+            return in.normalTexture;
+        case TextureRole::Occlusion:
+            return in.occlusionTexture;
+        case TextureRole::Emissive:
+            return in.emissiveTexture;
+    }
+    return false;
+}
+
+std::string textureBindingsDetail(const Mistakes &m) {
+    std::string s;
+    for (int r = 0; r < kTextureRoles; ++r) {
+        const TextureRole t = m.textureRead[r];
+        if (int(t) == r) continue;
+        s += std::string(s.empty() ? "" : "; ") + "texture(" + textureSamplerName(t) +
+             ") where texture(" + textureSamplerName(TextureRole(r)) + ") belongs";
+    }
+    return s;
 }
 
 Mistakes merged(const Mistakes &a, const Mistakes &b) {
     Mistakes m = a;
     for (int i = 0; i < int(MistakeId::Count); ++i) m.on[i] = a.on[i] || b.on[i];
     if (b.cubePermutation) m.cubePermutation = b.cubePermutation;
-    if (b.textureSwap != TextureSwap::None) m.textureSwap = b.textureSwap;
+    for (int r = 0; r < kTextureRoles; ++r)
+        if (int(b.textureRead[r]) != r) m.textureRead[r] = b.textureRead[r];
     if (b.alphaPower != 2.f) m.alphaPower = b.alphaPower;
     if (b.exposure != 1.f) m.exposure = b.exposure;
     if (b.outputPower != 1.f) m.outputPower = b.outputPower;
@@ -121,15 +156,22 @@ bool touchesShadingPoint(const Mistakes &m) {
           M::NormalMapNotRemapped, M::TbnNotOrthogonalized, M::BasecolorDecodedTwice,
           M::OcclusionStrengthIgnored, M::EmissiveMissing})
         if (m[id]) return true;
-    return m.textureSwap != TextureSwap::None;
+    return m.texturesRebound();
+}
+
+// "01234" for the reference: the texture each role reads.
+std::string textureReadKey(const Mistakes &m) {
+    std::string s;
+    for (TextureRole t : m.textureRead) s += char('0' + int(t));
+    return s;
 }
 
 std::string renderKey(const Mistakes &m) {
     std::string s;
     for (int i = 0; i < int(MistakeId::Count); ++i)
         if (m.on[i] && !outputOnly(MistakeId(i))) s += std::to_string(i) + ",";
-    s += " perm=" + std::to_string(m.cubePermutation) +
-         " swap=" + std::to_string(int(m.textureSwap)) + " alpha=" + std::to_string(m.alphaPower);
+    s += " perm=" + std::to_string(m.cubePermutation) + " textures=" + textureReadKey(m) +
+         " alpha=" + std::to_string(m.alphaPower);
     return s;
 }
 

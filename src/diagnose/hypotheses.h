@@ -31,6 +31,12 @@ std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding
 // The switches of both (b's parameters where b sets them).
 Mistakes merged(const Mistakes &a, const Mistakes &b);
 
+// Whether a program reading `in` samples texture `t` (its sampler is active).
+bool readsTexture(const ShadeInputs &in, TextureRole t);
+// texture-units-swapped's detail: each role that reads another's texture, as
+// "texture(normalTexture) where texture(colorTexture) belongs".
+std::string textureBindingsDetail(const Mistakes &m);
+
 // Whether `m` changes the shading point itself (its normal, UV or material inputs), so the
 // reference's shading points cannot be reused.
 bool touchesShadingPoint(const Mistakes &m);

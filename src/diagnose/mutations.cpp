@@ -8,14 +8,14 @@
 //
 // Defines: PLUMB_MISTAKE_<ID> (mistakeDefine) for a plain entry; with the value for a
 // continuous one (effective-alpha 3.0, exposure-scale 1.5, output-gamma 2.2); the function-like
-// macro PLUMB_MISTAKE_CUBEMAP_LOOKUP_REMAPPED(d) for a cube permutation; and
-// PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_<VARIANT> for a texture swap.
+// macro PLUMB_MISTAKE_CUBEMAP_LOOKUP_REMAPPED(d) for a cube permutation; and for a texture
+// swap, PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_<ROLE> = the sampler read in that role's place
+// (one define per rebound role).
 //
 // Profile: the wrong code is the course's (learnopengl), and every scene of scenes/diagnose/
 // declares the learnopengl profile; the gltf functions carry the same switches.
 #include "diagnose/mutations.h"
 
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 
@@ -31,23 +31,17 @@ namespace fs = std::filesystem;
 
 struct Entry {
     Mutation m;
-    std::string define;  // "#define" line's name (and value), without "#define "
-    std::string tested;  // the macro name the program must test
+    // Each planted switch: the "#define" line's name (and value), without "#define ", and
+    // the macro name the program must test.
+    struct Define {
+        std::string line, tested;
+    };
+    std::vector<Define> defines;
 };
 
 const char *kMaterialsScene = "scenes/diagnose/materials.json";
 const char *kLightsScene = "scenes/diagnose/lights.json";
 const char *kTangentScene = "scenes/diagnose/tangent.json";
-
-// "NormalAsBaseColor" -> "NORMAL_AS_BASE_COLOR".
-std::string upperSnake(const std::string &camel) {
-    std::string s;
-    for (char c : camel) {
-        if (std::isupper((unsigned char)c) && !s.empty()) s += '_';
-        s += char(std::toupper((unsigned char)c));
-    }
-    return s;
-}
 
 // One mutation: `id` planted in `shader`, judged on `scene`. `value`: the define's value (a
 // continuous entry's fitted form), `variant` its name in reports.
@@ -60,8 +54,8 @@ Entry plant(const std::string &id, const std::string &shader, const std::string 
     e.m.shader = shader;
     e.m.scene = scene;
     e.m.outputEncoding = encoding;
-    e.tested = mistakeDefine(id);
-    e.define = e.tested + (value.empty() ? "" : " " + value);
+    const std::string name = mistakeDefine(id);
+    e.defines = {{name + (value.empty() ? "" : " " + value), name}};
     return e;
 }
 
@@ -109,7 +103,7 @@ std::vector<Entry> buildEntries() {
     // vec3(-d.x, d.z, d.y) (9).
     for (int p : {2, 4, 9}) {
         Entry e = plant("cubemap-lookup-remapped", ibl, M, std::to_string(p));
-        e.define = e.tested + "(d) " + cubePermutationGlsl(p, "(d)");
+        e.defines[0].line = e.defines[0].tested + "(d) " + cubePermutationGlsl(p, "(d)");
         v.push_back(e);
     }
 
@@ -128,9 +122,22 @@ std::vector<Entry> buildEntries() {
     v.push_back(plant("gamma-2.2-vs-srgb", ibl, M, "", "", "srgb"));
     v.push_back(plant("tonemap-not-disabled", ibl, M, "", "", "linear"));
     v.push_back(plant("basecolor-decoded-twice", ibl, M));
-    for (const char *swap : {"NormalAsBaseColor", "BaseColorAsNormal", "OcclusionAsRoughness"}) {
-        Entry e = plant("texture-units-swapped", ibl, M, swap);
-        e.tested = e.define = e.tested + "_" + upperSnake(swap);
+    // texture-units-swapped: the sampler each rebound role reads instead of its own; one role
+    // either way, and both ways at once (the course report's bug).
+    using R = TextureRole;
+    const std::vector<std::pair<const char *, std::vector<std::pair<R, R>>>> swaps = {
+        {"NormalAsBaseColor", {{R::BaseColor, R::Normal}}},
+        {"BaseColorAsNormal", {{R::Normal, R::BaseColor}}},
+        {"OcclusionAsRoughness", {{R::MetallicRoughness, R::Occlusion}}},
+        {"BaseColorNormalBothWays", {{R::BaseColor, R::Normal}, {R::Normal, R::BaseColor}}}};
+    for (const auto &[variant, reads] : swaps) {
+        Entry e = plant("texture-units-swapped", ibl, M, variant);
+        e.defines.clear();
+        for (const auto &[role, texture] : reads) {
+            const std::string name =
+                mistakeDefine("texture-units-swapped") + "_" + textureRoleDefine(role);
+            e.defines.push_back({name + " " + textureSamplerName(texture), name});
+        }
         v.push_back(e);
     }
 
@@ -171,9 +178,10 @@ std::string vertexShaderOf(const std::string &shader) {
 void plantDefine(std::string &text, const Entry &e) {
     const size_t eol = text.find('\n');
     const MistakeInfo *info = findMistake(e.m.id, e.m.precompute);
-    const std::string lines = "// plumb mutation " + e.m.id +
-                              (e.m.variant.empty() ? "" : " (" + e.m.variant + ")") + ": " +
-                              (info ? info->wrong : "") + "\n#define " + e.define + "\n";
+    std::string lines = "// plumb mutation " + e.m.id +
+                        (e.m.variant.empty() ? "" : " (" + e.m.variant + ")") + ": " +
+                        (info ? info->wrong : "") + "\n";
+    for (const Entry::Define &d : e.defines) lines += "#define " + d.line + "\n";
     if (eol == std::string::npos || text.compare(0, 8, "#version") != 0)
         text.insert(0, lines);
     else
@@ -213,11 +221,12 @@ PlantedProgram plantMutation(const Mutation &m, const std::string &dir) {
     std::string frag = preprocessGlsl(fragRef).text;
     std::string vert;
     if (!e.m.precompute) vert = preprocessGlsl(glsl + vertexShaderOf(e.m.shader)).text;
-    if (frag.find(e.tested) == std::string::npos && vert.find(e.tested) == std::string::npos)
-        throw InputError(fragRef, "mutation " + m.id +
-                                      (m.variant.empty() ? "" : " (" + m.variant + ")") +
-                                      ": the program never tests " + e.tested +
-                                      " (its switch is missing from the kernel, materials/*.glsl)");
+    for (const Entry::Define &d : e.defines)
+        if (frag.find(d.tested) == std::string::npos && vert.find(d.tested) == std::string::npos)
+            throw InputError(
+                fragRef, "mutation " + m.id + (m.variant.empty() ? "" : " (" + m.variant + ")") +
+                             ": the program never tests " + d.tested +
+                             " (its switch is missing from the kernel, materials/*.glsl)");
     plantDefine(frag, e);
     if (!e.m.precompute) plantDefine(vert, e);
 
