@@ -19,17 +19,18 @@ constexpr glm::vec4 kFlatNormalTexel(0.5f, 0.5f, 1.f, 1.f);
 // normal map).
 glm::vec4 samplerTexel(const Scene &scene, const Material &mat, const ShadeInputs &in,
                        TextureRole t, glm::vec2 uv) {
+    const bool read = readsTexture(in, t);
     switch (t) {
         case TextureRole::BaseColor:
-            return texel(scene, mat.baseColorTexture, in.baseColorTexture, uv);
+            return texel(scene, mat.baseColorTexture, read, uv);
         case TextureRole::MetallicRoughness:
-            return texel(scene, mat.metallicRoughnessTexture, in.metallicRoughnessTexture, uv);
+            return texel(scene, mat.metallicRoughnessTexture, read, uv);
         case TextureRole::Normal:
-            return texel(scene, mat.normalTexture, in.normalTexture, uv, kFlatNormalTexel);
+            return texel(scene, mat.normalTexture, read, uv, kFlatNormalTexel);
         case TextureRole::Occlusion:
-            return texel(scene, mat.occlusionTexture, in.occlusionTexture, uv);
+            return texel(scene, mat.occlusionTexture, read, uv);
         case TextureRole::Emissive:
-            return texel(scene, mat.emissiveTexture, in.emissiveTexture, uv);
+            return texel(scene, mat.emissiveTexture, read, uv);
     }
     return glm::vec4(1.f);
 }
@@ -88,12 +89,14 @@ ShadingPoint makeShadingPointWith(const Scene &scene, const Hit &hit, glm::vec3 
     if (m[M::BasecolorDecodedTwice]) bc = glm::vec4(glm::pow(glm::vec3(bc), glm::vec3(2.2f)), bc.a);
     sp.baseColor = glm::vec3(mat.baseColorFactor) * glm::vec3(bc);
     sp.alpha = mat.baseColorFactor.a * bc.a;
+    // orm-channels-swapped: a packed value read from another channel (m.channelFor; glTF's
+    // R occlusion, G roughness, B metallic in the reference).
+    using O = OrmValue;
     const glm::vec4 mr = read(R::MetallicRoughness);
-    sp.metallic = mat.metallicFactor * mr.b;
-    sp.perceptualRoughness = mat.roughnessFactor * mr.g;
-    const glm::vec4 ao = read(R::Occlusion);
-    sp.occlusion =
-        m[M::OcclusionStrengthIgnored] ? ao.r : 1.f + mat.occlusionStrength * (ao.r - 1.f);
+    sp.metallic = mat.metallicFactor * mr[m.channelFor(O::Metallic)];
+    sp.perceptualRoughness = mat.roughnessFactor * mr[m.channelFor(O::Roughness)];
+    const float ao = read(R::Occlusion)[m.channelFor(O::Occlusion)];
+    sp.occlusion = m[M::OcclusionStrengthIgnored] ? ao : 1.f + mat.occlusionStrength * (ao - 1.f);
     const glm::vec4 em = read(R::Emissive);
     sp.emission = in.emission ? mat.emissive() * glm::vec3(em) : glm::vec3(0.f);
     sp.specularFactor = mat.specularFactor;

@@ -50,6 +50,16 @@ struct SurfaceParams {
 // C++ twin: enum class LightKind { Punctual = 0, Environment = 1 }.
 const int LIGHT_KIND_PUNCTUAL = 0;
 const int LIGHT_KIND_ENVIRONMENT = 1;
+// C++ twin: enum class Lobes { Both = 0, Diffuse = 1, Specular = 2 }.
+const int LOBES_BOTH = 0;
+const int LOBES_DIFFUSE = 1;
+const int LOBES_SPECULAR = 2;
+
+// diffuse + specular, or the one `lobes` asks for.
+vec3 lobesOf(vec3 diffuse, vec3 specular, int lobes) {
+    if (lobes == LOBES_BOTH) return diffuse + specular;
+    return lobes == LOBES_DIFFUSE ? diffuse : specular;
+}
 // C++ twin: enum class Profile { LearnOpenGL = 0, Gltf = 1 } (profile.h).
 const int PROFILE_LEARNOPENGL = 0;
 const int PROFILE_GLTF = 1;
@@ -95,9 +105,11 @@ float lobeAlpha(float perceptualRoughness) {
 #endif
 }
 
-// The Lambertian's 1 / pi in the lights' diffuse lobe.
+// The Lambertian's 1 / pi in the lights' diffuse lobe (lambert-scale: times a fitted s).
 float diffuseInvPi() {
-#ifdef PLUMB_MISTAKE_DIFFUSE_MISSING_INV_PI
+#if defined(PLUMB_MISTAKE_LAMBERT_SCALE)
+    return PLUMB_MISTAKE_LAMBERT_SCALE * Fd_Lambert();
+#elif defined(PLUMB_MISTAKE_DIFFUSE_MISSING_INV_PI)
     return 1.0;
 #else
     return Fd_Lambert();
@@ -121,7 +133,7 @@ float k_LearnOpenGL(float perceptualRoughness, int kind) {
 // (G1(x) / x = 1 / (x (1 - k) + k)), F = F_Schlick(F0_Metallic, VoH). A delta lobe
 // contributes its diffuse part only (see the file comment).
 vec3 evalBrdf_LearnOpenGL(SurfaceParams p, float NoV, float NoL, float NoH,
-                          float VoH, float k) {
+                          float VoH, float k, int lobes) {
     float s = p.specularFactor;
 #ifdef PLUMB_MISTAKE_FRESNEL_USES_NDOTV
     float cosF = NoV;
@@ -136,7 +148,7 @@ vec3 evalBrdf_LearnOpenGL(SurfaceParams p, float NoV, float NoL, float NoH,
 #endif
     vec3 diffuse = (vec3(1.0) - s * F) * kdMetal * p.baseColor *
                    diffuseInvPi();
-    if (isDeltaLobe(p.perceptualRoughness)) return diffuse;
+    if (isDeltaLobe(p.perceptualRoughness)) return lobesOf(diffuse, vec3(0.0), lobes);
     float alpha = lobeAlpha(p.perceptualRoughness);
     float D = D_GGX(NoH, alpha);
 #ifdef PLUMB_MISTAKE_SPECULAR_MISSING_4_NDOTV_NDOTL
@@ -145,7 +157,7 @@ vec3 evalBrdf_LearnOpenGL(SurfaceParams p, float NoV, float NoL, float NoH,
     vec3 specular =
         s * D * F / (4.0 * (NoV * (1.0 - k) + k) * (NoL * (1.0 - k) + k));
 #endif
-    return diffuse + specular;
+    return lobesOf(diffuse, specular, lobes);
 }
 
 // glTF 2.0 specification appendix B; glTF Sample Viewer (brdf.glsl, the metallic-roughness
@@ -153,7 +165,7 @@ vec3 evalBrdf_LearnOpenGL(SurfaceParams p, float NoV, float NoL, float NoH,
 // Fm = s (baseColor + (1 - baseColor) (1 - VoH)^5),
 // f = (1 - metallic) [(1 - Fd) baseColor / pi + Fd D V] + metallic Fm D V, with V the
 // height-correlated V_SmithGGXCorrelated. A delta lobe contributes its diffuse part only.
-vec3 evalBrdf_Gltf(SurfaceParams p, float NoV, float NoL, float NoH, float VoH) {
+vec3 evalBrdf_Gltf(SurfaceParams p, float NoV, float NoL, float NoH, float VoH, int lobes) {
 #ifdef PLUMB_MISTAKE_FRESNEL_USES_NDOTV
     float cosF = NoV;
 #else
@@ -170,18 +182,27 @@ vec3 evalBrdf_Gltf(SurfaceParams p, float NoV, float NoL, float NoH, float VoH) 
 #endif
     }
     vec3 diffuse = (1.0 - Fd) * p.baseColor * diffuseInvPi();
+    vec3 specular = (1.0 - p.metallic) * Fd * DV + p.metallic * Fm * DV;
 #ifdef PLUMB_MISTAKE_KD_MISSING_ONE_MINUS_METALLIC
-    return diffuse + (1.0 - p.metallic) * Fd * DV + p.metallic * Fm * DV;  // kept on metals
+    return lobesOf(diffuse, specular, lobes);  // the diffuse lobe kept on metals
 #else
+    if (lobes != LOBES_BOTH) return lobesOf((1.0 - p.metallic) * diffuse, specular, lobes);
     return (1.0 - p.metallic) * (diffuse + Fd * DV) + p.metallic * Fm * DV;
 #endif
 }
 
 // docs/CONVENTIONS.md "Shading models": the profile's f (without the cosine) for one light kind.
+// (`lobes`: C++'s trailing default argument; GLSL overloads evalBrdf without it.)
+vec3 evalBrdf(int profile, SurfaceParams p, float NoV, float NoL,
+              float NoH, float VoH, int kind, int lobes) {
+    if (profile == PROFILE_GLTF) return evalBrdf_Gltf(p, NoV, NoL, NoH, VoH, lobes);
+    return evalBrdf_LearnOpenGL(p, NoV, NoL, NoH, VoH, k_LearnOpenGL(p.perceptualRoughness, kind),
+                                lobes);
+}
+
 vec3 evalBrdf(int profile, SurfaceParams p, float NoV, float NoL,
               float NoH, float VoH, int kind) {
-    if (profile == PROFILE_GLTF) return evalBrdf_Gltf(p, NoV, NoL, NoH, VoH);
-    return evalBrdf_LearnOpenGL(p, NoV, NoL, NoH, VoH, k_LearnOpenGL(p.perceptualRoughness, kind));
+    return evalBrdf(profile, p, NoV, NoL, NoH, VoH, kind, LOBES_BOTH);
 }
 
 // ---- Per-term values (the brdf.* AOV layers, docs/CONVENTIONS.md "Layers both renderers write")

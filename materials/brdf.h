@@ -55,6 +55,16 @@ struct SurfaceParams {
 
 // GLSL twin: ints LIGHT_KIND_PUNCTUAL = 0, LIGHT_KIND_ENVIRONMENT = 1.
 enum class LightKind { Punctual = 0, Environment = 1 };
+// Which lobes evalBrdf returns: both (f), or one alone (the diagnosis's hypotheses that treat
+// one lobe differently: specular-missing-ndotl). GLSL twin: ints LOBES_BOTH = 0,
+// LOBES_DIFFUSE = 1, LOBES_SPECULAR = 2.
+enum class Lobes { Both = 0, Diffuse = 1, Specular = 2 };
+
+// diffuse + specular, or the one `lobes` asks for.
+inline glm::vec3 lobesOf(glm::vec3 diffuse, glm::vec3 specular, Lobes lobes) {
+    if (lobes == Lobes::Both) return diffuse + specular;
+    return lobes == Lobes::Diffuse ? diffuse : specular;
+}
 // Profile (profile.h), GLSL twin: ints PROFILE_LEARNOPENGL = 0, PROFILE_GLTF = 1.
 static_assert(static_cast<int>(Profile::LearnOpenGL) == 0 && static_cast<int>(Profile::Gltf) == 1,
               "brdf.glsl's PROFILE_* constants mirror the enum's values");
@@ -94,9 +104,10 @@ float lobeAlpha(float perceptualRoughness, const M &m = M()) {
     return alphaFromRoughness(r);
 }
 
-// The Lambertian's 1 / pi in the lights' diffuse lobe.
+// The Lambertian's 1 / pi in the lights' diffuse lobe (lambert-scale: times a fitted s).
 template <class M = NoMistakes>
 float diffuseInvPi(const M &m = M()) {
+    if (m.lambertScale != 1.f) return m.lambertScale * Fd_Lambert();
     return m[MistakeId::DiffuseMissingInvPi] ? 1.f : Fd_Lambert();
 }
 
@@ -117,21 +128,21 @@ inline float k_LearnOpenGL(float perceptualRoughness, LightKind kind) {
 // contributes its diffuse part only (see the file comment).
 template <class M = NoMistakes>
 glm::vec3 evalBrdf_LearnOpenGL(const SurfaceParams &p, float NoV, float NoL, float NoH, float VoH,
-                               float k, const M &m = M()) {
+                               float k, const M &m = M(), Lobes lobes = Lobes::Both) {
     using Id = MistakeId;
     const float s = p.specularFactor;
     const float cosF = m[Id::FresnelUsesNdotV] ? NoV : VoH;
     const glm::vec3 F = F_Schlick(F0_Metallic(p.baseColor, p.metallic, m), cosF);
     const float kdMetal = m[Id::KdMissingOneMinusMetallic] ? 1.f : 1.f - p.metallic;
     const glm::vec3 diffuse = (glm::vec3(1.f) - s * F) * kdMetal * p.baseColor * diffuseInvPi(m);
-    if (isDeltaLobe(p.perceptualRoughness)) return diffuse;
+    if (isDeltaLobe(p.perceptualRoughness)) return lobesOf(diffuse, glm::vec3(0.f), lobes);
     const float alpha = lobeAlpha(p.perceptualRoughness, m);
     const float D = D_GGX(NoH, alpha);
     const glm::vec3 specular =
         m[Id::SpecularMissing4NdotVNdotL]
             ? s * D * F * G_Smith_Schlick(NoV, NoL, k)
             : s * D * F / (4.f * (NoV * (1.f - k) + k) * (NoL * (1.f - k) + k));
-    return diffuse + specular;
+    return lobesOf(diffuse, specular, lobes);
 }
 
 // glTF 2.0 specification appendix B; glTF Sample Viewer (brdf.glsl, the metallic-roughness
@@ -141,7 +152,7 @@ glm::vec3 evalBrdf_LearnOpenGL(const SurfaceParams &p, float NoV, float NoL, flo
 // height-correlated V_SmithGGXCorrelated. A delta lobe contributes its diffuse part only.
 template <class M = NoMistakes>
 glm::vec3 evalBrdf_Gltf(const SurfaceParams &p, float NoV, float NoL, float NoH, float VoH,
-                        const M &m = M()) {
+                        const M &m = M(), Lobes lobes = Lobes::Both) {
     using Id = MistakeId;
     const float cosF = m[Id::FresnelUsesNdotV] ? NoV : VoH;
     const float Fd = p.specularFactor * F_Schlick(kDielectricF0, cosF);
@@ -153,18 +164,20 @@ glm::vec3 evalBrdf_Gltf(const SurfaceParams &p, float NoV, float NoL, float NoH,
         if (m[Id::SpecularMissing4NdotVNdotL]) DV *= 4.f * NoV * NoL;  // D G, G = 4 NoV NoL V
     }
     const glm::vec3 diffuse = (1.f - Fd) * p.baseColor * diffuseInvPi(m);
+    const glm::vec3 specular = (1.f - p.metallic) * Fd * DV + p.metallic * Fm * DV;
     if (m[Id::KdMissingOneMinusMetallic])  // the diffuse lobe kept on metals
-        return diffuse + (1.f - p.metallic) * Fd * DV + p.metallic * Fm * DV;
+        return lobesOf(diffuse, specular, lobes);
+    if (lobes != Lobes::Both) return lobesOf((1.f - p.metallic) * diffuse, specular, lobes);
     return (1.f - p.metallic) * (diffuse + Fd * DV) + p.metallic * Fm * DV;
 }
 
 // docs/CONVENTIONS.md "Shading models": the profile's f (without the cosine) for one light kind.
 template <class M = NoMistakes>
 glm::vec3 evalBrdf(Profile profile, const SurfaceParams &p, float NoV, float NoL, float NoH,
-                   float VoH, LightKind kind, const M &m = M()) {
-    if (profile == Profile::Gltf) return evalBrdf_Gltf(p, NoV, NoL, NoH, VoH, m);
+                   float VoH, LightKind kind, const M &m = M(), Lobes lobes = Lobes::Both) {
+    if (profile == Profile::Gltf) return evalBrdf_Gltf(p, NoV, NoL, NoH, VoH, m, lobes);
     return evalBrdf_LearnOpenGL(p, NoV, NoL, NoH, VoH, k_LearnOpenGL(p.perceptualRoughness, kind),
-                                m);
+                                m, lobes);
 }
 
 // The same f from directions (C++ only: the GLSL programs form their dot products inline).

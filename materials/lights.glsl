@@ -28,12 +28,16 @@ struct LightSample {
     vec3 E;          // irradiance normal to l: colour x intensity x falloff
 };
 
-// C++ twin: illuminate(light, p, m) (lights.h). The switches: light-attenuation-missing
-// (E = lightColor for point and spot lights) and light-direction-flipped (l negated after
-// the spot cone, which still sees the right l).
+// C++ twin: illuminate(light, p, m) (lights.h). The switches: light-color-ignored (a white
+// light of fitted strength), light-attenuation-missing (E = lightColor for point and spot
+// lights), light-attenuation-exponent (the falloff, a macro of the distance: C++ falloffAt)
+// and light-direction-flipped (l negated after the spot cone, which still sees the right l).
 LightSample illuminateLight(int type, vec3 position, vec3 direction, vec3 color,
                             float innerCone, float outerCone, vec3 p) {
     LightSample s;
+#ifdef PLUMB_MISTAKE_LIGHT_COLOR_IGNORED
+    color = vec3(PLUMB_MISTAKE_LIGHT_COLOR_IGNORED);
+#endif
     if (type == LIGHT_DIRECTIONAL) {
         s.l = position;
         s.distance = 3.4e38;
@@ -43,8 +47,10 @@ LightSample illuminateLight(int type, vec3 position, vec3 direction, vec3 color,
         float d2 = dot(d, d);
         s.distance = sqrt(d2);
         s.l = d2 > 0.0 ? d / s.distance : vec3(0.0, 1.0, 0.0);
-#ifdef PLUMB_MISTAKE_LIGHT_ATTENUATION_MISSING
+#if defined(PLUMB_MISTAKE_LIGHT_ATTENUATION_MISSING)
         float falloff = 1.0;
+#elif defined(PLUMB_MISTAKE_LIGHT_ATTENUATION_EXPONENT)
+        float falloff = PLUMB_MISTAKE_LIGHT_ATTENUATION_EXPONENT(s.distance);
 #else
         float falloff = inverseSquare(d2);
 #endif

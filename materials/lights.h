@@ -31,25 +31,38 @@ struct LightSample {
     glm::vec3 E;     // irradiance normal to l: colour x intensity x falloff
 };
 
+// The falloff of a point or spot light at distance d (d2 = d^2): the inverse square law, or
+// light-attenuation-exponent's fitted form, 1 / d^p or LearnOpenGL's 1 / (1 + kl d + kq d^2)
+// ("Light casters"). GLSL twin: the macro PLUMB_MISTAKE_LIGHT_ATTENUATION_EXPONENT(d).
+template <class M = NoMistakes>
+float falloffAt(float d2, float d, const M &m = M()) {
+    if (m.attenuationLinear != 0.f || m.attenuationQuadratic != 0.f)
+        return 1.f / (1.f + m.attenuationLinear * d + m.attenuationQuadratic * d2);
+    if (m.attenuationPower != 2.f) return 1.f / glm::pow(d, m.attenuationPower);
+    return inverseSquare(d2);
+}
+
 // GLSL twin: illuminateLight(type, position, direction, color, inner, outer, p), which
-// illuminate(i, p) and illuminateSingleLight(p) call. The switches: light-attenuation-missing
-// (E = lightColor for point and spot lights) and light-direction-flipped (l negated after
-// the spot cone, which still sees the right l).
+// illuminate(i, p) and illuminateSingleLight(p) call. The switches: light-color-ignored (a
+// white light of fitted strength), light-attenuation-missing (E = lightColor for point and
+// spot lights), light-attenuation-exponent (falloffAt) and light-direction-flipped (l negated
+// after the spot cone, which still sees the right l).
 template <class M = NoMistakes>
 LightSample illuminate(const FrameLight &light, glm::vec3 p, const M &m = M()) {
     using Id = MistakeId;
     LightSample s;
+    const glm::vec3 color = m[Id::LightColorIgnored] ? glm::vec3(m.lightColorScale) : light.color;
     if (light.type == LightType::Directional) {
         s.l = light.position;
         s.distance = std::numeric_limits<float>::infinity();
-        s.E = light.color;
+        s.E = color;
     } else {
         const glm::vec3 d = light.position - p;
         const float d2 = glm::dot(d, d);
         s.distance = glm::sqrt(d2);
         s.l = d2 > 0.f ? d / s.distance : glm::vec3(0.f, 1.f, 0.f);
-        const float falloff = m[Id::LightAttenuationMissing] ? 1.f : inverseSquare(d2);
-        s.E = d2 > 0.f ? light.color * falloff : glm::vec3(0.f);
+        const float falloff = m[Id::LightAttenuationMissing] ? 1.f : falloffAt(d2, s.distance, m);
+        s.E = d2 > 0.f ? color * falloff : glm::vec3(0.f);
         if (light.type == LightType::Spot)
             s.E *= spotAttenuation(light.direction, s.l, light.innerCone, light.outerCone);
     }

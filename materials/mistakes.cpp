@@ -29,9 +29,12 @@ const std::vector<MistakeInfo> kCatalogue = {
     {M::DiffuseMissingInvPi, "diffuse-missing-inv-pi", S::Brdf,
      "punctual lights' diffuse lobe kD * albedo, without the 1 / pi", "kD * albedo / pi"},
     {M::MissingNdotL, "missing-ndotl", S::Brdf,
-     "a punctual light adds f * radiance, without the cosine NdotL (lights below the horizon "
-     "then add f at NdotL = 0 too)",
+     "a punctual light adds f * radiance, without the cosine NdotL, on both lobes or on the "
+     "diffuse only (the detail says which; lights below the horizon then add at NdotL = 0 too)",
      "Lo += f * radiance * NdotL"},
+    {M::SpecularMissingNdotL, "specular-missing-ndotl", S::Brdf,
+     "a punctual light's specular lobe added without the cosine NdotL (the diffuse keeps it)",
+     "Lo += (diffuse + specular) * radiance * NdotL"},
     {M::FresnelUsesNdotV, "fresnel-uses-ndotv", S::Brdf,
      "punctual lights' Fresnel F_Schlick(F0, NdotV)",
      "F_Schlick(F0, HdotV): Fresnel of the microfacet, at the half vector"},
@@ -46,8 +49,9 @@ const std::vector<MistakeInfo> kCatalogue = {
      "specular = D * G * F, without the denominator 4 NdotV NdotL",
      "specular = D * G * F / (4 NdotV NdotL)"},
     {M::AmbientConstantTerm, "ambient-constant-term", S::Brdf,
-     "color += vec3(0.03) * albedo * ao (LearnOpenGL's placeholder ambient)",
-     "no constant ambient: the environment is the ambient light"},
+     "color += vec3(c) * albedo * ao with c fitted (LearnOpenGL's placeholder ambient, c = 0.03); "
+     "in Blinn-Phong a constant c where ambientStrength belongs",
+     "no constant ambient: the environment is the ambient light (Blinn-Phong: ambientStrength)"},
     {M::EmissiveMissing, "emissive-missing", S::Brdf, "emission not added",
      "color += emissiveFactor * emissiveTexture"},
     {M::OcclusionAppliedToDirect, "occlusion-applied-to-direct", S::Brdf,
@@ -59,9 +63,16 @@ const std::vector<MistakeInfo> kCatalogue = {
     {M::LightAttenuationMissing, "light-attenuation-missing", S::Brdf,
      "radiance = lightColor for point and spot lights, without 1 / distance^2",
      "radiance = lightColor / (distance * distance)"},
+    {M::LightAttenuationExponent, "light-attenuation-exponent", S::Brdf,
+     "radiance = lightColor / distance^p with p fitted (1 / distance, ...), or LearnOpenGL's "
+     "1 / (1 + kl d + kq d^2) (the detail gives the fitted form)",
+     "radiance = lightColor / (distance * distance): the inverse square law"},
     {M::LightDirectionFlipped, "light-direction-flipped", S::Brdf,
      "L = normalize(fragPos - lightPosition)",
      "L = normalize(lightPosition - fragPos): from the surface towards the light"},
+    {M::LightColorIgnored, "light-color-ignored", S::Brdf,
+     "radiance = c * vec3(1.0) * falloff with c fitted: the light's colour uniform never read",
+     "radiance = lightColor * falloff (lightColor is colour x intensity)"},
 
     {M::IblDiffuseMissingKd, "ibl-diffuse-missing-kd", S::IblUse,
      "diffuse IBL = irradiance * albedo, not weighted by kD",
@@ -69,7 +80,8 @@ const std::vector<MistakeInfo> kCatalogue = {
     {M::LutAxesSwapped, "lut-axes-swapped", S::IblUse, "texture(brdfLUT, vec2(roughness, NdotV))",
      "texture(brdfLUT, vec2(NdotV, roughness))"},
     {M::PrefilterLodMapping, "prefilter-lod-mapping", S::IblUse,
-     "textureLod(prefilterMap, R, roughness): the lod not scaled by MAX_REFLECTION_LOD",
+     "textureLod(prefilterMap, R, MAX_LOD * f(roughness)) with MAX_LOD and f fitted: roughness "
+     "not scaled by MAX_REFLECTION_LOD, roughness squared, another MAX_LOD, no lod at all",
      "textureLod(prefilterMap, R, roughness * MAX_REFLECTION_LOD), MAX_REFLECTION_LOD = 4"},
     {M::IrradianceExtraInvPi, "irradiance-extra-inv-pi", S::IblUse,
      "diffuse IBL = irradiance * albedo / pi",
@@ -115,6 +127,11 @@ const std::vector<MistakeInfo> kCatalogue = {
      "a texture sampled where another belongs: any role reading another role's texture (one "
      "way, both ways, a cycle, one texture in two roles; the detail names each)",
      "each sampler bound to its texture unit (docs/CONTRACT.md \"Samplers and textures\")"},
+    {M::OrmChannelsSwapped, "orm-channels-swapped", S::Output,
+     "occlusion, roughness or metallic read from another channel of its packed texture (e.g. "
+     "metallic = .g, roughness = .b; the detail names each)",
+     "occlusion = occlusionTexture.r, roughness = metallicRoughnessTexture.g, metallic = .b "
+     "(glTF 2.0 section 3.9.3)"},
 
     {M::IrradianceMissingInvPi, "irradiance-missing-inv-pi", S::Precompute,
      "the irradiance convolution sums L cos without the 1 / pi (a white environment gives pi)",
@@ -141,6 +158,12 @@ const std::vector<MistakeInfo> kCatalogue = {
      "the output raised to a fitted power (an encode or decode the declared --output-encoding "
      "does not undo)",
      "the encoding --output-encoding declares, nothing more"},
+    {M::LambertScale, "lambert-scale", S::Brdf,
+     "the punctual lights' diffuse lobe scaled by a fitted constant (a 1 / pi doubled, a 0.5)",
+     "kD * albedo / pi"},
+    {M::IrradianceScale, "irradiance-scale", S::IblUse,
+     "the diffuse IBL scaled by a fitted constant (irradiance * albedo * pi, * 0.5)",
+     "kD * irradiance * albedo: the irradiance map already holds (1/pi) int L cos"},
 
     {M::UnusedInput, "unused-input", S::Input, "a scene input the program does not read",
      "read it, or leave it out of the scene"},
@@ -218,6 +241,16 @@ const char *textureSamplerName(TextureRole r) {
     return names[int(r)];
 }
 
+const char *ormValueName(OrmValue v) {
+    static const char *names[kOrmValues] = {"occlusion", "roughness", "metallic"};
+    return names[int(v)];
+}
+
+const char *ormValueDefine(OrmValue v) {
+    static const char *names[kOrmValues] = {"OCCLUSION", "ROUGHNESS", "METALLIC"};
+    return names[int(v)];
+}
+
 const char *textureRoleDefine(TextureRole r) {
     static const char *names[kTextureRoles] = {"BASE_COLOR", "METALLIC_ROUGHNESS", "NORMAL",
                                                "OCCLUSION", "EMISSIVE"};
@@ -230,11 +263,18 @@ bool Mistakes::texturesRebound() const {
     return false;
 }
 
+bool Mistakes::channelsSwapped() const {
+    for (int v = 0; v < kOrmValues; ++v)
+        if (ormChannel[v] != ormReferenceChannel(OrmValue(v))) return true;
+    return false;
+}
+
 bool Mistakes::any() const {
     for (bool b : on)
         if (b) return true;
-    return cubePermutation != 0 || texturesRebound() || alphaPower != 2.f || exposure != 1.f ||
-           outputPower != 1.f;
+    return cubePermutation != 0 || texturesRebound() || channelsSwapped() || alphaPower != 2.f ||
+           exposure != 1.f || outputPower != 1.f || lambertScale != 1.f || irradianceScale != 1.f ||
+           attenuationPower != 2.f || attenuationLinear != 0.f || attenuationQuadratic != 0.f;
 }
 
 }  // namespace plumb

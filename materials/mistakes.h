@@ -22,7 +22,8 @@ enum class MistakeId {
     KDirectUnderIbl,             // k-direct-under-ibl
     KIblForLights,               // k-ibl-for-lights
     DiffuseMissingInvPi,         // diffuse-missing-inv-pi
-    MissingNdotL,                // missing-ndotl
+    MissingNdotL,                // missing-ndotl (both lobes, or the diffuse only)
+    SpecularMissingNdotL,        // specular-missing-ndotl
     FresnelUsesNdotV,            // fresnel-uses-ndotv
     F0NotMixedByMetallic,        // f0-not-mixed-by-metallic
     KdMissingOneMinusMetallic,   // kd-missing-one-minus-metallic
@@ -32,11 +33,13 @@ enum class MistakeId {
     OcclusionAppliedToDirect,    // occlusion-applied-to-direct
     OcclusionStrengthIgnored,    // occlusion-strength-ignored
     LightAttenuationMissing,     // light-attenuation-missing
+    LightAttenuationExponent,    // light-attenuation-exponent (Mistakes::attenuation*)
     LightDirectionFlipped,       // light-direction-flipped
+    LightColorIgnored,           // light-color-ignored (Mistakes::lightColorScale)
     // ---- IBL use (materials/pbr_ibl.h, environment_lookup.h, brdf.h) ----------------------
     IblDiffuseMissingKd,    // ibl-diffuse-missing-kd
     LutAxesSwapped,         // lut-axes-swapped (the lookup; the precompute has its own form)
-    PrefilterLodMapping,    // prefilter-lod-mapping
+    PrefilterLodMapping,    // prefilter-lod-mapping (Mistakes::prefilterLod*)
     IrradianceExtraInvPi,   // irradiance-extra-inv-pi
     ReflectWrongIncident,   // reflect-wrong-incident
     CubemapLookupRemapped,  // cubemap-lookup-remapped (Mistakes::cubePermutation)
@@ -53,15 +56,18 @@ enum class MistakeId {
     TonemapNotDisabled,     // tonemap-not-disabled
     BasecolorDecodedTwice,  // basecolor-decoded-twice
     TextureUnitsSwapped,    // texture-units-swapped (Mistakes::textureRead)
+    OrmChannelsSwapped,     // orm-channels-swapped (Mistakes::ormChannel)
     // ---- The user's precomputation shaders, table against table ----------------------------
     IrradianceMissingInvPi,    // irradiance-missing-inv-pi
     PrefilterWeightingWrong,   // prefilter-weighting-wrong
     LutUsesKDirect,            // lut-uses-k-direct
     LutAxesSwappedPrecompute,  // lut-axes-swapped, in the --brdf-lut shader
     // ---- Continuous fits (least squares; docs/DIAGNOSIS.md "Diagnosis") ------------------------
-    EffectiveAlpha,  // effective-alpha (Mistakes::alphaPower)
-    ExposureScale,   // exposure-scale (Mistakes::exposure)
-    OutputGamma,     // output-gamma (Mistakes::outputPower)
+    EffectiveAlpha,   // effective-alpha (Mistakes::alphaPower)
+    ExposureScale,    // exposure-scale (Mistakes::exposure)
+    OutputGamma,      // output-gamma (Mistakes::outputPower)
+    LambertScale,     // lambert-scale (Mistakes::lambertScale)
+    IrradianceScale,  // irradiance-scale (Mistakes::irradianceScale)
     // ---- Inputs (diagnosis stage 1) ---------------------------------------------------------
     UnusedInput,  // unused-input
     Count
@@ -113,6 +119,22 @@ const char *textureSamplerName(TextureRole r);
 // (PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_BASE_COLOR names the sampler read in its place).
 const char *textureRoleDefine(TextureRole r);
 
+// The packed values of the metallic-roughness and occlusion textures (glTF 2.0 section
+// 3.9.3: occlusion in R of occlusionTexture, roughness in G and metallic in B of
+// metallicRoughnessTexture). orm-channels-swapped is the family of programs that read one
+// of them from another channel (Mistakes::ormChannel).
+enum class OrmValue { Occlusion, Roughness, Metallic };
+inline constexpr int kOrmValues = 3;
+// The channel glTF stores each value in: 0 (R) for occlusion, 1 (G), 2 (B).
+inline constexpr int ormReferenceChannel(OrmValue v) {
+    return int(v);
+}
+// "occlusion", "roughness", "metallic".
+const char *ormValueName(OrmValue v);
+// "OCCLUSION", ...: the suffix of the value's GLSL switch
+// (PLUMB_MISTAKE_ORM_CHANNELS_SWAPPED_METALLIC = the swizzle read, e.g. g).
+const char *ormValueDefine(OrmValue v);
+
 // The switches, all off by default: the reference shading with `Mistakes{}` is the
 // reference, bit for bit (tests/diagnose_test.cpp checks it).
 struct Mistakes {
@@ -123,13 +145,34 @@ struct Mistakes {
                                               TextureRole::MetallicRoughness, TextureRole::Normal,
                                               TextureRole::Occlusion, TextureRole::Emissive};
 
-    // Continuous forms (fitted by least squares, docs/DIAGNOSIS.md "Diagnosis"):
-    float alphaPower = 2.f;   // alpha = roughness^alphaPower in D (and gltf's V); 2 is right
-    float exposure = 1.f;     // the program's output is exposure x the reference
-    float outputPower = 1.f;  // ... raised to this power (1 / 2.2: an extra gamma encode)
+    // OrmChannelsSwapped: the channel (0 R, 1 G, 2 B) each packed value reads.
+    int ormChannel[kOrmValues] = {0, 1, 2};
+    // MissingNdotL: only the diffuse lobe lacks NoL (the specular keeps it).
+    bool ndotlDiffuseOnly = false;
+    // PrefilterLodMapping: lod = prefilterLodMax x roughness^prefilterLodPower (the
+    // reference: prefilterMaxLod x roughness; lod = roughness is max 1, power 1).
+    float prefilterLodMax = 1.f, prefilterLodPower = 1.f;
+    // AmbientConstantTerm: the constant c of "+ c albedo ao" (pbr), or the c that replaces
+    // ambientStrength (Blinn-Phong). LearnOpenGL's placeholder is 0.03.
+    float ambient = 0.03f;
+    // LightColorIgnored: E = lightColorScale x (1, 1, 1) x falloff, the colour unread.
+    float lightColorScale = 1.f;
+
+    // Continuous forms (fitted, docs/DIAGNOSIS.md "Diagnosis"):
+    float alphaPower = 2.f;       // alpha = roughness^alphaPower in D (and gltf's V); 2 is right
+    float exposure = 1.f;         // the program's output is exposure x the reference
+    float outputPower = 1.f;      // ... raised to this power (1 / 2.2: an extra gamma encode)
+    float lambertScale = 1.f;     // the lights' diffuse lobe x this (pi: the 1 / pi missing)
+    float irradianceScale = 1.f;  // the IBL's diffuse x this (1 / pi: an extra 1 / pi)
+    // LightAttenuationExponent: falloff 1 / d^attenuationPower, or, where attenuationLinear
+    // or attenuationQuadratic is set, 1 / (1 + kl d + kq d^2) (LearnOpenGL "Light casters").
+    float attenuationPower = 2.f, attenuationLinear = 0.f, attenuationQuadratic = 0.f;
 
     bool operator[](MistakeId id) const { return on[int(id)]; }
     TextureRole textureFor(TextureRole role) const { return textureRead[int(role)]; }
+    int channelFor(OrmValue v) const { return ormChannel[int(v)]; }
+    // Whether some packed value reads another channel.
+    bool channelsSwapped() const;
     // Whether some role reads another role's texture.
     bool texturesRebound() const;
     Mistakes &set(MistakeId id, bool v = true) {
@@ -146,9 +189,18 @@ struct NoMistakes {
     constexpr bool operator[](MistakeId) const { return false; }
     static constexpr int cubePermutation = 0;
     static constexpr TextureRole textureFor(TextureRole role) { return role; }
+    static constexpr int channelFor(OrmValue v) { return ormReferenceChannel(v); }
+    static constexpr bool ndotlDiffuseOnly = false;
+    static constexpr float prefilterLodMax = 1.f, prefilterLodPower = 1.f;
+    static constexpr float ambient = 0.03f;
+    static constexpr float lightColorScale = 1.f;
     static constexpr float alphaPower = 2.f;
     static constexpr float exposure = 1.f;
     static constexpr float outputPower = 1.f;
+    static constexpr float lambertScale = 1.f;
+    static constexpr float irradianceScale = 1.f;
+    static constexpr float attenuationPower = 2.f, attenuationLinear = 0.f,
+                           attenuationQuadratic = 0.f;
 };
 
 // The GLSL define of an entry's switch: "PLUMB_MISTAKE_" and the id in upper case with

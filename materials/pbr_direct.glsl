@@ -41,6 +41,18 @@ vec3 shadePbrDirect(ShadingPoint sp, vec3 v) {
         float NoL = max(dot(n, ls.l), 0.0);
         float NoH = max(dot(n, h), 0.0);
         float VoH = max(dot(v, h), 0.0);
+        // missing-ndotl: no NoL on either lobe, or on the diffuse only; specular-missing-ndotl:
+        // none on the specular. A lobe without it is added at cosine 1.
+#if defined(PLUMB_MISTAKE_MISSING_NDOTL_DIFFUSE_ONLY) || defined(PLUMB_MISTAKE_SPECULAR_MISSING_NDOTL)
+        vec3 fd = evalBrdf(profile, params, NoV, NoL, NoH, VoH, kind, LOBES_DIFFUSE);
+        vec3 fs = evalBrdf(profile, params, NoV, NoL, NoH, VoH, kind, LOBES_SPECULAR);
+#ifdef PLUMB_MISTAKE_MISSING_NDOTL_DIFFUSE_ONLY
+        color += (fd * 1.0 + fs * NoL) * ls.E * directAo;
+#else
+        color += (fd * NoL + fs * 1.0) * ls.E * directAo;
+#endif
+        continue;
+#endif
 #ifdef PLUMB_MISTAKE_MISSING_NDOTL
         float cosine = 1.0;
 #else
@@ -50,7 +62,8 @@ vec3 shadePbrDirect(ShadingPoint sp, vec3 v) {
                  directAo;
     }
 #ifdef PLUMB_MISTAKE_AMBIENT_CONSTANT_TERM
-    color += vec3(0.03) * sp.baseColor * sp.occlusion;  // LearnOpenGL's placeholder ambient
+    // LearnOpenGL's placeholder ambient: c = 0.03
+    color += vec3(PLUMB_MISTAKE_AMBIENT_CONSTANT_TERM) * sp.baseColor * sp.occlusion;
 #endif
     return color;
 }

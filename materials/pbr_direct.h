@@ -30,11 +30,25 @@ glm::vec3 shadePbrDirect(const Frame &frame, const ShadingPoint &sp, glm::vec3 v
         const float NoL = glm::max(glm::dot(n, ls.l), 0.f);
         const float NoH = glm::max(glm::dot(n, h), 0.f);
         const float VoH = glm::max(glm::dot(v, h), 0.f);
-        const float cosine = m[Id::MissingNdotL] ? 1.f : NoL;
+        // missing-ndotl: no NoL on either lobe, or on the diffuse only; specular-missing-ndotl:
+        // none on the specular. A lobe without it is added at cosine 1.
+        const bool diffuseNoCos = m[Id::MissingNdotL];
+        const bool specularNoCos =
+            (m[Id::MissingNdotL] && !m.ndotlDiffuseOnly) || m[Id::SpecularMissingNdotL];
+        if (diffuseNoCos != specularNoCos) {
+            const glm::vec3 fd =
+                evalBrdf(frame.profile, params, NoV, NoL, NoH, VoH, kind, m, Lobes::Diffuse);
+            const glm::vec3 fs =
+                evalBrdf(frame.profile, params, NoV, NoL, NoH, VoH, kind, m, Lobes::Specular);
+            color += (fd * (diffuseNoCos ? 1.f : NoL) + fs * (specularNoCos ? 1.f : NoL)) * ls.E *
+                     directAo;
+            continue;
+        }
+        const float cosine = diffuseNoCos ? 1.f : NoL;
         color +=
             evalBrdf(frame.profile, params, NoV, NoL, NoH, VoH, kind, m) * ls.E * cosine * directAo;
     }
-    if (m[Id::AmbientConstantTerm]) color += glm::vec3(0.03f) * sp.baseColor * sp.occlusion;
+    if (m[Id::AmbientConstantTerm]) color += glm::vec3(m.ambient) * sp.baseColor * sp.occlusion;
     return color;
 }
 

@@ -61,8 +61,12 @@ vec3 shadePbrIbl(ShadingPoint sp, vec3 v) {
 #ifdef PLUMB_MISTAKE_IRRADIANCE_EXTRA_INV_PI
     irradiance *= Fd_Lambert();
 #endif
+#ifdef PLUMB_MISTAKE_IRRADIANCE_SCALE
+    irradiance *= PLUMB_MISTAKE_IRRADIANCE_SCALE;  // irradiance-scale
+#endif
+    // prefilter-lod-mapping: lod = MAX_LOD f(r), a macro of r (C++: MAX_LOD r^p, fitted).
 #ifdef PLUMB_MISTAKE_PREFILTER_LOD_MAPPING
-    float lod = r;
+    float lod = PLUMB_MISTAKE_PREFILTER_LOD_MAPPING(r);
 #else
     float lod = r * prefilterMaxLod;
 #endif

@@ -26,7 +26,11 @@ glm::vec3 shadePbrIbl(const Frame &frame, const ShadingPoint &sp, glm::vec3 v, c
     const glm::vec3 R = reflectView(v, n, m);
     glm::vec3 irradiance = frame.irradiance(cubeLookup(n, m));
     if (m[Id::IrradianceExtraInvPi]) irradiance *= Fd_Lambert();
-    const float lod = m[Id::PrefilterLodMapping] ? r : r * frame.prefilterMaxLod;
+    if (m.irradianceScale != 1.f) irradiance *= m.irradianceScale;  // irradiance-scale
+    // prefilter-lod-mapping: lod = MAX_LOD f(r), fitted as MAX_LOD r^p.
+    const float lod = m[Id::PrefilterLodMapping]
+                          ? m.prefilterLodMax * glm::pow(r, m.prefilterLodPower)
+                          : r * frame.prefilterMaxLod;
     const glm::vec3 prefiltered = frame.prefiltered(cubeLookup(R, m), lod);
     // k-direct-under-ibl: (A, B) integrated with the lights' k (GLSL: integrateBrdfKDirect).
     const bool kDirect = m[Id::KDirectUnderIbl];

@@ -25,8 +25,13 @@ vec3 shadePhongNormalmap(ShadingPoint sp, vec3 v) {
     float NoL = max(dot(n, ls.l), 0.0);
 #endif
     float NoH = max(dot(n, h), 0.0);
-    return shadeBlinnPhong(sp.baseColor, NoL, NoH, ls.E, ambientStrength,
-                           specularStrength, shininess);
+    // ambient-constant-term: a constant where ambientStrength belongs.
+#ifdef PLUMB_MISTAKE_AMBIENT_CONSTANT_TERM
+    float ambient = PLUMB_MISTAKE_AMBIENT_CONSTANT_TERM;
+#else
+    float ambient = ambientStrength;
+#endif
+    return shadeBlinnPhong(sp.baseColor, NoL, NoH, ls.E, ambient, specularStrength, shininess);
 }
 
 #endif  // PLUMB_PHONG_NORMALMAP_GLSL

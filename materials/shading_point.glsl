@@ -63,6 +63,25 @@ uniform sampler2D emissiveTexture;           // sRGB decoded by the harness
 #define PLUMB_SAMPLER_EMISSIVE emissiveTexture
 #endif
 
+// The channel each packed value reads: glTF's (occlusion R, roughness G, metallic B), unless
+// orm-channels-swapped names another (PLUMB_MISTAKE_ORM_CHANNELS_SWAPPED_<VALUE> = the
+// swizzle read; C++ twin: Mistakes::channelFor, read by makeShadingPoint).
+#ifdef PLUMB_MISTAKE_ORM_CHANNELS_SWAPPED_OCCLUSION
+#define PLUMB_CHANNEL_OCCLUSION PLUMB_MISTAKE_ORM_CHANNELS_SWAPPED_OCCLUSION
+#else
+#define PLUMB_CHANNEL_OCCLUSION r
+#endif
+#ifdef PLUMB_MISTAKE_ORM_CHANNELS_SWAPPED_ROUGHNESS
+#define PLUMB_CHANNEL_ROUGHNESS PLUMB_MISTAKE_ORM_CHANNELS_SWAPPED_ROUGHNESS
+#else
+#define PLUMB_CHANNEL_ROUGHNESS g
+#endif
+#ifdef PLUMB_MISTAKE_ORM_CHANNELS_SWAPPED_METALLIC
+#define PLUMB_CHANNEL_METALLIC PLUMB_MISTAKE_ORM_CHANNELS_SWAPPED_METALLIC
+#else
+#define PLUMB_CHANNEL_METALLIC b
+#endif
+
 struct ShadingPoint {
     vec3 p;            // world position
     vec3 nInterp;      // unit interpolated vertex normal (flipped on back faces)
@@ -101,14 +120,15 @@ ShadingPoint makeShadingPoint() {
     sp.baseColor = baseColorFactor.rgb * bc.rgb;
     sp.alpha = baseColorFactor.a * bc.a;
     if (sp.alpha < alphaCutoff) discard;
+    // orm-channels-swapped: a packed value read from another channel.
     vec4 mr = texture(PLUMB_SAMPLER_METALLIC_ROUGHNESS, sp.uv);
-    sp.metallic = metallicFactor * mr.b;
-    sp.perceptualRoughness = roughnessFactor * mr.g;
-    vec4 ao = texture(PLUMB_SAMPLER_OCCLUSION, sp.uv);
+    sp.metallic = metallicFactor * mr.PLUMB_CHANNEL_METALLIC;
+    sp.perceptualRoughness = roughnessFactor * mr.PLUMB_CHANNEL_ROUGHNESS;
+    float ao = texture(PLUMB_SAMPLER_OCCLUSION, sp.uv).PLUMB_CHANNEL_OCCLUSION;
 #ifdef PLUMB_MISTAKE_OCCLUSION_STRENGTH_IGNORED
-    sp.occlusion = ao.r;
+    sp.occlusion = ao;
 #else
-    sp.occlusion = 1.0 + occlusionStrength * (ao.r - 1.0);
+    sp.occlusion = 1.0 + occlusionStrength * (ao - 1.0);
 #endif
     vec4 em = texture(PLUMB_SAMPLER_EMISSIVE, sp.uv);
     sp.emission = emissiveFactor * em.rgb;

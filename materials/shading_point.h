@@ -24,6 +24,23 @@ struct ShadeInputs {
     bool emissiveTexture = true;
 };
 
+// Whether a program reading `in` samples the texture of role `t` (its sampler is active).
+inline bool readsTexture(const ShadeInputs &in, TextureRole t) {
+    switch (t) {
+        case TextureRole::BaseColor:
+            return in.baseColorTexture;
+        case TextureRole::MetallicRoughness:
+            return in.metallicRoughnessTexture;
+        case TextureRole::Normal:
+            return in.normalTexture;
+        case TextureRole::Occlusion:
+            return in.occlusionTexture;
+        case TextureRole::Emissive:
+            return in.emissiveTexture;
+    }
+    return false;
+}
+
 struct ShadingPoint {
     glm::vec3 p;        // world position
     glm::vec3 ng;       // unit geometric normal, on the side the ray came from

@@ -5,7 +5,7 @@
 # and, for the models, assets. Registered with add_test, one per group, with plumb_test's
 # definitions.
 add_executable(heldout_test heldout_test.cpp test_main.cpp)
-target_link_libraries(heldout_test PRIVATE GTest::gtest)
+target_link_libraries(heldout_test PRIVATE GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(heldout_test PRIVATE
   PLUMB_SHARED_DIR="${PLUMB_SHARED_DIR}"
   PLUMB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

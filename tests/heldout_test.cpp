@@ -15,8 +15,11 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "test_util.h"
 
@@ -140,6 +143,47 @@ TEST(HeldOut, SeedReflectionPasses) {
 // normal-mapped plane (one point light of intensity 6 about 2 m away, E ~ 1.4) both show
 // everywhere: relative L1 of order 1 over the whole plane, so the interior fails on rell1
 // and on the failed share.
+// plumb diagnose on her Blinn-Phong: her three deviations (tests/data/seed/README.md, read
+// from her code: ambient 1.0 where the course has ambientStrength, lightColor never read, no
+// 1/d^2), found as one chain of three bugs, in any order, that together leave the program
+// within the budget.
+TEST(HeldOut, SeedBlinnPhongDiagnosedAsThreeBugs) {
+    const std::string seed = test::testData("seed/");
+    const std::string dir = test::outputDir("heldout") + "/seed-blinn-phong-diagnose";
+    const std::string json = dir + ".json", log = dir + ".log";
+    std::filesystem::remove_all(dir);
+    const std::string cmd = std::string(PLUMB_EXE) + " diagnose " +
+                            src("scenes/normal_map_plane.json") + " --vert " + seed +
+                            "blinn_phong_normalmap.vert --frag " + seed +
+                            "blinn_phong_normalmap.frag --bindings " + seed +
+                            "blinn_phong_bindings.json --width 96 --no-cache -q -o " + dir +
+                            " --json " + json + " > " + log + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << slurp(log);
+    const nlohmann::json d = nlohmann::json::parse(slurp(json));
+    std::set<std::string> chain;
+    double left = 1e9;
+    for (const auto &f : d["findings"])
+        if (f["step"].get<int>() > 0) {
+            chain.insert(f["id"].get<std::string>());
+            left = f["errorAfter"].get<double>();
+            if (f["id"] == "ambient-constant-term") {
+                EXPECT_NE(f["detail"].get<std::string>().find("ambientStrength is never read"),
+                          std::string::npos)
+                    << f.dump();
+            }
+            if (f["id"] == "light-color-ignored") {
+                EXPECT_NE(f["detail"].get<std::string>().find("lightColor is never read"),
+                          std::string::npos)
+                    << f.dump();
+            }
+        }
+    const std::set<std::string> expected = {"ambient-constant-term", "light-color-ignored",
+                                            "light-attenuation-missing"};
+    EXPECT_EQ(chain, expected) << slurp(log) << "\nreport: " << dir << "/index.html";
+    EXPECT_LT(left, d["budget"].get<double>()) << slurp(log);
+}
+
 TEST(HeldOut, SeedBlinnPhongFails) {
     const std::string seed = test::testData("seed/");
     const Check c = check("seed-blinn-phong", src("scenes/normal_map_plane.json"),

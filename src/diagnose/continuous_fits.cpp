@@ -32,7 +32,8 @@ double exposureScale(const std::vector<ProbeState> &probes, float cap) {
 }  // namespace
 
 bool isContinuousFit(const std::string &id) {
-    return id == "exposure-scale" || id == "output-gamma" || id == "effective-alpha";
+    return id == "exposure-scale" || id == "output-gamma" || id == "effective-alpha" ||
+           id == "lambert-scale" || id == "irradiance-scale" || id == "light-attenuation-exponent";
 }
 
 ScoredHypothesis fitExposure(const std::vector<ProbeState> &probes, float cap,
@@ -86,12 +87,14 @@ ScoredHypothesis fitAlphaPower(const ScoreFunction &score) {
     return best;
 }
 
-std::optional<ScoredHypothesis> fitTextureBindings(const std::vector<ScoredHypothesis> &scored,
-                                                   double errorBefore, const ScoreFunction &score) {
+std::optional<ScoredHypothesis> fitCombination(
+    const std::string &id, const std::vector<ScoredHypothesis> &scored, double errorBefore,
+    const ScoreFunction &score,
+    const std::function<bool(const Mistakes &best, const Mistakes &add)> &disjoint,
+    const std::function<std::string(const Mistakes &)> &detail) {
     std::vector<const ScoredHypothesis *> subs;
     for (const ScoredHypothesis &h : scored)
-        if (h.first.id == "texture-units-swapped" && h.second.error < errorBefore)
-            subs.push_back(&h);
+        if (h.first.id == id && h.second.error < errorBefore) subs.push_back(&h);
     if (subs.size() < 2) return std::nullopt;
     std::stable_sort(subs.begin(), subs.end(), [](const auto *a, const auto *b) {
         return a->second.error < b->second.error;
@@ -100,13 +103,9 @@ std::optional<ScoredHypothesis> fitTextureBindings(const std::vector<ScoredHypot
     bool combined = false;
     for (size_t i = 1; i < subs.size(); ++i) {
         const Mistakes &add = subs[i]->first.m;
-        bool freeRole = true;  // its role is not rebound yet
-        for (int r = 0; r < kTextureRoles; ++r)
-            if (int(add.textureRead[r]) != r && int(best.first.m.textureRead[r]) != r)
-                freeRole = false;
-        if (!freeRole) continue;
-        Hypothesis h{"texture-units-swapped", "", merged(best.first.m, add), true};
-        h.detail = textureBindingsDetail(h.m);
+        if (!disjoint(best.first.m, add)) continue;
+        Hypothesis h{id, "", merged(best.first.m, add), true};
+        h.detail = detail(h.m);
         const HypothesisScore s = score(h);
         if (s.error < best.second.error) {
             best = {h, s};
@@ -114,6 +113,91 @@ std::optional<ScoredHypothesis> fitTextureBindings(const std::vector<ScoredHypot
         }
     }
     if (!combined) return std::nullopt;
+    return best;
+}
+
+std::optional<ScoredHypothesis> fitTextureBindings(const std::vector<ScoredHypothesis> &scored,
+                                                   double errorBefore, const ScoreFunction &score) {
+    const auto disjoint = [](const Mistakes &best, const Mistakes &add) {
+        for (int r = 0; r < kTextureRoles; ++r)
+            if (int(add.textureRead[r]) != r && int(best.textureRead[r]) != r) return false;
+        return true;
+    };
+    return fitCombination("texture-units-swapped", scored, errorBefore, score, disjoint,
+                          textureBindingsDetail);
+}
+
+std::optional<ScoredHypothesis> fitOrmChannels(const std::vector<ScoredHypothesis> &scored,
+                                               double errorBefore, const ScoreFunction &score) {
+    const auto disjoint = [](const Mistakes &best, const Mistakes &add) {
+        for (int v = 0; v < kOrmValues; ++v) {
+            const int ref = ormReferenceChannel(OrmValue(v));
+            if (add.ormChannel[v] != ref && best.ormChannel[v] != ref) return false;
+        }
+        return true;
+    };
+    return fitCombination("orm-channels-swapped", scored, errorBefore, score, disjoint,
+                          ormChannelsDetail);
+}
+
+std::optional<ScoredHypothesis> fitLinearTerm(const Mistakes &at0, const Mistakes &at1,
+                                              const std::function<Hypothesis(double)> &make,
+                                              std::vector<ProbeState> &probes,
+                                              const RenderFunction &render,
+                                              const ScoreFunction &score) {
+    double td = 0, dd = 0;
+    for (ProbeState &ps : probes) {
+        const Image &h0 = render(ps, at0);
+        const Image &h1 = render(ps, at1);
+        if (&h0 == &h1) continue;
+        for (size_t i = 0; i < ps.mask.on.size(); ++i) {
+            if (!ps.mask.on[i]) continue;
+            for (int c = 0; c < 3; ++c) {
+                const size_t k = i * 3 + c;
+                const double d = double(h1.pixels[k]) - h0.pixels[k];
+                td += (ps.test.pixels[k] - double(h0.pixels[k])) * d;
+                dd += d * d;
+            }
+        }
+    }
+    if (!(dd > 0)) return std::nullopt;
+    const double s = td / dd;
+    if (!std::isfinite(s)) return std::nullopt;
+    const Hypothesis h = make(s);
+    return ScoredHypothesis{h, score(h)};
+}
+
+ScoredHypothesis fitAttenuation(const ScoreFunction &score) {
+    // LearnOpenGL "Light casters": (linear, quadratic) for ranges 7 to 3250, and 1 / (1 + d^2).
+    static const float kTable[][2] = {{0.7f, 1.8f},      {0.35f, 0.44f},    {0.22f, 0.20f},
+                                      {0.14f, 0.07f},    {0.09f, 0.032f},   {0.07f, 0.017f},
+                                      {0.045f, 0.0075f}, {0.027f, 0.0028f}, {0.022f, 0.0019f},
+                                      {0.014f, 0.0007f}, {0.007f, 0.0002f}, {0.0014f, 0.000007f},
+                                      {0.f, 1.f}};
+    ScoredHypothesis best;
+    best.second.error = std::numeric_limits<double>::infinity();
+    auto consider = [&](Hypothesis h) {
+        HypothesisScore s = score(h);
+        if (s.error < best.second.error) best = {h, s};
+    };
+    for (float p : {0.5f, 1.f, 1.5f, 2.5f, 3.f, 4.f}) {
+        Hypothesis h{"light-attenuation-exponent", "", {}, true};
+        h.m.attenuationPower = p;
+        std::ostringstream detail;
+        detail << "radiance = lightColor / distance^" << p;
+        h.detail = detail.str();
+        consider(h);
+    }
+    for (const auto &row : kTable) {
+        Hypothesis h{"light-attenuation-exponent", "", {}, true};
+        h.m.attenuationLinear = row[0];
+        h.m.attenuationQuadratic = row[1];
+        std::ostringstream detail;
+        detail << "radiance = lightColor / (1 + " << row[0] << " d + " << row[1]
+               << " d^2) (LearnOpenGL's attenuation)";
+        h.detail = detail.str();
+        consider(h);
+    }
     return best;
 }
 

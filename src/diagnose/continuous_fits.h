@@ -1,11 +1,13 @@
-// The diagnosis's three continuous forms (docs/DIAGNOSIS.md "Diagnosis", step 3), each the
-// best of its family under the error measure: exposure-scale (output = s x reference, s in
-// closed form), output-gamma (output = reference^p, golden-section search) and
-// effective-alpha (alpha = roughness^p in D, over a grid of p).
+// The diagnosis's fitted families (docs/DIAGNOSIS.md "Diagnosis", step 3), each the best of
+// its family under the error measure: exposure-scale (output = s x reference, s in closed
+// form), output-gamma (output = reference^p, golden-section search), effective-alpha
+// (alpha = roughness^p in D, over a grid of p), the linear terms (a scale in closed form),
+// the falloff (a grid), and the combinations of single switches (texture bindings, packed
+// channels).
 #pragma once
 
+#include <functional>
 #include <optional>
-
 #include <string>
 #include <vector>
 
@@ -30,13 +32,45 @@ ScoredHypothesis fitOutputPower(const ScoreFunction &score);
 // squared, roughness-squared-twice) and the reference's 2.
 ScoredHypothesis fitAlphaPower(const ScoreFunction &score);
 
-// texture-units-swapped as a family: the role -> texture assignment that explains the most,
-// built greedily from the scored single substitutions (role r reads texture t) that each
-// lower the error below `errorBefore`, best first, one per role, each kept only if it lowers
-// the error further (a swap both ways is two substitutions, a cycle of three textures three).
-// Null when fewer than two substitutions help or their combination explains no more than
-// the best alone.
+// A family fitted as a combination of its single members (each one switch of the family on
+// one slot), built greedily from the scored members with id `id` that each lower the error
+// below `errorBefore`, best first, one per slot (`disjoint`: whether `add` changes only
+// slots `best` leaves alone), each kept only if it lowers the error further. `detail` names
+// the combination. Null when fewer than two members help or their combination explains no
+// more than the best alone.
+//   texture-units-swapped: a swap both ways is two substitutions, a cycle of three textures
+//   three (fitTextureBindings); orm-channels-swapped: metallic and roughness swapped is
+//   two channel reads (fitOrmChannels).
+std::optional<ScoredHypothesis> fitCombination(
+    const std::string &id, const std::vector<ScoredHypothesis> &scored, double errorBefore,
+    const ScoreFunction &score,
+    const std::function<bool(const Mistakes &best, const Mistakes &add)> &disjoint,
+    const std::function<std::string(const Mistakes &)> &detail);
 std::optional<ScoredHypothesis> fitTextureBindings(const std::vector<ScoredHypothesis> &scored,
                                                    double errorBefore, const ScoreFunction &score);
+std::optional<ScoredHypothesis> fitOrmChannels(const std::vector<ScoredHypothesis> &scored,
+                                               double errorBefore, const ScoreFunction &score);
+
+// A render of a probe with switches `m` (the reference where `m` cannot change it).
+using RenderFunction = std::function<const Image &(ProbeState &, const Mistakes &)>;
+
+// A term that the image is linear in, fitted in closed form: with h0 the render with the
+// term's constant at 0 (`at0`) and h1 at 1 (`at1`), the s of least squares
+//     test ~ h0 + s (h1 - h0)
+// over every probe's measured pixels (linear values, before the output encoding), then
+// `make(s)` scored. Null when the term changes no measured pixel.
+//   lambert-scale (the lights' diffuse x s), irradiance-scale (the diffuse IBL x s),
+//   ambient-constant-term (c albedo ao, or c where ambientStrength belongs),
+//   light-color-ignored (E = s (1, 1, 1) falloff).
+std::optional<ScoredHypothesis> fitLinearTerm(const Mistakes &at0, const Mistakes &at1,
+                                              const std::function<Hypothesis(double)> &make,
+                                              std::vector<ProbeState> &probes,
+                                              const RenderFunction &render,
+                                              const ScoreFunction &score);
+
+// light-attenuation-exponent: the falloff 1 / d^p over a grid of p (0 is
+// light-attenuation-missing, 2 the reference), and LearnOpenGL's 1 / (1 + kl d + kq d^2)
+// over the rows of its table ("Light casters", after the Ogre3D wiki).
+ScoredHypothesis fitAttenuation(const ScoreFunction &score);
 
 }  // namespace plumb::diagnose_detail

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "accel/embree_scene.h"
 #include "compare/comparison.h"
@@ -34,6 +36,17 @@ namespace {
 
 using namespace diagnose_detail;
 
+// The second finding of a hypothesis that includes two entries (Hypothesis::with), with the
+// first's figures: the two are one fit.
+Finding withFinding(const Finding &first, const Hypothesis &h) {
+    Finding f = first;
+    f.id = h.with;
+    const MistakeInfo *info = findMistake(h.with);
+    f.stage = info ? mistakeStageName(info->stage) : "";
+    f.detail = "together with " + h.id + " (fitted as one)";
+    return f;
+}
+
 // The diagnosis of one program on one scene; run() once.
 class Engine {
   public:
@@ -53,10 +66,16 @@ class Engine {
     // explain()'s steps, in order.
     std::vector<ScoredHypothesis> scoreSingles(const std::vector<Hypothesis> &singles,
                                                Progress &progress);
+    std::vector<ScoredHypothesis> fitLinearTerms(const ScoreFunction &s,
+                                                 const Mistakes &base = Mistakes());
     std::vector<ScoredPair> scorePairs(const std::vector<ScoredHypothesis> &candidates,
                                        double errorBefore);
     Mistakes report(Diagnosis &d, const std::vector<ScoredHypothesis> &candidates,
-                    const std::vector<ScoredPair> &pairs);
+                    const std::vector<ScoredPair> &pairs,
+                    const std::vector<ScoredHypothesis> &scored);
+    Mistakes extendChain(Diagnosis &d, Mistakes base, HypothesisScore baseScore,
+                         const std::vector<ScoredHypothesis> &scored,
+                         std::vector<std::string> &reported);
     Mistakes reportPair(Diagnosis &d, const ScoredPair &p, std::vector<std::string> &reported);
     Finding reportSingle(const ScoredHypothesis &c, double errorBefore, bool first);
     void addImages(Diagnosis &d, const Mistakes &best);
@@ -212,7 +231,7 @@ void Engine::explain(Diagnosis &d, const std::vector<Hypothesis> &singles, Progr
     const std::vector<ScoredPair> pairs = scorePairs(candidates, d.errorBefore);
     progress.advance(10);
     d.ranking = rankingOf(candidates, pairs);
-    const Mistakes best = report(d, candidates, pairs);
+    const Mistakes best = report(d, candidates, pairs, scored);
     if (!d.findings.empty()) {
         const std::string stereo = stereoEvidenceFor(best, d.findings[0].id);
         if (!stereo.empty()) d.findings[0].evidence += " " + stereo;
@@ -247,6 +266,10 @@ std::vector<ScoredHypothesis> Engine::scoreSingles(const std::vector<Hypothesis>
     }
     const ScoreFunction s = [&](const Hypothesis &h) { return score(h); };
     if (auto bindings = fitTextureBindings(scored, baseline_.error, s)) scored.push_back(*bindings);
+    if (auto channels = fitOrmChannels(scored, baseline_.error, s)) scored.push_back(*channels);
+    for (ScoredHypothesis &fit : fitLinearTerms(s)) scored.push_back(fit);
+    if (applicable(MistakeId::LightAttenuationMissing, reading_))
+        scored.push_back(fitAttenuation(s));
     scored.push_back(fitExposure(probes_, cap_, s));
     scored.push_back(fitOutputPower(s));
     progress.advance(20);
@@ -255,6 +278,88 @@ std::vector<ScoredHypothesis> Engine::scoreSingles(const std::vector<Hypothesis>
     std::stable_sort(scored.begin(), scored.end(),
                      [](const auto &a, const auto &b) { return a.second.error < b.second.error; });
     return scored;
+}
+
+// The families linear in one constant (continuous_fits.h fitLinearTerm), where the program
+// can have them, on top of the switches `base` (the bugs found before, in a chain).
+std::vector<ScoredHypothesis> Engine::fitLinearTerms(const ScoreFunction &s, const Mistakes &base) {
+    using M = MistakeId;
+    const RenderFunction render = [&](ProbeState &ps, const Mistakes &m) -> const Image & {
+        return mayChange(m, ps.probe.scene) ? renders_->render(ps, m) : ps.reference;
+    };
+    const bool pbr = reading_.options.model == ShadingModel::Pbr;
+    const Mistakes none;
+    std::vector<ScoredHypothesis> fits;
+    auto fit = [&](const Mistakes &at0, const Mistakes &at1,
+                   const std::function<Hypothesis(double)> &make) {
+        const auto onBase = [&](double v) {
+            Hypothesis h = make(v);
+            h.m = merged(base, h.m);
+            return h;
+        };
+        if (auto f =
+                fitLinearTerm(merged(base, at0), merged(base, at1), onBase, probes_, render, s))
+            fits.push_back(*f);
+    };
+    auto number = [](double v) {
+        std::ostringstream o;
+        o.precision(3);
+        o << v;
+        return o.str();
+    };
+    if (applicable(M::DiffuseMissingInvPi, reading_)) {
+        Mistakes at0;
+        at0.lambertScale = 0.f;
+        fit(at0, none, [&](double v) {
+            Hypothesis h{"lambert-scale", "the lights' diffuse lobe x " + number(v), {}, true};
+            h.m.lambertScale = float(v);
+            return h;
+        });
+    }
+    if (applicable(M::IrradianceExtraInvPi, reading_)) {
+        Mistakes at0;
+        at0.irradianceScale = 0.f;
+        fit(at0, none, [&](double v) {
+            Hypothesis h{"irradiance-scale", "the diffuse IBL x " + number(v), {}, true};
+            h.m.irradianceScale = float(v);
+            return h;
+        });
+    }
+    if (applicable(M::AmbientConstantTerm, reading_)) {
+        Mistakes at0, at1;
+        at1.set(M::AmbientConstantTerm).ambient = 1.f;
+        if (!pbr) at0.set(M::AmbientConstantTerm).ambient = 0.f;
+        fit(at0, at1, [&](double v) {
+            Hypothesis h{"ambient-constant-term", ambientDetail(reading_, float(v)), {}, true};
+            h.m.set(M::AmbientConstantTerm).ambient = float(v);
+            return h;
+        });
+    }
+    // The colour unread, with the falloff or without it (LearnOpenGL's first lighting
+    // chapters have neither): E = s or s / d^2.
+    for (const bool noFalloff : {false, true}) {
+        if (!applicable(M::LightColorIgnored, reading_) ||
+            (noFalloff && base[M::LightAttenuationMissing]))
+            continue;
+        Mistakes at0, at1;
+        at0.set(M::LightColorIgnored).lightColorScale = 0.f;
+        at1.set(M::LightColorIgnored).lightColorScale = 1.f;
+        if (noFalloff) at0.set(M::LightAttenuationMissing), at1.set(M::LightAttenuationMissing);
+        fit(at0, at1, [&](double v) {
+            Hypothesis h{"light-color-ignored",
+                         lightColorDetail(reading_, float(v),
+                                          !noFalloff && !base[M::LightAttenuationMissing]),
+                         {},
+                         true};
+            h.m.set(M::LightColorIgnored).lightColorScale = float(v);
+            if (noFalloff) {
+                h.m.set(M::LightAttenuationMissing);
+                h.with = mistakeInfo(M::LightAttenuationMissing).name;
+            }
+            return h;
+        });
+    }
+    return fits;
 }
 
 // Pairs among the five best singles, when the best single leaves a real error.
@@ -283,7 +388,8 @@ std::vector<ScoredPair> Engine::scorePairs(const std::vector<ScoredHypothesis> &
 // singles that remove at least kExplainedShare of the error, five at most. Returns the
 // switches of the best.
 Mistakes Engine::report(Diagnosis &d, const std::vector<ScoredHypothesis> &candidates,
-                        const std::vector<ScoredPair> &pairs) {
+                        const std::vector<ScoredPair> &pairs,
+                        const std::vector<ScoredHypothesis> &scored) {
     const double explained = d.errorBefore * (1.0 - kExplainedShare);
     Mistakes best;
     const bool pairWins = !pairs.empty() &&
@@ -291,16 +397,153 @@ Mistakes Engine::report(Diagnosis &d, const std::vector<ScoredHypothesis> &candi
                           pairs[0].second.error < explained;
     std::vector<std::string> reported;
     if (pairWins) best = reportPair(d, pairs[0], reported);
+    size_t alternatives = d.findings.size();
     for (const auto &c : candidates) {
         if (d.findings.size() >= 5) break;
         if (c.second.error > explained) break;
         if (std::find(reported.begin(), reported.end(), c.first.id) != reported.end()) continue;
         const bool first = d.findings.empty();
-        if (first) best = c.first.m;
+        if (first) {
+            best = c.first.m;
+            alternatives = 1;
+        }
         d.findings.push_back(reportSingle(c, d.errorBefore, first));
         reported.push_back(c.first.id);
+        if (first && !c.first.with.empty()) {
+            d.findings.push_back(withFinding(d.findings.back(), c.first));
+            reported.push_back(c.first.with);
+            d.findings.front().step = 1;
+            d.findings.back().step = 2;
+            alternatives = 2;
+        }
     }
+    if (d.findings.empty()) return best;
+    // Several bugs: what the first leaves, explained step by step.
+    const Finding &last = d.findings[alternatives - 1];
+    if (last.errorAfter <= o_.budget) return best;
+    if (!pairWins && d.findings[0].step == 0) d.findings[0].step = 1;
+    std::vector<Finding> alts(d.findings.begin() + long(alternatives), d.findings.end());
+    d.findings.resize(alternatives);
+    std::vector<std::string> inChain;
+    for (const Finding &f : d.findings) inChain.push_back(f.id);
+    best = extendChain(d, best, scoreExact(Hypothesis{"chain", "", best, true}), scored, inChain);
+    for (Finding &f : alts)
+        if (std::find(inChain.begin(), inChain.end(), f.id) == inChain.end())
+            d.findings.push_back(f);
     return best;
+}
+
+// The chain's next steps (docs/DIAGNOSIS.md decision 9): with `base` (the bugs found so far)
+// on, the hypothesis that explains the most of what is left, among each family's two best
+// members of the first round and the linear terms fitted again on top of `base`; where
+// none removes enough, the best pair among the eight best of them that change the image (a linear
+// term fitted on top of the other). A step is kept while it removes enough (kChainStepShare,
+// kChainResidualShare) and the error is over the budget. Returns the switches of the whole
+// chain; `inChain` gains the ids found.
+Mistakes Engine::extendChain(Diagnosis &d, Mistakes base, HypothesisScore baseScore,
+                             const std::vector<ScoredHypothesis> &scored,
+                             std::vector<std::string> &inChain) {
+    const ScoreFunction s = [&](const Hypothesis &h) { return score(h); };
+    auto chained = [&](const std::string &id) {
+        return std::find(inChain.begin(), inChain.end(), id) != inChain.end();
+    };
+    auto enough = [&](double error) {
+        const double removed = baseScore.error - error;
+        return removed >= kChainStepShare * d.errorBefore &&
+               removed >= kChainResidualShare * baseScore.error;
+    };
+    auto byError = [](const ScoredHypothesis &a, const ScoredHypothesis &b) {
+        return a.second.error < b.second.error;
+    };
+    int step = int(d.findings.size());
+    while (step < kChainSteps && baseScore.error > o_.budget) {
+        // Singles on top of the chain.
+        std::map<std::string, int> members;
+        std::vector<ScoredHypothesis> singles;
+        for (const ScoredHypothesis &c : scored) {
+            const std::string &id = c.first.id;
+            if (chained(id) || id == "exposure-scale" || id == "output-gamma" ||
+                id == "lambert-scale" || id == "irradiance-scale")
+                continue;
+            if (members[id]++ >= 2) continue;
+            Hypothesis h = c.first;
+            h.m = merged(base, c.first.m);
+            h.rerender = true;
+            singles.push_back({h, s(h)});
+        }
+        for (const ScoredHypothesis &f : fitLinearTerms(s, base))
+            if (!chained(f.first.id)) singles.push_back(f);
+        std::stable_sort(singles.begin(), singles.end(), byError);
+        if (singles.empty()) break;
+        const HypothesisScore single = scoreExact(singles[0].first);
+        if (enough(single.error)) {
+            Finding f = makeFinding(singles[0].first, single, baseScore.error,
+                                    evidence(singles[0].first, single, baseScore, probes_),
+                                    baseScore, probes_);
+            f.step = ++step;
+            d.findings.push_back(f);
+            inChain.push_back(f.id);
+            if (!singles[0].first.with.empty()) {
+                d.findings.push_back(withFinding(f, singles[0].first));
+                d.findings.back().step = ++step;
+                inChain.push_back(singles[0].first.with);
+            }
+            base = singles[0].first.m;
+            baseScore = single;
+            continue;
+        }
+        // Pairs: two bugs that only together explain what is left, among the eight best
+        // singles that change the image at all (alone, one may make it worse).
+        const double unchanged = s(Hypothesis{"chain", "", base, true}).error;
+        singles.erase(std::remove_if(singles.begin(), singles.end(),
+                                     [&](const ScoredHypothesis &c) {
+                                         return std::abs(c.second.error - unchanged) <=
+                                                1e-3 * unchanged;  // the cache's rounding
+                                     }),
+                      singles.end());
+        std::vector<std::string> ids;
+        singles.erase(
+            std::remove_if(singles.begin(), singles.end(),
+                           [&](const ScoredHypothesis &c) {
+                               if (std::find(ids.begin(), ids.end(), c.first.id) != ids.end())
+                                   return true;
+                               ids.push_back(c.first.id);
+                               return false;
+                           }),
+            singles.end());
+        const size_t n = std::min<size_t>(8, singles.size());
+        std::optional<std::pair<ScoredPair, Mistakes>> bestPair;
+        auto considerPair = [&](const Hypothesis &a, const Hypothesis &b, const Mistakes &both) {
+            if (a.id == b.id) return;
+            const HypothesisScore sc = s(Hypothesis{"pair", "", both, true});
+            if (!bestPair || sc.error < bestPair->first.second.error)
+                bestPair = {{{a, b}, sc}, both};
+        };
+        for (size_t i = 0; i < n; ++i) {
+            const Hypothesis &a = singles[i].first;
+            for (size_t j = i + 1; j < n; ++j)
+                considerPair(a, singles[j].first, merged(a.m, singles[j].first.m));
+            for (const ScoredHypothesis &f : fitLinearTerms(s, a.m))
+                if (!chained(f.first.id)) considerPair(a, f.first, f.first.m);
+        }
+        if (!bestPair) break;
+        const HypothesisScore exact = scoreExact(Hypothesis{"pair", "", bestPair->second, true});
+        if (!enough(exact.error)) break;
+        const Hypothesis &a = bestPair->first.first.first, &b = bestPair->first.first.second;
+        for (const Hypothesis *h : {&a, &b}) {
+            const Hypothesis &other = h == &a ? b : a;
+            Finding f = makeFinding(*h, exact, baseScore.error,
+                                    evidence(*h, exact, baseScore, probes_), baseScore, probes_);
+            f.detail += std::string(f.detail.empty() ? "" : "; ") + "together with " + other.id +
+                        " (neither alone explains what is left)";
+            f.step = ++step;
+            d.findings.push_back(f);
+            inChain.push_back(f.id);
+        }
+        base = bestPair->second;
+        baseScore = exact;
+    }
+    return base;
 }
 
 // Both entries of a pair, each a finding (neither alone explains the image).
@@ -317,6 +560,7 @@ Mistakes Engine::reportPair(Diagnosis &d, const ScoredPair &p, std::vector<std::
                         evidence(*h, exact, baseline_, probes_) + " " + where, baseline_, probes_);
         f.detail += std::string(f.detail.empty() ? "" : "; ") + "together with " + other.id +
                     " (neither alone explains the image)";
+        f.step = int(d.findings.size()) + 1;
         d.findings.push_back(f);
         reported.push_back(h->id);
     }

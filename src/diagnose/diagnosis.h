@@ -17,7 +17,9 @@
 //     singles are tried when no single one explains the image.
 //  4. Findings: the singles (or the pair) that remove at least kExplainedShare of the
 //     error, most explained first, then precomputation and unused-input findings. No
-//     finding when the program matches the reference within `budget`.
+//     finding when the program matches the reference within `budget`. Where the best
+//     leaves more than the budget, the next bugs are found greedily on the residual (the
+//     chain: Finding::step), up to kChainSteps.
 //
 // Error measure: on each probe, over pixels that are geometry in both images (coverage
 // 1), finite and not clipped, the relative L1 error sum |test - hyp| / sum |hyp| over
@@ -41,6 +43,11 @@ class Warnings;
 
 // A single must remove at least this share of the error to be a finding.
 inline constexpr double kExplainedShare = 0.3;
+// Several bugs (docs/DIAGNOSIS.md "Several bugs"): at most kChainSteps, each found on the
+// residual of the ones before; a step must remove at least kChainStepShare of the error
+// before the first step and kChainResidualShare of what is left.
+inline constexpr int kChainSteps = 5;
+inline constexpr double kChainStepShare = 0.03, kChainResidualShare = 0.2;
 
 struct DiagnoseOptions {
     // The program: the user's files (raster.vertPath, fragPath, bindings, outputEncoding,

@@ -52,6 +52,7 @@ nlohmann::json findingJson(const Finding &f) {
             {"errorBefore", f.errorBefore},
             {"errorAfter", f.errorAfter},
             {"worsens", f.worsens},
+            {"step", f.step},
             {"evidence", f.evidence}};
 }
 
@@ -141,6 +142,26 @@ bool isPartial(const Finding &f) {
            (f.errorAfter > 0.5 * f.errorBefore || !f.worsens.empty());
 }
 
+// The chain of several bugs (Finding::step 1, 2, ...), when there are two or more.
+std::vector<const Finding *> chainOf(const Diagnosis &d) {
+    std::vector<const Finding *> chain;
+    for (const Finding &f : d.findings)
+        if (isBug(f) && f.step > 0) chain.push_back(&f);
+    if (chain.size() < 2) chain.clear();
+    return chain;
+}
+
+// A chain is partial when all its steps together leave more than half the error, or its
+// last step makes a probe worse than the step before.
+bool isPartial(const std::vector<const Finding *> &chain, double errorBefore) {
+    return chain.back()->errorAfter > 0.5 * errorBefore || !chain.back()->worsens.empty();
+}
+
+const char *countWord(size_t n) {
+    static const char *words[] = {"zero", "one", "two", "three", "four", "five"};
+    return n < 6 ? words[n] : "several";
+}
+
 }  // namespace
 
 Headline headline(const Diagnosis &d) {
@@ -152,6 +173,9 @@ Headline headline(const Diagnosis &d) {
         }
     if (d.match() && !top) return Headline::Match;
     if (!top) return Headline::Mismatch;
+    const std::vector<const Finding *> chain = chainOf(d);
+    if (!chain.empty())
+        return isPartial(chain, d.errorBefore) ? Headline::Partial : Headline::Explained;
     return isPartial(*top) ? Headline::Partial : Headline::Explained;
 }
 
@@ -214,6 +238,29 @@ std::string diagnosisSummary(const Diagnosis &d) {
               << " (worst probe " << pct(d.errorWorst) << ", budget " << pct(d.budget)
               << ") and no entry of the catalogue explains it (see the ranking in the "
                  "report).\n";
+    } else if (const std::vector<const Finding *> chain = chainOf(d); !chain.empty()) {
+        // Several bugs: the chain on the first line, one line per step after it.
+        const bool partial = isPartial(chain, d.errorBefore);
+        s << (partial ? "Partial explanation, " : "Most likely ") << countWord(chain.size())
+          << " bugs: ";
+        for (size_t i = 0; i < chain.size(); ++i) s << (i ? ", then " : "") << chain[i]->id;
+        s << ". With all " << countWord(chain.size())
+          << " changes the reference matches your image to " << pct(chain.back()->errorAfter)
+          << " (error " << pct(d.errorBefore) << " before).\n";
+        for (const Finding *f : chain) {
+            const MistakeInfo *info = findMistake(f->id, f->stage == "precomputation");
+            s << "  " << f->step << ". " << f->id;
+            if (info) s << " (" << info->wrong << ")";
+            if (!f->detail.empty()) s << " [" << f->detail << "]";
+            s << ": " << pct(f->errorBefore) << " -> " << pct(f->errorAfter) << ", "
+              << pct((f->errorBefore - f->errorAfter) / std::max(d.errorBefore, 1e-30))
+              << " of the error\n";
+        }
+        for (const Finding *f : bugs)
+            if (f->step == 0)
+                s << "Also possible instead of " << chain[0]->id << ": " << f->id
+                  << (f->detail.empty() ? "" : " [" + f->detail + "]") << ", "
+                  << pct(f->errorBefore) << " -> " << pct(f->errorAfter) << "\n";
     } else {
         const Finding &f = *bugs[0];
         const MistakeInfo *info = findMistake(f.id, f.stage == "precomputation");

@@ -17,6 +17,10 @@ struct Finding {
     // The probes this finding makes worse than the reference without it ("" when none):
     // such a finding is at best a partial explanation.
     std::vector<std::string> worsens;
+    // 1, 2, ...: the finding's place in the chain of bugs that together explain the image,
+    // each found on what the ones before it leave (errorBefore: the error with the earlier
+    // steps applied); 0: an alternative to the first bug, or not a bug.
+    int step = 0;
 };
 
 }  // namespace plumb

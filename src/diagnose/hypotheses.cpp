@@ -1,5 +1,9 @@
 #include "diagnose/hypotheses.h"
 
+#include <sstream>
+
+#include "env/ibl_tables.h"
+
 namespace plumb::diagnose_detail {
 
 using M = MistakeId;
@@ -22,18 +26,23 @@ bool applicable(MistakeId id, const ProgramReading &r) {
         case M::SpecularMissing4NdotVNdotL:
         case M::OcclusionAppliedToDirect:
             return pbr && in.punctualLights;
+        case M::SpecularMissingNdotL:
+            return pbr && in.punctualLights;
         case M::MissingNdotL:
         case M::LightAttenuationMissing:
         case M::LightDirectionFlipped:
             return lights;
+        case M::LightColorIgnored:  // named by the uniform the program does not read
+            return lights && !r.reads_("lightColor") && !r.reads_("lightColors");
         case M::KDirectUnderIbl:
         case M::PrefilterLodMapping:
         case M::LutAxesSwapped:
             return pbr && in.specularIBL;
         case M::F0NotMixedByMetallic:
         case M::KdMissingOneMinusMetallic:
-        case M::AmbientConstantTerm:
             return pbr;
+        case M::AmbientConstantTerm:
+            return pbr || model == ShadingModel::BlinnPhong;
         case M::EmissiveMissing:
             return pbr && in.emission;
         case M::OcclusionStrengthIgnored:
@@ -67,14 +76,64 @@ bool applicable(MistakeId id, const ProgramReading &r) {
 
 std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding enc) {
     std::vector<Hypothesis> hs;
+    const ShadeInputs &in = r.options.inputs;
+    const bool pbr = r.options.model == ShadingModel::Pbr;
     for (const MistakeInfo &info : mistakeCatalogue()) {
         if (!applicable(info.id, r)) continue;
         if (info.id == M::Gamma22VsSrgb && enc != OutputEncoding::Srgb) continue;
         Hypothesis h{info.name, "", {}, !outputOnly(info.id)};
         h.m.set(info.id);
+        // The families' first members; their fits (continuous_fits.h) refine the constant.
+        if (info.id == M::AmbientConstantTerm) {
+            if (!pbr) h.m.ambient = 1.f;
+            h.detail = ambientDetail(r, h.m.ambient);
+        }
+        if (info.id == M::LightColorIgnored) h.detail = lightColorDetail(r, 1.f, true);
+        if (info.id == M::MissingNdotL && pbr) h.detail = "on both lobes";
+        if (info.id == M::PrefilterLodMapping) h.detail = prefilterLodDetail(h.m);
         hs.push_back(h);
     }
-    const ShadeInputs &in = r.options.inputs;
+    // missing-ndotl on the diffuse lobe alone (the specular keeps NdotL).
+    if (applicable(M::SpecularMissingNdotL, r)) {
+        Hypothesis h{
+            "missing-ndotl", "on the diffuse lobe only (the specular keeps NdotL)", {}, true};
+        h.m.set(M::MissingNdotL);
+        h.m.ndotlDiffuseOnly = true;
+        hs.push_back(h);
+    }
+    // prefilter-lod-mapping: lod = MAX_LOD r^p over the forms a course program writes (no
+    // lod at all, r unscaled, r^2, another MAX_LOD); max 1, power 1 (lod = r) is above.
+    if (applicable(M::PrefilterLodMapping, r)) {
+        std::vector<std::pair<float, float>> forms = {{0.f, 1.f}, {4.f, 2.f}, {4.f, 0.5f}};
+        for (float max : {1.f, 2.f, 3.f, 5.f, 6.f, 8.f})
+            for (float power : {1.f, 2.f})
+                if (!(max == 1.f && power == 1.f)) forms.push_back({max, power});
+        for (const auto &[max, power] : forms) {
+            Hypothesis h{"prefilter-lod-mapping", "", {}, true};
+            h.m.set(M::PrefilterLodMapping);
+            h.m.prefilterLodMax = max;
+            h.m.prefilterLodPower = power;
+            h.detail = prefilterLodDetail(h.m);
+            hs.push_back(h);
+        }
+    }
+    // orm-channels-swapped, one value at a time: value v read from channel c. Combinations
+    // (two values swapped, a rotation) are fitted by fitOrmChannels.
+    using O = OrmValue;
+    for (int v = 0; v < kOrmValues; ++v) {
+        const bool read = v == int(O::Occlusion)
+                              ? in.occlusionTexture && (in.diffuseIBL || in.specularIBL)
+                              : in.metallicRoughnessTexture;
+        if (!pbr || !read) continue;
+        for (int c = 0; c < 3; ++c) {
+            if (c == ormReferenceChannel(O(v))) continue;
+            Hypothesis h{"orm-channels-swapped", "", {}, true};
+            h.m.set(M::OrmChannelsSwapped);
+            h.m.ormChannel[v] = c;
+            h.detail = ormChannelsDetail(h.m);
+            hs.push_back(h);
+        }
+    }
     const bool cubes =
         (r.options.model == ShadingModel::Pbr && (in.diffuseIBL || in.specularIBL)) ||
         r.options.model == ShadingModel::Mirror;
@@ -111,20 +170,57 @@ std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding
     return hs;
 }
 
-bool readsTexture(const ShadeInputs &in, TextureRole t) {
-    switch (t) {
-        case TextureRole::BaseColor:
-            return in.baseColorTexture;
-        case TextureRole::MetallicRoughness:
-            return in.metallicRoughnessTexture;
-        case TextureRole::Normal:
-            return in.normalTexture;
-        case TextureRole::Occlusion:
-            return in.occlusionTexture;
-        case TextureRole::Emissive:
-            return in.emissiveTexture;
+std::string ormChannelsDetail(const Mistakes &m) {
+    static const char *texture[kOrmValues] = {"occlusionTexture", "metallicRoughnessTexture",
+                                              "metallicRoughnessTexture"};
+    std::string s;
+    for (int v = 0; v < kOrmValues; ++v) {
+        const int c = m.ormChannel[v];
+        if (c == ormReferenceChannel(OrmValue(v))) continue;
+        s += std::string(s.empty() ? "" : "; ") + ormValueName(OrmValue(v)) + " = " + texture[v] +
+             "." + "rgb"[c] + " (glTF: ." + "rgb"[ormReferenceChannel(OrmValue(v))] + ")";
     }
-    return false;
+    return s;
+}
+
+std::string prefilterLodDetail(const Mistakes &m) {
+    std::ostringstream s;
+    s.precision(3);
+    const float max = m.prefilterLodMax, p = m.prefilterLodPower;
+    if (max == 0.f) return "lod = 0: the sharpest level for every roughness (no lod given)";
+    s << "lod = ";
+    if (max != 1.f) s << max << " x ";
+    s << "roughness";
+    if (p != 1.f) s << "^" << p;
+    if (max == 1.f)
+        s << " (not scaled by MAX_REFLECTION_LOD = " << kPrefilterMaxLod << ")";
+    else if (max != kPrefilterMaxLod)
+        s << " (MAX_REFLECTION_LOD " << kPrefilterMaxLod << " expected)";
+    else
+        s << " (the reference: " << kPrefilterMaxLod << " x roughness)";
+    return s.str();
+}
+
+std::string ambientDetail(const ProgramReading &r, float c) {
+    std::ostringstream s;
+    s.precision(3);
+    if (r.options.model == ShadingModel::Pbr) {
+        s << "ambient = " << c << " x albedo x ao";
+    } else {
+        s << "ambient = " << c << " x albedo";
+        s << (r.reads_("ambientStrength") ? " (ambientStrength read but not used)"
+                                          : "; ambientStrength is never read");
+    }
+    return s.str();
+}
+
+std::string lightColorDetail(const ProgramReading &r, float scale, bool falloff) {
+    std::ostringstream s;
+    s.precision(3);
+    const char *uniform =
+        r.options.model == ShadingModel::BlinnPhong ? "lightColor" : "lightColors";
+    s << uniform << " is never read: radiance = vec3(" << scale << ")" << (falloff ? " / d^2" : "");
+    return s.str();
 }
 
 std::string textureBindingsDetail(const Mistakes &m) {
@@ -144,9 +240,30 @@ Mistakes merged(const Mistakes &a, const Mistakes &b) {
     if (b.cubePermutation) m.cubePermutation = b.cubePermutation;
     for (int r = 0; r < kTextureRoles; ++r)
         if (int(b.textureRead[r]) != r) m.textureRead[r] = b.textureRead[r];
-    if (b.alphaPower != 2.f) m.alphaPower = b.alphaPower;
-    if (b.exposure != 1.f) m.exposure = b.exposure;
-    if (b.outputPower != 1.f) m.outputPower = b.outputPower;
+    for (int v = 0; v < kOrmValues; ++v)
+        if (b.ormChannel[v] != ormReferenceChannel(OrmValue(v))) m.ormChannel[v] = b.ormChannel[v];
+    const Mistakes none;
+    if (b[M::MissingNdotL]) m.ndotlDiffuseOnly = b.ndotlDiffuseOnly;
+    if (b[M::PrefilterLodMapping]) {
+        m.prefilterLodMax = b.prefilterLodMax;
+        m.prefilterLodPower = b.prefilterLodPower;
+    }
+    if (b[M::AmbientConstantTerm]) m.ambient = b.ambient;
+    if (b[M::LightColorIgnored]) m.lightColorScale = b.lightColorScale;
+    auto take = [](float &to, float from, float unset) {
+        if (from != unset) to = from;
+    };
+    take(m.alphaPower, b.alphaPower, none.alphaPower);
+    take(m.exposure, b.exposure, none.exposure);
+    take(m.outputPower, b.outputPower, none.outputPower);
+    take(m.lambertScale, b.lambertScale, none.lambertScale);
+    take(m.irradianceScale, b.irradianceScale, none.irradianceScale);
+    if (b.attenuationPower != none.attenuationPower || b.attenuationLinear != 0.f ||
+        b.attenuationQuadratic != 0.f) {
+        m.attenuationPower = b.attenuationPower;
+        m.attenuationLinear = b.attenuationLinear;
+        m.attenuationQuadratic = b.attenuationQuadratic;
+    }
     return m;
 }
 
@@ -156,7 +273,7 @@ bool touchesShadingPoint(const Mistakes &m) {
           M::NormalMapNotRemapped, M::TbnNotOrthogonalized, M::BasecolorDecodedTwice,
           M::OcclusionStrengthIgnored, M::EmissiveMissing})
         if (m[id]) return true;
-    return m.texturesRebound();
+    return m.texturesRebound() || m.channelsSwapped();
 }
 
 // "01234" for the reference: the texture each role reads.
@@ -166,13 +283,23 @@ std::string textureReadKey(const Mistakes &m) {
     return s;
 }
 
+// Every parameter that changes a render, named; the switches by their stable ids.
 std::string renderKey(const Mistakes &m) {
-    std::string s;
+    std::ostringstream s;
+    s.precision(9);
     for (int i = 0; i < int(MistakeId::Count); ++i)
-        if (m.on[i] && !outputOnly(MistakeId(i))) s += std::to_string(i) + ",";
-    s += " perm=" + std::to_string(m.cubePermutation) + " textures=" + textureReadKey(m) +
-         " alpha=" + std::to_string(m.alphaPower);
-    return s;
+        if (m.on[i] && !outputOnly(MistakeId(i))) s << mistakeInfo(MistakeId(i)).name << ",";
+    s << " perm=" << m.cubePermutation << " textures=" << textureReadKey(m)
+      << " orm=" << m.ormChannel[0] << m.ormChannel[1] << m.ormChannel[2]
+      << " alpha=" << m.alphaPower;
+    if (m[M::MissingNdotL]) s << " diffuseOnly=" << m.ndotlDiffuseOnly;
+    if (m[M::PrefilterLodMapping]) s << " lod=" << m.prefilterLodMax << "^" << m.prefilterLodPower;
+    if (m[M::AmbientConstantTerm]) s << " ambient=" << m.ambient;
+    if (m[M::LightColorIgnored]) s << " white=" << m.lightColorScale;
+    s << " lambert=" << m.lambertScale << " irradiance=" << m.irradianceScale
+      << " falloff=" << m.attenuationPower << "," << m.attenuationLinear << ","
+      << m.attenuationQuadratic;
+    return s.str();
 }
 
 // Light mistakes need lights, cube-lookup mistakes an environment that varies with
@@ -190,15 +317,24 @@ bool mayChange(const Mistakes &m, const Scene &probe) {
         anyOn = true;
         const MistakeId id = MistakeId(i);
         const bool light = id == M::KIblForLights || id == M::DiffuseMissingInvPi ||
-                           id == M::MissingNdotL || id == M::FresnelUsesNdotV ||
-                           id == M::OcclusionAppliedToDirect || id == M::LightAttenuationMissing ||
-                           id == M::LightDirectionFlipped || id == M::RoughnessNotSquared ||
+                           id == M::MissingNdotL || id == M::SpecularMissingNdotL ||
+                           id == M::FresnelUsesNdotV || id == M::OcclusionAppliedToDirect ||
+                           id == M::LightAttenuationMissing || id == M::LightDirectionFlipped ||
+                           id == M::LightColorIgnored || id == M::RoughnessNotSquared ||
                            id == M::RoughnessSquaredTwice || id == M::SpecularMissing4NdotVNdotL;
-        const bool cube = id == M::CubemapLookupRemapped || id == M::ReflectWrongIncident;
+        // The environment's directions and levels: nothing changes under a constant one.
+        const bool cube = id == M::CubemapLookupRemapped || id == M::ReflectWrongIncident ||
+                          id == M::PrefilterLodMapping;
         lightOnly = lightOnly && light;
         cubeOnly = cubeOnly && cube;
     }
-    if (m.alphaPower != 2.f) anyOn = true, cubeOnly = false;  // alpha: in D, lights only
+    const Mistakes none;
+    // alpha (in D), the Lambert scale and the falloff: the lights' terms only.
+    if (m.alphaPower != none.alphaPower || m.lambertScale != none.lambertScale ||
+        m.attenuationPower != none.attenuationPower || m.attenuationLinear != 0.f ||
+        m.attenuationQuadratic != 0.f)
+        anyOn = true, cubeOnly = false;
+    if (m.irradianceScale != none.irradianceScale) anyOn = true, lightOnly = cubeOnly = false;
     if (!anyOn) return true;
     if (lightOnly && !lights) return false;
     if (cubeOnly && constantEnv) return false;

@@ -17,6 +17,9 @@ struct Hypothesis {
     std::string id, detail;
     Mistakes m;
     bool rerender = true;  // false: an output transform of the reference render
+    // A second entry the switches include, reported as a finding of its own beside `id`
+    // (light-color-ignored fitted with the falloff missing too: two bugs, one fit).
+    std::string with = {};
 };
 
 // Entries that transform the finished colour, so need no render of their own.
@@ -31,8 +34,16 @@ std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding
 // The switches of both (b's parameters where b sets them).
 Mistakes merged(const Mistakes &a, const Mistakes &b);
 
-// Whether a program reading `in` samples texture `t` (its sampler is active).
-bool readsTexture(const ShadeInputs &in, TextureRole t);
+// orm-channels-swapped's detail: each value read from another channel, as
+// "metallic = metallicRoughnessTexture.g (glTF: .b)".
+std::string ormChannelsDetail(const Mistakes &m);
+// prefilter-lod-mapping's detail: the fitted form, "lod = 4 x roughness^2 (...)".
+std::string prefilterLodDetail(const Mistakes &m);
+// ambient-constant-term's detail: the constant, and ambientStrength unread or unused.
+std::string ambientDetail(const ProgramReading &r, float c);
+// light-color-ignored's detail: the uniform never read and the fitted white, with its
+// 1 / d^2 where `falloff`.
+std::string lightColorDetail(const ProgramReading &r, float scale, bool falloff);
 // texture-units-swapped's detail: each role that reads another's texture, as
 // "texture(normalTexture) where texture(colorTexture) belongs".
 std::string textureBindingsDetail(const Mistakes &m);

@@ -7,10 +7,14 @@
 // flattened program never tests is an error (the switch went missing from the kernel).
 //
 // Defines: PLUMB_MISTAKE_<ID> (mistakeDefine) for a plain entry; with the value for a
-// continuous one (effective-alpha 3.0, exposure-scale 1.5, output-gamma 2.2); the function-like
-// macro PLUMB_MISTAKE_CUBEMAP_LOOKUP_REMAPPED(d) for a cube permutation; and for a texture
-// swap, PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_<ROLE> = the sampler read in that role's place
-// (one define per rebound role).
+// fitted one (effective-alpha 3.0, exposure-scale 1.5, output-gamma 2.2, lambert-scale,
+// irradiance-scale, ambient-constant-term's constant, light-color-ignored's white); a
+// function-like macro for a form: PLUMB_MISTAKE_CUBEMAP_LOOKUP_REMAPPED(d) (a cube
+// permutation), PLUMB_MISTAKE_PREFILTER_LOD_MAPPING(r) (the lod),
+// PLUMB_MISTAKE_LIGHT_ATTENUATION_EXPONENT(d) (the falloff); for a texture swap,
+// PLUMB_MISTAKE_TEXTURE_UNITS_SWAPPED_<ROLE> = the sampler read in that role's place (one
+// define per rebound role); for a channel mix-up PLUMB_MISTAKE_ORM_CHANNELS_SWAPPED_<VALUE>
+// = the swizzle read; and PLUMB_MISTAKE_MISSING_NDOTL_DIFFUSE_ONLY.
 //
 // Profile: the wrong code is the course's (learnopengl), and every scene of scenes/diagnose/
 // declares the learnopengl profile; the gltf functions carry the same switches.
@@ -42,6 +46,7 @@ struct Entry {
 const char *kMaterialsScene = "scenes/diagnose/materials.json";
 const char *kLightsScene = "scenes/diagnose/lights.json";
 const char *kTangentScene = "scenes/diagnose/tangent.json";
+const char *kPackedScene = "scenes/diagnose/packed.json";
 
 // One mutation: `id` planted in `shader`, judged on `scene`. `value`: the define's value (a
 // continuous entry's fitted form), `variant` its name in reports.
@@ -79,22 +84,50 @@ std::vector<Entry> buildEntries() {
     // f E where the reference has f E NoL: a light below the horizon (NoL clamped to 0)
     // still adds its f E.
     v.push_back(plant("missing-ndotl", ibl, L));
+    // The cosine dropped from one lobe: the diffuse (the specular keeps it), or the specular.
+    {
+        Entry e = plant("missing-ndotl", ibl, L, "DiffuseOnly");
+        const std::string name = mistakeDefine("missing-ndotl") + "_DIFFUSE_ONLY";
+        e.defines = {{name, name}};
+        v.push_back(e);
+    }
+    v.push_back(plant("specular-missing-ndotl", ibl, L));
     v.push_back(plant("fresnel-uses-ndotv", ibl, L));
     v.push_back(plant("f0-not-mixed-by-metallic", ibl, M));
     v.push_back(plant("kd-missing-one-minus-metallic", ibl, M));
     v.push_back(plant("specular-missing-4-ndotv-ndotl", ibl, L));
     // LearnOpenGL "PBR/Lighting": the placeholder ambient of a program without IBL.
-    v.push_back(plant("ambient-constant-term", direct, L));
+    v.push_back(plant("ambient-constant-term", direct, L, "", "0.03"));
+    // The course report's Blinn-Phong: ambient 1.0 where ambientStrength belongs.
+    v.push_back(plant("ambient-constant-term", "phong-normalmap", T, "BlinnPhong1", "1.0"));
     v.push_back(plant("emissive-missing", ibl, M));
     v.push_back(plant("occlusion-applied-to-direct", ibl, L));
     v.push_back(plant("occlusion-strength-ignored", ibl, M));
     v.push_back(plant("light-attenuation-missing", ibl, L));
+    // The falloff as a macro of the distance d: 1 / d, and LearnOpenGL's table row for a
+    // range of 50.
+    for (const auto &[variant, falloff] :
+         {std::pair<const char *, const char *>{"InverseDistance", "(1.0 / (d))"},
+          {"LearnOpenGL50", "(1.0 / (1.0 + 0.09 * (d) + 0.032 * (d) * (d)))"}}) {
+        Entry e = plant("light-attenuation-exponent", ibl, L, variant);
+        e.defines[0].line = e.defines[0].tested + "(d) " + falloff;
+        v.push_back(e);
+    }
     v.push_back(plant("light-direction-flipped", ibl, L));
+    // A white light of radiance 1: the scene's second light is not white.
+    v.push_back(plant("light-color-ignored", ibl, L, "", "1.0"));
 
     // ---- IBL use ------------------------------------------------------------------------
     v.push_back(plant("ibl-diffuse-missing-kd", ibl, M));
     v.push_back(plant("lut-axes-swapped", ibl, M));
-    v.push_back(plant("prefilter-lod-mapping", ibl, M));
+    // The lod as a macro of roughness r: r unscaled, r^2 x MAX_LOD, and another MAX_LOD.
+    for (const auto &[variant, lod] : {std::pair<const char *, const char *>{"", "(r)"},
+                                       {"Squared", "((r) * (r) * prefilterMaxLod)"},
+                                       {"MaxLod6", "((r) * 6.0)"}}) {
+        Entry e = plant("prefilter-lod-mapping", ibl, M, variant);
+        e.defines[0].line = e.defines[0].tested + "(r) " + lod;
+        v.push_back(e);
+    }
     v.push_back(plant("irradiance-extra-inv-pi", ibl, M));
     v.push_back(plant("reflect-wrong-incident", ibl, M));
     // The program's cube lookups (irradianceMap at n, prefilterMap at r) remapped by one
@@ -122,6 +155,24 @@ std::vector<Entry> buildEntries() {
     v.push_back(plant("gamma-2.2-vs-srgb", ibl, M, "", "", "srgb"));
     v.push_back(plant("tonemap-not-disabled", ibl, M, "", "", "linear"));
     v.push_back(plant("basecolor-decoded-twice", ibl, M));
+    // orm-channels-swapped: metallic read from G and roughness from B (the two swapped) on
+    // packed.json, and occlusion from G on materials.json (its occlusion texture is the
+    // colour checker).
+    using O = OrmValue;
+    const std::vector<std::tuple<const char *, std::string, std::vector<std::pair<O, char>>>>
+        channels = {
+            {"MetallicRoughnessSwapped", kPackedScene, {{O::Metallic, 'g'}, {O::Roughness, 'b'}}},
+            {"OcclusionFromGreen", M, {{O::Occlusion, 'g'}}}};
+    for (const auto &[variant, scene, reads] : channels) {
+        Entry e = plant("orm-channels-swapped", ibl, scene, variant);
+        e.defines.clear();
+        for (const auto &[value, channel] : reads) {
+            const std::string name =
+                mistakeDefine("orm-channels-swapped") + "_" + ormValueDefine(value);
+            e.defines.push_back({name + " " + channel, name});
+        }
+        v.push_back(e);
+    }
     // texture-units-swapped: the sampler each rebound role reads instead of its own; one role
     // either way, and both ways at once (the course report's bug).
     using R = TextureRole;
@@ -148,6 +199,9 @@ std::vector<Entry> buildEntries() {
     v.push_back(plant("effective-alpha", ibl, L, "3", "3.0"));
     v.push_back(plant("exposure-scale", ibl, M, "1.5", "1.5"));
     v.push_back(plant("output-gamma", ibl, M, "2.2", "2.2"));
+    // lambert-scale: the lights' diffuse halved; irradiance-scale: the diffuse IBL x pi.
+    v.push_back(plant("lambert-scale", ibl, L, "0.5", "0.5"));
+    v.push_back(plant("irradiance-scale", ibl, M, "pi", "3.14159265"));
 
     // ---- The precomputation shaders ----------------------------------------------------
     v.push_back(precompute("irradiance-missing-inv-pi", "precompute_irradiance"));

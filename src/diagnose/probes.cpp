@@ -63,6 +63,26 @@ void makeWhiteRough(Scene &s, bool specularOff) {
     }
 }
 
+// A 64 x 64 linear packed texture whose channels are independent functions of uv: R (the
+// occlusion) a cosine along u, G (the roughness) a cosine of another period along v, B (the
+// metallic) diagonal stripes, each over most of [0, 1], so that no channel can stand in for
+// another anywhere for long.
+Texture packedProbeTexture() {
+    const int n = 64;
+    Image img(n, n, 4);
+    const float pi = 3.14159265f;
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            const float u = (x + 0.5f) / n, v = (y + 0.5f) / n;
+            float *p = img.at(x, y);
+            p[0] = 0.3f + 0.35f * (1.f + std::cos(2.f * pi * 2.f * u));
+            p[1] = 0.15f + 0.4f * (1.f + std::cos(2.f * pi * 3.f * v));
+            p[2] = std::fmod((u + v) * 4.f, 1.f) < 0.5f ? 1.f : 0.f;
+            p[3] = 1.f;
+        }
+    return makeTexture("probe:packed", img, 8, TextureEncoding::Linear);
+}
+
 // One light above and behind the camera, at the scene's scale.
 Light defaultLight(const Scene &scene) {
     const Bounds b = scene.worldBounds();
@@ -192,6 +212,21 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
             m.roughnessFactor = 0.05f;
             m.metallicRoughnessTexture = {};
             m.emissiveFactor = glm::vec3(0.f);
+        }
+        probes.push_back(std::move(p));
+    }
+
+    if (needs.packedTextures && (needs.ibl || needs.lights)) {
+        Probe p{"orm",
+                "the scene's lighting, every material with one packed texture whose R "
+                "(occlusion), G (roughness) and B (metallic) vary independently",
+                scene, false};
+        p.scene.textures.push_back(packedProbeTexture());
+        const int t = int(p.scene.textures.size()) - 1;
+        for (Material &m : p.scene.materials) {
+            m.metallicRoughnessTexture.texture = t;
+            m.occlusionTexture.texture = t;
+            m.metallicFactor = m.roughnessFactor = m.occlusionStrength = 1.f;
         }
         probes.push_back(std::move(p));
     }

@@ -25,6 +25,10 @@
 //   face-cube    an environment whose faces have distinct colours, graded along s and t,
 //                and mirror-like metals: a remapped cube lookup shows the wrong face
 //   white        constant environment of radiance 1 (the furnace): energy and scale terms
+//   orm          the scene's lights and environment, every material's metallic-roughness and
+//                occlusion textures replaced by one packed texture whose R, G and B vary
+//                independently over uv (factors 1): a value read from the wrong channel
+//                shows, whether or not the scene has packed textures
 #pragma once
 
 #include <string>
@@ -41,7 +45,8 @@ struct ProbeNeeds {
     bool reflections = false;  // prefilterMap or skybox
     bool normalTexture = false;
     bool specularFactor = false;
-    bool ibl = false;  // any environment table
+    bool packedTextures = false;  // metallicRoughnessTexture or occlusionTexture
+    bool ibl = false;             // any environment table
 };
 
 struct Probe {

@@ -44,6 +44,7 @@ ProgramReading readProgram(const GlContext &gl, const RasterOptions &raster, boo
     n.reflections = has("prefilterMap") || has("skybox");
     n.normalTexture = has("normalTexture");
     n.specularFactor = has("specularFactor");
+    n.packedTextures = has("metallicRoughnessTexture") || has("occlusionTexture");
     n.ibl = has("irradianceMap") || has("prefilterMap") || has("brdfLUT") || has("skybox");
 
     RenderOptions &ro = r.options;
