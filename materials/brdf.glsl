@@ -64,6 +64,19 @@ vec3 lobesOf(vec3 diffuse, vec3 specular, int lobes) {
 const int PROFILE_LEARNOPENGL = 0;
 const int PROFILE_GLTF = 1;
 
+// The specular lobe's weight in a program that leaves NoL out of it (missing-ndotl,
+// specular-missing-ndotl): 1, except below the horizon in learnopengl, whose
+// D G F / (4 NoV NoL) keeps G1(NoL)'s factor NoL in G and so is 0 there (the epsilon-free
+// form of evalBrdf_LearnOpenGL has divided it out); a program in that visibility form
+// (PLUMB_MISTAKE_NDOTL_VISIBILITY_FORM) keeps its value.
+float specularWithoutCosine(int profile, float NoL) {
+#ifdef PLUMB_MISTAKE_NDOTL_VISIBILITY_FORM
+    return 1.0;
+#else
+    return profile == PROFILE_LEARNOPENGL && !(NoL > 0.0) ? 0.0 : 1.0;
+#endif
+}
+
 // The F0 of glTF's dielectric (IOR 1.5): ((1.5 - 1) / (1.5 + 1))^2 = 0.04.
 const float kDielectricF0 = 0.04;
 // Below this perceptual roughness the specular lobe is a delta (docs/CONVENTIONS.md

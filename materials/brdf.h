@@ -60,6 +60,15 @@ enum class LightKind { Punctual = 0, Environment = 1 };
 // LOBES_DIFFUSE = 1, LOBES_SPECULAR = 2.
 enum class Lobes { Both = 0, Diffuse = 1, Specular = 2 };
 
+// The specular lobe's weight in a program that leaves NoL out of it (missing-ndotl,
+// specular-missing-ndotl): 1, except below the horizon in learnopengl, whose
+// D G F / (4 NoV NoL) keeps G1(NoL)'s factor NoL in G and so is 0 there (the epsilon-free
+// form of evalBrdf_LearnOpenGL has divided it out); a program in that visibility form
+// (`visibilityForm`) keeps its value.
+inline float specularWithoutCosine(Profile profile, float NoL, bool visibilityForm) {
+    return profile == Profile::LearnOpenGL && !visibilityForm && !(NoL > 0.f) ? 0.f : 1.f;
+}
+
 // diffuse + specular, or the one `lobes` asks for.
 inline glm::vec3 lobesOf(glm::vec3 diffuse, glm::vec3 specular, Lobes lobes) {
     if (lobes == Lobes::Both) return diffuse + specular;

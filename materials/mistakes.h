@@ -149,6 +149,10 @@ struct Mistakes {
     int ormChannel[kOrmValues] = {0, 1, 2};
     // MissingNdotL: only the diffuse lobe lacks NoL (the specular keeps it).
     bool ndotlDiffuseOnly = false;
+    // MissingNdotL, SpecularMissingNdotL: the program's specular is in the visibility form
+    // (G / (4 NoV NoL) written as one term), so it keeps its value below the horizon where
+    // learnopengl's D G F / (4 NoV NoL) is 0 (specularWithoutCosine, brdf.h).
+    bool ndotlVisibilityForm = false;
     // PrefilterLodMapping: lod = prefilterLodMax x roughness^prefilterLodPower (the
     // reference: prefilterMaxLod x roughness; lod = roughness is max 1, power 1).
     float prefilterLodMax = 1.f, prefilterLodPower = 1.f;
@@ -157,6 +161,11 @@ struct Mistakes {
     float ambient = 0.03f;
     // LightColorIgnored: E = lightColorScale x (1, 1, 1) x falloff, the colour unread.
     float lightColorScale = 1.f;
+    // DoubleGamma's place: 0, the extra pow(1 / 2.2) on the linear colour; otherwise the
+    // declared --output-encoding (OutputEncoding's value, src/raster/raster_renderer.h) the
+    // program applies first, the extra gamma then on its result (pow(1 / 2.2) written twice
+    // after a Reinhard tone map). Output only: the kernels never read it.
+    int doubleGammaAfter = 0;
 
     // Continuous forms (fitted, docs/DIAGNOSIS.md "Diagnosis"):
     float alphaPower = 2.f;       // alpha = roughness^alphaPower in D (and gltf's V); 2 is right
@@ -191,6 +200,7 @@ struct NoMistakes {
     static constexpr TextureRole textureFor(TextureRole role) { return role; }
     static constexpr int channelFor(OrmValue v) { return ormReferenceChannel(v); }
     static constexpr bool ndotlDiffuseOnly = false;
+    static constexpr bool ndotlVisibilityForm = false;
     static constexpr float prefilterLodMax = 1.f, prefilterLodPower = 1.f;
     static constexpr float ambient = 0.03f;
     static constexpr float lightColorScale = 1.f;

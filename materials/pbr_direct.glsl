@@ -42,23 +42,25 @@ vec3 shadePbrDirect(ShadingPoint sp, vec3 v) {
         float NoH = max(dot(n, h), 0.0);
         float VoH = max(dot(v, h), 0.0);
         // missing-ndotl: no NoL on either lobe, or on the diffuse only; specular-missing-ndotl:
-        // none on the specular. A lobe without it is added at cosine 1.
-#if defined(PLUMB_MISTAKE_MISSING_NDOTL_DIFFUSE_ONLY) || defined(PLUMB_MISTAKE_SPECULAR_MISSING_NDOTL)
-        vec3 fd = evalBrdf(profile, params, NoV, NoL, NoH, VoH, kind, LOBES_DIFFUSE);
-        vec3 fs = evalBrdf(profile, params, NoV, NoL, NoH, VoH, kind, LOBES_SPECULAR);
-#ifdef PLUMB_MISTAKE_MISSING_NDOTL_DIFFUSE_ONLY
-        color += (fd * 1.0 + fs * NoL) * ls.E * directAo;
-#else
-        color += (fd * NoL + fs * 1.0) * ls.E * directAo;
+        // none on the specular. A lobe without it is added at cosine 1 (the specular:
+        // specularWithoutCosine).
+        float cosD = NoL;
+        float cosS = NoL;
+#if defined(PLUMB_MISTAKE_MISSING_NDOTL) || defined(PLUMB_MISTAKE_MISSING_NDOTL_DIFFUSE_ONLY)
+        cosD = 1.0;
 #endif
-        continue;
+#if (defined(PLUMB_MISTAKE_MISSING_NDOTL) && !defined(PLUMB_MISTAKE_MISSING_NDOTL_DIFFUSE_ONLY)) || defined(PLUMB_MISTAKE_SPECULAR_MISSING_NDOTL)
+        cosS = specularWithoutCosine(profile, NoL);
 #endif
-#ifdef PLUMB_MISTAKE_MISSING_NDOTL
-        float cosine = 1.0;
-#else
-        float cosine = NoL;
+#if defined(PLUMB_MISTAKE_MISSING_NDOTL) || defined(PLUMB_MISTAKE_MISSING_NDOTL_DIFFUSE_ONLY) || defined(PLUMB_MISTAKE_SPECULAR_MISSING_NDOTL)
+        if (cosD != cosS) {
+            vec3 fd = evalBrdf(profile, params, NoV, NoL, NoH, VoH, kind, LOBES_DIFFUSE);
+            vec3 fs = evalBrdf(profile, params, NoV, NoL, NoH, VoH, kind, LOBES_SPECULAR);
+            color += (fd * cosD + fs * cosS) * ls.E * directAo;
+            continue;
+        }
 #endif
-        color += evalBrdf(profile, params, NoV, NoL, NoH, VoH, kind) * ls.E * cosine *
+        color += evalBrdf(profile, params, NoV, NoL, NoH, VoH, kind) * ls.E * cosD *
                  directAo;
     }
 #ifdef PLUMB_MISTAKE_AMBIENT_CONSTANT_TERM

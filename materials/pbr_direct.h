@@ -31,22 +31,24 @@ glm::vec3 shadePbrDirect(const Frame &frame, const ShadingPoint &sp, glm::vec3 v
         const float NoH = glm::max(glm::dot(n, h), 0.f);
         const float VoH = glm::max(glm::dot(v, h), 0.f);
         // missing-ndotl: no NoL on either lobe, or on the diffuse only; specular-missing-ndotl:
-        // none on the specular. A lobe without it is added at cosine 1.
+        // none on the specular. A lobe without it is added at cosine 1 (the specular:
+        // specularWithoutCosine).
         const bool diffuseNoCos = m[Id::MissingNdotL];
         const bool specularNoCos =
             (m[Id::MissingNdotL] && !m.ndotlDiffuseOnly) || m[Id::SpecularMissingNdotL];
-        if (diffuseNoCos != specularNoCos) {
+        const float cosD = diffuseNoCos ? 1.f : NoL;
+        const float cosS =
+            specularNoCos ? specularWithoutCosine(frame.profile, NoL, m.ndotlVisibilityForm) : NoL;
+        if ((diffuseNoCos || specularNoCos) && cosD != cosS) {
             const glm::vec3 fd =
                 evalBrdf(frame.profile, params, NoV, NoL, NoH, VoH, kind, m, Lobes::Diffuse);
             const glm::vec3 fs =
                 evalBrdf(frame.profile, params, NoV, NoL, NoH, VoH, kind, m, Lobes::Specular);
-            color += (fd * (diffuseNoCos ? 1.f : NoL) + fs * (specularNoCos ? 1.f : NoL)) * ls.E *
-                     directAo;
+            color += (fd * cosD + fs * cosS) * ls.E * directAo;
             continue;
         }
-        const float cosine = diffuseNoCos ? 1.f : NoL;
         color +=
-            evalBrdf(frame.profile, params, NoV, NoL, NoH, VoH, kind, m) * ls.E * cosine * directAo;
+            evalBrdf(frame.profile, params, NoV, NoL, NoH, VoH, kind, m) * ls.E * cosD * directAo;
     }
     if (m[Id::AmbientConstantTerm]) color += glm::vec3(m.ambient) * sp.baseColor * sp.occlusion;
     return color;

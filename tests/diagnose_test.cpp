@@ -556,6 +556,47 @@ TEST(DiagnoseCli, CourseNormalMappingLevel) {
     EXPECT_EQ(k["findings"][0]["id"], "double-gamma") << k.dump(2);
 }
 
+// --watch: the course normal-mapping level diagnosed (no bug), then, once the test has
+// saved the file with the normal map's green flipped, diagnosed again (normal-green-flipped)
+// into the same report, which reloads itself; --watch-runs 2 ends it.
+TEST(DiagnoseCli, WatchDiagnosesAgainWhenTheShaderIsSaved) {
+    const std::string dir = test::outputDir("diagnose-watch");
+    fs::remove_all(dir + "/report");
+    const std::string frag = readText(source("examples/course/normal_mapping.frag"));
+    const std::string right = "texture(normalTexture, fs_in.TexCoords).rgb * 2.0 - 1.0";
+    std::string flipped = frag;
+    const size_t at = flipped.find(right);
+    ASSERT_NE(at, std::string::npos) << "examples/course/normal_mapping.frag changed";
+    flipped.replace(at, right.size(), "vec3(1.0, -1.0, 1.0) * (" + right + ")");
+    const std::string fragPath = dir + "/watched.frag", flippedPath = dir + "/flipped.frag";
+    std::ofstream(fragPath) << frag;
+    std::ofstream(flippedPath) << flipped;
+    const std::string log = dir + "/watch.log", json = dir + "/report.json";
+    // plumb in the background; once it says it is watching, the save (an atomic rename, as
+    // editors do), then wait for it.
+    const std::string script =
+        std::string(PLUMB_EXE) + " diagnose " + source("scenes/normal_map_plane.json") +
+        " --vert " + source("examples/course/normal_mapping.vert") + " --frag " + fragPath +
+        " --bindings " + source("examples/course/bindings.json") +
+        " --output-encoding gamma2.2 --width 48 --quiet --watch --watch-runs 2 -o " + dir +
+        "/report --json " + json + " > " + log + " 2>&1 & pid=$!; for i in $(seq 600); do " +
+        "grep -q Watching " + log + " && break; sleep 0.1; done; sleep 1; cp " + flippedPath + " " +
+        fragPath + ".tmp && mv " + fragPath + ".tmp " + fragPath + "; wait $pid";
+    const int status = std::system(("timeout 300 bash -c '" + script + "'").c_str());
+    const std::string out = readText(log);
+    ASSERT_TRUE(WIFEXITED(status)) << out;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << "the last run's verdict (a bug): " << out;
+    const size_t first = out.find("No bug found"), second = out.find("normal-green-flipped");
+    EXPECT_NE(first, std::string::npos) << out;
+    EXPECT_NE(second, std::string::npos) << out;
+    EXPECT_LT(first, second) << out;
+    const nlohmann::json j = nlohmann::json::parse(readText(json));
+    ASSERT_FALSE(j["findings"].empty()) << j.dump(2);
+    EXPECT_EQ(j["findings"][0]["id"], "normal-green-flipped");
+    EXPECT_NE(readText(dir + "/report/index.html").find("http-equiv=\"refresh\""),
+              std::string::npos);
+}
+
 // ShadeInputs as text: every subset round-trips; an unknown name is an InputError naming
 // the option.
 TEST(ProgramReading, ShadeInputsRoundTrip) {
@@ -724,6 +765,28 @@ TEST(DiagnoseVerdict, ProgramThatDrawsNothingDoesNotMatch) {
     EXPECT_EQ(r.code, 1) << r.out << r.err;
     EXPECT_NE(r.out.find("its coverage differs"), std::string::npos) << r.out;
     EXPECT_EQ(verdict::diagnosisJson("nothing")["match"], false);
+}
+
+// The budget per object (docs/DIAGNOSIS.md decision 10): occlusion strength ignored on one
+// small sphere (tests/data/diagnose/small_object.json) stays under the budget on every
+// probe's whole image, yet is a bug: the object's own error is over it, and the diagnosis
+// names the planted entry.
+TEST(DiagnoseVerdict, BugOnOneSmallObjectIsFound) {
+    const std::string dir = test::outputDir("diagnose-verdict") + "/small-object";
+    fs::remove_all(dir);
+    const CliRun r = plumbCli("diagnose " + test::testData("diagnose/small_object.json") +
+                                  " --shader pbr-ibl --plant occlusion-strength-ignored --width 64 "
+                                  "--quiet -o " +
+                                  dir + " --json " + dir + "/d.json",
+                              "small-object");
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    const nlohmann::json j = nlohmann::json::parse(readText(dir + "/d.json"));
+    EXPECT_LT(j["errorWorst"].get<double>(), j["budget"].get<double>())
+        << "the premise: every probe's whole image is within the budget; " << j.dump();
+    EXPECT_GT(j["errorWorstObject"].get<double>(), j["budget"].get<double>()) << j.dump();
+    EXPECT_EQ(j["worstObject"]["object"], "small") << j.dump();
+    ASSERT_FALSE(j["findings"].empty()) << r.out;
+    EXPECT_EQ(j["findings"][0]["id"], "occlusion-strength-ignored") << r.out;
 }
 
 // A difference no catalogue entry explains is a failure (exit 1), said as such.

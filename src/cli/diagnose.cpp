@@ -4,9 +4,12 @@
 // are not bugs), 1 when one is, 2 on bad input. `--shader NAME [--plant ID]` diagnoses a
 // reference program, optionally with a catalogue mistake planted (src/diagnose/
 // mutations.h): a demonstration, and how the catalogue is tested.
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "cli/command.h"
 #include "core/error.h"
@@ -28,8 +31,90 @@ struct DiagnoseArgs {
                                model, plant, variant, irradiance, prefilter, brdfLut;
     int ssaa = 1, width = 256, height = 0;
     double budget = 0;
-    bool noCache = false, quiet = false;
+    bool noCache = false, quiet = false, watch = false;
+    int watchRuns = 0;  // --watch: stop after this many runs (0: until Ctrl-C)
 };
+
+// One diagnosis, its report (reloading every `reload` seconds when > 0) and its summary;
+// the exit code.
+int diagnoseOnce(const GlContext &gl, const Scene &probe, const DiagnoseOptions &o,
+                 const DiagnoseArgs &a, const PlantedMutation &planted, int reload) {
+    Warnings warnings;
+    const Diagnosis d = diagnose(gl, probe, o, warnings);
+    for (const std::string &w : warnings.list())
+        std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
+    // The report appears whole (core/staged_folder.h).
+    StagedFolder out(a.outDir);
+    writeDiagnosisReport(out.path(), d, a.scene, reload);
+    if (!a.plant.empty()) copyPlanted(planted, out.path());
+    if (!a.json.empty())
+        writeAtomically(stagedPath(a.json, a.outDir, out), [&](const std::string &tmp) {
+            std::ofstream out(tmp);
+            out << diagnosisToJson(d).dump(2) << "\n";
+            if (!out) throw InputError(a.json, "cannot write");
+        });
+    out.commit();
+    std::fputs(diagnosisSummary(d).c_str(), stdout);
+    std::printf("Report: %s/index.html (%.1f s)\n", a.outDir.c_str(), d.seconds);
+    std::fflush(stdout);
+    // Exit 0 only when the program matches on every probe and nothing else is wrong; an
+    // unexplained difference is a failure too (docs/VERDICTS.md).
+    bool bug = !d.match() || !d.inputFindings.empty();
+    for (const Finding &f : d.findings) bug = bug || f.id != "unused-input";
+    return bug ? 1 : 0;
+}
+
+volatile std::sig_atomic_t interrupted = 0;
+
+// What --watch watches: the program's files, by modification time and size.
+std::string watchStamp(const DiagnoseArgs &a) {
+    namespace fs = std::filesystem;
+    std::string stamp;
+    for (const std::string &f :
+         {a.vert, a.frag, a.bindings, a.irradiance, a.prefilter, a.brdfLut}) {
+        if (f.empty()) continue;
+        std::error_code ec;
+        const auto t = fs::last_write_time(f, ec);
+        const auto size = fs::file_size(f, ec);
+        stamp += f + ":" +
+                 (ec ? std::string("missing")
+                     : std::to_string(t.time_since_epoch().count()) + "," + std::to_string(size)) +
+                 ";";
+    }
+    return stamp;
+}
+
+// --watch: diagnose, then again whenever the program's files change (polled every 0.3 s),
+// the report rewritten in place and reloading itself, until Ctrl-C or --watch-runs runs.
+// A run that cannot judge the program (it does not compile) writes its error as the
+// report and waits for the next save. Returns the last run's exit code.
+int watchAndDiagnose(const GlContext &gl, const Scene &probe, DiagnoseOptions o,
+                     const DiagnoseArgs &a, const PlantedMutation &planted) {
+    std::signal(SIGINT, [](int) { interrupted = 1; });
+    int code = 2, runs = 0;
+    for (;;) {
+        const std::string stamp = watchStamp(a);
+        try {
+            if (!a.bindings.empty()) o.raster.bindings = readBindings(a.bindings);
+            code = diagnoseOnce(gl, probe, o, a, planted, 2);
+        } catch (const InputError &e) {
+            std::fprintf(stderr, "plumb: error: %s\n", e.what());
+            StagedFolder out(a.outDir);
+            writeDiagnosisErrorReport(out.path(), e.what(), a.scene, 2);
+            out.commit();
+            code = 2;
+        }
+        if (a.watchRuns > 0 && ++runs >= a.watchRuns) return code;
+        std::printf("Watching %s for changes (Ctrl-C to stop)\n",
+                    a.frag.empty() ? a.vert.c_str() : a.frag.c_str());
+        std::fflush(stdout);
+        while (!interrupted && watchStamp(a) == stamp)
+            std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        if (interrupted) return code;
+        // Let an editor finish writing (several writes per save).
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+}
 
 }  // namespace
 
@@ -81,6 +166,12 @@ Command registerDiagnose(CLI::App &app) {
     sub->add_flag("--no-cache", a->noCache, "Neither read nor write the hypothesis cache");
     sub->add_option("--json", a->json, "Write the findings as JSON to this file");
     sub->add_flag("-q,--quiet", a->quiet, "No progress output (as the global -q)");
+    sub->add_flag("--watch", a->watch,
+                  "Diagnose again whenever your shaders or bindings file change; the report "
+                  "reloads itself (Ctrl-C to stop)");
+    sub->add_option("--watch-runs", a->watchRuns,
+                    "With --watch: stop after this many runs (default: until Ctrl-C)")
+        ->check(CLI::Range(1, 1000000));
     return {sub, [a]() {
                 namespace fs = std::filesystem;
                 // Nothing is written before the work is done (no half output).
@@ -143,29 +234,8 @@ Command registerDiagnose(CLI::App &app) {
                 o.quiet = a->quiet || globalOptions().quiet;
 
                 GlContext gl;
-                Warnings warnings;
-                const Diagnosis d = diagnose(gl, probe, o, warnings);
-                for (const std::string &w : warnings.list())
-                    std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
-                // The report appears whole (core/staged_folder.h).
-                StagedFolder out(a->outDir);
-                writeDiagnosisReport(out.path(), d, a->scene);
-                if (!a->plant.empty()) copyPlanted(planted, out.path());
-                if (!a->json.empty())
-                    writeAtomically(stagedPath(a->json, a->outDir, out),
-                                    [&](const std::string &tmp) {
-                                        std::ofstream out(tmp);
-                                        out << diagnosisToJson(d).dump(2) << "\n";
-                                        if (!out) throw InputError(a->json, "cannot write");
-                                    });
-                out.commit();
-                std::fputs(diagnosisSummary(d).c_str(), stdout);
-                std::printf("Report: %s/index.html (%.1f s)\n", a->outDir.c_str(), d.seconds);
-                // Exit 0 only when the program matches on every probe and nothing else is
-                // wrong; an unexplained difference is a failure too (docs/VERDICTS.md).
-                bool bug = !d.match() || !d.inputFindings.empty();
-                for (const Finding &f : d.findings) bug = bug || f.id != "unused-input";
-                return bug ? 1 : 0;
+                if (!a->watch) return diagnoseOnce(gl, probe, o, *a, planted, 0);
+                return watchAndDiagnose(gl, probe, o, *a, planted);
             }};
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
@@ -168,36 +169,50 @@ std::optional<ScoredHypothesis> fitLinearTerm(const Mistakes &at0, const Mistake
 }
 
 ScoredHypothesis fitAttenuation(const ScoreFunction &score) {
-    // LearnOpenGL "Light casters": (linear, quadratic) for ranges 7 to 3250, and 1 / (1 + d^2).
+    // Two ordered families: 1 / d^p, and LearnOpenGL "Light casters"' 1 / (1 + kl d + kq d^2)
+    // for its ranges 7 to 3250, then 1 / (1 + d^2). Coarse first (every other power, every
+    // third row), then the best coarse member's neighbours in its family.
+    static const float kPowers[] = {0.5f, 1.f, 1.5f, 2.5f, 3.f, 4.f};
     static const float kTable[][2] = {{0.7f, 1.8f},      {0.35f, 0.44f},    {0.22f, 0.20f},
                                       {0.14f, 0.07f},    {0.09f, 0.032f},   {0.07f, 0.017f},
                                       {0.045f, 0.0075f}, {0.027f, 0.0028f}, {0.022f, 0.0019f},
                                       {0.014f, 0.0007f}, {0.007f, 0.0002f}, {0.0014f, 0.000007f},
                                       {0.f, 1.f}};
+    const int powers = int(std::size(kPowers)), rows = int(std::size(kTable));
+    auto member = [&](bool table, int i) {
+        Hypothesis h{"light-attenuation-exponent", "", {}, true};
+        std::ostringstream detail;
+        if (table) {
+            h.m.attenuationLinear = kTable[i][0];
+            h.m.attenuationQuadratic = kTable[i][1];
+            detail << "radiance = lightColor / (1 + " << kTable[i][0] << " d + " << kTable[i][1]
+                   << " d^2) (LearnOpenGL's attenuation)";
+        } else {
+            h.m.attenuationPower = kPowers[i];
+            detail << "radiance = lightColor / distance^" << kPowers[i];
+        }
+        h.detail = detail.str();
+        return h;
+    };
     ScoredHypothesis best;
     best.second.error = std::numeric_limits<double>::infinity();
-    auto consider = [&](Hypothesis h) {
-        HypothesisScore s = score(h);
-        if (s.error < best.second.error) best = {h, s};
+    bool bestTable = false;
+    int bestIndex = -1;
+    std::vector<std::pair<bool, int>> tried;
+    auto consider = [&](bool table, int i) {
+        if (i < 0 || i >= (table ? rows : powers)) return;
+        if (std::find(tried.begin(), tried.end(), std::make_pair(table, i)) != tried.end()) return;
+        tried.push_back({table, i});
+        const Hypothesis h = member(table, i);
+        const HypothesisScore s = score(h);
+        if (s.error < best.second.error) best = {h, s}, bestTable = table, bestIndex = i;
     };
-    for (float p : {0.5f, 1.f, 1.5f, 2.5f, 3.f, 4.f}) {
-        Hypothesis h{"light-attenuation-exponent", "", {}, true};
-        h.m.attenuationPower = p;
-        std::ostringstream detail;
-        detail << "radiance = lightColor / distance^" << p;
-        h.detail = detail.str();
-        consider(h);
-    }
-    for (const auto &row : kTable) {
-        Hypothesis h{"light-attenuation-exponent", "", {}, true};
-        h.m.attenuationLinear = row[0];
-        h.m.attenuationQuadratic = row[1];
-        std::ostringstream detail;
-        detail << "radiance = lightColor / (1 + " << row[0] << " d + " << row[1]
-               << " d^2) (LearnOpenGL's attenuation)";
-        h.detail = detail.str();
-        consider(h);
-    }
+    for (int i = 1; i < powers; i += 3) consider(false, i);  // 1, 3
+    for (int i = 0; i < rows; i += 3) consider(true, i);     // 7, 32, 100, 600, 1 + d^2
+    const bool table = bestTable;
+    const int at = bestIndex;
+    for (int d : {-2, -1, 1, 2})
+        if (table || std::abs(d) == 1) consider(table, at + d);
     return best;
 }
 

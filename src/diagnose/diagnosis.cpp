@@ -60,6 +60,9 @@ class Engine {
     void prepare();
     void prepareProbes(Progress &progress);
     void measureReference(Diagnosis &d);
+    void worstObject(Diagnosis &d);
+    std::vector<std::string> indistinguishable(const std::vector<Hypothesis> &singles,
+                                               Progress &progress);
     std::vector<Finding> missingEmission();
     void explain(Diagnosis &d, const std::vector<Hypothesis> &singles, Progress &progress);
     void addPrecomputeFindings(Diagnosis &d);
@@ -115,7 +118,8 @@ Diagnosis Engine::run() {
     d.program = reading_.programName;
     d.model = shadingModelName(reading_.options.model);
     d.reads = readsLine(reading_);
-    const std::vector<Hypothesis> singles = singleHypotheses(reading_, o_.raster.outputEncoding);
+    const std::vector<Hypothesis> singles =
+        singleHypotheses(reading_, o_.raster.outputEncoding, scene_.profile);
     // Progress: one step per probe prepared, per single scored, and the fits and pairs.
     Progress progress("diagnose", probes_.size() + singles.size() + 40, o_.quiet);
     prepareProbes(progress);
@@ -126,10 +130,11 @@ Diagnosis Engine::run() {
     const std::vector<Finding> missing = missingEmission();
     // Hypotheses explain a measured error; pixels that fail outright (NaN, coverage) are
     // reported as such and no switch of the reference can produce them.
-    if (d.errorWorst > d.budget) {
+    if (d.errorWorst > d.budget || d.errorWorstObject > d.budget) {
         explain(d, singles, progress);
     } else {
         d.hypotheses = 1;
+        d.indistinguishable = indistinguishable(singles, progress);
         addImages(d, Mistakes{});
     }
     addPrecomputeFindings(d);
@@ -192,6 +197,7 @@ void Engine::measureReference(Diagnosis &d) {
     baseline_ = score(Hypothesis{"reference", "", {}, false});
     d.errorBefore = baseline_.error;
     d.errorWorst = baseline_.worst;
+    worstObject(d);
     d.coverageShare = defaultCoverageShare();
     for (const ProbeState &ps : probes_) {
         if (ps.failure.referencePixels == 0)
@@ -204,6 +210,80 @@ void Engine::measureReference(Diagnosis &d) {
             d.failures.push_back(f);
         }
     }
+}
+
+// The object (instance) with the largest error against the reference on some probe, over
+// the pixels whose every sub-sample hits it (silhouettes left out), among the objects with
+// at least kObjectMinPixels of them: a bug on one small object is not averaged away.
+void Engine::worstObject(Diagnosis &d) {
+    const std::vector<SubSample> &subs = renders_->subsamples();
+    const size_t pixels = size_t(w_) * size_t(h_), kk = size_t(k_) * size_t(k_);
+    std::vector<int> object(pixels, -1);
+    for (size_t i = 0; i < pixels; ++i) {
+        const SubSample &s0 = subs[i * kk];
+        if (!s0.surface) continue;
+        bool one = true;
+        for (size_t j = 1; j < kk; ++j)
+            one =
+                one && subs[i * kk + j].surface && subs[i * kk + j].hit.instance == s0.hit.instance;
+        if (one) object[i] = s0.hit.instance;
+    }
+    for (const ProbeState &ps : probes_) {
+        std::map<int, std::pair<double, double>> sums;  // instance -> (|test - ref|, |ref|)
+        std::map<int, size_t> counts;
+        for (size_t i = 0; i < pixels && i < ps.mask.on.size(); ++i) {
+            if (!ps.mask.on[i] || object[i] < 0) continue;
+            const glm::vec3 r =
+                outputView(glm::vec3(ps.reference.pixels[i * 3], ps.reference.pixels[i * 3 + 1],
+                                     ps.reference.pixels[i * 3 + 2]),
+                           Mistakes{}, cap_);
+            auto &[num, den] = sums[object[i]];
+            for (int c = 0; c < 3; ++c) {
+                num += std::abs(double(ps.test.pixels[i * 3 + c]) - r[c]);
+                den += std::abs(double(r[c]));
+            }
+            ++counts[object[i]];
+        }
+        for (const auto &[instance, sum] : sums) {
+            if (counts[instance] < kObjectMinPixels) continue;
+            const double e = sum.second > 0 ? sum.first / sum.second : (sum.first > 0 ? 1.0 : 0.0);
+            if (e > d.errorWorstObject) {
+                d.errorWorstObject = e;
+                d.worstObject = scene_.instances[size_t(instance)].node;
+                d.worstObjectProbe = ps.probe.name;
+            }
+        }
+    }
+}
+
+// For a program that matches: the catalogue entries this run cannot tell from the
+// reference (docs/DIAGNOSIS.md decision 11), every variant of which changes no probe by more
+// than the budget (the reference's own image taken as the program's): the program may still
+// have them, and another scene would be needed to see them.
+std::vector<std::string> Engine::indistinguishable(const std::vector<Hypothesis> &singles,
+                                                   Progress &progress) {
+    std::vector<std::string> seen, visible;
+    std::vector<Image> asProgram;
+    for (const ProbeState &ps : probes_) asProgram.push_back(withOutput(ps.reference, {}, cap_));
+    for (const Hypothesis &h : singles) {
+        progress.advance(1);
+        if (std::find(seen.begin(), seen.end(), h.id) == seen.end()) seen.push_back(h.id);
+        if (std::find(visible.begin(), visible.end(), h.id) != visible.end()) continue;
+        for (size_t i = 0; i < probes_.size(); ++i) {
+            ProbeState &ps = probes_[i];
+            const Image &hyp = h.rerender && mayChange(h.m, ps.probe.scene)
+                                   ? renders_->render(ps, h.m)
+                                   : ps.reference;
+            if (relativeError(asProgram[i], hyp, ps.mask, h.m, cap_) > o_.budget) {
+                visible.push_back(h.id);
+                break;
+            }
+        }
+    }
+    std::vector<std::string> blind;
+    for (const std::string &id : seen)
+        if (std::find(visible.begin(), visible.end(), id) == visible.end()) blind.push_back(id);
+    return blind;
 }
 
 // emissive-missing, when the scene has emission the program reads no input for.
@@ -224,7 +304,7 @@ std::vector<Finding> Engine::missingEmission() {
 // Scores every hypothesis, ranks them, and reports those that explain the error.
 void Engine::explain(Diagnosis &d, const std::vector<Hypothesis> &singles, Progress &progress) {
     const std::vector<ScoredHypothesis> scored = scoreSingles(singles, progress);
-    std::vector<ScoredHypothesis> candidates = candidatesOf(scored, d.errorBefore);
+    std::vector<ScoredHypothesis> candidates = candidatesOf(scored, d.errorBefore, 0.1 * o_.budget);
     rescoreExactly(
         candidates, kRankingShown, [](const auto &c) { return c.first; },
         [&](const Hypothesis &h) { return scoreExact(h); }, d.errorBefore);
@@ -307,24 +387,21 @@ std::vector<ScoredHypothesis> Engine::fitLinearTerms(const ScoreFunction &s, con
         o << v;
         return o.str();
     };
-    if (applicable(M::DiffuseMissingInvPi, reading_)) {
+    // A scale of one term (a Mistakes field, 1 in the reference).
+    auto scale = [&](MistakeId where, const char *id, const char *term, float Mistakes::*field) {
+        if (!applicable(where, reading_)) return;
         Mistakes at0;
-        at0.lambertScale = 0.f;
+        at0.*field = 0.f;
         fit(at0, none, [&](double v) {
-            Hypothesis h{"lambert-scale", "the lights' diffuse lobe x " + number(v), {}, true};
-            h.m.lambertScale = float(v);
+            Hypothesis h{id, std::string(term) + " x " + number(v), {}, true};
+            h.m.*field = float(v);
             return h;
         });
-    }
-    if (applicable(M::IrradianceExtraInvPi, reading_)) {
-        Mistakes at0;
-        at0.irradianceScale = 0.f;
-        fit(at0, none, [&](double v) {
-            Hypothesis h{"irradiance-scale", "the diffuse IBL x " + number(v), {}, true};
-            h.m.irradianceScale = float(v);
-            return h;
-        });
-    }
+    };
+    scale(M::DiffuseMissingInvPi, "lambert-scale", "the lights' diffuse lobe",
+          &Mistakes::lambertScale);
+    scale(M::IrradianceExtraInvPi, "irradiance-scale", "the diffuse IBL",
+          &Mistakes::irradianceScale);
     if (applicable(M::AmbientConstantTerm, reading_)) {
         Mistakes at0, at1;
         at1.set(M::AmbientConstantTerm).ambient = 1.f;

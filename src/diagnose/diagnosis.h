@@ -48,6 +48,9 @@ inline constexpr double kExplainedShare = 0.3;
 // before the first step and kChainResidualShare of what is left.
 inline constexpr int kChainSteps = 5;
 inline constexpr double kChainStepShare = 0.03, kChainResidualShare = 0.2;
+// An object is judged on its own from this many measured pixels (fewer: its silhouette
+// would be most of it).
+inline constexpr size_t kObjectMinPixels = 16;
 
 struct DiagnoseOptions {
     // The program: the user's files (raster.vertPath, fragPath, bindings, outputEncoding,
@@ -98,10 +101,18 @@ struct Diagnosis {
     std::string reads;       // one line: what the reference shades with
     double errorBefore = 0;  // the weighted mean over probes (HypothesisScore::error)
     double errorWorst = 0;   // the worst probe's
+    // The budget is judged per object too (docs/DIAGNOSIS.md decision 10): the largest
+    // relative error of one object (an instance with at least kObjectMinPixels measured
+    // pixels) on one probe, and where.
+    double errorWorstObject = 0;
+    std::string worstObject, worstObjectProbe;
     double budget = 0;
     std::vector<Finding> inputFindings;    // stage 1: harness vs path tracer layers
     std::vector<Finding> findings;         // ranked bugs, then precompute, then unused-input
     std::vector<HypothesisScore> ranking;  // the best singles and pairs, best first
+    // For a program that matches: the applicable entries no probe of this run can tell
+    // from the reference (each changes every probe by less than the budget).
+    std::vector<std::string> indistinguishable;
     std::vector<ProbeImages> probes;
     int hypotheses = 0;  // hypotheses scored (singles, fits, pairs)
     int cachedRenders = 0, computedRenders = 0;
@@ -116,7 +127,9 @@ struct Diagnosis {
     bool failsOutright() const;
     // The program matches when every probe is within the budget (a bug that one probe
     // shows is a bug, however small the mean) and no pixel fails outright.
-    bool match() const { return errorWorst <= budget && !failsOutright(); }
+    bool match() const {
+        return errorWorst <= budget && errorWorstObject <= budget && !failsOutright();
+    }
 };
 
 // Runs the diagnosis of the program of `o` on `scene`. Throws InputError for programs

@@ -105,6 +105,9 @@ nlohmann::json diagnosisToJson(const Diagnosis &d) {
     j["coverageShare"] = d.coverageShare;
     j["errorBefore"] = d.errorBefore;
     j["errorWorst"] = d.errorWorst;
+    j["errorWorstObject"] = d.errorWorstObject;
+    j["indistinguishable"] = d.indistinguishable;
+    j["worstObject"] = {{"object", d.worstObject}, {"probe", d.worstObjectProbe}};
     j["budget"] = d.budget;
     j["program"] = d.program;
     j["model"] = d.model;
@@ -231,13 +234,26 @@ std::string diagnosisSummary(const Diagnosis &d) {
     }
     if (d.match() && bugs.empty()) {
         s << "No bug found: the program matches the reference (" << d.model << ") to "
-          << pct(d.errorWorst) << " on every probe (budget " << pct(d.budget) << ").\n";
+          << pct(std::max(d.errorWorst, d.errorWorstObject))
+          << " on every probe and object (budget " << pct(d.budget) << ").\n";
+        if (!d.indistinguishable.empty()) {
+            s << "Warning: this scene cannot show";
+            for (size_t i = 0; i < d.indistinguishable.size(); ++i)
+                s << (i ? ", " : " ") << d.indistinguishable[i];
+            s << " (no probe changes by more than the budget with them): the program may "
+                 "still have them; judge it on a scene that shows them.\n";
+        }
     } else if (bugs.empty()) {
-        if (!d.failsOutright() || d.errorWorst > d.budget)
+        if (!d.failsOutright() || d.errorWorst > d.budget || d.errorWorstObject > d.budget) {
             s << "Does not match: the program differs from the reference by " << pct(d.errorBefore)
-              << " (worst probe " << pct(d.errorWorst) << ", budget " << pct(d.budget)
+              << " (worst probe " << pct(d.errorWorst);
+            if (d.errorWorstObject > d.budget)
+                s << ", object `" << d.worstObject << "` " << pct(d.errorWorstObject)
+                  << " on probe `" << d.worstObjectProbe << "`";
+            s << ", budget " << pct(d.budget)
               << ") and no entry of the catalogue explains it (see the ranking in the "
                  "report).\n";
+        }
     } else if (const std::vector<const Finding *> chain = chainOf(d); !chain.empty()) {
         // Several bugs: the chain on the first line, one line per step after it.
         const bool partial = isPartial(chain, d.errorBefore);
@@ -293,16 +309,33 @@ std::string diagnosisSummary(const Diagnosis &d) {
     return s.str();
 }
 
-void writeDiagnosisReport(const std::string &dir, const Diagnosis &d,
-                          const std::string &scenePath) {
+void writeDiagnosisErrorReport(const std::string &dir, const std::string &error,
+                               const std::string &scenePath, int reloadSeconds) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) throw InputError(dir, "cannot create the report folder");
+    std::ostringstream h;
+    h << "<!doctype html><html><head><meta charset=\"utf-8\">";
+    if (reloadSeconds > 0) h << "<meta http-equiv=\"refresh\" content=\"" << reloadSeconds << "\">";
+    h << "<title>plumb diagnose: " << html(scenePath)
+      << "</title></head><body style=\"font-family:system-ui,sans-serif;margin:2em\">"
+      << "<h1>plumb diagnose</h1><p style=\"background:#fde8e8;padding:1em;border-left:4px solid "
+         "#c22\">Cannot judge the program: <code>"
+      << html(error) << "</code></p><p>Waiting for the next save.</p></body></html>\n";
+    writeText((fs::path(dir) / "index.html").string(), h.str());
+}
+
+void writeDiagnosisReport(const std::string &dir, const Diagnosis &d, const std::string &scenePath,
+                          int reloadSeconds) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir)) throw InputError(dir, "cannot create the report folder");
     const fs::path root(dir);
 
     std::ostringstream h;
-    h << "<!doctype html><html><head><meta charset=\"utf-8\"><title>plumb diagnose: "
-      << html(scenePath) << "</title><style>"
+    h << "<!doctype html><html><head><meta charset=\"utf-8\">";
+    if (reloadSeconds > 0) h << "<meta http-equiv=\"refresh\" content=\"" << reloadSeconds << "\">";
+    h << "<title>plumb diagnose: " << html(scenePath) << "</title><style>"
       << "body{font-family:system-ui,sans-serif;margin:2em;max-width:80em;color:#222}"
       << "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;"
       << "text-align:left;vertical-align:top}th{background:#f4f4f4}"

@@ -33,6 +33,13 @@ std::string diagnosisSummary(const Diagnosis &d);
 
 // Writes dir/index.html, dir/diagnosis.json and the probe images (PNG). Throws InputError
 // naming the folder when it cannot be written.
-void writeDiagnosisReport(const std::string &dir, const Diagnosis &d, const std::string &scenePath);
+// `reloadSeconds` > 0 (plumb diagnose --watch): the page reloads itself that often, so that
+// it shows the latest run.
+void writeDiagnosisReport(const std::string &dir, const Diagnosis &d, const std::string &scenePath,
+                          int reloadSeconds = 0);
+// --watch: the report of a run whose program could not be judged (it does not compile, a
+// bindings file is wrong): the one-line error, reloading like the others.
+void writeDiagnosisErrorReport(const std::string &dir, const std::string &error,
+                               const std::string &scenePath, int reloadSeconds);
 
 }  // namespace plumb

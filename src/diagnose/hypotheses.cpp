@@ -74,7 +74,8 @@ bool applicable(MistakeId id, const ProgramReading &r) {
     }
 }
 
-std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding enc) {
+std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding enc,
+                                         Profile profile) {
     std::vector<Hypothesis> hs;
     const ShadeInputs &in = r.options.inputs;
     const bool pbr = r.options.model == ShadingModel::Pbr;
@@ -92,7 +93,27 @@ std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding
         if (info.id == M::MissingNdotL && pbr) h.detail = "on both lobes";
         if (info.id == M::PrefilterLodMapping) h.detail = prefilterLodDetail(h.m);
         hs.push_back(h);
+        // double-gamma after the program's own display encoding too (the gamma line
+        // written twice after its tone map): the same as before it for gamma2.2 alone.
+        if (info.id == M::DoubleGamma &&
+            (enc == OutputEncoding::Srgb || enc == OutputEncoding::ReinhardGamma22)) {
+            h.m.doubleGammaAfter = int(enc);
+            h.detail = "pow(1 / 2.2) once more after the program's own encoding";
+            hs.push_back(h);
+        }
     }
+    // The specular without NdotL in the visibility form, which keeps its value below the
+    // horizon (learnopengl only: gltf's V already does).
+    if (applicable(M::SpecularMissingNdotL, r) && profile == Profile::LearnOpenGL)
+        for (MistakeId id : {M::MissingNdotL, M::SpecularMissingNdotL}) {
+            Hypothesis h{mistakeInfo(id).name, "", {}, true};
+            h.m.set(id);
+            h.m.ndotlVisibilityForm = true;
+            h.detail = std::string(id == M::MissingNdotL ? "on both lobes; " : "") +
+                       "the specular in the visibility form (V = G / (4 NoV NoL)), so it "
+                       "stays lit below the horizon";
+            hs.push_back(h);
+        }
     // missing-ndotl on the diffuse lobe alone (the specular keeps NdotL).
     if (applicable(M::SpecularMissingNdotL, r)) {
         Hypothesis h{
@@ -139,6 +160,9 @@ std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding
         r.options.model == ShadingModel::Mirror;
     if (cubes)
         for (int p = 1; p < kCubePermutations; ++p) {
+            // Every axis negated is reflect-wrong-incident itself for the mirror, whose one
+            // cube lookup is at r (reflect(v, n) = -reflect(-v, n)).
+            if (r.options.model == ShadingModel::Mirror && p == 7) continue;
             Hypothesis h{"cubemap-lookup-remapped",
                          "texture(cube, " + cubePermutationGlsl(p, "d") + ")",
                          {},
@@ -244,11 +268,14 @@ Mistakes merged(const Mistakes &a, const Mistakes &b) {
         if (b.ormChannel[v] != ormReferenceChannel(OrmValue(v))) m.ormChannel[v] = b.ormChannel[v];
     const Mistakes none;
     if (b[M::MissingNdotL]) m.ndotlDiffuseOnly = b.ndotlDiffuseOnly;
+    if (b[M::MissingNdotL] || b[M::SpecularMissingNdotL])
+        m.ndotlVisibilityForm = b.ndotlVisibilityForm;
     if (b[M::PrefilterLodMapping]) {
         m.prefilterLodMax = b.prefilterLodMax;
         m.prefilterLodPower = b.prefilterLodPower;
     }
     if (b[M::AmbientConstantTerm]) m.ambient = b.ambient;
+    if (b[M::DoubleGamma]) m.doubleGammaAfter = b.doubleGammaAfter;
     if (b[M::LightColorIgnored]) m.lightColorScale = b.lightColorScale;
     auto take = [](float &to, float from, float unset) {
         if (from != unset) to = from;
@@ -293,6 +320,8 @@ std::string renderKey(const Mistakes &m) {
       << " orm=" << m.ormChannel[0] << m.ormChannel[1] << m.ormChannel[2]
       << " alpha=" << m.alphaPower;
     if (m[M::MissingNdotL]) s << " diffuseOnly=" << m.ndotlDiffuseOnly;
+    if (m[M::MissingNdotL] || m[M::SpecularMissingNdotL])
+        s << " visibility=" << m.ndotlVisibilityForm;
     if (m[M::PrefilterLodMapping]) s << " lod=" << m.prefilterLodMax << "^" << m.prefilterLodPower;
     if (m[M::AmbientConstantTerm]) s << " ambient=" << m.ambient;
     if (m[M::LightColorIgnored]) s << " white=" << m.lightColorScale;

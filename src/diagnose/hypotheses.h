@@ -28,8 +28,10 @@ bool outputOnly(MistakeId id);
 // Whether the catalogue entry can change what a program that reads `r` draws.
 bool applicable(MistakeId id, const ProgramReading &r);
 
-// One hypothesis per applicable entry and variant, for output encoding `enc`.
-std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding enc);
+// One hypothesis per applicable entry and variant, for output encoding `enc` and the scene's
+// `profile`.
+std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding enc,
+                                         Profile profile);
 
 // The switches of both (b's parameters where b sets them).
 Mistakes merged(const Mistakes &a, const Mistakes &b);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "image/color.h"
+#include "raster/raster_renderer.h"
 
 namespace plumb {
 
@@ -28,7 +29,12 @@ glm::vec3 applyOutputMistakes(glm::vec3 c, const Mistakes &m) {
     for (int i = 0; i < 3; ++i) {
         float x = c[i];
         if (m[M::TonemapNotDisabled]) x = x / (1.f + x);
-        if (m[M::DoubleGamma]) x = std::pow(std::max(x, 0.f), g);
+        if (m[M::DoubleGamma] && m.doubleGammaAfter) {
+            const OutputEncoding e = OutputEncoding(m.doubleGammaAfter);
+            x = decodeOutput(e, std::pow(encodeOutput(e, x), g));
+        } else if (m[M::DoubleGamma]) {
+            x = std::pow(std::max(x, 0.f), g);
+        }
         if (m[M::Gamma22VsSrgb]) x = srgbToLinear(std::pow(std::max(x, 0.f), g));
         x *= m.exposure;
         if (m.outputPower != 1.f) x = std::pow(std::max(x, 0.f), m.outputPower);

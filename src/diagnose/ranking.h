@@ -23,9 +23,9 @@ using ScoredPair = std::pair<HypothesisPair, HypothesisScore>;
 Hypothesis combined(const Hypothesis &a, const Hypothesis &b);
 
 // `scored` (sorted, best first) less the continuous fits that a discrete entry explains
-// as well, one entry per id.
+// as well (to 0.7 of its error, or within `margin`), one entry per id.
 std::vector<ScoredHypothesis> candidatesOf(const std::vector<ScoredHypothesis> &scored,
-                                           double errorBefore);
+                                           double errorBefore, double margin);
 
 // The cache ranks; what is reported is shaded afresh (a cached half float must never
 // change a figure, docs/VERDICTS.md): every entry of `list` (sorted, best first) that the

@@ -351,6 +351,12 @@ OutputEncoding parseOutputEncoding(const std::string &name) {
                              "\" is unknown (allowed: linear, srgb, gamma2.2, reinhard-gamma2.2)");
 }
 
+// A display-encoded value counts as clipped from the level an 8-bit display target stores
+// as its top code, 254.5 / 255: a program that clamps to 1 and then encodes writes
+// 0.99999994 for 1 (1.055 pow(1, 1 / 2.4) - 0.055 in float), which is still the saturated
+// white and must not be judged as a value below it.
+constexpr float kDisplayClipLevel = 1.f - 0.5f / 255.f;
+
 float decodeOutput(OutputEncoding e, float v) {
     if (e == OutputEncoding::Linear) return v;
     v = std::min(std::max(v, 0.f), 1.f);
@@ -359,6 +365,14 @@ float decodeOutput(OutputEncoding e, float v) {
     if (e == OutputEncoding::Gamma22) return x;
     const float xc = std::min(x, 1.f - 1.f / 4096.f);  // Reinhard x / (1 + x), inverted
     return xc / (1.f - xc);
+}
+
+float encodeOutput(OutputEncoding e, float v) {
+    if (e == OutputEncoding::Linear) return v;
+    v = std::max(v, 0.f);
+    if (e == OutputEncoding::Srgb) return linearToSrgb(std::min(v, 1.f));
+    if (e == OutputEncoding::ReinhardGamma22) v = v / (1.f + v);
+    return std::pow(std::min(v, 1.f), 1.f / 2.2f);
 }
 
 RasterResult renderRaster(const GlContext &context, const Scene &scene, const Camera &camera,
@@ -477,7 +491,7 @@ std::vector<ExrLayer> RasterFrame::readBeauty() const {
                         bool clippedHere = false;
                         for (int c = 0; c < 3; ++c) {
                             const float v = color[i * 4 + size_t(c)];
-                            clippedHere |= display && geometry && v >= 1.f;
+                            clippedHere |= display && geometry && v >= kDisplayClipLevel;
                             sum[c] += geometry ? decodeOutput(o.outputEncoding, v) : v;
                         }
                         clip += clippedHere;

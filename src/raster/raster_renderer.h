@@ -47,6 +47,9 @@ OutputEncoding parseOutputEncoding(const std::string &name);  // InputError when
 // The linear value behind one clamped display-encoded channel value (Reinhard's inverse
 // x / (1 - x) capped at x = 1 - 1/4096, i.e. 4095, where the display value is clipped).
 float decodeOutput(OutputEncoding e, float value);
+// What a program that writes encoding `e` writes for the linear value `value` (the inverse of
+// decodeOutput below the clip).
+float encodeOutput(OutputEncoding e, float value);
 
 struct RasterOptions {
     std::string shader = "pbr-ibl";  // one of rasterShaderNames(), when no vert/frag is given
