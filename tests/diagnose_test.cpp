@@ -211,6 +211,79 @@ TEST(MistakenBrdf, IrradianceExtraInvPiInTheKernel) {
     EXPECT_NEAR(shadePbrIbl(frame, sp, v, mi).x, 0.6f / 3.14159265f, 1e-6f);
 }
 
+// The families' forms (issue 13), each against its closed form.
+TEST(MistakenBrdf, FamiliesComputeTheirForms) {
+    // light-attenuation-exponent: 1 / d^p, and 1 / (1 + kl d + kq d^2).
+    Mistakes p1;
+    p1.attenuationPower = 1.f;
+    EXPECT_FLOAT_EQ(falloffAt(4.f, 2.f, p1), 0.5f);
+    Mistakes table;
+    table.attenuationLinear = 0.09f;
+    table.attenuationQuadratic = 0.032f;
+    EXPECT_FLOAT_EQ(falloffAt(9.f, 3.f, table), 1.f / (1.f + 0.27f + 0.288f));
+    EXPECT_FLOAT_EQ(falloffAt(9.f, 3.f, Mistakes{}), 1.f / 9.f);
+    // lambert-scale: a Lambertian of albedo 0.6 (s = 0) gives 0.6 s / pi.
+    SurfaceParams lambert;
+    lambert.baseColor = glm::vec3(0.6f);
+    lambert.specularFactor = 0.f;
+    Mistakes half;
+    half.lambertScale = 0.5f;
+    for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf})
+        EXPECT_NEAR(evalBrdf(profile, lambert, 0.5f, 0.7f, 0.9f, 0.8f, LightKind::Punctual, half).x,
+                    0.3f / 3.14159265f, 1e-7f)
+            << profileName(profile);
+    // The lobes alone add up to f, and the specular without N.L is 0 below the horizon in
+    // learnopengl only (G1(NoL) = 0 there), unless written in the visibility form.
+    SurfaceParams plastic;
+    plastic.baseColor = glm::vec3(0.5f, 0.2f, 0.1f);
+    plastic.metallic = 0.3f;
+    plastic.perceptualRoughness = 0.4f;
+    for (Profile profile : {Profile::LearnOpenGL, Profile::Gltf}) {
+        const auto f = [&](Lobes l) {
+            return evalBrdf(profile, plastic, 0.6f, 0.5f, 0.9f, 0.8f, LightKind::Punctual,
+                            NoMistakes(), l);
+        };
+        const glm::vec3 sum = f(Lobes::Diffuse) + f(Lobes::Specular), both = f(Lobes::Both);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c], both[c], 1e-6f * both[c]);
+        EXPECT_GT(f(Lobes::Specular).x, 0.f);
+    }
+    EXPECT_EQ(specularWithoutCosine(Profile::LearnOpenGL, 0.f, false), 0.f);
+    EXPECT_EQ(specularWithoutCosine(Profile::LearnOpenGL, 0.f, true), 1.f);
+    EXPECT_EQ(specularWithoutCosine(Profile::Gltf, 0.f, false), 1.f);
+    EXPECT_EQ(specularWithoutCosine(Profile::LearnOpenGL, 0.3f, false), 1.f);
+}
+
+// prefilter-lod-mapping in the pbr-ibl kernel: a frame whose prefiltered radiance is the lod
+// it is sampled at (no irradiance, (A, B) = (1, 0)) shows the lod itself: roughness 0.5
+// reads lod 2 in the reference, 4 x 0.5^2 = 1 with the squared form, 0.5 unscaled.
+TEST(MistakenBrdf, PrefilterLodFormsInTheKernel) {
+    struct LodFrame {
+        Profile profile = Profile::LearnOpenGL;
+        std::vector<FrameLight> lights;
+        float prefilterMaxLod = 4.f;
+        bool hasIbl() const { return true; }
+        glm::vec3 irradiance(glm::vec3) const { return glm::vec3(0.f); }
+        glm::vec3 prefiltered(glm::vec3, float lod) const { return glm::vec3(lod); }
+        glm::vec2 brdfLut(float, float, bool) const { return {1.f, 0.f}; }
+    } frame;
+    ShadingPoint sp;
+    sp.n = sp.nInterp = glm::vec3(0.f, 0.f, 1.f);
+    sp.baseColor = glm::vec3(1.f);
+    sp.metallic = 1.f;
+    sp.perceptualRoughness = 0.5f;
+    const glm::vec3 v(0.f, 0.f, 1.f);
+    const float ref = shadePbrIbl(frame, sp, v).x;
+    ASSERT_GT(ref, 0.f);
+    Mistakes squared;
+    squared.set(MistakeId::PrefilterLodMapping);
+    squared.prefilterLodMax = 4.f;
+    squared.prefilterLodPower = 2.f;
+    EXPECT_NEAR(shadePbrIbl(frame, sp, v, squared).x / ref, 1.f / 2.f, 1e-6f);
+    Mistakes unscaled;
+    unscaled.set(MistakeId::PrefilterLodMapping);
+    EXPECT_NEAR(shadePbrIbl(frame, sp, v, unscaled).x / ref, 0.5f / 2.f, 1e-6f);
+}
+
 // shadeHypothesis with no switch is raster-equivalent's colour, bit for bit, on every
 // model and both profiles: the raster-equivalent integrator's film (one sub-sample per pixel,
 // so a pixel is its sub-sample's colour) against the hypothesis at the same ray;
