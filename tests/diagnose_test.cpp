@@ -257,14 +257,9 @@ TEST(MistakenBrdf, FamiliesComputeTheirForms) {
 // it is sampled at (no irradiance, (A, B) = (1, 0)) shows the lod itself: roughness 0.5
 // reads lod 2 in the reference, 4 x 0.5^2 = 1 with the squared form, 0.5 unscaled.
 TEST(MistakenBrdf, PrefilterLodFormsInTheKernel) {
-    struct LodFrame {
-        Profile profile = Profile::LearnOpenGL;
-        std::vector<FrameLight> lights;
-        float prefilterMaxLod = 4.f;
-        bool hasIbl() const { return true; }
+    struct LodFrame : ConstantFrame {
         glm::vec3 irradiance(glm::vec3) const { return glm::vec3(0.f); }
         glm::vec3 prefiltered(glm::vec3, float lod) const { return glm::vec3(lod); }
-        glm::vec2 brdfLut(float, float, bool) const { return {1.f, 0.f}; }
     } frame;
     ShadingPoint sp;
     sp.n = sp.nInterp = glm::vec3(0.f, 0.f, 1.f);

@@ -1,6 +1,8 @@
 // What several subcommands share (command.h).
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -19,8 +21,14 @@ Scene loadSceneWithOverrides(const std::string &path, const std::string &profile
                              int height) {
     Scene scene = loadScene(path);
     if (!profile.empty()) scene.profile = *parseProfile(profile);
+    // --width alone keeps the scene's aspect (as plumb diagnose does); --height alone too.
+    const int w = scene.width, h = scene.height;
     if (width) scene.width = width;
     if (height) scene.height = height;
+    if (width && !height && w > 0)
+        scene.height = std::max(1, int(std::lround(double(width) * h / w)));
+    if (height && !width && h > 0)
+        scene.width = std::max(1, int(std::lround(double(height) * w / h)));
     for (const std::string &w : scene.warnings.list())
         std::fprintf(stderr, "plumb: warning: %s\n", w.c_str());
     return scene;

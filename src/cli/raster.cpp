@@ -69,9 +69,13 @@ Command registerRaster(CLI::App &app) {
         ->check(CLI::IsMember({"float", "native"}));
     sub->add_option("--profile", a->profile, "BRDF profile, overrides the scene's")
         ->check(CLI::IsMember({"learnopengl", "gltf"}));
-    sub->add_option("--width", a->width, "Image width, overrides the scene's")
+    sub->add_option(
+           "--width", a->width,
+           "Image width, overrides the scene's (the height keeps its aspect unless --height)")
         ->check(CLI::Range(1, 16384));
-    sub->add_option("--height", a->height, "Image height, overrides the scene's")
+    sub->add_option(
+           "--height", a->height,
+           "Image height, overrides the scene's (the width keeps its aspect unless --width)")
         ->check(CLI::Range(1, 16384));
     sub->add_flag("--gpu-precompute", a->gpuPrecompute,
                   "Also compute the split-sum tables on the GPU (the reference precompute "

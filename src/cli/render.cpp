@@ -73,9 +73,13 @@ Command registerRender(CLI::App &app) {
         ->check(CLI::Range(0, 4096));
     sub->add_option("--profile", a->profile, "BRDF profile, overrides the scene's")
         ->check(CLI::IsMember({"learnopengl", "gltf"}));
-    sub->add_option("--width", a->width, "Image width, overrides the scene's")
+    sub->add_option(
+           "--width", a->width,
+           "Image width, overrides the scene's (the height keeps its aspect unless --height)")
         ->check(CLI::Range(1, 16384));
-    sub->add_option("--height", a->height, "Image height, overrides the scene's")
+    sub->add_option(
+           "--height", a->height,
+           "Image height, overrides the scene's (the width keeps its aspect unless --width)")
         ->check(CLI::Range(1, 16384));
     sub->add_option("--max-depth", a->maxDepth, "Path bounces (1: direct light only)")
         ->check(CLI::Range(1, 1024));
