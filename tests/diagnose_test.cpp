@@ -822,6 +822,19 @@ TEST(DiagnoseVerdict, NanProgramDoesNotMatch) {
         << "no catalogue entry can produce NaN: " << j["findings"].dump();
 }
 
+// A program that writes white everywhere under a display encoding: every pixel is clipped,
+// nothing can be measured, so it cannot be judged (exit 2, the reason said), never a match.
+TEST(DiagnoseVerdict, EverythingClippedCannotBeJudged) {
+    const std::string frag =
+        verdict::editedCopy("examples/course/normal_mapping.frag", verdict::kOutput,
+                            "FragColor = vec4(1.0);", "white.frag");
+    const CliRun r =
+        verdict::diagnoseCourse(source("examples/course/normal_mapping.vert"), frag, "white");
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find("cannot judge: no pixel of any probe can be measured"), std::string::npos)
+        << r.err;
+}
+
 // A vertex shader that puts everything off screen: coverage fails on every probe.
 TEST(DiagnoseVerdict, ProgramThatDrawsNothingDoesNotMatch) {
     const std::string vert =

@@ -199,6 +199,19 @@ void Engine::measureReference(Diagnosis &d) {
     d.errorWorst = baseline_.worst;
     worstObject(d);
     d.coverageShare = defaultCoverageShare();
+    // Nothing measured on any probe (every pixel clipped by the display encoding, or not
+    // covered): no error can be taken, so no match either. One probe may be all clipped
+    // for a correct program (a mirror in the white furnace).
+    size_t measured = 0, failing = 0;
+    for (const ProbeState &ps : probes_) {
+        measured += ps.mask.count;
+        failing += ps.failure.nonFinite + ps.failure.coverage;
+    }
+    if (measured == 0 && failing == 0)
+        throw InputError(probes_.front().probe.name,
+                         "cannot judge: no pixel of any probe can be measured (every pixel the "
+                         "reference sees is clipped by the display encoding: the program writes "
+                         "1 or more everywhere)");
     for (const ProbeState &ps : probes_) {
         if (ps.failure.referencePixels == 0)
             throw InputError(ps.probe.name,
