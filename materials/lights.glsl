@@ -21,6 +21,9 @@ uniform float lightInnerCone[kMaxLights];  // spot cone angles, radians (plumb's
 uniform float lightOuterCone[kMaxLights];
 uniform vec3 lightPosition;  // the course's single light: the first point light
 uniform vec3 lightColor;     // its colour x intensity
+#ifdef PLUMB_MISTAKE_VIEW_SPACE_MIXED_LIGHTS
+uniform mat4 view;
+#endif
 
 struct LightSample {
     vec3 l;          // unit, from the point towards the light
@@ -43,6 +46,9 @@ LightSample illuminateLight(int type, vec3 position, vec3 direction, vec3 color,
         s.distance = 3.4e38;
         s.E = color;
     } else {
+#ifdef PLUMB_MISTAKE_VIEW_SPACE_MIXED_LIGHTS
+        position = (view * vec4(position, 1.0)).xyz;  // to view space; p stays in world space
+#endif
         vec3 d = position - p;
         float d2 = dot(d, d);
         s.distance = sqrt(d2);

@@ -102,13 +102,35 @@ const std::vector<MistakeInfo> kCatalogue = {
      "the texel used as the tangent-space normal, without * 2 - 1",
      "n_ts = normalize(texel * 2 - 1)"},
     {M::NormalMatrixMissing, "normal-matrix-missing", S::TangentSpace,
-     "Normal = mat3(model) * aNormal in the vertex shader",
+     "the normal not brought to world space by the normal matrix: Normal = mat3(model) * "
+     "aNormal (wrong under uneven scale), aNormal untransformed, or a view-space normal lit with "
+     "world-space lights",
      "Normal = transpose(inverse(mat3(model))) * aNormal (the normalMatrix)"},
     {M::TbnNotOrthogonalized, "tbn-not-orthogonalized", S::TangentSpace,
      "T = normalize(T), not re-orthogonalised against N",
      "T = normalize(T - N * dot(N, T)) (Gram-Schmidt)"},
+    {M::TbnTransposed, "tbn-transposed", S::TangentSpace,
+     "n = normalize(transpose(TBN) * n_ts) where TBN * n_ts belongs (or, to bring L and V into "
+     "tangent space, TBN * L where transpose(TBN) * L belongs)",
+     "n = normalize(TBN * n_ts), TBN = mat3(T, B, N): tangent space to world"},
     {M::UvVFlipped, "uv-v-flipped", S::TangentSpace, "textures sampled at vec2(uv.x, 1 - uv.y)",
      "glTF uv as given (plumb uploads them unflipped)"},
+
+    {M::ModelMatrixMissing, "model-matrix-missing", S::Vertex,
+     "gl_Position = projection * view * vec4(aPos, 1.0), or FragPos = aPos: the model matrix "
+     "left out",
+     "FragPos = vec3(model * vec4(aPos, 1.0)), gl_Position = projection * view * model * "
+     "vec4(aPos, 1.0)"},
+    {M::ViewProjectionMissing, "view-projection-missing", S::Vertex,
+     "gl_Position without the view or the projection matrix (projection * model * ..., view * "
+     "model * ...; the detail gives the form)",
+     "gl_Position = projection * view * model * vec4(aPos, 1.0)"},
+    {M::ViewSpaceMixed, "view-space-mixed", S::Vertex,
+     "view space and world space mixed: FragPos = vec3(view * model * vec4(aPos, 1.0)) lit with "
+     "the world-space lightPosition and cameraPosition, or V = normalize(-FragPos) with a "
+     "world-space FragPos",
+     "every vector of the lighting in world space: FragPos = vec3(model * vec4(aPos, 1.0)), V = "
+     "normalize(cameraPosition - FragPos)"},
 
     {M::DoubleGamma, "double-gamma", S::Output,
      "the output gamma-encoded once more than declared: pow(color, 1 / 2.2) in a program whose "
@@ -196,6 +218,8 @@ const char *mistakeStageName(MistakeStage s) {
             return "IBL use";
         case S::TangentSpace:
             return "tangent space";
+        case S::Vertex:
+            return "vertex stage";
         case S::Output:
             return "colour and output";
         case S::Precompute:

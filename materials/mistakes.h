@@ -49,7 +49,12 @@ enum class MistakeId {
     NormalMapNotRemapped,      // normal-map-not-remapped
     NormalMatrixMissing,       // normal-matrix-missing
     TbnNotOrthogonalized,      // tbn-not-orthogonalized
+    TbnTransposed,             // tbn-transposed
     UvVFlipped,                // uv-v-flipped
+    // ---- The vertex stage, measured on its own (diagnose/vertex_stage.h) ------------------------
+    ModelMatrixMissing,     // model-matrix-missing
+    ViewProjectionMissing,  // view-projection-missing
+    ViewSpaceMixed,         // view-space-mixed
     // ---- Colour and output ------------------------------------------------------------------
     DoubleGamma,            // double-gamma
     Gamma22VsSrgb,          // gamma-2.2-vs-srgb
@@ -73,7 +78,7 @@ enum class MistakeId {
     Count
 };
 
-enum class MistakeStage { Brdf, IblUse, TangentSpace, Output, Precompute, Input };
+enum class MistakeStage { Brdf, IblUse, TangentSpace, Vertex, Output, Precompute, Input };
 
 struct MistakeInfo {
     MistakeId id;
@@ -161,6 +166,10 @@ struct Mistakes {
     float ambient = 0.03f;
     // LightColorIgnored: E = lightColorScale x (1, 1, 1) x falloff, the colour unread.
     float lightColorScale = 1.f;
+    // ViewSpaceMixed, the fragment stage's forms (the vertex stage's are measured on their
+    // own): 1, the camera taken at the origin (v = normalize(-p)); 2, the point and spot
+    // lights' positions multiplied by the view matrix, the surface left in world space.
+    int viewSpaceForm = 1;
     // DoubleGamma's place: 0, the extra pow(1 / 2.2) on the linear colour; otherwise the
     // declared --output-encoding (OutputEncoding's value, src/raster/raster_renderer.h) the
     // program applies first, the extra gamma then on its result (pow(1 / 2.2) written twice
@@ -204,6 +213,7 @@ struct NoMistakes {
     static constexpr float prefilterLodMax = 1.f, prefilterLodPower = 1.f;
     static constexpr float ambient = 0.03f;
     static constexpr float lightColorScale = 1.f;
+    static constexpr int viewSpaceForm = 1;
     static constexpr float alphaPower = 2.f;
     static constexpr float exposure = 1.f;
     static constexpr float outputPower = 1.f;

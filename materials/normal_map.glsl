@@ -32,5 +32,9 @@ vec3 perturbNormal(vec3 texel, float normalScale, vec3 N, vec3 T, float w) {
 #else
     vec3 B = w * cross(N, T);
 #endif
+#ifdef PLUMB_MISTAKE_TBN_TRANSPOSED
+    return normalize(transpose(mat3(T, B, N)) * nts);
+#else
     return normalize(T * nts.x + B * nts.y + N * nts.z);
+#endif
 }

@@ -28,6 +28,9 @@ glm::vec3 perturbNormal(glm::vec3 texel, float normalScale, glm::vec3 N, glm::ve
     N = glm::normalize(N);
     T = m[Id::TbnNotOrthogonalized] ? glm::normalize(T) : glm::normalize(T - N * glm::dot(N, T));
     glm::vec3 B = (m[Id::TangentHandednessIgnored] ? 1.f : w) * glm::cross(N, T);
+    // transpose(mat3(T, B, N)) * n_ts: the rows T, B, N dotted with n_ts.
+    if (m[Id::TbnTransposed])
+        return glm::normalize(glm::vec3(glm::dot(T, nts), glm::dot(B, nts), glm::dot(N, nts)));
     return glm::normalize(T * nts.x + B * nts.y + N * nts.z);
 }
 

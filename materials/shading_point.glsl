@@ -98,6 +98,17 @@ struct ShadingPoint {
     float specularFactor;
 };
 
+// The unit direction from the surface to the camera. view-space-mixed's form 1 takes the
+// camera at the origin (a view-space habit on a world-space position); C++ twin: the view
+// direction HypothesisRenderer::shadeAll passes (src/diagnose/hypothesis_renders.cpp).
+vec3 viewDirection(vec3 cameraPosition, vec3 p) {
+#ifdef PLUMB_MISTAKE_VIEW_SPACE_MIXED_CAMERA_AT_ORIGIN
+    return normalize(-p);
+#else
+    return normalize(cameraPosition - p);
+#endif
+}
+
 // C++ twin: makeShadingPoint(scene, hit, dir, inputs). Discards an alpha-MASK fragment below
 // the cutoff (glTF 2.0 section 3.9.4), as the path tracer's intersection filter rejects it.
 ShadingPoint makeShadingPoint() {

@@ -849,9 +849,9 @@ TEST(DiagnoseVerdict, ProgramThatDrawsNothingDoesNotMatch) {
 }
 
 // The budget per object (docs/DIAGNOSIS.md decision 10): occlusion strength ignored on one
-// small sphere (tests/data/diagnose/small_object.json) stays under the budget on every
-// probe's whole image, yet is a bug: the object's own error is over it, and the diagnosis
-// names the planted entry.
+// small sphere (tests/data/diagnose/small_object.json) stays under the budget on the scene's
+// whole image, yet is a bug: the object's own error is over it, and the diagnosis names the
+// planted entry. (Another probe, half-rough-metal, may show it over its whole image too.)
 TEST(DiagnoseVerdict, BugOnOneSmallObjectIsFound) {
     const std::string dir = test::outputDir("diagnose-verdict") + "/small-object";
     fs::remove_all(dir);
@@ -862,8 +862,12 @@ TEST(DiagnoseVerdict, BugOnOneSmallObjectIsFound) {
                               "small-object");
     EXPECT_EQ(r.code, 1) << r.out << r.err;
     const nlohmann::json j = nlohmann::json::parse(readText(dir + "/d.json"));
-    EXPECT_LT(j["errorWorst"].get<double>(), j["budget"].get<double>())
-        << "the premise: every probe's whole image is within the budget; " << j.dump();
+    double sceneError = -1;
+    for (const auto &p : j["probes"])
+        if (p["name"] == "scene") sceneError = p["errorBefore"].get<double>();
+    EXPECT_GE(sceneError, 0) << "no scene probe; " << j.dump();
+    EXPECT_LT(sceneError, j["budget"].get<double>())
+        << "the premise: the scene's whole image is within the budget; " << j.dump();
     EXPECT_GT(j["errorWorstObject"].get<double>(), j["budget"].get<double>()) << j.dump();
     EXPECT_EQ(j["worstObject"]["object"], "small") << j.dump();
     ASSERT_FALSE(j["findings"].empty()) << r.out;

@@ -143,11 +143,13 @@ TEST(HeldOut, SeedReflectionPasses) {
 // normal-mapped plane (one point light of intensity 6 about 2 m away, E ~ 1.4) both show
 // everywhere: relative L1 of order 1 over the whole plane, so the interior fails on rell1
 // and on the failed share.
-// plumb diagnose on her Blinn-Phong: her three deviations (tests/data/seed/README.md, read
+// plumb diagnose on her Blinn-Phong: her four deviations (tests/data/seed/README.md, read
 // from her code: ambient 1.0 where the course has ambientStrength, lightColor never read, no
-// 1/d^2), found as one chain of three bugs, in any order, that together leave the program
-// within the budget.
-TEST(HeldOut, SeedBlinnPhongDiagnosedAsThreeBugs) {
+// 1/d^2, and the tangent declared vec3 with B = cross(N, T), its handedness dropped), found
+// as one chain of four bugs, in any order, that together leave the program within the
+// budget. The plane's tangents all have w = +1, so the fourth shows only on the
+// tangent-frame probe (mirrored tangents): the program is judged, not the scene.
+TEST(HeldOut, SeedBlinnPhongDiagnosedAsFourBugs) {
     const std::string seed = test::testData("seed/");
     const std::string dir = test::outputDir("heldout") + "/seed-blinn-phong-diagnose";
     const std::string json = dir + ".json", log = dir + ".log";
@@ -179,7 +181,8 @@ TEST(HeldOut, SeedBlinnPhongDiagnosedAsThreeBugs) {
             }
         }
     const std::set<std::string> expected = {"ambient-constant-term", "light-color-ignored",
-                                            "light-attenuation-missing"};
+                                            "light-attenuation-missing",
+                                            "tangent-handedness-ignored"};
     EXPECT_EQ(chain, expected) << slurp(log) << "\nreport: " << dir << "/index.html";
     EXPECT_LT(left, d["budget"].get<double>()) << slurp(log);
 }

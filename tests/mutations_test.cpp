@@ -247,6 +247,23 @@ TEST(Mutations, SurfaceMutationsChangeTheImage) {
             continue;
         }
         writePreview(caseDir(m) + "/mutation.png", r.layers.at(0).image);
+        // A vertex-stage mutation may move the surfaces: it changes the coverage (pixels
+        // covered in one image only), which counts as a change of the image.
+        const MistakeInfo *info = findMistake(m.id);
+        if (info && info->stage == MistakeStage::Vertex) {
+            const Image &t = r.layers.at(0).image;
+            size_t covered = 0, moved = 0;
+            for (int y = 0; y < ref.height; ++y)
+                for (int x = 0; x < ref.width; ++x) {
+                    covered += ref.at(x, y)[3] >= 1.f;
+                    moved += (ref.at(x, y)[3] >= 1.f) != (t.at(x, y)[3] >= 1.f);
+                }
+            if (moved > covered / 100) {
+                std::printf("[ measured ] %-44s coverage differs on %zu of %zu pixels\n",
+                            label(m).c_str(), moved, covered);
+                continue;
+            }
+        }
         int pixels = 0;
         const double d = relativeL1(r.layers.at(0).image, ref, &pixels, label(m));
         char line[256];

@@ -56,6 +56,7 @@ std::vector<std::string> groups() {
 
 struct Outcome {
     std::string name, expect, got, form;
+    std::string fix = "-";  // the top finding's edit: "line N, verified", or why not
     int code = -1;
     double before = 0, after = 0;
     bool heldout = false;
@@ -97,6 +98,9 @@ Outcome diagnose(const json &e, const std::string &outDir) {
         if (f["id"] != "unused-input") {
             o.got = f["id"];
             o.after = f["errorAfter"];
+            if (f["fix"].is_object() && f["location"].is_object())
+                o.fix = "line " + std::to_string(f["location"]["line"].get<int>()) +
+                        (f["fix"]["verified"].get<bool>() ? ", verified" : ", not verified");
             break;
         }
     return o;
@@ -120,14 +124,15 @@ TEST_P(Corpus, EachProgramDiagnosedAsItsFamily) {
         const bool ok = o.got == o.expect && o.code == (clean ? 0 : 1);
         right += ok;
         table << "| " << o.name << (o.heldout ? " (held out)" : "") << " | " << o.form << " | "
-              << o.expect << " | " << o.got << " | " << o.before << " | " << o.after << " |\n";
+              << o.expect << " | " << o.got << " | " << o.before << " | " << o.after << " | "
+              << o.fix << " |\n";
         EXPECT_TRUE(ok) << o.name << " (" << o.form << "): expected " << o.expect << " (exit "
                         << (clean ? 0 : 1) << "), diagnosed " << o.got << " (exit " << o.code
                         << "); report: " << outDir << "/" << o.name << "/index.html";
     }
     std::ofstream(outDir + "/confusion-" + group + ".md")
         << "| program | the bug as written | expected | diagnosed first | error before | "
-           "after |\n|---|---|---|---|---|---|\n"
+           "after | edit |\n|---|---|---|---|---|---|---|\n"
         << table.str() << "\n"
         << right << " of " << outcomes.size() << " programs of " << group
         << " diagnosed as written.\n";

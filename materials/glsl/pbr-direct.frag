@@ -11,6 +11,6 @@ layout(location = 0) out vec4 fragColor;
 
 void main() {
     ShadingPoint sp = makeShadingPoint();
-    vec3 v = normalize(cameraPosition - sp.p);
+    vec3 v = viewDirection(cameraPosition, sp.p);
     fragColor = vec4(programOutput(shadePbrDirect(sp, v)), 1.0);
 }

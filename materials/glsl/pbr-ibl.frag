@@ -10,6 +10,6 @@ layout(location = 0) out vec4 fragColor;
 
 void main() {
     ShadingPoint sp = makeShadingPoint();
-    vec3 v = normalize(cameraPosition - sp.p);
+    vec3 v = viewDirection(cameraPosition, sp.p);
     fragColor = vec4(programOutput(shadePbrIbl(sp, v)), 1.0);
 }

@@ -22,8 +22,16 @@ out vec4 vTangent;
 out vec2 vUv;
 
 void main() {
+#ifdef PLUMB_MISTAKE_MODEL_MATRIX_MISSING
+    vec4 world = vec4(position, 1.0);  // the object-space position taken for the world's
+#else
     vec4 world = model * vec4(position, 1.0);
+#endif
+#ifdef PLUMB_MISTAKE_VIEW_SPACE_MIXED
+    vWorldPos = (view * world).xyz;  // a view-space position lit with world-space uniforms
+#else
     vWorldPos = world.xyz;
+#endif
 #ifdef PLUMB_MISTAKE_NORMAL_MATRIX_MISSING
     vNormal = mat3(model) * normal;  // the model matrix where its inverse transpose belongs
 #else
@@ -31,5 +39,9 @@ void main() {
 #endif
     vTangent = vec4(mat3(model) * tangent.xyz, tangent.w);
     vUv = uv0;
+#ifdef PLUMB_MISTAKE_VIEW_PROJECTION_MISSING
+    gl_Position = projection * world;  // the view matrix left out
+#else
     gl_Position = projection * view * world;
+#endif
 }

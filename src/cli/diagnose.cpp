@@ -28,10 +28,10 @@ namespace {
 struct DiagnoseArgs {
     std::string scene, outDir, shader = "pbr-ibl", vert, frag, bindings, outputEncoding = "linear",
                                textureDecode = "auto", textureFormat = "float", profile, json,
-                               model, plant, variant, irradiance, prefilter, brdfLut;
+                               model, plant, variant, irradiance, prefilter, brdfLut, sarif;
     int ssaa = 1, width = 256, height = 0;
     double budget = 0;
-    bool noCache = false, quiet = false, watch = false;
+    bool noCache = false, quiet = false, watch = false, noFix = false;
     int watchRuns = 0;  // --watch: stop after this many runs (0: until Ctrl-C)
 };
 
@@ -53,13 +53,22 @@ int diagnoseOnce(const GlContext &gl, const Scene &probe, const DiagnoseOptions 
             out << diagnosisToJson(d).dump(2) << "\n";
             if (!out) throw InputError(a.json, "cannot write");
         });
+    if (!a.sarif.empty())
+        writeAtomically(stagedPath(a.sarif, a.outDir, out), [&](const std::string &tmp) {
+            std::ofstream out(tmp);
+            out << diagnosisToSarif(d,
+                                    o.raster.fragPath.empty() ? o.raster.shader : o.raster.fragPath)
+                       .dump(2)
+                << "\n";
+            if (!out) throw InputError(a.sarif, "cannot write");
+        });
     out.commit();
     std::fputs(diagnosisSummary(d).c_str(), stdout);
     std::printf("Report: %s/index.html (%.1f s)\n", a.outDir.c_str(), d.seconds);
     std::fflush(stdout);
     // Exit 0 only when the program matches on every probe and nothing else is wrong; an
     // unexplained difference is a failure too (docs/VERDICTS.md).
-    bool bug = !d.match() || !d.inputFindings.empty();
+    bool bug = !d.match() || !d.inputFindings.empty() || d.vertexBug();
     for (const Finding &f : d.findings) bug = bug || f.id != "unused-input";
     return bug ? 1 : 0;
 }
@@ -164,7 +173,13 @@ Command registerDiagnose(CLI::App &app) {
                     "with --texture-format native)")
         ->check(CLI::Range(0.0, 1.0));
     sub->add_flag("--no-cache", a->noCache, "Neither read nor write the hypothesis cache");
+    sub->add_flag("--no-fix", a->noFix,
+                  "Do not locate the findings in your shaders nor verify an edit for them "
+                  "(each verification diagnoses an edited copy again)");
     sub->add_option("--json", a->json, "Write the findings as JSON to this file");
+    sub->add_option("--sarif", a->sarif,
+                    "Write the findings as SARIF 2.1.0 to this file (code-scanning tools show "
+                    "them on the lines of a pull request)");
     sub->add_flag("-q,--quiet", a->quiet, "No progress output (as the global -q)");
     sub->add_flag("--watch", a->watch,
                   "Diagnose again whenever your shaders or bindings file change; the report "
@@ -177,6 +192,7 @@ Command registerDiagnose(CLI::App &app) {
                 // Nothing is written before the work is done (no half output).
                 checkReportFolder(a->outDir);
                 if (!a->json.empty()) checkJsonPath(a->json, a->outDir);
+                if (!a->sarif.empty()) checkJsonPath(a->sarif, a->outDir);
                 if (a->frag.empty() != a->vert.empty())
                     throw InputError(a->frag.empty() ? a->vert : a->frag,
                                      "a program needs both --vert and --frag");
@@ -231,6 +247,7 @@ Command registerDiagnose(CLI::App &app) {
                 }
                 o.budget = a->budget;
                 o.useCache = !a->noCache;
+                o.proposeFixes = !a->noFix;
                 o.quiet = a->quiet || globalOptions().quiet;
 
                 GlContext gl;

@@ -141,31 +141,101 @@ std::optional<ScoredHypothesis> fitOrmChannels(const std::vector<ScoredHypothesi
                           ormChannelsDetail);
 }
 
-std::optional<ScoredHypothesis> fitLinearTerm(const Mistakes &at0, const Mistakes &at1,
-                                              const std::function<Hypothesis(double)> &make,
-                                              std::vector<ProbeState> &probes,
+LinearTerm onBase(const LinearTerm &t, const Mistakes &base) {
+    LinearTerm o = t;
+    o.at0 = merged(base, t.at0);
+    o.at1 = merged(base, t.at1);
+    o.make = [make = t.make, base](double v) {
+        Hypothesis h = make(v);
+        h.m = merged(base, h.m);
+        return h;
+    };
+    return o;
+}
+
+std::optional<ScoredHypothesis> fitLinearTerm(const LinearTerm &t, std::vector<ProbeState> &probes,
                                               const RenderFunction &render,
                                               const ScoreFunction &score) {
-    double td = 0, dd = 0;
+    const std::optional<JointFit> f = fitLinearTermsJointly({t}, Mistakes(), probes, render);
+    if (!f) return std::nullopt;
+    const Hypothesis h = t.make(f->values[0]);
+    return ScoredHypothesis{h, score(h)};
+}
+
+std::optional<JointFit> fitLinearTermsJointly(const std::vector<LinearTerm> &terms,
+                                              const Mistakes &base, std::vector<ProbeState> &probes,
+                                              const RenderFunction &render) {
+    const size_t n = terms.size();
+    if (n == 0) return std::nullopt;
+    // Every constant at 0; then the k-th at 1 and the others at 0 (merged() keeps a value
+    // that a later switch leaves at its default, so the k-th is never set to 0 there).
+    Mistakes zero = base;
+    for (const LinearTerm &t : terms) zero = merged(zero, t.at0);
+    std::vector<Mistakes> ones(n, base);
+    for (size_t k = 0; k < n; ++k) {
+        for (size_t j = 0; j < n; ++j)
+            if (j != k) ones[k] = merged(ones[k], terms[j].at0);
+        ones[k] = merged(ones[k], terms[k].at1);
+    }
+    std::vector<double> a(n * n, 0.0), b(n, 0.0);
+    std::vector<const Image *> hk(n);
     for (ProbeState &ps : probes) {
-        const Image &h0 = render(ps, at0);
-        const Image &h1 = render(ps, at1);
-        if (&h0 == &h1) continue;
+        const Image &h0 = render(ps, zero);
+        bool changes = false;
+        for (size_t k = 0; k < n; ++k) {
+            hk[k] = &render(ps, ones[k]);
+            changes = changes || hk[k] != &h0;
+        }
+        if (!changes) continue;
         for (size_t i = 0; i < ps.mask.on.size(); ++i) {
             if (!ps.mask.on[i]) continue;
             for (int c = 0; c < 3; ++c) {
-                const size_t k = i * 3 + c;
-                const double d = double(h1.pixels[k]) - h0.pixels[k];
-                td += (ps.test.pixels[k] - double(h0.pixels[k])) * d;
-                dd += d * d;
+                const size_t p = i * 3 + c;
+                const double r = double(ps.test.pixels[p]) - h0.pixels[p];
+                double d[8];
+                for (size_t k = 0; k < n && k < 8; ++k)
+                    d[k] = double(hk[k]->pixels[p]) - h0.pixels[p];
+                for (size_t j = 0; j < n && j < 8; ++j) {
+                    b[j] += r * d[j];
+                    for (size_t k = 0; k < n && k < 8; ++k) a[j * n + k] += d[j] * d[k];
+                }
             }
         }
     }
-    if (!(dd > 0)) return std::nullopt;
-    const double s = td / dd;
-    if (!std::isfinite(s)) return std::nullopt;
-    const Hypothesis h = make(s);
-    return ScoredHypothesis{h, score(h)};
+    // Gaussian elimination with partial pivoting; a pivot below 1e-12 of the largest diagonal
+    // is a term that changes nothing the others do not.
+    double scaleOf = 0;
+    for (size_t k = 0; k < n; ++k) scaleOf = std::max(scaleOf, a[k * n + k]);
+    if (!(scaleOf > 0)) return std::nullopt;
+    std::vector<size_t> order(n);
+    for (size_t k = 0; k < n; ++k) order[k] = k;
+    for (size_t col = 0; col < n; ++col) {
+        size_t pivot = col;
+        for (size_t r = col + 1; r < n; ++r)
+            if (std::abs(a[r * n + col]) > std::abs(a[pivot * n + col])) pivot = r;
+        if (std::abs(a[pivot * n + col]) <= 1e-12 * scaleOf) return std::nullopt;
+        if (pivot != col) {
+            for (size_t k = 0; k < n; ++k) std::swap(a[pivot * n + k], a[col * n + k]);
+            std::swap(b[pivot], b[col]);
+        }
+        for (size_t r = col + 1; r < n; ++r) {
+            const double f = a[r * n + col] / a[col * n + col];
+            for (size_t k = col; k < n; ++k) a[r * n + k] -= f * a[col * n + k];
+            b[r] -= f * b[col];
+        }
+    }
+    JointFit fit;
+    fit.values.assign(n, 0.0);
+    for (size_t r = n; r-- > 0;) {
+        double v = b[r];
+        for (size_t k = r + 1; k < n; ++k) v -= a[r * n + k] * fit.values[k];
+        fit.values[r] = v / a[r * n + r];
+        if (!std::isfinite(fit.values[r])) return std::nullopt;
+    }
+    fit.hypothesis = Hypothesis{terms[0].id, "", base, true};
+    for (size_t k = 0; k < n; ++k)
+        fit.hypothesis.m = merged(fit.hypothesis.m, terms[k].make(fit.values[k]).m);
+    return fit;
 }
 
 ScoredHypothesis fitAttenuation(const ScoreFunction &score) {

@@ -54,19 +54,43 @@ std::optional<ScoredHypothesis> fitOrmChannels(const std::vector<ScoredHypothesi
 // A render of a probe with switches `m` (the reference where `m` cannot change it).
 using RenderFunction = std::function<const Image &(ProbeState &, const Mistakes &)>;
 
-// A term that the image is linear in, fitted in closed form: with h0 the render with the
-// term's constant at 0 (`at0`) and h1 at 1 (`at1`), the s of least squares
+// A family the image is linear in, through one constant: the switches with the constant at 0
+// (`at0`) and at 1 (`at1`), and `make(s)`, the hypothesis with the constant at s.
+//   lambert-scale (the lights' diffuse x s), irradiance-scale (the diffuse IBL x s),
+//   ambient-constant-term (c albedo ao, or c where ambientStrength belongs),
+//   light-color-ignored (E = s (1, 1, 1) falloff; `with` light-attenuation-missing when the
+//   falloff is fitted away with it).
+struct LinearTerm {
+    std::string id, with;
+    Mistakes at0, at1;
+    std::function<Hypothesis(double)> make;
+};
+
+// `t` on top of the switches `base` (the bugs found before): at0, at1 and make's switches
+// merged onto it.
+LinearTerm onBase(const LinearTerm &t, const Mistakes &base);
+
+// `t` fitted in closed form: with h0 the render at `at0` and h1 at `at1`, the s of least
+// squares
 //     test ~ h0 + s (h1 - h0)
 // over every probe's measured pixels (linear values, before the output encoding), then
 // `make(s)` scored. Null when the term changes no measured pixel.
-//   lambert-scale (the lights' diffuse x s), irradiance-scale (the diffuse IBL x s),
-//   ambient-constant-term (c albedo ao, or c where ambientStrength belongs),
-//   light-color-ignored (E = s (1, 1, 1) falloff).
-std::optional<ScoredHypothesis> fitLinearTerm(const Mistakes &at0, const Mistakes &at1,
-                                              const std::function<Hypothesis(double)> &make,
-                                              std::vector<ProbeState> &probes,
+std::optional<ScoredHypothesis> fitLinearTerm(const LinearTerm &t, std::vector<ProbeState> &probes,
                                               const RenderFunction &render,
                                               const ScoreFunction &score);
+
+// Several terms fitted together on `base` (the image is linear in all their constants at
+// once): with h0 the render with every constant at 0 and h_k with the k-th at 1, the s of
+// least squares test ~ h0 + sum_k s_k (h_k - h0), the normal equations solved by Gaussian
+// elimination. The hypothesis carries base with every term at its s_k. Null when the
+// system is singular (two terms that change the same pixels alike).
+struct JointFit {
+    Hypothesis hypothesis;
+    std::vector<double> values;  // s_k, in the order of `terms`
+};
+std::optional<JointFit> fitLinearTermsJointly(const std::vector<LinearTerm> &terms,
+                                              const Mistakes &base, std::vector<ProbeState> &probes,
+                                              const RenderFunction &render);
 
 // light-attenuation-exponent: the falloff 1 / d^p over a grid of p (0 is
 // light-attenuation-missing, 2 the reference), and LearnOpenGL's 1 / (1 + kl d + kq d^2)

@@ -1,7 +1,11 @@
 #include "diagnose/diagnosis.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <memory>
@@ -16,6 +20,7 @@
 #include "diagnose/continuous_fits.h"
 #include "diagnose/diagnosis_images.h"
 #include "diagnose/evidence.h"
+#include "diagnose/glsl_edit.h"
 #include "diagnose/hypotheses.h"
 #include "diagnose/hypothesis_cache.h"
 #include "diagnose/hypothesis_renders.h"
@@ -27,6 +32,7 @@
 #include "diagnose/ranking.h"
 #include "diagnose/stereo_fit.h"
 #include "diagnose/unused_inputs.h"
+#include "diagnose/vertex_stage.h"
 #include "env/ibl_tables.h"
 #include "raster/egl_context.h"
 
@@ -45,6 +51,24 @@ Finding withFinding(const Finding &first, const Hypothesis &h) {
     f.stage = info ? mistakeStageName(info->stage) : "";
     f.detail = "together with " + h.id + " (fitted as one)";
     return f;
+}
+
+// The vertex stage's findings first. One the images found too keeps the images' figures and
+// gains the vertex stage's evidence (the two are one bug, seen twice).
+void addVertexFindings(Diagnosis &d, const std::vector<Finding> &vertex) {
+    std::vector<Finding> first;
+    for (Finding f : vertex) {
+        auto same = std::find_if(d.findings.begin(), d.findings.end(),
+                                 [&](const Finding &x) { return x.id == f.id; });
+        if (same != d.findings.end()) {
+            same->evidence += " " + f.evidence;
+            if (same->detail.empty()) same->detail = f.detail;
+            continue;
+        }
+        f.errorBefore = f.errorAfter = d.errorBefore;
+        first.push_back(f);
+    }
+    d.findings.insert(d.findings.begin(), first.begin(), first.end());
 }
 
 // The diagnosis of one program on one scene; run() once.
@@ -66,6 +90,9 @@ class Engine {
     std::vector<Finding> missingEmission();
     void explain(Diagnosis &d, const std::vector<Hypothesis> &singles, Progress &progress);
     void addPrecomputeFindings(Diagnosis &d);
+    void proposeFixes(Diagnosis &d, const VertexStage &vertex);
+    std::vector<AppliedEdit> fragmentEdits(const Finding &f, const std::string &source,
+                                           std::string &why) const;
     // explain()'s steps, in order.
     std::vector<ScoredHypothesis> scoreSingles(const std::vector<Hypothesis> &singles,
                                                Progress &progress);
@@ -79,6 +106,9 @@ class Engine {
     Mistakes extendChain(Diagnosis &d, Mistakes base, HypothesisScore baseScore,
                          const std::vector<ScoredHypothesis> &scored,
                          std::vector<std::string> &reported);
+    void polishChain(Diagnosis &d, Mistakes &base, HypothesisScore &baseScore);
+    std::vector<LinearTerm> linearTerms(const Mistakes &base) const;
+    RenderFunction cachedRenders();
     Mistakes reportPair(Diagnosis &d, const ScoredPair &p, std::vector<std::string> &reported);
     Finding reportSingle(const ScoredHypothesis &c, double errorBefore, bool first);
     void addImages(Diagnosis &d, const Mistakes &best);
@@ -123,6 +153,10 @@ Diagnosis Engine::run() {
     // Progress: one step per probe prepared, per single scored, and the fits and pairs.
     Progress progress("diagnose", probes_.size() + singles.size() + 40, o_.quiet);
     prepareProbes(progress);
+    const VertexStage vertex = judgeVertexStage(gl_, o_.raster);
+    d.vertexPosition = vertex.position;
+    d.vertexNote = vertex.note;
+    d.vertexVaryings = vertex.varyings;
     d.inputFindings =
         checkInputs(gl_, scene_, *camera_, *accel_,
                     probes_[0].hasTables ? &probes_[0].tables : nullptr, o_.raster, warnings_);
@@ -130,16 +164,30 @@ Diagnosis Engine::run() {
     const std::vector<Finding> missing = missingEmission();
     // Hypotheses explain a measured error; pixels that fail outright (NaN, coverage) are
     // reported as such and no switch of the reference can produce them.
-    if (d.errorWorst > d.budget || d.errorWorstObject > d.budget) {
+    if (vertex.positionWrong) {
+        // The images show other surfaces than the reference's: no switch of the
+        // reference's shading can stand for that.
+        d.shadingJudged = false;
+        d.hypotheses = 1;
+        addImages(d, Mistakes{});
+    } else if (d.errorWorst > d.budget || d.errorWorstObject > d.budget) {
         explain(d, singles, progress);
     } else {
         d.hypotheses = 1;
-        d.indistinguishable = indistinguishable(singles, progress);
+        if (!o_.verifyingEdit) d.indistinguishable = indistinguishable(singles, progress);
+        // What the vertex stage measured right on its own transforms is seen, scene or not.
+        for (const std::string &id : vertex.measuredRight)
+            d.indistinguishable.erase(
+                std::remove(d.indistinguishable.begin(), d.indistinguishable.end(), id),
+                d.indistinguishable.end());
         addImages(d, Mistakes{});
     }
     addPrecomputeFindings(d);
     d.findings.insert(d.findings.begin(), missing.begin(), missing.end());
     for (Finding &f : unusedInputs(scene_, reading_)) d.findings.push_back(f);
+    addVertexFindings(d, vertex.findings);
+    if (o_.proposeFixes && !o_.verifyingEdit && !o_.raster.vertPath.empty())
+        proposeFixes(d, vertex);
     progress.done();
     d.cachedRenders = renders_->cachedRenders();
     d.computedRenders = renders_->computedRenders();
@@ -190,6 +238,208 @@ void Engine::prepareProbe(ProbeState &ps) {
         if (l.name == "clipped") clipped = &l.image;
     readProgramImage(ps, rr.layers[0].image, clipped, renders_->subsamples(), k_);
     ps.reference = renders_->render(ps, Mistakes{}, true);
+}
+
+namespace {
+
+std::string readSource(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The signed axis permutation that undoes `p` (cubePermutation: out[i] = sign_i d[axis_i]).
+int inversePermutation(int p) {
+    const AxisPermutation a = cubePermutation(p);
+    for (int q = 0; q < kCubePermutations; ++q) {
+        const AxisPermutation b = cubePermutation(q);
+        bool identity = true;
+        for (int i = 0; i < 3; ++i)  // b(a(d))[i] = sign_b[i] a(d)[axis_b[i]]
+            identity = identity && a.axis[b.axis[i]] == i && b.sign[i] * a.sign[b.axis[i]] > 0.f;
+        if (identity) return q;
+    }
+    return 0;
+}
+
+}  // namespace
+
+// The edits that would undo an image finding in the fragment shader, found by the calls the
+// family names (docs/DIAGNOSIS.md decision 13), most likely first; `why` says why there are
+// none.
+std::vector<AppliedEdit> Engine::fragmentEdits(const Finding &f, const std::string &source,
+                                               std::string &why) const {
+    using M = MistakeId;
+    const Mistakes &m = f.mistakes;
+    auto name = [&](const std::string &contract) {
+        auto b = o_.raster.bindings.find(contract);
+        return b != o_.raster.bindings.end() ? b->second : contract;
+    };
+    std::vector<AppliedEdit> out;
+    if (f.id == "reflect-wrong-incident") {
+        const std::vector<CallSite> sites = findCalls(source, "reflect");
+        for (const CallSite &c : sites) out.push_back(editCalls(source, {c}, 0, "-($)"));
+        if (sites.size() > 1) out.push_back(editCalls(source, sites, 0, "-($)"));
+        why = "no call of reflect() in the fragment shader";
+    } else if (f.id == "cubemap-lookup-remapped" && m.cubePermutation) {
+        std::vector<std::string> cubes;
+        for (const char *c : {"skybox", "irradianceMap", "prefilterMap"}) cubes.push_back(name(c));
+        std::vector<CallSite> sites = findCalls(source, "texture", cubes);
+        for (const CallSite &c : findCalls(source, "textureLod", cubes)) sites.push_back(c);
+        std::sort(sites.begin(), sites.end(),
+                  [](const CallSite &a, const CallSite &b) { return a.begin < b.begin; });
+        const std::string undo = cubePermutationGlsl(inversePermutation(m.cubePermutation), "($)");
+        if (!sites.empty()) out.push_back(editCalls(source, sites, 1, undo));
+        why = "no cube map lookup of a contract sampler in the fragment shader";
+    } else if (f.id == "prefilter-lod-mapping" && m[M::PrefilterLodMapping] &&
+               m.prefilterLodMax > 0.f) {
+        // lod = MAX x r^p undone: r = (lod / MAX)^(1/p), then the reference's r x maxLod.
+        std::ostringstream rewrite;
+        rewrite.precision(6);
+        const std::string maxLod = name("prefilterMaxLod");
+        rewrite << maxLod << " * pow(max(($) / " << std::showpoint << m.prefilterLodMax
+                << ", 0.0), " << 1.0 / m.prefilterLodPower << ")";
+        const std::vector<CallSite> sites = findCalls(source, "textureLod", {name("prefilterMap")});
+        for (const CallSite &c : sites)
+            out.push_back(
+                editCalls(source, {c}, 2, rewrite.str(), {"uniform float " + maxLod + ";"}));
+        why = "no textureLod(" + name("prefilterMap") + ", ...) in the fragment shader";
+    } else if (f.id == "texture-units-swapped" && m.texturesRebound()) {
+        // Each role that reads another's texture: one call of that texture given the role's
+        // sampler, or every call of the wrong ones renamed at once (a swap both ways).
+        // Every rename found on the original text and applied at once, from the end (one
+        // after the other, a swap both ways would rename its own renames back).
+        std::vector<std::pair<CallSite, std::string>> renames;
+        for (int r = 0; r < kTextureRoles; ++r) {
+            const TextureRole t = m.textureRead[r];
+            if (int(t) == r) continue;
+            const std::string wrong = name(textureSamplerName(t)),
+                              right = name(textureSamplerName(TextureRole(r)));
+            for (const CallSite &c : findCalls(source, "texture", {wrong})) {
+                out.push_back(editCalls(source, {c}, 0, right));
+                renames.push_back({c, right});
+            }
+        }
+        std::sort(renames.begin(), renames.end(), [](const auto &a, const auto &b) {
+            return a.first.args[0].first > b.first.args[0].first;
+        });
+        std::string all = source;
+        for (const auto &[c, right] : renames)
+            all.replace(c.args[0].first, c.args[0].second - c.args[0].first, right);
+        const bool any = !renames.empty();
+        if (any && !out.empty()) {
+            AppliedEdit a = out.front();
+            a.editedSource = all;
+            a.replacement += " (and every other call of the swapped samplers)";
+            // Several roles rebound (a swap both ways, a cycle): the renaming of them all is
+            // the likely edit; one role: a single call is.
+            int rebound = 0;
+            for (int r = 0; r < kTextureRoles; ++r) rebound += int(m.textureRead[r]) != r;
+            if (rebound > 1)
+                out.insert(out.begin(), a);
+            else
+                out.push_back(a);
+        }
+        why = "no texture() call of the swapped samplers in the fragment shader";
+    } else {
+        why =
+            "plumb locates the line to change for the vertex stage's findings and for "
+            "reflect-wrong-incident, cubemap-lookup-remapped, prefilter-lod-mapping and "
+            "texture-units-swapped";
+    }
+    if (out.size() > 4) out.resize(4);
+    return out;
+}
+
+// For each finding plumb can locate: the statement or call to change in the user's shader and
+// the edit, verified by diagnosing the edited copy (a temporary file; the user's own is never
+// written). The candidates are tried in order until one is verified.
+void Engine::proposeFixes(Diagnosis &d, const VertexStage &vertex) {
+    namespace fs = std::filesystem;
+    const std::string vertSource = readSource(o_.raster.vertPath),
+                      fragSource = readSource(o_.raster.fragPath);
+    static int copies = 0;
+    const fs::path dir = fs::temp_directory_path() / ("plumb-edit-" + std::to_string(getpid()) +
+                                                      "-" + std::to_string(++copies));
+    for (Finding &f : d.findings) {
+        if (f.fix || f.id == "unused-input") continue;
+        std::vector<AppliedEdit> edits;
+        std::string why;
+        bool inVertex = false;
+        const auto v = std::find_if(vertex.findings.begin(), vertex.findings.end(),
+                                    [&](const Finding &x) { return x.id == f.id; });
+        if (v != vertex.findings.end() &&
+            size_t(v - vertex.findings.begin()) < vertex.edits.size()) {
+            const VertexStage::Edit &e = vertex.edits[size_t(v - vertex.findings.begin())];
+            inVertex = true;
+            edits = applyVertexEdit(vertSource, e);
+            if (edits.size() > 3) edits.resize(3);
+            why = e.target.empty() ? "plumb cannot write this edit in your program's names"
+                                   : "plumb did not find the assignment of `" + e.target + "` in " +
+                                         o_.raster.vertPath;
+        } else {
+            edits = fragmentEdits(f, fragSource, why);
+        }
+        const std::string &file = inVertex ? o_.raster.vertPath : o_.raster.fragPath;
+        Finding::Fix fix;
+        fix.note = why;
+        for (size_t k = 0; k < edits.size(); ++k) {
+            const AppliedEdit &e = edits[k];
+            std::error_code ec;
+            fs::create_directories(dir, ec);
+            const fs::path copy = dir / fs::path(file).filename();
+            DiagnoseOptions o = o_;
+            (inVertex ? o.raster.vertPath : o.raster.fragPath) = copy.string();
+            o.verifyingEdit = true;
+            o.quiet = true;
+            Finding::Fix tried;
+            tried.replacement = e.replacement;
+            std::string text = e.editedSource;
+            std::ofstream(copy, std::ios::binary) << text;
+            // An edit of the vertex shader may leave another assignment that the same bug
+            // wrote (the model matrix missing from gl_Position and from the world position),
+            // or show one that depended on it (gl_Position built from a view-space position
+            // that the edit moved to world space): the copy's own vertex-stage edits are
+            // applied too, up to twice, and the statements named.
+            for (int round = 0; inVertex && round < 2; ++round) {
+                const VertexStage again = judgeVertexStage(gl_, o.raster);
+                std::string more;
+                for (size_t j = 0; j < again.findings.size() && j < again.edits.size(); ++j) {
+                    const std::vector<AppliedEdit> next = applyVertexEdit(text, again.edits[j]);
+                    if (next.empty()) continue;
+                    text = next[0].editedSource;
+                    more += std::string(more.empty() ? "" : ", ") + "`" + next[0].replacement + "`";
+                }
+                if (more.empty()) break;
+                tried.together += (tried.together.empty() ? "" : ", ") + more;
+                std::ofstream(copy, std::ios::binary) << text;
+            }
+            try {
+                Warnings ignored;
+                const Diagnosis again = plumb::diagnose(gl_, scene_, o, ignored);
+                std::vector<std::string> left;
+                for (const Finding &g : again.findings)
+                    if (g.id != "unused-input") left.push_back(g.id);
+                tried.verified = again.shadingJudged &&
+                                 std::find(left.begin(), left.end(), f.id) == left.end() &&
+                                 again.errorBefore < d.errorBefore + o_.budget;
+                tried.errorAfter = again.errorBefore;
+                tried.matches = again.match() && left.empty();
+                if (!left.empty()) {
+                    tried.note = "the edited copy still has";
+                    for (const std::string &id : left) tried.note += " " + id;
+                }
+            } catch (const std::exception &x) {
+                tried.note = std::string("the edited copy does not run: ") + x.what();
+            }
+            fs::remove_all(dir, ec);
+            if (tried.verified || k == 0) {
+                fix = tried;
+                f.location =
+                    Finding::Location{file, e.line, e.column, e.endLine, e.endColumn, e.text};
+            }
+            if (tried.verified) break;
+        }
+        f.fix = fix;
+    }
 }
 
 // The reference's score, and the probes' outright failures.
@@ -373,27 +623,13 @@ std::vector<ScoredHypothesis> Engine::scoreSingles(const std::vector<Hypothesis>
     return scored;
 }
 
-// The families linear in one constant (continuous_fits.h fitLinearTerm), where the program
-// can have them, on top of the switches `base` (the bugs found before, in a chain).
-std::vector<ScoredHypothesis> Engine::fitLinearTerms(const ScoreFunction &s, const Mistakes &base) {
+// The families linear in one constant (continuous_fits.h LinearTerm), where the program can
+// have them, each with its constant at 0 and 1 and its hypothesis for a value.
+std::vector<LinearTerm> Engine::linearTerms(const Mistakes &base) const {
     using M = MistakeId;
-    const RenderFunction render = [&](ProbeState &ps, const Mistakes &m) -> const Image & {
-        return mayChange(m, ps.probe.scene) ? renders_->render(ps, m) : ps.reference;
-    };
     const bool pbr = reading_.options.model == ShadingModel::Pbr;
     const Mistakes none;
-    std::vector<ScoredHypothesis> fits;
-    auto fit = [&](const Mistakes &at0, const Mistakes &at1,
-                   const std::function<Hypothesis(double)> &make) {
-        const auto onBase = [&](double v) {
-            Hypothesis h = make(v);
-            h.m = merged(base, h.m);
-            return h;
-        };
-        if (auto f =
-                fitLinearTerm(merged(base, at0), merged(base, at1), onBase, probes_, render, s))
-            fits.push_back(*f);
-    };
+    std::vector<LinearTerm> terms;
     auto number = [](double v) {
         std::ostringstream o;
         o.precision(3);
@@ -403,27 +639,29 @@ std::vector<ScoredHypothesis> Engine::fitLinearTerms(const ScoreFunction &s, con
     // A scale of one term (a Mistakes field, 1 in the reference).
     auto scale = [&](MistakeId where, const char *id, const char *term, float Mistakes::*field) {
         if (!applicable(where, reading_)) return;
-        Mistakes at0;
-        at0.*field = 0.f;
-        fit(at0, none, [&](double v) {
+        LinearTerm t{id, "", {}, none, {}};
+        t.at0.*field = 0.f;
+        t.make = [=](double v) {
             Hypothesis h{id, std::string(term) + " x " + number(v), {}, true};
             h.m.*field = float(v);
             return h;
-        });
+        };
+        terms.push_back(t);
     };
     scale(M::DiffuseMissingInvPi, "lambert-scale", "the lights' diffuse lobe",
           &Mistakes::lambertScale);
     scale(M::IrradianceExtraInvPi, "irradiance-scale", "the diffuse IBL",
           &Mistakes::irradianceScale);
     if (applicable(M::AmbientConstantTerm, reading_)) {
-        Mistakes at0, at1;
-        at1.set(M::AmbientConstantTerm).ambient = 1.f;
-        if (!pbr) at0.set(M::AmbientConstantTerm).ambient = 0.f;
-        fit(at0, at1, [&](double v) {
+        LinearTerm t{"ambient-constant-term", "", {}, {}, {}};
+        t.at1.set(M::AmbientConstantTerm).ambient = 1.f;
+        if (!pbr) t.at0.set(M::AmbientConstantTerm).ambient = 0.f;
+        t.make = [this](double v) {
             Hypothesis h{"ambient-constant-term", ambientDetail(reading_, float(v)), {}, true};
             h.m.set(M::AmbientConstantTerm).ambient = float(v);
             return h;
-        });
+        };
+        terms.push_back(t);
     }
     // The colour unread, with the falloff or without it (LearnOpenGL's first lighting
     // chapters have neither): E = s or s / d^2.
@@ -431,24 +669,43 @@ std::vector<ScoredHypothesis> Engine::fitLinearTerms(const ScoreFunction &s, con
         if (!applicable(M::LightColorIgnored, reading_) ||
             (noFalloff && base[M::LightAttenuationMissing]))
             continue;
-        Mistakes at0, at1;
-        at0.set(M::LightColorIgnored).lightColorScale = 0.f;
-        at1.set(M::LightColorIgnored).lightColorScale = 1.f;
-        if (noFalloff) at0.set(M::LightAttenuationMissing), at1.set(M::LightAttenuationMissing);
-        fit(at0, at1, [&](double v) {
-            Hypothesis h{"light-color-ignored",
-                         lightColorDetail(reading_, float(v),
-                                          !noFalloff && !base[M::LightAttenuationMissing]),
-                         {},
-                         true};
+        LinearTerm t{"light-color-ignored",
+                     noFalloff ? mistakeInfo(M::LightAttenuationMissing).name : "",
+                     {},
+                     {},
+                     {}};
+        t.at0.set(M::LightColorIgnored).lightColorScale = 0.f;
+        t.at1.set(M::LightColorIgnored).lightColorScale = 1.f;
+        if (noFalloff) t.at0.set(M::LightAttenuationMissing), t.at1.set(M::LightAttenuationMissing);
+        const bool falloff = !noFalloff && !base[M::LightAttenuationMissing];
+        t.make = [this, noFalloff, falloff](double v) {
+            Hypothesis h{
+                "light-color-ignored", lightColorDetail(reading_, float(v), falloff), {}, true};
             h.m.set(M::LightColorIgnored).lightColorScale = float(v);
             if (noFalloff) {
                 h.m.set(M::LightAttenuationMissing);
                 h.with = mistakeInfo(M::LightAttenuationMissing).name;
             }
             return h;
-        });
+        };
+        terms.push_back(t);
     }
+    return terms;
+}
+
+RenderFunction Engine::cachedRenders() {
+    return [this](ProbeState &ps, const Mistakes &m) -> const Image & {
+        return mayChange(m, ps.probe.scene) ? renders_->render(ps, m) : ps.reference;
+    };
+}
+
+// Each linear family fitted alone on top of the switches `base` (the bugs found before, in a
+// chain).
+std::vector<ScoredHypothesis> Engine::fitLinearTerms(const ScoreFunction &s, const Mistakes &base) {
+    std::vector<ScoredHypothesis> fits;
+    for (const LinearTerm &t : linearTerms(base))
+        if (auto f = fitLinearTerm(onBase(t, base), probes_, cachedRenders(), s))
+            fits.push_back(*f);
     return fits;
 }
 
@@ -633,7 +890,74 @@ Mistakes Engine::extendChain(Diagnosis &d, Mistakes base, HypothesisScore baseSc
         base = bestPair->second;
         baseScore = exact;
     }
+    polishChain(d, base, baseScore);
     return base;
+}
+
+namespace {
+
+// `m` without the fitted constant of chain finding `id` (and the falloff fitted with the
+// light's colour), so that it can be fitted again on the rest of the chain.
+Mistakes withoutConstant(Mistakes m, const std::string &id, bool withFalloff) {
+    using M = MistakeId;
+    if (id == "lambert-scale") m.lambertScale = 1.f;
+    if (id == "irradiance-scale") m.irradianceScale = 1.f;
+    if (id == "ambient-constant-term") m.set(M::AmbientConstantTerm, false).ambient = 0.03f;
+    if (id == "light-color-ignored") {
+        m.set(M::LightColorIgnored, false).lightColorScale = 1.f;
+        if (withFalloff) m.set(M::LightAttenuationMissing, false);
+    }
+    return m;
+}
+
+}  // namespace
+
+// The chain's fitted constants fitted again, all together, with every other step applied:
+// a constant fitted at an early step also absorbed what a later step explains (a light's
+// strength fitted while the tangent frame was still wrong on one probe), and two constants
+// that scale the same albedo (the ambient and the light's strength) trade against each other,
+// which one at a time never undoes. The refitted constants replace their steps' details; the
+// last step's error is the chain's after the fit.
+void Engine::polishChain(Diagnosis &d, Mistakes &base, HypothesisScore &baseScore) {
+    Finding *last = nullptr;
+    for (Finding &f : d.findings)
+        if (f.step > 0 && (!last || f.step > last->step)) last = &f;
+    if (!last || last->step < 2) return;
+    std::vector<Finding *> fitted;
+    bool lightWithFalloff = false;  // light-color-ignored fitted with the falloff away
+    Mistakes rest = base;
+    for (Finding &f : d.findings) {
+        if (f.step <= 0) continue;
+        const bool withFalloff =
+            f.id == "light-color-ignored" &&
+            std::any_of(d.findings.begin(), d.findings.end(), [&](const Finding &g) {
+                return g.id == "light-attenuation-missing" && g.step > 0 &&
+                       g.detail.find("together with light-color-ignored") != std::string::npos;
+            });
+        const Mistakes without = withoutConstant(rest, f.id, withFalloff);
+        if (renderKey(without) == renderKey(rest)) continue;  // not a fitted constant
+        rest = without;
+        fitted.push_back(&f);
+        lightWithFalloff = lightWithFalloff || withFalloff;
+    }
+    if (fitted.size() < 1) return;
+    std::vector<LinearTerm> terms;
+    for (const LinearTerm &t : linearTerms(rest))
+        for (const Finding *f : fitted)
+            if (t.id == f->id && (t.id != "light-color-ignored" ||
+                                  (t.with == "light-attenuation-missing") == lightWithFalloff))
+                terms.push_back(t);
+    const std::optional<JointFit> joint =
+        fitLinearTermsJointly(terms, rest, probes_, cachedRenders());
+    if (!joint) return;
+    const HypothesisScore exact = scoreExact(joint->hypothesis);
+    if (exact.error >= baseScore.error) return;
+    base = joint->hypothesis.m;
+    baseScore = exact;
+    last->errorAfter = exact.error;
+    for (size_t k = 0; k < terms.size(); ++k)
+        for (Finding *f : fitted)
+            if (f->id == terms[k].id) f->detail = terms[k].make(joint->values[k]).detail;
 }
 
 // Both entries of a pair, each a finding (neither alone explains the image).

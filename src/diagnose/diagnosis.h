@@ -68,6 +68,12 @@ struct DiagnoseOptions {
     bool useCache = true;
     std::string cacheDir;  // "" = ~/.cache/plumb/diagnose
     bool quiet = false;
+    // Locate the findings in the user's shaders and verify an edit by diagnosing the edited
+    // copy (glsl_edit.h).
+    bool proposeFixes = true;
+    // That nested diagnosis of an edited copy: it proposes no edit and lists nothing a
+    // passing run could not see (only its findings and error are read).
+    bool verifyingEdit = false;
 };
 
 struct ProbeImages {
@@ -107,7 +113,14 @@ struct Diagnosis {
     double errorWorstObject = 0;
     std::string worstObject, worstObjectProbe;
     double budget = 0;
-    std::vector<Finding> inputFindings;    // stage 1: harness vs path tracer layers
+    std::vector<Finding> inputFindings;  // stage 1: harness vs path tracer layers
+    // The vertex stage on its own (vertex_stage.h): what gl_Position and each varying equal,
+    // or why it was not judged. Its findings (Finding::vertexStage) lead `findings`.
+    std::string vertexPosition, vertexNote;
+    std::vector<std::string> vertexVaryings;
+    // false: gl_Position is wrong, so the images show other surfaces than the reference's
+    // and no shading hypothesis was scored on them.
+    bool shadingJudged = true;
     std::vector<Finding> findings;         // ranked bugs, then precompute, then unused-input
     std::vector<HypothesisScore> ranking;  // the best singles and pairs, best first
     // For a program that matches: the applicable entries no probe of this run can tell
@@ -127,6 +140,13 @@ struct Diagnosis {
     bool failsOutright() const;
     // The program matches when every probe is within the budget (a bug that one probe
     // shows is a bug, however small the mean) and no pixel fails outright.
+    // A vertex-stage finding is a bug whatever the images show (it is in the program, and
+    // another scene shows it).
+    bool vertexBug() const {
+        for (const Finding &f : findings)
+            if (f.vertexStage) return true;
+        return !shadingJudged;
+    }
     bool match() const {
         return errorWorst <= budget && errorWorstObject <= budget && !failsOutright();
     }

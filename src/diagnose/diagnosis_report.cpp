@@ -46,13 +46,29 @@ int enlargement(const Image &img) {
 }
 
 nlohmann::json findingJson(const Finding &f) {
+    nlohmann::json location = nullptr, fix = nullptr;
+    if (f.location)
+        location = {{"file", f.location->file},
+                    {"line", f.location->line},
+                    {"column", f.location->column},
+                    {"text", f.location->text}};
+    if (f.fix)
+        fix = {{"replacement", f.fix->replacement},
+               {"verified", f.fix->verified},
+               {"errorAfter", f.fix->errorAfter},
+               {"matches", f.fix->matches},
+               {"note", f.fix->note},
+               {"together", f.fix->together}};
     return {{"id", f.id},
+            {"location", location},
+            {"fix", fix},
             {"detail", f.detail},
             {"stage", f.stage},
             {"errorBefore", f.errorBefore},
             {"errorAfter", f.errorAfter},
             {"worsens", f.worsens},
             {"step", f.step},
+            {"measuredOn", f.vertexStage ? "vertex stage" : "images"},
             {"evidence", f.evidence}};
 }
 
@@ -114,6 +130,11 @@ nlohmann::json diagnosisToJson(const Diagnosis &d) {
     j["reads"] = d.reads;
     j["findings"] = nlohmann::json::array();
     for (const Finding &f : d.findings) j["findings"].push_back(findingJson(f));
+    j["vertexStage"] = {{"judged", d.vertexNote.empty()},
+                        {"note", d.vertexNote},
+                        {"position", d.vertexPosition},
+                        {"varyings", d.vertexVaryings},
+                        {"shadingJudged", d.shadingJudged}};
     j["inputs"] = nlohmann::json::array();
     for (const Finding &f : d.inputFindings) j["inputs"].push_back(findingJson(f));
     j["ranking"] = nlohmann::json::array();
@@ -138,13 +159,46 @@ nlohmann::json diagnosisToJson(const Diagnosis &d) {
 
 namespace {
 
-// "Most likely" only for a finding that explains most of the error and makes no probe
-// worse; otherwise it is a partial explanation and the share it leaves is the headline.
-bool isPartial(const Finding &f) {
-    return f.stage != "precomputation" &&
-           (f.errorAfter > 0.5 * f.errorBefore || !f.worsens.empty());
+// Where to make the change and what it does to the program, for a finding plumb located
+// (docs/DIAGNOSIS.md decision 13); "" for one it did not try.
+std::string fixLine(const Finding &f) {
+    if (!f.fix) return "";
+    std::ostringstream s;
+    if (f.location && f.fix->verified) {
+        s << "Fix: line " << f.location->line << " of " << f.location->file << ", `"
+          << f.location->text << "` -> `" << f.fix->replacement << "`";
+        if (!f.fix->together.empty()) s << " (together with " << f.fix->together << ")";
+        s << ": with this edit your program ";
+        if (f.fix->matches)
+            s << "matches the reference (error " << pct(f.fix->errorAfter) << ").\n";
+        else
+            s << "no longer has " << f.id << "; " << f.fix->note << " (error "
+              << pct(f.fix->errorAfter) << ").\n";
+    } else if (f.location) {
+        s << "No verified edit: line " << f.location->line << " of " << f.location->file << ", `"
+          << f.location->text << "` -> `" << f.fix->replacement << "` did not remove it ("
+          << f.fix->note << ").\n";
+    } else {
+        s << "No verified edit: " << f.fix->note << ".\n";
+    }
+    return s.str();
 }
 
+// "Most likely" only for a finding that explains most of the error (it leaves at most
+// kLeftByMostLikely of it, and at most kLeftAtMost in all) and makes no probe worse;
+// otherwise it is a partial explanation and the share it leaves is the headline. (Half of
+// the error was too lax: "Most likely: X. With this change the reference matches your image
+// to 18%" read as a verdict while a fifth of the image was still unexplained.)
+constexpr double kLeftByMostLikely = 0.25, kLeftAtMost = 0.05;
+
+bool leavesTooMuch(double after, double before) {
+    return after > kLeftByMostLikely * before || after > kLeftAtMost;
+}
+
+bool isPartial(const Finding &f) {
+    return f.stage != "precomputation" &&
+           (leavesTooMuch(f.errorAfter, f.errorBefore) || !f.worsens.empty());
+}
 // The chain of several bugs (Finding::step 1, 2, ...), when there are two or more.
 std::vector<const Finding *> chainOf(const Diagnosis &d) {
     std::vector<const Finding *> chain;
@@ -154,10 +208,10 @@ std::vector<const Finding *> chainOf(const Diagnosis &d) {
     return chain;
 }
 
-// A chain is partial when all its steps together leave more than half the error, or its
-// last step makes a probe worse than the step before.
+// A chain is partial when all its steps together leave too much (leavesTooMuch), or its last
+// step makes a probe worse than the step before.
 bool isPartial(const std::vector<const Finding *> &chain, double errorBefore) {
-    return chain.back()->errorAfter > 0.5 * errorBefore || !chain.back()->worsens.empty();
+    return leavesTooMuch(chain.back()->errorAfter, errorBefore) || !chain.back()->worsens.empty();
 }
 
 const char *countWord(size_t n) {
@@ -169,11 +223,19 @@ const char *countWord(size_t n) {
 
 Headline headline(const Diagnosis &d) {
     const Finding *top = nullptr;
-    for (const Finding &f : d.findings)
-        if (isBug(f)) {
+    bool vertex = false;
+    for (const Finding &f : d.findings) {
+        vertex = vertex || f.vertexStage;
+        if (isBug(f) && !f.vertexStage) {
             top = &f;
             break;
         }
+    }
+    // A vertex-stage finding is measured exactly; whether it accounts for the images' whole
+    // error is not, unless the images match or could not be judged.
+    if (vertex && !top)
+        return d.match() || !d.shadingJudged ? Headline::Explained : Headline::Partial;
+    if (!d.shadingJudged) return Headline::Mismatch;
     if (d.match() && !top) return Headline::Match;
     if (!top) return Headline::Mismatch;
     const std::vector<const Finding *> chain = chainOf(d);
@@ -199,9 +261,22 @@ const char *headlineName(Headline h) {
 std::string diagnosisSummary(const Diagnosis &d) {
     std::ostringstream s;
     for (const Finding &f : d.inputFindings) s << "Input: " << f.id << ": " << f.evidence << "\n";
-    std::vector<const Finding *> bugs;
+    std::vector<const Finding *> bugs, vertex;
     for (const Finding &f : d.findings)
-        if (isBug(f)) bugs.push_back(&f);
+        if (isBug(f)) (f.vertexStage ? vertex : bugs).push_back(&f);
+    // The vertex stage first: found exactly, on the program itself.
+    for (const Finding *f : vertex) {
+        const MistakeInfo *info = findMistake(f->id);
+        s << "Vertex stage: " << f->id;
+        if (info) s << " (" << info->wrong << ")";
+        if (!f->detail.empty()) s << " [" << f->detail << "]";
+        s << ". " << f->evidence << "\n";
+        s << fixLine(*f);
+    }
+    if (!d.shadingJudged)
+        s << "The shading was not judged: gl_Position = " << d.vertexPosition
+          << ", so the images show other surfaces than the reference's. Fix gl_Position and "
+             "run again.\n";
     if (d.failsOutright()) {
         // Fail closed (docs/VERDICTS.md): pixels no measure can judge come first.
         s << "Does not match:";
@@ -215,8 +290,8 @@ std::string diagnosisSummary(const Diagnosis &d) {
                     if (!worst || count(f) > count(*worst)) worst = &f;
                 }
             if (!worst) return;
-            s << " " << what << " on " << count(*worst) << " of " << worst->referencePixels
-              << " pixels of probe `" << worst->probe << "`";
+            s << " " << what << " on " << count(*worst) << " pixels of probe `" << worst->probe
+              << "` (where the reference sees a surface on " << worst->referencePixels << ")";
             if (probes > 1) s << " (and on " << probes - 1 << " other probes)";
             s << ";";
         };
@@ -232,7 +307,14 @@ std::string diagnosisSummary(const Diagnosis &d) {
         s.seekp(-1, std::ios_base::cur);
         s << ".\n";
     }
-    if (d.match() && bugs.empty()) {
+    if (!d.shadingJudged) {
+        // Nothing more: the images cannot be read until the position is right.
+    } else if (d.match() && bugs.empty() && !vertex.empty()) {
+        s << "The images match the reference (" << d.model << ") on this scene to "
+          << pct(std::max(d.errorWorst, d.errorWorstObject)) << " (budget " << pct(d.budget)
+          << "), but the vertex stage's bug above is in the program: a scene that exercises it "
+             "shows it.\n";
+    } else if (d.match() && bugs.empty()) {
         s << "No bug found: the program matches the reference (" << d.model << ") to "
           << pct(std::max(d.errorWorst, d.errorWorstObject))
           << " on every probe and object (budget " << pct(d.budget) << ").\n";
@@ -250,9 +332,13 @@ std::string diagnosisSummary(const Diagnosis &d) {
             if (d.errorWorstObject > d.budget)
                 s << ", object `" << d.worstObject << "` " << pct(d.errorWorstObject)
                   << " on probe `" << d.worstObjectProbe << "`";
-            s << ", budget " << pct(d.budget)
-              << ") and no entry of the catalogue explains it (see the ranking in the "
-                 "report).\n";
+            s << ", budget " << pct(d.budget) << ")";
+            if (vertex.empty())
+                s << " and no entry of the catalogue explains it (see the ranking in the "
+                     "report).\n";
+            else
+                s << "; no shading entry explains it beyond the vertex stage's bug above: fix "
+                     "that and run again.\n";
         }
     } else if (const std::vector<const Finding *> chain = chainOf(d); !chain.empty()) {
         // Several bugs: the chain on the first line, one line per step after it.
@@ -299,6 +385,7 @@ std::string diagnosisSummary(const Diagnosis &d) {
             s << ". With this change the reference matches your image to " << pct(f.errorAfter)
               << " (error " << pct(f.errorBefore) << " before).\n";
         }
+        s << fixLine(f);
         for (size_t i = 1; i < bugs.size(); ++i)
             s << "Also possible: " << bugs[i]->id
               << (bugs[i]->detail.empty() ? "" : " [" + bugs[i]->detail + "]") << ", "
@@ -307,6 +394,63 @@ std::string diagnosisSummary(const Diagnosis &d) {
     for (const Finding &f : d.findings)
         if (!isBug(f)) s << "Unused input: " << f.detail << ": " << f.evidence << "\n";
     return s.str();
+}
+
+nlohmann::json diagnosisToSarif(const Diagnosis &d, const std::string &programFile) {
+    nlohmann::json rules = nlohmann::json::array(), results = nlohmann::json::array();
+    std::vector<std::string> ruleIds;
+    for (const Finding &f : d.findings) {
+        if (!isBug(f)) continue;
+        const MistakeInfo *info = findMistake(f.id, f.stage == "precomputation");
+        auto rule = std::find(ruleIds.begin(), ruleIds.end(), f.id);
+        if (rule == ruleIds.end()) {
+            ruleIds.push_back(f.id);
+            rule = ruleIds.end() - 1;
+            nlohmann::json r = {{"id", f.id}, {"name", f.id}};
+            if (info)
+                r["shortDescription"] = {{"text", info->wrong}},
+                r["help"] = {{"text", std::string("Instead: ") + info->right}};
+            rules.push_back(r);
+        }
+        std::string message = f.id + (f.detail.empty() ? "" : " [" + f.detail + "]") + ". ";
+        if (f.fix && f.fix->verified)
+            message += "Fix: `" + f.fix->replacement + "`" +
+                       (f.fix->together.empty() ? "" : " (together with " + f.fix->together + ")") +
+                       ". ";
+        message += f.evidence;
+        nlohmann::json physical = {{"artifactLocation", {{"uri", programFile}}}};
+        if (f.location) {
+            physical["artifactLocation"]["uri"] = f.location->file;
+            physical["region"] = {{"startLine", f.location->line},
+                                  {"startColumn", f.location->column},
+                                  {"snippet", {{"text", f.location->text}}}};
+        }
+        nlohmann::json result = {{"ruleId", f.id},
+                                 {"ruleIndex", rule - ruleIds.begin()},
+                                 {"level", "error"},
+                                 {"message", {{"text", message}}},
+                                 {"locations", {{{"physicalLocation", physical}}}}};
+        if (f.location && f.fix && f.fix->verified && f.fix->together.empty()) {
+            // A fix SARIF viewers can offer (section 3.55): the statement replaced.
+            result["fixes"] = {
+                {{"description", {{"text", "verified by diagnosing the edited copy"}}},
+                 {"artifactChanges",
+                  {{{"artifactLocation", {{"uri", f.location->file}}},
+                    {"replacements",
+                     {{{"deletedRegion",
+                        {{"startLine", f.location->line},
+                         {"startColumn", f.location->column},
+                         {"endLine", f.location->endLine},
+                         {"endColumn", f.location->endColumn}}},
+                       {"insertedContent", {{"text", f.fix->replacement}}}}}}}}}}};
+        }
+        results.push_back(result);
+    }
+    return {
+        {"$schema", "https://json.schemastore.org/sarif-2.1.0.json"},
+        {"version", "2.1.0"},
+        {"runs",
+         {{{"tool", {{"driver", {{"name", "plumb"}, {"rules", rules}}}}}, {"results", results}}}}};
 }
 
 void writeDiagnosisErrorReport(const std::string &dir, const std::string &error,
@@ -354,8 +498,20 @@ void writeDiagnosisReport(const std::string &dir, const Diagnosis &d, const std:
     const std::string summary = diagnosisSummary(d);
     h << "<div class=\"" << (bugs.empty() ? "ok" : "top") << "\"><p>"
       << html(summary.substr(0, summary.find('\n'))) << "</p>";
-    if (!bugs.empty()) h << "<p>" << html(bugs[0]->evidence) << "</p>";
+    if (!bugs.empty() && !bugs[0]->vertexStage) h << "<p>" << html(bugs[0]->evidence) << "</p>";
     h << "</div>";
+
+    // What the vertex stage computes, measured on its own (vertex_stage.h).
+    h << "<h2>Vertex stage</h2>";
+    if (!d.vertexNote.empty()) {
+        h << "<p>Not judged: " << html(d.vertexNote) << ".</p>";
+    } else {
+        h << "<p>Your vertex shader, run on its own under a general model matrix and camera: "
+             "<code>gl_Position</code> = "
+          << html(d.vertexPosition) << ".</p><ul>";
+        for (const std::string &v : d.vertexVaryings) h << "<li>" << html(v) << "</li>";
+        h << "</ul>";
+    }
 
     if (!d.inputFindings.empty()) {
         h << "<h2>Inputs</h2><ul>";

@@ -30,6 +30,12 @@ nlohmann::json diagnosisToJson(const Diagnosis &d);
 
 // The terminal summary: the most likely finding in one sentence, then the others.
 std::string diagnosisSummary(const Diagnosis &d);
+// The findings as a SARIF 2.1.0 log (OASIS, "Static Analysis Results Interchange Format
+// Version 2.1.0", 2020), for code-scanning tools that show them on the lines of a pull
+// request: one rule per catalogue entry found (its wrong code and its fix), one result per
+// bug finding, at its location where plumb located it, else on the program file
+// `programFile` (the fragment shader) without a region.
+nlohmann::json diagnosisToSarif(const Diagnosis &d, const std::string &programFile);
 
 // Writes dir/index.html, dir/diagnosis.json and the probe images (PNG). Throws InputError
 // naming the folder when it cannot be written.

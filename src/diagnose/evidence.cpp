@@ -80,6 +80,7 @@ Finding makeFinding(const Hypothesis &h, const HypothesisScore &s, double before
             f.worsens.push_back(probes[i].probe.name);
     f.id = h.id;
     f.detail = h.detail;
+    f.mistakes = h.m;
     f.errorBefore = before;
     f.errorAfter = s.error;
     f.evidence = evidence;

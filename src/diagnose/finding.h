@@ -2,8 +2,11 @@
 // (materials/mistakes.h) with how much of the error it explains.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "materials/mistakes.h"
 
 namespace plumb {
 
@@ -21,6 +24,30 @@ struct Finding {
     // each found on what the ones before it leave (errorBefore: the error with the earlier
     // steps applied); 0: an alternative to the first bug, or not a bug.
     int step = 0;
+    // Measured on the vertex stage alone (diagnose/vertex_stage.h), not on the images:
+    // errorBefore and errorAfter are the images' error, which the finding does not claim.
+    bool vertexStage = false;
+    // Where to make the change and the change (issue 13 item 5; docs/DIAGNOSIS.md decision 13):
+    // the statement in the user's file, and the edit, applied to a copy and diagnosed again.
+    struct Location {
+        std::string file;
+        int line = 0, column = 0;        // 1-based, where the statement starts
+        int endLine = 0, endColumn = 0;  // just past its end
+        std::string text;                // the statement as written (on one line)
+    };
+    struct Fix {
+        std::string replacement;  // the statement as it should read
+        bool verified = false;    // the copy with this edit no longer has the finding
+        double errorAfter = 0;    // the copy's error against the reference (mean over probes)
+        bool matches = false;     // the copy matches the reference on every probe
+        std::string note;         // why there is no verified edit, or what the copy still has
+        std::string together;     // the other statements the edit needed: "`a = b;`, `c = d;`"
+    };
+    std::optional<Location> location;
+    std::optional<Fix> fix;
+    // The switch that stands for an image finding (the hypothesis, with the chain's earlier
+    // steps): what an edit of the program's call must undo.
+    Mistakes mistakes;
 };
 
 }  // namespace plumb

@@ -56,6 +56,7 @@ bool applicable(MistakeId id, const ProgramReading &r) {
         case M::TangentHandednessIgnored:
         case M::NormalMapNotRemapped:
         case M::TbnNotOrthogonalized:
+        case M::TbnTransposed:
             return in.normalTexture && model != ShadingModel::Unlit &&
                    model != ShadingModel::Mirror;
         case M::NormalMatrixMissing:
@@ -191,6 +192,25 @@ std::vector<Hypothesis> singleHypotheses(const ProgramReading &r, OutputEncoding
             hs.push_back(h);
         }
     }
+    // view-space-mixed, the fragment stage's forms (the vertex stage's are measured there):
+    // the camera taken at the origin wherever a view direction is read, the lights brought
+    // to view space where there are lights.
+    if (pbr || model == ShadingModel::BlinnPhong || model == ShadingModel::Mirror) {
+        Hypothesis h{"view-space-mixed",
+                     "v = normalize(-fragPos): the camera taken at the origin",
+                     {},
+                     true};
+        h.m.set(M::ViewSpaceMixed).viewSpaceForm = 1;
+        hs.push_back(h);
+    }
+    if (in.punctualLights && (pbr || model == ShadingModel::BlinnPhong)) {
+        Hypothesis h{"view-space-mixed",
+                     "the light positions multiplied by view, the surface left in world space",
+                     {},
+                     true};
+        h.m.set(M::ViewSpaceMixed).viewSpaceForm = 2;
+        hs.push_back(h);
+    }
     return hs;
 }
 
@@ -277,6 +297,7 @@ Mistakes merged(const Mistakes &a, const Mistakes &b) {
     if (b[M::AmbientConstantTerm]) m.ambient = b.ambient;
     if (b[M::DoubleGamma]) m.doubleGammaAfter = b.doubleGammaAfter;
     if (b[M::LightColorIgnored]) m.lightColorScale = b.lightColorScale;
+    if (b[M::ViewSpaceMixed]) m.viewSpaceForm = b.viewSpaceForm;
     auto take = [](float &to, float from, float unset) {
         if (from != unset) to = from;
     };
@@ -297,8 +318,8 @@ Mistakes merged(const Mistakes &a, const Mistakes &b) {
 bool touchesShadingPoint(const Mistakes &m) {
     for (MistakeId id :
          {M::UvVFlipped, M::NormalMatrixMissing, M::NormalGreenFlipped, M::TangentHandednessIgnored,
-          M::NormalMapNotRemapped, M::TbnNotOrthogonalized, M::BasecolorDecodedTwice,
-          M::OcclusionStrengthIgnored, M::EmissiveMissing})
+          M::NormalMapNotRemapped, M::TbnNotOrthogonalized, M::TbnTransposed,
+          M::BasecolorDecodedTwice, M::OcclusionStrengthIgnored, M::EmissiveMissing})
         if (m[id]) return true;
     return m.texturesRebound() || m.channelsSwapped();
 }
@@ -325,6 +346,7 @@ std::string renderKey(const Mistakes &m) {
     if (m[M::PrefilterLodMapping]) s << " lod=" << m.prefilterLodMax << "^" << m.prefilterLodPower;
     if (m[M::AmbientConstantTerm]) s << " ambient=" << m.ambient;
     if (m[M::LightColorIgnored]) s << " white=" << m.lightColorScale;
+    if (m[M::ViewSpaceMixed]) s << " viewspace=" << m.viewSpaceForm;
     s << " lambert=" << m.lambertScale << " irradiance=" << m.irradianceScale
       << " falloff=" << m.attenuationPower << "," << m.attenuationLinear << ","
       << m.attenuationQuadratic;

@@ -13,7 +13,7 @@
 namespace plumb::diagnose_detail {
 
 // Bump when a hypothesis render's definition changes: old cache files then miss.
-constexpr int kDiagnoseCacheVersion = 2;
+constexpr int kDiagnoseCacheVersion = 3;
 
 HypothesisRenderer::HypothesisRenderer(const Scene &scene, const Camera &camera,
                                        const EmbreeScene &accel, const RenderOptions &options,
@@ -88,8 +88,15 @@ const Image &HypothesisRenderer::render(ProbeState &ps, const Mistakes &m, bool 
     auto it = ps.renders.find(rk);
     if (it != ps.renders.end() && (it->second.exact || !exact)) return it->second.image;
     // The mask is part of the key: only measured pixels are shaded.
-    const std::string key =
-        keyBase_ + " probe=" + ps.probe.name + " mask=" + std::to_string(ps.mask.count) + " " + rk;
+    // The probe by its content, not only its name: a probe whose definition changed
+    // (probes.cpp) is another probe.
+    if (ps.contentHash.empty()) {
+        std::ostringstream h;
+        h << std::hex << hashSceneContent(ps.probe.scene);
+        ps.contentHash = h.str();
+    }
+    const std::string key = keyBase_ + " probe=" + ps.probe.name + ":" + ps.contentHash +
+                            " mask=" + std::to_string(ps.mask.count) + " " + rk;
     if (!exact)
         if (auto img = cache_.load(key, w_, h_)) {
             ++cached_;
@@ -119,6 +126,14 @@ Image HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes &m) const {
     if (withEmission_) ro.inputs.emission = ro.inputs.emissiveTexture = true;
     FrameInputs frame = frameInputs(ctx, ro.inputs);
     if (!lutKDirect_.empty()) frame.brdfLutKDirect = &lutKDirect_;
+    // view-space-mixed (materials/mistakes.h): the lights brought to view space (GLSL twin in
+    // lights.glsl), or the camera taken at the origin (viewDirection, shading_point.glsl).
+    const bool viewSpaceLights = m[MistakeId::ViewSpaceMixed] && m.viewSpaceForm == 2;
+    const bool cameraAtOrigin = m[MistakeId::ViewSpaceMixed] && m.viewSpaceForm == 1;
+    if (viewSpaceLights)
+        for (FrameLight &l : frame.lights)
+            if (l.type != LightType::Directional)
+                l.position = glm::vec3(camera_.view() * glm::vec4(l.position, 1.f));
     const bool remake = touchesShadingPoint(m) || withEmission_;
     const size_t kk = size_t(k_) * k_;
     if (!remake) buildReferencePoints(ps);
@@ -133,7 +148,8 @@ Image HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes &m) const {
                 const ShadingPoint sp = remake
                                             ? makeShadingPoint(s, sub.hit, sub.dir, ro.inputs, &m)
                                             : ps.refPoints[i * kk + j];
-                sum += shadeHypothesis(ro.model, frame, sp, -sub.dir, m);
+                sum += shadeHypothesis(ro.model, frame, sp,
+                                       cameraAtOrigin ? glm::normalize(-sp.p) : -sub.dir, m);
             }
             sum /= float(kk);
             float *p = &img.pixels[i * 3];

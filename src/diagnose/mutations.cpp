@@ -148,6 +148,7 @@ std::vector<Entry> buildEntries() {
     v.push_back(plant("normal-map-not-remapped", ibl, T));
     v.push_back(plant("normal-matrix-missing", ibl, T));
     v.push_back(plant("tbn-not-orthogonalized", ibl, T));
+    v.push_back(plant("tbn-transposed", ibl, T));
     v.push_back(plant("uv-v-flipped", ibl, T));
 
     // ---- Colour and output --------------------------------------------------------------
@@ -189,6 +190,19 @@ std::vector<Entry> buildEntries() {
                 mistakeDefine("texture-units-swapped") + "_" + textureRoleDefine(role);
             e.defines.push_back({name + " " + textureSamplerName(texture), name});
         }
+        v.push_back(e);
+    }
+
+    // ---- The vertex stage (surface.vert), measured on its own --------------------------
+    v.push_back(plant("model-matrix-missing", ibl, M));
+    v.push_back(plant("view-projection-missing", ibl, M));
+    v.push_back(plant("view-space-mixed", ibl, L));
+    for (const char *form : {"CameraAtOrigin", "Lights"}) {
+        Entry e = plant("view-space-mixed", form == std::string("Lights") ? ibl : "mirror",
+                        form == std::string("Lights") ? L : M, form);
+        const std::string name = mistakeDefine("view-space-mixed") +
+                                 (form == std::string("Lights") ? "_LIGHTS" : "_CAMERA_AT_ORIGIN");
+        e.defines = {{name, name}};
         v.push_back(e);
     }
 

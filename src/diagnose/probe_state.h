@@ -42,6 +42,7 @@ struct ProbeState {
         bool exact = false;  // shaded in this run (not from the half-precision cache)
     };
     std::map<std::string, Render> renders;  // by renderKey
+    std::string contentHash;                // of probe.scene, for the disk cache's keys
     // Fail closed (docs/VERDICTS.md): pixels the program gets wrong outright, outside the
     // measured mask, so no hypothesis can explain them away.
     ProbeFailure failure;

@@ -98,6 +98,37 @@ Light defaultLight(const Scene &scene) {
     return l;
 }
 
+// Every normal map replaced by one texel tilted 30 degrees along +U (axis 0), +V (1) or
+// the diagonal (2): tangent space (sin 30, 0, cos 30), (0, sin 30, cos 30) and
+// (sin 30 cos 45, sin 30 sin 45, cos 30), stored as 0.5 + 0.5 n.
+void useTiltedNormalTexel(Scene &scene, int axis) {
+    const float s = 0.5f, c = std::sqrt(0.75f), d = s * std::sqrt(0.5f);
+    const glm::vec3 n = axis == 0   ? glm::vec3(s, 0.f, c)
+                        : axis == 1 ? glm::vec3(0.f, s, c)
+                                    : glm::vec3(d, d, c);
+    const glm::vec3 texel = 0.5f + 0.5f * n;
+    scene.textures.push_back(constantNormalTexture(texel, axis == 0   ? "probe:tilt-u"
+                                                          : axis == 1 ? "probe:tilt-v"
+                                                                      : "probe:tilt-uv"));
+    const int t = int(scene.textures.size()) - 1;
+    for (Material &m : scene.materials) {
+        m.normalTexture.texture = t;
+        m.normalScale = 1.f;
+    }
+}
+
+// The tangent-frame probe's tangents: skewed towards the normal by atan(0.6) = 31 degrees
+// and mirrored. Gram-Schmidt gives back -T, and (-w) cross(N, -T) = w cross(N, T): the
+// reference's frame is the scene's with T negated, B kept.
+void skewAndMirrorTangents(Scene &scene) {
+    for (Mesh &mesh : scene.meshes)
+        for (size_t i = 0; i < mesh.tangents.size() && i < mesh.normals.size(); ++i) {
+            const glm::vec3 t =
+                glm::normalize(glm::vec3(mesh.tangents[i]) + 0.6f * mesh.normals[i]);
+            mesh.tangents[i] = glm::vec4(-t, -mesh.tangents[i].w);
+        }
+}
+
 }  // namespace
 
 glm::vec3 decodeLinearEnvNormal(glm::vec3 c) {
@@ -117,7 +148,29 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
             p.scene.lights.push_back(defaultLight(scene));
             p.description = "environment black, one point light above the camera";
         }
-        probes.push_back(std::move(p));
+        if (needs.normalTexture && !needs.irradiance) {
+            // The tangent-frame probe of a program without IBL: on its lights, white rough,
+            // one tilted texel (the linear-env family's is below).
+            Probe q = p;
+            q.name = "tangent-frame";
+            q.description =
+                "one light at the eye on white rough materials, every normal map one texel "
+                "tilted along +U+V, every tangent skewed 31 degrees towards the normal and "
+                "mirrored";
+            makeWhiteRough(q.scene, needs.specularFactor);
+            useTiltedNormalTexel(q.scene, 2);
+            skewAndMirrorTangents(q.scene);
+            // One light at the eye: a tilted shading normal that faces away from the camera
+            // then faces away from the light too, so that how a program treats N.V <= 0 (an
+            // epsilon, a clamp) never shows, only the frame does.
+            q.scene.lights = {defaultLight(scene)};
+            q.scene.lights[0].position = glm::vec3(scene.camera.cameraToWorld[3]);
+            q.scene.lights[0].name = "probe light at the eye";
+            probes.push_back(std::move(p));
+            probes.push_back(std::move(q));
+        } else {
+            probes.push_back(std::move(p));
+        }
     }
 
     if (needs.lights) {
@@ -167,26 +220,23 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
         p.scene.lights.clear();
         makeWhiteRough(p.scene, needs.specularFactor);
         if (needs.normalTexture) {
-            // Tilts of 30 degrees: tangent space (sin 30, 0, cos 30) along +U, then +V.
-            const float s = 0.5f, c = std::sqrt(0.75f);
-            const glm::vec3 tilts[2] = {{0.5f + 0.5f * s, 0.5f, 0.5f + 0.5f * c},
-                                        {0.5f, 0.5f + 0.5f * s, 0.5f + 0.5f * c}};
-            const char *names[2] = {"tilt-u", "tilt-v"};
             for (int i = 0; i < 2; ++i) {
-                Probe q{names[i],
+                Probe q{i == 0 ? "tilt-u" : "tilt-v",
                         std::string("linear-env with every normal map one texel tilted 30 "
                                     "degrees along +") +
                             (i == 0 ? "U" : "V"),
                         p.scene, p.decodesNormals};
-                q.scene.textures.push_back(
-                    constantNormalTexture(tilts[i], std::string("probe:") + names[i]));
-                const int t = int(q.scene.textures.size()) - 1;
-                for (Material &m : q.scene.materials) {
-                    m.normalTexture.texture = t;
-                    m.normalScale = 1.f;
-                }
+                useTiltedNormalTexel(q.scene, i);
                 probes.push_back(std::move(q));
             }
+            Probe q{"tangent-frame",
+                    "linear-env with every normal map one texel tilted 30 degrees along +U+V, "
+                    "every tangent skewed 31 degrees towards the normal and mirrored (T -> -T, "
+                    "w -> -w): a frame not re-orthogonalised or a handedness ignored shows",
+                    p.scene, p.decodesNormals};
+            useTiltedNormalTexel(q.scene, 2);
+            skewAndMirrorTangents(q.scene);
+            probes.push_back(std::move(q));
         }
         probes.push_back(std::move(p));
     }
@@ -211,6 +261,21 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
             m.metallicFactor = 1.f;
             m.roughnessFactor = 0.05f;
             m.metallicRoughnessTexture = {};
+            m.emissiveFactor = glm::vec3(0.f);
+        }
+        probes.push_back(std::move(p));
+    }
+
+    if (needs.prefilter) {
+        Probe p{"half-rough-metal",
+                "the scene's environment, every material a white metal of roughness 0.5", scene,
+                false};
+        p.scene.lights.clear();
+        for (Material &m : p.scene.materials) {
+            m.baseColorFactor = glm::vec4(1.f, 1.f, 1.f, m.baseColorFactor.a);
+            m.baseColorTexture = m.metallicRoughnessTexture = {};
+            m.metallicFactor = 1.f;
+            m.roughnessFactor = 0.5f;
             m.emissiveFactor = glm::vec3(0.f);
         }
         probes.push_back(std::move(p));

@@ -25,6 +25,15 @@
 //   face-cube    an environment whose faces have distinct colours, graded along s and t,
 //                and mirror-like metals: a remapped cube lookup shows the wrong face
 //   white        constant environment of radiance 1 (the furnace): energy and scale terms
+//   tangent-frame  linear-env (without IBL: the lights on white rough materials) with every
+//                normal map one texel tilted 30 degrees along +U+V and every tangent skewed
+//                31 degrees towards its normal and mirrored (T -> -T, w -> -w, as on a
+//                mirrored UV island): the reference's Gram-Schmidt frame with B = w cross(N,
+//                T) is the scene's with T negated and B kept; a frame not re-orthogonalised
+//                or a handedness ignored is not, whatever the scene's own tangents are
+//   half-rough-metal  the scene's environment, lights off, every material a white metal of
+//                roughness 0.5: the prefilter lod's forms differ there (roughness 0 and 1
+//                hide most of them)
 //   orm          the scene's lights and environment, every material's metallic-roughness and
 //                occlusion textures replaced by one packed texture whose R, G and B vary
 //                independently over uv (factors 1): a value read from the wrong channel
@@ -43,6 +52,7 @@ struct ProbeNeeds {
     bool lights = false;       // any light uniform
     bool irradiance = false;   // irradianceMap
     bool reflections = false;  // prefilterMap or skybox
+    bool prefilter = false;    // prefilterMap
     bool normalTexture = false;
     bool specularFactor = false;
     bool packedTextures = false;  // metallicRoughnessTexture or occlusionTexture

@@ -42,6 +42,7 @@ ProgramReading readProgram(const GlContext &gl, const RasterOptions &raster, boo
                has("lightPositions") || has("lightColors");
     n.irradiance = has("irradianceMap");
     n.reflections = has("prefilterMap") || has("skybox");
+    n.prefilter = has("prefilterMap");
     n.normalTexture = has("normalTexture");
     n.specularFactor = has("specularFactor");
     n.packedTextures = has("metallicRoughnessTexture") || has("occlusionTexture");

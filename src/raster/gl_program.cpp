@@ -364,19 +364,9 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
         const char *varyings[] = {kVertexLoopFlag};
         glTransformFeedbackVaryings(id_, 1, varyings, GL_INTERLEAVED_ATTRIBS);
     }
-    glLinkProgram(id_);
-    glDeleteShader(vs.shader);
+    glDeleteShader(vs.shader);  // attached: deleted with the program
     glDeleteShader(fs_.shader);
-    GLint ok = 0;
-    glGetProgramiv(id_, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        GLint n = 0;
-        glGetProgramiv(id_, GL_INFO_LOG_LENGTH, &n);
-        std::string log(size_t(std::max(n, 1)), '\0');
-        glGetProgramInfoLog(id_, n, nullptr, log.data());
-        log.resize(std::strlen(log.c_str()));
-        glDeleteProgram(id_);
-        id_ = 0;
+    if (const std::string log = link(); !log.empty()) {
         if (vs.loops > 0 || fs_.loops > 0) {
             // The user's link error, if the program has one, is the one to report.
             const GlProgram plain(vertPath, fragPath, defines, GuardLoops::None);
@@ -400,6 +390,92 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
                          "the fragment shader declares no output variable (or never "
                          "writes one): write `layout(location = 0) out vec4 ...`");
     }
+    readInterface();
+}
+
+std::string GlProgram::link() {
+    glLinkProgram(id_);
+    GLint ok = 0;
+    glGetProgramiv(id_, GL_LINK_STATUS, &ok);
+    if (ok) return "";
+    GLint n = 0;
+    glGetProgramiv(id_, GL_INFO_LOG_LENGTH, &n);
+    std::string log(size_t(std::max(n, 1)), '\0');
+    glGetProgramInfoLog(id_, n, nullptr, log.data());
+    log.resize(std::strlen(log.c_str()));
+    glDeleteProgram(id_);
+    id_ = 0;
+    return log.empty() ? std::string("(no link log)") : log;
+}
+
+GlProgram GlProgram::vertexStage(const std::string &vertPath,
+                                 const std::vector<std::string> &varyings,
+                                 const std::vector<std::string> &defines) {
+    GlProgram p;
+    p.name_ = fs::path(vertPath).filename().string();
+    p.vertPath_ = vertPath;
+    const CompiledStage vs = compile(GL_VERTEX_SHADER, vertPath, defines, nullptr, true);
+    p.vertexLoops_ = vs.loops;
+    p.id_ = glCreateProgram();
+    glAttachShader(p.id_, vs.shader);
+    glDeleteShader(vs.shader);
+    glBindAttribLocation(p.id_, 0, "position");
+    glBindAttribLocation(p.id_, 1, "normal");
+    glBindAttribLocation(p.id_, 2, "tangent");
+    glBindAttribLocation(p.id_, 3, "uv0");
+    std::vector<const char *> names;
+    if (vs.loops > 0) names.push_back(kVertexLoopFlag);
+    for (const std::string &v : varyings) names.push_back(v.c_str());
+    if (!names.empty())
+        glTransformFeedbackVaryings(p.id_, GLsizei(names.size()), names.data(),
+                                    GL_INTERLEAVED_ATTRIBS);
+    if (const std::string log = p.link(); !log.empty())
+        throw InputError(vertPath,
+                         "the vertex stage does not link for its capture: " + oneLine(log));
+    p.readInterface();
+    return p;
+}
+
+GlProgram GlProgram::fragmentStage(const std::string &fragPath,
+                                   const std::vector<std::string> &defines) {
+    GlProgram p;
+    p.name_ = fs::path(fragPath).filename().string();
+    p.fragPath_ = fragPath;
+    const CompiledStage fs_ = compile(GL_FRAGMENT_SHADER, fragPath, defines, &p.fragText_, false);
+    p.id_ = glCreateProgram();
+    glProgramParameteri(p.id_, GL_PROGRAM_SEPARABLE, GL_TRUE);
+    glAttachShader(p.id_, fs_.shader);
+    glDeleteShader(fs_.shader);
+    if (const std::string log = p.link(); !log.empty())
+        throw InputError(fragPath, "the fragment stage does not link alone: " + oneLine(log));
+    p.readInterface();
+    return p;
+}
+
+std::vector<GlProgram::InterfaceVariable> GlProgram::interfaceVariables(GLenum interface) const {
+    std::vector<InterfaceVariable> out;
+    GLint count = 0;
+    glGetProgramInterfaceiv(id_, interface, GL_ACTIVE_RESOURCES, &count);
+    for (GLint i = 0; i < count; ++i) {
+        char name[256];
+        GLsizei len = 0;
+        glGetProgramResourceName(id_, interface, GLuint(i), sizeof name, &len, name);
+        InterfaceVariable v;
+        v.name.assign(name, size_t(std::max(len, 0)));
+        if (v.name.compare(0, 3, "gl_") == 0 || v.name.compare(0, 6, "plumb_") == 0) continue;
+        const GLenum props[] = {GL_TYPE, GL_ARRAY_SIZE};
+        GLint values[2] = {0, 1};
+        glGetProgramResourceiv(id_, interface, GLuint(i), 2, props, 2, nullptr, values);
+        v.type = GLenum(values[0]);
+        v.arraySize = values[1];
+        if (v.name.size() > 3 && v.name.compare(v.name.size() - 3, 3, "[0]") == 0)
+            v.name.resize(v.name.size() - 3);
+        out.push_back(v);
+    }
+    return out;
+}
+
+void GlProgram::readInterface() {
     // Active uniforms (GL 4.6 section 7.3.1): name, type and array size.
     GLint count = 0, maxLen = 0;
     glGetProgramiv(id_, GL_ACTIVE_UNIFORMS, &count);

@@ -69,6 +69,28 @@ class GlProgram {
     GlProgram(const GlProgram &) = delete;
     GlProgram &operator=(const GlProgram &) = delete;
 
+    // One stage alone (GL 4.6 section 7.3: a program with one shader attached), for the
+    // vertex stage's own diagnosis (diagnose/vertex_stage.h). The vertex stage is linked for
+    // transform feedback of `varyings`, interleaved, in that order, after the loop guard's
+    // flag when it guards loops (GL 4.6 section 11.1.2.1); a varying it does not write fails
+    // the link (InputError). The fragment stage is linked separable, so that its active
+    // inputs can be listed (GL_PROGRAM_INPUT, section 7.3.1).
+    static GlProgram vertexStage(const std::string &vertPath,
+                                 const std::vector<std::string> &varyings,
+                                 const std::vector<std::string> &defines = {});
+    static GlProgram fragmentStage(const std::string &fragPath,
+                                   const std::vector<std::string> &defines = {});
+
+    // A one-stage program's interface variables (GL_PROGRAM_INPUT of a fragment stage,
+    // GL_PROGRAM_OUTPUT of a vertex stage), built-ins and the loop guard's excluded. A
+    // member of a block is named "Block.member" (GL 4.6 section 7.3.1.1).
+    struct InterfaceVariable {
+        std::string name;
+        GLenum type = 0;  // GL_FLOAT_VEC3, ...
+        GLint arraySize = 1;
+    };
+    std::vector<InterfaceVariable> interfaceVariables(GLenum interface) const;
+
     GLuint id() const { return id_; }
     void use() const { glUseProgram(id_); }
     const std::string &name() const { return name_; }  // "vert + frag" file names
@@ -118,6 +140,9 @@ class GlProgram {
 
   private:
     GLint location(const std::string &name) const;
+    void readInterface();  // uniforms_, attributes_ and byName_ of the linked program
+    // Links id_ (shaders attached, deleted after); the link log on failure, "" on success.
+    std::string link();
     GLuint id_ = 0;
     std::string name_, fragText_, vertPath_, fragPath_;
     int fragmentFlagLocation_ = -1, vertexLoops_ = 0;

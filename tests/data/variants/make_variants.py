@@ -18,6 +18,9 @@ TAN = "scenes/diagnose/tangent.json"
 DEF = "scenes/default/default.json"
 # corpus-only scene with a metallicRoughnessTexture (no bundled scene has one)
 MR = "tests/data/variants/scenes/mr_lights.json"
+# one normal-mapped plane at the origin: its model matrix is the identity (the only bundled
+# .json scene where it is), so a program without the model matrix passes there
+NMP = "scenes/normal_map_plane.json"
 
 # The clean programs: vertex, fragment, bindings (relative to this folder), encoding.
 BASES = {
@@ -49,9 +52,12 @@ CLEAN = [
 V = []
 
 
-def bug(name, base, stage, edits, expect, scene, heldout, form, encoding=None, shows_on=None):
+def bug(name, base, stage, edits, expect, scene, heldout, form, encoding=None, shows_on=None,
+        fails=None):
+    # fails: the exit code of plumb check on the scene was 1 (True) or 0 (False); recorded
+    # as checkFailsOnScene for the vertex-stage and tangent-frame entries
     V.append(dict(name=name, base=base, stage=stage, edits=edits, expect=expect, scene=scene,
-                  heldout=heldout, form=form, encoding=encoding, shows_on=shows_on))
+                  heldout=heldout, form=form, encoding=encoding, shows_on=shows_on, fails=fails))
 
 
 # ---------------------------------------------------------------- texture-units-swapped
@@ -396,6 +402,184 @@ bug("idk_a", "ibl_a", "frag",
     [("vec3 diffuseIBL = kDiff * irradiance * albedo;", "vec3 diffuseIBL = irradiance * albedo;")],
     "ibl-diffuse-missing-kd", MAT, True, "diffuseIBL = irradiance * albedo (kDiff computed, unused)")
 
+# ================================================================ vertex stage and frames
+# (second batch; each entry records checkFailsOnScene, the exit code of plumb check on its
+# scene: a bug that cannot show on the scene, e.g. the model matrix left out where every
+# model matrix is the identity, passes there)
+
+# ---------------------------------------------------------------- model-matrix-missing
+bug("mmm_a_glpos", "ibl_a", "vert",
+    [("gl_Position = uProj * uView * world;", "gl_Position = uProj * uView * vec4(inPosition, 1.0);")],
+    "model-matrix-missing", MAT, False,
+    "gl_Position = uProj * uView * vec4(inPosition, 1): object-space position projected, posWS right",
+    fails=True)
+bug("mmm_m_glpos", "mirror", "vert",
+    [("gl_Position = P * V * vec4(worldPos, 1.0);", "gl_Position = P * V * vec4(aPos, 1.0);")],
+    "model-matrix-missing", MAT, True,
+    "gl_Position = P * V * vec4(aPos, 1): aPos where worldPos was meant, worldPos itself right",
+    fails=True)
+bug("mmm_p_worldpos", "phong", "vert",
+    [("fragPos = vec3(u_model * vec4(vertPos, 1.0));", "fragPos = vertPos;")],
+    "model-matrix-missing", DEF, False,
+    "Blinn-Phong: fragPos = vertPos (object space) for the lighting, gl_Position keeps u_model",
+    fails=True)
+bug("mmm_b_worldpos", "ibl_b", "vert",
+    [("v_worldPos = (model * vec4(position, 1.0)).xyz;", "v_worldPos = position;"),
+     ("gl_Position = projection * (view * vec4(v_worldPos, 1.0));",
+      "gl_Position = projection * (view * (model * vec4(position, 1.0)));")],
+    "model-matrix-missing", LIG, False,
+    "v_worldPos = position (no model) for the lighting, gl_Position = projection * view * model * position right",
+    fails=True)
+bug("mmm_d_both", "direct", "vert",
+    [("position_monde = vec3(model * vec4(position, 1.0));", "position_monde = position;")],
+    "model-matrix-missing", LIG, True,
+    "position_monde = position: no model matrix, neither for the lighting nor for gl_Position (built from it)",
+    fails=True)
+bug("mmm_c_both", "ibl_c", "vert",
+    [("vec4 p = u_ModelMatrix * vec4(a_Position, 1.0);", "vec4 p = vec4(a_Position, 1.0);")],
+    "model-matrix-missing", NMP, False,
+    "p = vec4(a_Position, 1): v_Position and gl_Position without u_ModelMatrix (the normal matrix still from it)",
+    fails=False, shows_on=DEF)
+
+# ---------------------------------------------------------------- view-projection-missing
+bug("vpm_b_noview", "ibl_b", "vert",
+    [("gl_Position = projection * (view * vec4(v_worldPos, 1.0));",
+      "gl_Position = projection * vec4(v_worldPos, 1.0);")],
+    "view-projection-missing", MAT, False,
+    "gl_Position = projection * worldPos: the view matrix left out",
+    fails=True)
+bug("vpm_p_noview", "phong", "vert",
+    [("gl_Position = u_projection * u_view * u_model * vec4(vertPos, 1.0);",
+      "gl_Position = u_projection * u_model * vec4(vertPos, 1.0);")],
+    "view-projection-missing", DEF, False,
+    "Blinn-Phong: gl_Position = u_projection * u_model * vertPos, u_view left out",
+    fails=True)
+bug("vpm_d_noproj", "direct", "vert",
+    [("gl_Position = projection * view * vec4(position_monde, 1.0);",
+      "gl_Position = view * vec4(position_monde, 1.0);")],
+    "view-projection-missing", LIG, False,
+    "gl_Position = view * position_monde: the projection left out",
+    fails=True)
+bug("vpm_c_noproj", "ibl_c", "vert",
+    [("gl_Position = u_ProjectionMatrix * u_ViewMatrix * p;", "gl_Position = u_ViewMatrix * p;")],
+    "view-projection-missing", DEF, True,
+    "gl_Position = u_ViewMatrix * p: u_ProjectionMatrix declared and unused",
+    fails=True)
+bug("vpm_m_neither", "mirror", "vert",
+    [("gl_Position = P * V * vec4(worldPos, 1.0);", "gl_Position = vec4(worldPos, 1.0);")],
+    "view-projection-missing", MAT, True,
+    "gl_Position = vec4(worldPos, 1): neither V nor P (first-triangle habit)",
+    fails=True)
+
+# ---------------------------------------------------------------- normal-matrix-missing
+bug("nmm_a_raw", "ibl_a", "vert",
+    [("vOut.nrmWS = uNormalMat * inNormal;", "vOut.nrmWS = inNormal;")],
+    "normal-matrix-missing", MAT, False,
+    "nrmWS = inNormal: the object-space normal passed on untransformed (uNormalMat declared, unused)",
+    fails=False, shows_on=TAN)
+bug("nmm_m_raw", "mirror", "vert",
+    [("worldNormal = N_mat * aNormal;", "worldNormal = aNormal;")],
+    "normal-matrix-missing", TAN, False,
+    "mirror: worldNormal = aNormal, N_mat declared and unused",
+    fails=True)
+bug("nmm_c_model3", "ibl_c", "vert",
+    [("v_Normal = normalMat * a_Normal;", "v_Normal = mat3(u_ModelMatrix) * a_Normal;")],
+    "normal-matrix-missing", TAN, False,
+    "v_Normal = mat3(u_ModelMatrix) * a_Normal: normalMat computed on the line above and not used",
+    fails=True)
+bug("nmm_p_model3", "phong", "vert",
+    [("fragNormal = u_normalMatrix * vertNormal;", "fragNormal = mat3(u_model) * vertNormal;")],
+    "normal-matrix-missing", TAN, True,
+    "Blinn-Phong: fragNormal = mat3(u_model) * vertNormal, like the tangent (wrong under non-uniform scale)",
+    fails=True)
+bug("nmm_d_view", "direct", "vert",
+    [("normale_monde = normalMatrix * normal;",
+      "normale_monde = mat3(transpose(inverse(view * model))) * normal;")],
+    "normal-matrix-missing", LIG, False,
+    "normale_monde = mat3(transpose(inverse(view * model))) * normal: a view-space normal (LearnOpenGL's view-space exercise) under world-space lighting",
+    fails=True)
+bug("nmm_b_view", "ibl_b", "vert",
+    [("v_normal = normalMatrix * normal;", "v_normal = mat3(view) * normalMatrix * normal;"),
+     ("v_tangent = mat3(model) * tangent.xyz;", "v_tangent = mat3(view) * mat3(model) * tangent.xyz;")],
+    "normal-matrix-missing", MAT, True,
+    "normal and tangent brought to view space (mat3(view) * normalMatrix * normal), position and lighting in world space",
+    fails=True)
+
+# ---------------------------------------------------------------- tbn-transposed
+bug("tbt_b_transpose", "ibl_b", "frag",
+    [("return normalize(tbn * normalize(m));", "return normalize(transpose(tbn) * normalize(m));")],
+    "tbn-transposed", TAN, False,
+    "normalize(transpose(tbn) * m): the tangent-to-world matrix transposed",
+    fails=True)
+bug("tbt_c_transpose", "ibl_c", "frag",
+    [("g.n = normalize(mat3(t, b, ng) * ntex);", "g.n = normalize(transpose(mat3(t, b, ng)) * ntex);")],
+    "tbn-transposed", DEF, False,
+    "g.n = normalize(transpose(mat3(t, b, ng)) * ntex)",
+    fails=True)
+bug("tbt_a_dots", "ibl_a", "frag",
+    [("vec3 N = normalize(tsN.x * t0 + tsN.y * b0 + tsN.z * n0);",
+      "vec3 N = normalize(vec3(dot(tsN, t0), dot(tsN, b0), dot(tsN, n0)));")],
+    "tbn-transposed", MAT, False,
+    "N = (tsN.t, tsN.b, tsN.n): the TBN product written as three dot products, i.e. transpose(TBN) * tsN",
+    fails=True)
+bug("tbt_p_not_transposed", "phong", "frag",
+    [("mat3 worldToTangent = transpose(mat3(T, B, N));", "mat3 worldToTangent = mat3(T, B, N);")],
+    "tbn-transposed", DEF, False,
+    "Blinn-Phong: worldToTangent = mat3(T, B, N), the transpose forgotten, light and view taken to tangent space with the TBN itself",
+    fails=True)
+bug("tbt_d_rowvec", "direct", "frag",
+    [("return normalize(mat3(T, B, N) * n);", "return normalize(n * mat3(T, B, N));")],
+    "tbn-transposed", TAN, True,
+    "normalize(n * mat3(T, B, N)): the vector on the left (row vector), i.e. transpose(TBN) * n",
+    fails=True)
+bug("tbt_p_rowvec", "phong", "frag",
+    [("vec3 lightVec = worldToTangent * (u_lightPos - fragPos);",
+      "vec3 lightVec = (u_lightPos - fragPos) * worldToTangent;"),
+     ("vec3 viewDir = normalize(worldToTangent * (u_eye - fragPos));",
+      "vec3 viewDir = normalize((u_eye - fragPos) * worldToTangent);")],
+    "tbn-transposed", TAN, True,
+    "Blinn-Phong: light and view vectors multiplied on the left, v * worldToTangent = TBN * v instead of transpose(TBN) * v",
+    fails=True)
+
+# ---------------------------------------------------------------- view-space-mixed
+bug("vsm_a_view_pos", "ibl_a", "vert",
+    [("vOut.posWS = world.xyz;", "vOut.posWS = (uView * world).xyz;")],
+    "view-space-mixed", LIG, False,
+    "posWS = (uView * world).xyz: a view-space position, the lights and uViewPos world-space; gl_Position right",
+    fails=True)
+bug("vsm_d_view_pos", "direct", "vert",
+    [("position_monde = vec3(model * vec4(position, 1.0));",
+      "position_monde = vec3(view * model * vec4(position, 1.0));"),
+     ("gl_Position = projection * view * vec4(position_monde, 1.0);",
+      "gl_Position = projection * vec4(position_monde, 1.0);")],
+    "view-space-mixed", LIG, False,
+    "position_monde = view * model * position (gl_Position = projection * it, right), lights and camera world-space",
+    fails=True)
+bug("vsm_b_origin", "ibl_b", "frag",
+    [("s.V = normalize(cameraPosition - v_worldPos);", "s.V = normalize(-v_worldPos);")],
+    "view-space-mixed", MAT, False,
+    "V = normalize(-v_worldPos): the camera taken at the origin (view-space habit), v_worldPos world-space",
+    fails=True)
+bug("vsm_c_light_view", "ibl_c", "frag",
+    [("uniform vec3 u_Camera;\n", "uniform vec3 u_Camera;\nuniform mat4 u_ViewMatrix;\n"),
+     ("        color += punctualLight(material, geo, u_LightPositions[i], u_LightIntensities[i]);",
+      "        vec3 lightPosView = vec3(u_ViewMatrix * vec4(u_LightPositions[i], 1.0));\n"
+      "        color += punctualLight(material, geo, lightPosView, u_LightIntensities[i]);")],
+    "view-space-mixed", LIG, False,
+    "light positions brought to view space (u_ViewMatrix * light) in the fragment shader, v_Position world-space",
+    fails=True)
+bug("vsm_m_origin", "mirror", "frag",
+    [("vec3 incident = normalize(worldPos - eyeWorld);   // eye -> surface",
+      "vec3 incident = normalize(worldPos);   // eye -> surface")],
+    "view-space-mixed", MAT, False,
+    "mirror: incident = normalize(worldPos), the eye taken at the origin, eyeWorld declared and unused",
+    fails=True)
+bug("vsm_p_view_pos", "phong", "vert",
+    [("fragPos = vec3(u_model * vec4(vertPos, 1.0));", "fragPos = vec3(u_view * u_model * vec4(vertPos, 1.0));")],
+    "view-space-mixed", DEF, True,
+    "Blinn-Phong: fragPos = u_view * u_model * vertPos (view space), u_lightPos and u_eye world-space",
+    fails=True)
+
 # double-gamma, second form: the code is the clean Blinn-Phong (gamma 2.2 in the shader),
 # the declared output encoding is linear.
 DECLARED = [
@@ -447,6 +631,8 @@ def main():
                              expect=v["expect"], heldout=v["heldout"], form=v["form"]))
         if v["shows_on"]:
             manifest[-1]["showsOn"] = v["shows_on"]
+        if v["fails"] is not None:
+            manifest[-1]["checkFailsOnScene"] = v["fails"]
     for name, base, expect, scene, held, form, enc in DECLARED:
         vert, frag, bind, _ = BASES[base]
         manifest.append(dict(name=name, vert=vert, frag=frag, bindings=bind, outputEncoding=enc,
