@@ -461,6 +461,9 @@ std::string diagnoseMutations(const std::string &name, Profile profile,
         Scene scene = smallScene(m.scene, 64);
         scene.profile = profile;
         DiagnoseOptions o = testOptions();
+        // What is diagnosed first is measured here; the located, verified edits are the
+        // corpus's and VertexFixCli's to test (each is one more diagnosis of a copy).
+        o.proposeFixes = false;
         o.raster.vertPath = p.vert;
         o.raster.fragPath = p.frag;
         if (p.frag.empty()) {  // a precompute mutation: the reference surface program

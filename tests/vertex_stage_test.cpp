@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
@@ -460,6 +461,23 @@ void main() {
     EXPECT_EQ(r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"], vert);
     EXPECT_EQ(r["fixes"][0]["artifactChanges"][0]["replacements"][0]["insertedContent"]["text"],
               f["fix"]["replacement"]);
+}
+
+// Bad input: an unwritable --sarif path is refused before any work, with one line naming it,
+// and nothing is written.
+TEST(VertexFixCli, UnwritableSarifPathIsRefused) {
+    const std::string dir = caseDir("sarif_unwritable");
+    fs::remove_all(dir + "/report");
+    const int code =
+        runPlumb("diagnose " + std::string(PLUMB_SOURCE_DIR) +
+                     "/scenes/diagnose/lights.json --shader pbr-ibl --width 32 -q -o " + dir +
+                     "/report --sarif /dev/null/plumb.sarif",
+                 dir);
+    const std::string err = readFile(dir + "/err.txt");
+    EXPECT_EQ(code, 2) << err;
+    EXPECT_NE(err.find("/dev/null/plumb.sarif"), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_FALSE(fs::exists(dir + "/report")) << "a report was written";
 }
 
 }  // namespace

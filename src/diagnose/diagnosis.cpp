@@ -154,6 +154,7 @@ Diagnosis Engine::run() {
     Progress progress("diagnose", probes_.size() + singles.size() + 40, o_.quiet);
     prepareProbes(progress);
     const VertexStage vertex = judgeVertexStage(gl_, o_.raster);
+    d.vertexJudged = vertex.judged;
     d.vertexPosition = vertex.position;
     d.vertexNote = vertex.note;
     d.vertexVaryings = vertex.varyings;

@@ -116,6 +116,7 @@ struct Diagnosis {
     std::vector<Finding> inputFindings;  // stage 1: harness vs path tracer layers
     // The vertex stage on its own (vertex_stage.h): what gl_Position and each varying equal,
     // or why it was not judged. Its findings (Finding::vertexStage) lead `findings`.
+    bool vertexJudged = false;
     std::string vertexPosition, vertexNote;
     std::vector<std::string> vertexVaryings;
     // false: gl_Position is wrong, so the images show other surfaces than the reference's

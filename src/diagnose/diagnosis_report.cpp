@@ -130,7 +130,7 @@ nlohmann::json diagnosisToJson(const Diagnosis &d) {
     j["reads"] = d.reads;
     j["findings"] = nlohmann::json::array();
     for (const Finding &f : d.findings) j["findings"].push_back(findingJson(f));
-    j["vertexStage"] = {{"judged", d.vertexNote.empty()},
+    j["vertexStage"] = {{"judged", d.vertexJudged},
                         {"note", d.vertexNote},
                         {"position", d.vertexPosition},
                         {"varyings", d.vertexVaryings},
@@ -273,6 +273,9 @@ std::string diagnosisSummary(const Diagnosis &d) {
         s << ". " << f->evidence << "\n";
         s << fixLine(*f);
     }
+    if (!d.vertexJudged && !d.vertexNote.empty())
+        s << "Warning: the vertex stage was not judged on its own (" << d.vertexNote
+          << "): only the images speak for it.\n";
     if (!d.shadingJudged)
         s << "The shading was not judged: gl_Position = " << d.vertexPosition
           << ", so the images show other surfaces than the reference's. Fix gl_Position and "
@@ -503,8 +506,8 @@ void writeDiagnosisReport(const std::string &dir, const Diagnosis &d, const std:
 
     // What the vertex stage computes, measured on its own (vertex_stage.h).
     h << "<h2>Vertex stage</h2>";
-    if (!d.vertexNote.empty()) {
-        h << "<p>Not judged: " << html(d.vertexNote) << ".</p>";
+    if (!d.vertexJudged) {
+        h << "<p>Not judged" << (d.vertexNote.empty() ? "" : ": " + html(d.vertexNote)) << ".</p>";
     } else {
         h << "<p>Your vertex shader, run on its own under a general model matrix and camera: "
              "<code>gl_Position</code> = "

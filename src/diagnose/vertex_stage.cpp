@@ -441,10 +441,7 @@ VertexStage judgeVertexStage(const GlContext &gl, const RasterOptions &o) {
     VertexStage out;
     std::string vert = o.vertPath, frag = o.fragPath;
     if (vert.empty()) {
-        if (!rasterShaderDrawsObjects(o.shader)) {
-            out.note = "the program draws no objects";
-            return out;
-        }
+        if (!rasterShaderDrawsObjects(o.shader)) return out;  // a skybox: nothing to judge
         vert = materialsDir() + "/glsl/surface.vert";
         frag = materialsDir() + "/glsl/" + o.shader + ".frag";
     }
@@ -460,7 +457,16 @@ VertexStage judgeVertexStage(const GlContext &gl, const RasterOptions &o) {
     light.color = glm::vec3(3.f, 2.5f, 2.f);
     u.lights = {light};
     u.singleLight = 0;
-    const VertexCapture c = captureVertexStage(gl, vert, frag, o.bindings, f.vertices, u);
+    // The program already compiled and linked whole for its images; a GL that cannot link
+    // one of its stages alone (or capture a varying) leaves the stage unjudged, with the
+    // reason, rather than the program refused.
+    VertexCapture c;
+    try {
+        c = captureVertexStage(gl, vert, frag, o.bindings, f.vertices, u);
+    } catch (const std::exception &e) {
+        out.note = std::string("the vertex stage could not be captured: ") + e.what();
+        return out;
+    }
     if (c.loopsCut) {
         out.note = "a loop of the vertex shader did not finish on the capture's vertices";
         return out;

@@ -21,7 +21,7 @@ namespace plumb {
 class GlContext;
 
 struct VertexStage {
-    bool judged = false;  // false: not captured (why in `note`)
+    bool judged = false;  // false: not captured (why in `note`; none for a skybox program)
     std::string note;
     // gl_Position is not projection * view * model * position: the images show other
     // surfaces than the reference's, so the shading cannot be judged on them.
