@@ -901,11 +901,12 @@ namespace {
 // light's colour), so that it can be fitted again on the rest of the chain.
 Mistakes withoutConstant(Mistakes m, const std::string &id, bool withFalloff) {
     using M = MistakeId;
-    if (id == "lambert-scale") m.lambertScale = 1.f;
-    if (id == "irradiance-scale") m.irradianceScale = 1.f;
-    if (id == "ambient-constant-term") m.set(M::AmbientConstantTerm, false).ambient = 0.03f;
+    const Mistakes none;  // each constant back to the reference's value
+    if (id == "lambert-scale") m.lambertScale = none.lambertScale;
+    if (id == "irradiance-scale") m.irradianceScale = none.irradianceScale;
+    if (id == "ambient-constant-term") m.set(M::AmbientConstantTerm, false).ambient = none.ambient;
     if (id == "light-color-ignored") {
-        m.set(M::LightColorIgnored, false).lightColorScale = 1.f;
+        m.set(M::LightColorIgnored, false).lightColorScale = none.lightColorScale;
         if (withFalloff) m.set(M::LightAttenuationMissing, false);
     }
     return m;

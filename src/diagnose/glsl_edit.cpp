@@ -16,8 +16,9 @@ std::string trim(const std::string &s) {
     return s.substr(a, b - a + 1);
 }
 
-// One line: the statement's white space runs (newlines included) as single spaces.
-std::string oneLine(const std::string &s) {
+// A statement on one line: its white space runs (newlines included) as single spaces. (Not
+// core/error.h's oneLine, which joins a message's lines with "; ".)
+std::string collapseSpace(const std::string &s) {
     std::string out;
     for (char c : trim(s)) {
         const bool space = c == ' ' || c == '\t' || c == '\r' || c == '\n';
@@ -97,8 +98,9 @@ std::vector<AppliedEdit> applyVertexEdit(const std::string &source, const Vertex
         a.endLine = t[end].line + 1;
         a.endColumn =
             int(t[end].end - (endLineStart == std::string::npos ? 0 : endLineStart + 1)) + 1;
-        a.text = oneLine(source.substr(t[start].begin, t[end].end - t[start].begin));
-        const std::string lhs = oneLine(source.substr(t[start].begin, t[i].end - t[start].begin));
+        a.text = collapseSpace(source.substr(t[start].begin, t[end].end - t[start].begin));
+        const std::string lhs =
+            collapseSpace(source.substr(t[start].begin, t[i].end - t[start].begin));
         a.replacement = lhs + " = " + replacement + ";";
         const std::string edited =
             source.substr(0, rhsBegin) + " " + replacement + source.substr(rhsEnd);
@@ -179,13 +181,13 @@ AppliedEdit editCalls(const std::string &source, const std::vector<CallSite> &si
     a.column = first.column;
     a.endLine = first.endLine;
     a.endColumn = first.endColumn;
-    a.text = oneLine(source.substr(first.begin, first.end - first.begin));
+    a.text = collapseSpace(source.substr(first.begin, first.end - first.begin));
     if (arg < first.args.size()) {
         std::string call = source.substr(first.begin, first.end - first.begin);
         const size_t b = first.args[arg].first - first.begin,
                      e = first.args[arg].second - first.begin;
         call.replace(b, e - b, rewritten(first));
-        a.replacement = oneLine(call);
+        a.replacement = collapseSpace(call);
     }
     a.editedSource = declare(source, edited, declarations);
     return a;

@@ -302,6 +302,15 @@ int userOutputCount(GLuint program) {
     return user;
 }
 
+// The contract's attribute locations (docs/CONTRACT.md "Shader contract"), for programs that do
+// not say layout(location = ...) themselves; before linking.
+void bindContractAttributes(GLuint program) {
+    glBindAttribLocation(program, 0, "position");
+    glBindAttribLocation(program, 1, "normal");
+    glBindAttribLocation(program, 2, "tangent");
+    glBindAttribLocation(program, 3, "uv0");
+}
+
 // Whether the text names `for`, `while` or `do` (comments aside).
 bool mentionsLoopKeyword(const std::string &text) {
     for (const GlslToken &t : tokenizeGlsl(text)) {
@@ -350,12 +359,7 @@ GlProgram::GlProgram(const std::string &vertPath, const std::string &fragPath,
     id_ = glCreateProgram();
     glAttachShader(id_, vs.shader);
     glAttachShader(id_, fs_.shader);
-    // The contract's attribute locations (docs/CONTRACT.md "Shader contract"), for programs that
-    // do not say layout(location = ...) themselves.
-    glBindAttribLocation(id_, 0, "position");
-    glBindAttribLocation(id_, 1, "normal");
-    glBindAttribLocation(id_, 2, "tangent");
-    glBindAttribLocation(id_, 3, "uv0");
+    bindContractAttributes(id_);
     // The guard's outputs (GL 4.6 sections 15.2.3 and 11.1.2.1); both must be named
     // before linking.
     if (fragmentFlagLocation_ >= 0)
@@ -419,10 +423,7 @@ GlProgram GlProgram::vertexStage(const std::string &vertPath,
     p.id_ = glCreateProgram();
     glAttachShader(p.id_, vs.shader);
     glDeleteShader(vs.shader);
-    glBindAttribLocation(p.id_, 0, "position");
-    glBindAttribLocation(p.id_, 1, "normal");
-    glBindAttribLocation(p.id_, 2, "tangent");
-    glBindAttribLocation(p.id_, 3, "uv0");
+    bindContractAttributes(p.id_);
     std::vector<const char *> names;
     if (vs.loops > 0) names.push_back(kVertexLoopFlag);
     for (const std::string &v : varyings) names.push_back(v.c_str());
