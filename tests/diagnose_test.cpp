@@ -28,6 +28,7 @@
 #include "core/error.h"
 #include "core/warnings.h"
 #include "diagnose/diagnosis.h"
+#include "diagnose/hypotheses.h"
 #include "diagnose/hypothesis_cache.h"
 #include "diagnose/hypothesis_shading.h"
 #include "diagnose/mutations.h"
@@ -329,6 +330,148 @@ TEST(HypothesisShading, NoSwitchIsRasterEquivalentExactly) {
         }
         EXPECT_GT(shaded, 100);
     }
+}
+
+namespace {
+
+// One switch of every kind the catalogue has, the parametrised families at a wrong value.
+std::vector<Mistakes> everySwitch() {
+    std::vector<Mistakes> out;
+    for (int i = 0; i < int(MistakeId::Count); ++i) {
+        Mistakes m;
+        m.set(MistakeId(i));
+        out.push_back(m);
+    }
+    Mistakes m;
+    m.set(MistakeId::CubemapLookupRemapped).cubePermutation = 5;
+    out.push_back(m);
+    m = {};
+    m.set(MistakeId::PrefilterLodMapping).prefilterLodMax = 4.f;
+    m.prefilterLodPower = 2.f;
+    out.push_back(m);
+    m = {};
+    m.irradianceScale = 0.4f;
+    out.push_back(m);
+    m = {};
+    m.lambertScale = 3.f;
+    out.push_back(m);
+    m = {};
+    m.alphaPower = 1.f;
+    out.push_back(m);
+    m = {};
+    m.set(MistakeId::LightAttenuationExponent).attenuationPower = 1.f;
+    out.push_back(m);
+    for (int r = 0; r < kTextureRoles; ++r)
+        for (int t = 0; t < kTextureRoles; ++t) {
+            if (r == t) continue;
+            m = {};
+            m.set(MistakeId::TextureUnitsSwapped).textureRead[r] = TextureRole(t);
+            out.push_back(m);
+        }
+    for (int v = 0; v < kOrmValues; ++v)
+        for (int c = 0; c < 3; ++c) {
+            if (c == v) continue;
+            m = {};
+            m.set(MistakeId::OrmChannelsSwapped).ormChannel[v] = c;
+            out.push_back(m);
+        }
+    return out;
+}
+
+}  // namespace
+
+// The two shortcuts of the hypothesis renders, each against the kernels themselves, on every
+// model and switch: (1) a hypothesis that actsOnlyOnShadingPoints shades the reference's
+// colour from the reference's shading point (its switches act nowhere in the kernels), so a
+// probe whose shading points it leaves unchanged is the reference's image; (2) where
+// mayChange says a probe cannot change (no lights, a constant or a black environment), the
+// switch's own shading points and kernels give the reference's colour there, to float
+// rounding (a constant environment's mip levels and their trilinear blend may differ from
+// one another in the last bit).
+TEST(HypothesisShading, RenderShortcutsMatchTheKernels) {
+    Scene base = loadScene(source("scenes/diagnose/tangent.json"));
+    base.width = base.height = 40;
+    for (Material &mat : base.materials) mat.emissiveFactor = glm::vec3(0.2f, 0.1f, 0.05f);
+    const Camera camera(base.camera, base.width, base.height, base.worldBounds());
+    IblOptions io;
+    io.quiet = true;
+    io.useCache = false;
+    io.irradianceSize = 8;
+    io.prefilterBaseSize = 32;
+    io.brdfLutSize = 32;
+    Environment black, grey;
+    black.kind = grey.kind = Environment::Kind::Constant;
+    black.constant = glm::vec3(0.f);
+    grey.constant = glm::vec3(0.7f);
+    struct Variant {
+        const char *name;
+        Scene scene;
+    };
+    std::vector<Variant> variants;
+    variants.push_back({"the scene", base});
+    variants.push_back({"no lights", base});
+    variants.back().scene.lights.clear();
+    variants.push_back({"black environment", base});
+    variants.back().scene.environment = black;
+    variants.push_back({"constant environment", base});
+    variants.back().scene.environment = grey;
+    ASSERT_FALSE(base.lights.empty()) << "the scene needs lights for the no-lights variant";
+    const std::vector<Mistakes> switches = everySwitch();
+    int spOnly = 0, skipped = 0, compared = 0;
+    for (const Variant &v : variants) {
+        const Scene &scene = v.scene;
+        const EmbreeScene accel(scene);
+        const IblTables tables = buildIblTables(scene.environment, scene.profile, io);
+        const RenderContext ctx{scene, camera, accel, nullptr, &tables};
+        const Mistakes none;
+        for (ShadingModel model : {ShadingModel::Pbr, ShadingModel::BlinnPhong, ShadingModel::Unlit,
+                                   ShadingModel::Mirror}) {
+            RenderOptions o;
+            o.model = model;
+            FrameInputs frame = frameInputs(ctx, o.inputs);
+            const Image lut = computeBrdfLut(scene.profile, 16, true, LutSmith::KDirect);
+            frame.brdfLutKDirect = &lut;
+            for (const Mistakes &m : switches) {
+                const bool onlySp = diagnose_detail::actsOnlyOnShadingPoints(m);
+                const bool skip = !diagnose_detail::mayChange(m, scene);
+                if (!onlySp && !skip) continue;
+                spOnly += onlySp;
+                skipped += skip;
+                const std::string what = std::string(v.name) + ", " + shadingModelName(model) +
+                                         ", " + diagnose_detail::renderKey(m);
+                for (int y = 0; y < camera.height(); y += 3)
+                    for (int x = 0; x < camera.width(); x += 3) {
+                        const Ray ray = camera.generateRay(x + 0.5f, y + 0.5f);
+                        Hit hit;
+                        if (!accel.intersect(ray.origin, ray.dir, ray.tmin, 1e30f, hit)) continue;
+                        const ShadingPoint ref = makeShadingPoint(scene, hit, ray.dir, o.inputs);
+                        const glm::vec3 want = shadeHypothesis(model, frame, ref, -ray.dir, none);
+                        if (onlySp) {
+                            ASSERT_EQ(shadeHypothesis(model, frame, ref, -ray.dir, m), want)
+                                << what
+                                << ": a switch said to act only on the shading point "
+                                   "changes the kernel's colour at pixel "
+                                << x << "," << y;
+                        }
+                        if (skip) {
+                            const ShadingPoint sp =
+                                makeShadingPoint(scene, hit, ray.dir, o.inputs, &m);
+                            const glm::vec3 got = shadeHypothesis(model, frame, sp, -ray.dir, m);
+                            for (int c = 0; c < 3; ++c)
+                                ASSERT_NEAR(got[c], want[c], 1e-6f * std::abs(want[c]))
+                                    << what
+                                    << ": mayChange says this probe cannot change, but "
+                                       "pixel "
+                                    << x << "," << y << " does";
+                        }
+                        ++compared;
+                    }
+            }
+        }
+    }
+    EXPECT_GT(spOnly, 40);
+    EXPECT_GT(skipped, 40);
+    EXPECT_GT(compared, 1000);
 }
 
 // ---- The render cache

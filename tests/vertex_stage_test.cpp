@@ -356,6 +356,41 @@ TEST(VertexEdit, FindsTheAssignmentByItsTokens) {
     EXPECT_TRUE(applyVertexEdit(source, {"", "x", {}}).empty());
 }
 
+// constantValue reads constant scalar expressions as GLSL writes them, and nothing else;
+// replaceCalls rewrites whole calls ("$") and their arguments ("$0", "$1"), from the end.
+TEST(GlslEdit, ConstantsAndCallReplacement) {
+    auto value = [](const std::string &e) { return constantValue(e).value_or(-999.0); };
+    EXPECT_DOUBLE_EQ(value("vec3(1.0 / 2.2)"), 1.0 / 2.2);
+    EXPECT_DOUBLE_EQ(value("2.2f"), 2.2);
+    EXPECT_DOUBLE_EQ(value("-(1.0 + 1.0) * 0.5"), -1.0);
+    EXPECT_DOUBLE_EQ(value("vec4(0.5, 0.5, 0.5, 0.5)"), 0.5);
+    EXPECT_DOUBLE_EQ(value("float(1) / 4.0 - 0.25 * 2.0"), -0.25);
+    for (const char *e : {"vec3(1.0, 2.0, 1.0)", "gamma", "1.0 / gamma", "pow(2.0, 1.0)",
+                          "1.0 / 0.0", "(1.0", "1.0 2.0", ""})
+        EXPECT_FALSE(constantValue(e).has_value()) << e;
+
+    const std::string source =
+        "vec3 c = pow(texture(albedo, uv).rgb, vec3(2.2));\n"
+        "vec3 o = pow(c, vec3(1.0 / 2.2)) + pow(c, vec3(0.5));\n";
+    const std::vector<CallSite> pows = findCalls(source, "pow");
+    ASSERT_EQ(pows.size(), 3u);
+    EXPECT_EQ(argumentText(source, pows[0], 0), "texture(albedo, uv).rgb");
+    EXPECT_EQ(argumentText(source, pows[2], 1), "vec3(0.5)");
+    const AppliedEdit first = replaceCalls(source, {pows[0]}, "$0");
+    EXPECT_EQ(first.line, 1);
+    EXPECT_EQ(first.text, "pow(texture(albedo, uv).rgb, vec3(2.2))");
+    EXPECT_EQ(first.replacement, "texture(albedo, uv).rgb");
+    EXPECT_EQ(first.editedSource.substr(0, first.editedSource.find('\n')),
+              "vec3 c = texture(albedo, uv).rgb;");
+    // Two calls on one line, given in any order, each rewritten from its own text.
+    const AppliedEdit both = replaceCalls(source, {pows[2], pows[1]}, "f($, $1)");
+    EXPECT_EQ(both.line, 2);
+    EXPECT_NE(both.editedSource.find("vec3 o = f(pow(c, vec3(1.0 / 2.2)), vec3(1.0 / 2.2)) + "
+                                     "f(pow(c, vec3(0.5)), vec3(0.5));"),
+              std::string::npos)
+        << both.editedSource;
+}
+
 int runPlumb(const std::string &args, const std::string &dir) {
     const int status = std::system(
         (std::string(PLUMB_EXE) + " " + args + " >" + dir + "/out.txt 2>" + dir + "/err.txt")
@@ -461,6 +496,133 @@ void main() {
     EXPECT_EQ(r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"], vert);
     EXPECT_EQ(r["fixes"][0]["artifactChanges"][0]["replacements"][0]["insertedContent"]["text"],
               f["fix"]["replacement"]);
+}
+
+// An image finding located in the fragment shader by its constant: the pow() that encodes
+// once too often (1 / 2.2), not the decoy square root beside it, and the edit verified.
+TEST(FragmentFixCli, GammaEncodedTwiceIsLocatedAndVerified) {
+    const std::string dir = caseDir("fix_cli_gamma");
+    const std::string vert = writeText(dir + "/course.vert", R"(#version 410 core
+layout(location = 0) in vec3 aPos;
+layout(location = 1) in vec3 aNormal;
+uniform mat4 model;
+uniform mat4 view;
+uniform mat4 projection;
+out vec3 FragPos;
+out vec3 Normal;
+void main() {
+    FragPos = vec3(model * vec4(aPos, 1.0));
+    Normal = mat3(transpose(inverse(model))) * aNormal;
+    gl_Position = projection * view * vec4(FragPos, 1.0);
+}
+)");
+    const std::string fragText = R"(#version 410 core
+in vec3 FragPos;
+in vec3 Normal;
+uniform vec3 lightPosition;
+uniform vec3 lightColor;
+uniform vec3 cameraPosition;
+uniform vec4 baseColorFactor;
+uniform float ambientStrength;
+uniform float specularStrength;
+uniform float shininess;
+layout(location = 0) out vec4 FragColor;
+void main() {
+    vec3 n = normalize(Normal);
+    vec3 toLight = lightPosition - FragPos;
+    float d2 = dot(toLight, toLight);
+    vec3 l = toLight / sqrt(d2);
+    vec3 v = normalize(cameraPosition - FragPos);
+    vec3 h = normalize(l + v);
+    vec3 E = lightColor / d2;
+    float spec = pow(pow(max(dot(n, h), 0.0), 0.5), 2.0 * shininess);
+    vec3 c = baseColorFactor.rgb * (ambientStrength + max(dot(n, l), 0.0) * E) +
+             specularStrength * spec * E;
+    FragColor = vec4(pow(c, vec3(1.0 / 2.2)), 1.0);
+}
+)";
+    const std::string frag = writeText(dir + "/course.frag", fragText);
+    const std::string json = dir + "/d.json";
+    const int code = runPlumb("diagnose " + std::string(PLUMB_SOURCE_DIR) +
+                                  "/scenes/diagnose/lights.json --vert " + vert + " --frag " +
+                                  frag + " --output-encoding linear --width 48 -q --no-cache -o " +
+                                  dir + "/report --json " + json,
+                              dir);
+    EXPECT_EQ(code, 1) << readFile(dir + "/err.txt") << readFile(dir + "/out.txt");
+    EXPECT_EQ(readFile(frag), fragText) << "the user's file was written";
+    const nlohmann::json d = nlohmann::json::parse(readFile(json));
+    ASSERT_FALSE(d["findings"].empty()) << readFile(dir + "/out.txt");
+    const nlohmann::json &f = d["findings"][0];
+    EXPECT_EQ(f["id"], "double-gamma") << f.dump(2);
+    ASSERT_TRUE(f["location"].is_object()) << f.dump(2);
+    EXPECT_EQ(f["location"]["line"], lineOf(fragText, "FragColor = vec4(pow(")) << f.dump(2);
+    EXPECT_EQ(f["location"]["text"], "pow(c, vec3(1.0 / 2.2))");
+    ASSERT_TRUE(f["fix"].is_object()) << f.dump(2);
+    EXPECT_EQ(f["fix"]["replacement"], "c");
+    EXPECT_TRUE(f["fix"]["verified"].get<bool>()) << f.dump(2);
+    EXPECT_TRUE(f["fix"]["matches"].get<bool>()) << f.dump(2);
+}
+
+// A swap in the bindings file, not in the GLSL: the course's Blinn-Phong program (written
+// outside plumb, tests/data/variants/phong) with its colour and normal samplers given to each
+// other's contract names. The file's own names say so ("colorTexture": "u_normalMap"), so the
+// edit is there, both entries, and verified; the user's file is not written.
+TEST(FragmentFixCli, SwappedBindingsAreFixedInTheBindingsFile) {
+    const std::string dir = caseDir("fix_cli_bindings");
+    const std::string v = std::string(PLUMB_SOURCE_DIR) + "/tests/data/variants/phong";
+    std::string text = readFile(v + "/phong_bindings.json");
+    const size_t colour = text.find("\"colorTexture\": \"u_diffuseMap\"");
+    const size_t normal = text.find("\"normalTexture\": \"u_normalMap\"");
+    ASSERT_NE(colour, std::string::npos) << text;
+    ASSERT_NE(normal, std::string::npos) << text;
+    text.replace(normal, 30, "\"normalTexture\": \"u_diffuseMap\"");
+    text.replace(colour, 30, "\"colorTexture\": \"u_normalMap\"");
+    const std::string bindings = writeText(dir + "/bindings.json", text);
+    const std::string json = dir + "/d.json";
+    const int code = runPlumb("diagnose " + std::string(PLUMB_SOURCE_DIR) +
+                                  "/scenes/diagnose/tangent.json --vert " + v +
+                                  "/phong.vert --frag " + v + "/phong.frag --bindings " + bindings +
+                                  " --output-encoding gamma2.2 --width 48 -q --no-cache -o " + dir +
+                                  "/report --json " + json,
+                              dir);
+    EXPECT_EQ(code, 1) << readFile(dir + "/err.txt") << readFile(dir + "/out.txt");
+    EXPECT_EQ(readFile(bindings), text) << "the user's file was written";
+    const nlohmann::json d = nlohmann::json::parse(readFile(json));
+    ASSERT_FALSE(d["findings"].empty()) << readFile(dir + "/out.txt");
+    const nlohmann::json &f = d["findings"][0];
+    EXPECT_EQ(f["id"], "texture-units-swapped") << f.dump(2);
+    ASSERT_TRUE(f["location"].is_object()) << f.dump(2);
+    EXPECT_EQ(f["location"]["file"], bindings) << f.dump(2);
+    EXPECT_EQ(f["location"]["line"], lineOf(text, "\"colorTexture\"")) << f.dump(2);
+    EXPECT_EQ(f["location"]["text"], "\"colorTexture\": \"u_normalMap\"");
+    ASSERT_TRUE(f["fix"].is_object()) << f.dump(2);
+    EXPECT_EQ(f["fix"]["replacement"], "\"colorTexture\": \"u_diffuseMap\"");
+    EXPECT_EQ(f["fix"]["together"], "`\"normalTexture\": \"u_normalMap\"`");
+    EXPECT_TRUE(f["fix"]["verified"].get<bool>()) << f.dump(2);
+    EXPECT_TRUE(f["fix"]["matches"].get<bool>()) << f.dump(2);
+}
+
+// The sampler names a course or an engine gives, read for the role they say they hold.
+TEST(GlslEdit, SamplerNamesSayTheirRole) {
+    using R = TextureRole;
+    const std::vector<std::pair<std::string, std::optional<R>>> cases = {
+        {"uAlbedoTex", R::BaseColor},
+        {"texture_diffuse1", R::BaseColor},
+        {"u_BaseColorSampler", R::BaseColor},
+        {"texture_couleur", R::BaseColor},
+        {"u_normalMap", R::Normal},
+        {"texture_normale", R::Normal},
+        {"uMetalRoughTex", R::MetallicRoughness},
+        {"ormMap", R::MetallicRoughness},
+        {"uAOTex", R::Occlusion},
+        {"u_OcclusionSampler", R::Occlusion},
+        {"emissiveTexture", R::Emissive},
+        {"uGlowMap", R::Emissive},
+        {"tex0", std::nullopt},
+        {"uAlbedoNormal", std::nullopt},
+        {"aoTexture", R::Occlusion},
+        {"radioTex", std::nullopt}};
+    for (const auto &[name, role] : cases) EXPECT_EQ(roleNamedBy(name), role) << name;
 }
 
 // Bad input: an unwritable --sarif path is refused before any work, with one line naming it,

@@ -105,6 +105,7 @@ int watchAndDiagnose(const GlContext &gl, const Scene &probe, DiagnoseOptions o,
         const std::string stamp = watchStamp(a);
         try {
             if (!a.bindings.empty()) o.raster.bindings = readBindings(a.bindings);
+            o.bindingsPath = a.bindings;
             code = diagnoseOnce(gl, probe, o, a, planted, 2);
         } catch (const InputError &e) {
             std::fprintf(stderr, "plumb: error: %s\n", e.what());
@@ -234,6 +235,7 @@ Command registerDiagnose(CLI::App &app) {
                     }
                 }
                 if (!a->bindings.empty()) o.raster.bindings = readBindings(a->bindings);
+                o.bindingsPath = a->bindings;
                 o.raster.decodeSrgbTextures = a->textureDecode != "manual";
                 o.raster.textureFormat =
                     a->textureFormat == "native" ? TextureFormat::Native : TextureFormat::Float;

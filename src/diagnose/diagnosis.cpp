@@ -35,6 +35,7 @@
 #include "diagnose/vertex_stage.h"
 #include "env/ibl_tables.h"
 #include "raster/egl_context.h"
+#include "raster/shader_contract.h"
 
 namespace plumb {
 
@@ -93,6 +94,7 @@ class Engine {
     void proposeFixes(Diagnosis &d, const VertexStage &vertex);
     std::vector<AppliedEdit> fragmentEdits(const Finding &f, const std::string &source,
                                            std::string &why) const;
+    std::optional<AppliedEdit> bindingsEdit(const Finding &f, bool &first) const;
     // explain()'s steps, in order.
     std::vector<ScoredHypothesis> scoreSingles(const std::vector<Hypothesis> &singles,
                                                Progress &progress);
@@ -192,6 +194,7 @@ Diagnosis Engine::run() {
     progress.done();
     d.cachedRenders = renders_->cachedRenders();
     d.computedRenders = renders_->computedRenders();
+    d.unchangedRenders = renders_->unchangedRenders();
     d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return d;
 }
@@ -237,7 +240,8 @@ void Engine::prepareProbe(ProbeState &ps) {
     const Image *clipped = nullptr;
     for (const ExrLayer &l : rr.layers)
         if (l.name == "clipped") clipped = &l.image;
-    readProgramImage(ps, rr.layers[0].image, clipped, renders_->subsamples(), k_);
+    readProgramImage(ps, rr.layers[0].image, clipped, renders_->subsamples(), k_,
+                     ps.probe.coarse ? probeStride(w_, h_) : 1);
     ps.reference = renders_->render(ps, Mistakes{}, true);
 }
 
@@ -329,7 +333,7 @@ std::vector<AppliedEdit> Engine::fragmentEdits(const Finding &f, const std::stri
         if (any && !out.empty()) {
             AppliedEdit a = out.front();
             a.editedSource = all;
-            a.replacement += " (and every other call of the swapped samplers)";
+            a.together = "every other call of the swapped samplers renamed";
             // Several roles rebound (a swap both ways, a cycle): the renaming of them all is
             // the likely edit; one role: a single call is.
             int rebound = 0;
@@ -340,14 +344,93 @@ std::vector<AppliedEdit> Engine::fragmentEdits(const Finding &f, const std::stri
                 out.push_back(a);
         }
         why = "no texture() call of the swapped samplers in the fragment shader";
+    } else if (f.id == "normal-map-not-remapped" || f.id == "normal-green-flipped") {
+        // At the normal map's read: the remap there (the right code), or the green channel
+        // flipped back (the flip itself may be anywhere after the read; this undoes it).
+        const std::vector<CallSite> sites =
+            findCalls(source, "texture", {name(textureSamplerName(TextureRole::Normal))});
+        const std::string rewrite =
+            f.id == "normal-map-not-remapped"
+                ? "($ * 2.0 - 1.0)"
+                : "($ * vec4(1.0, -1.0, 1.0, 1.0) + vec4(0.0, 1.0, 0.0, 0.0))";
+        for (const CallSite &c : sites) out.push_back(replaceCalls(source, {c}, rewrite));
+        if (sites.size() > 1) out.push_back(replaceCalls(source, sites, rewrite));
+        why = "no texture() call of the normal map's sampler in the fragment shader";
+    } else if (f.id == "uv-v-flipped") {
+        // Every 2D texture read's coordinate flipped back (the flip is in the fragment
+        // shader: the vertex stage's uv is measured right).
+        std::vector<std::string> samplers;
+        for (int r = 0; r < kTextureRoles; ++r)
+            samplers.push_back(name(textureSamplerName(TextureRole(r))));
+        const std::vector<CallSite> sites = findCalls(source, "texture", samplers);
+        if (!sites.empty()) out.push_back(editCalls(source, sites, 1, "vec2(($).x, 1.0 - ($).y)"));
+        why = "no texture() call of the material's samplers in the fragment shader";
+    } else if (f.id == "basecolor-decoded-twice" || f.id == "double-gamma") {
+        // A pow() that decodes (exponent near 2.2) or encodes (near 1 / 2.2) once too often,
+        // found by its constant exponent: the call replaced by its base. For the base colour,
+        // the pow of a colour-texture read first.
+        const bool decode = f.id == "basecolor-decoded-twice";
+        const std::string colour = name(textureSamplerName(TextureRole::BaseColor));
+        const double target = decode ? 2.2 : 1.0 / 2.2;
+        std::vector<std::pair<double, CallSite>> found;  // by |exponent - target|
+        for (const CallSite &c : findCalls(source, "pow")) {
+            const std::optional<double> e = constantValue(argumentText(source, c, 1));
+            if (e && std::abs(*e / target - 1.0) < 0.2) found.push_back({std::abs(*e - target), c});
+        }
+        std::stable_sort(found.begin(), found.end(),
+                         [](const auto &a, const auto &b) { return a.first < b.first; });
+        std::vector<CallSite> reads, others;
+        for (const auto &[distance, c] : found) {
+            const bool ofColour =
+                !findCalls(argumentText(source, c, 0), "texture", {colour}).empty();
+            (decode && ofColour ? reads : others).push_back(c);
+        }
+        for (const std::vector<CallSite> *set : {&reads, &others})
+            for (const CallSite &c : *set) out.push_back(replaceCalls(source, {c}, "$0"));
+        if (!decode && others.size() > 1) out.push_back(replaceCalls(source, others, "$0"));
+        why = decode ? "no pow(..., 2.2) in the fragment shader"
+                     : "no pow(..., 1.0 / 2.2) in the fragment shader";
     } else {
         why =
             "plumb locates the line to change for the vertex stage's findings and for "
-            "reflect-wrong-incident, cubemap-lookup-remapped, prefilter-lod-mapping and "
-            "texture-units-swapped";
+            "reflect-wrong-incident, cubemap-lookup-remapped, prefilter-lod-mapping, "
+            "texture-units-swapped, normal-map-not-remapped, normal-green-flipped, "
+            "uv-v-flipped, basecolor-decoded-twice and double-gamma";
     }
     if (out.size() > 4) out.resize(4);
     return out;
+}
+
+// texture-units-swapped with a bindings file, when the roles read one another's textures as
+// a permutation (a swap, a cycle; not one texture in two roles, which no binding gives): the
+// file with each rebound role's contract name given the sampler the program reads for that
+// role. `first`: the file itself looks wrong (a contract sampler given to a name that says
+// it holds another role, "colorTexture": "uNormalMap"), so it is the likely place.
+std::optional<AppliedEdit> Engine::bindingsEdit(const Finding &f, bool &first) const {
+    first = false;
+    const Mistakes &m = f.mistakes;
+    if (f.id != "texture-units-swapped" || o_.bindingsPath.empty() || !m.texturesRebound())
+        return std::nullopt;
+    bool read[kTextureRoles] = {};
+    for (int r = 0; r < kTextureRoles; ++r) {
+        if (read[int(m.textureRead[r])]) return std::nullopt;  // one texture in two roles
+        read[int(m.textureRead[r])] = true;
+    }
+    std::map<std::string, std::string> values;
+    for (int r = 0; r < kTextureRoles; ++r) {
+        const TextureRole t = m.textureRead[r];
+        if (int(t) == r) continue;
+        const auto wrong = o_.raster.bindings.find(textureSamplerName(t));
+        const auto own = o_.raster.bindings.find(textureSamplerName(TextureRole(r)));
+        if (wrong == o_.raster.bindings.end() || own == o_.raster.bindings.end())
+            return std::nullopt;  // a name the file does not give: the program's default
+        values[textureSamplerName(TextureRole(r))] = wrong->second;
+        const std::optional<TextureRole> named = roleNamedBy(own->second);
+        first = first || (named && *named != TextureRole(r));
+    }
+    AppliedEdit e = editBindings(readSource(o_.bindingsPath), values);
+    if (e.line == 0) return std::nullopt;
+    return e;
 }
 
 // For each finding plumb can locate: the statement or call to change in the user's shader and
@@ -360,8 +443,16 @@ void Engine::proposeFixes(Diagnosis &d, const VertexStage &vertex) {
     static int copies = 0;
     const fs::path dir = fs::temp_directory_path() / ("plumb-edit-" + std::to_string(getpid()) +
                                                       "-" + std::to_string(++copies));
+    // The bugs, not their alternatives ("Also possible"): the vertex stage's findings, and the
+    // chain's steps or, with one bug, the first image finding.
+    const bool chain = std::any_of(d.findings.begin(), d.findings.end(),
+                                   [](const Finding &f) { return f.step > 0; });
+    const auto firstImage =
+        std::find_if(d.findings.begin(), d.findings.end(),
+                     [](const Finding &f) { return !f.vertexStage && f.id != "unused-input"; });
     for (Finding &f : d.findings) {
         if (f.fix || f.id == "unused-input") continue;
+        if (!f.vertexStage && (chain ? f.step == 0 : &f != &*firstImage)) continue;
         std::vector<AppliedEdit> edits;
         std::string why;
         bool inVertex = false;
@@ -379,20 +470,36 @@ void Engine::proposeFixes(Diagnosis &d, const VertexStage &vertex) {
         } else {
             edits = fragmentEdits(f, fragSource, why);
         }
-        const std::string &file = inVertex ? o_.raster.vertPath : o_.raster.fragPath;
+        // The bindings file's edit (texture-units-swapped), first where the file gives a
+        // contract sampler to a name that says it holds another role's texture.
+        size_t bindingsAt = edits.size() + 1;  // the bindings file's edit's index, if any
+        bool bindingsFirst = false;
+        if (!inVertex)
+            if (std::optional<AppliedEdit> b = bindingsEdit(f, bindingsFirst)) {
+                bindingsAt = bindingsFirst ? 0 : edits.size();
+                edits.insert(edits.begin() + long(bindingsAt), *b);
+            }
         Finding::Fix fix;
         fix.note = why;
         for (size_t k = 0; k < edits.size(); ++k) {
             const AppliedEdit &e = edits[k];
+            const bool inBindings = k == bindingsAt;
+            const std::string &file = inVertex     ? o_.raster.vertPath
+                                      : inBindings ? o_.bindingsPath
+                                                   : o_.raster.fragPath;
             std::error_code ec;
             fs::create_directories(dir, ec);
             const fs::path copy = dir / fs::path(file).filename();
             DiagnoseOptions o = o_;
-            (inVertex ? o.raster.vertPath : o.raster.fragPath) = copy.string();
+            if (inBindings)
+                o.bindingsPath = copy.string();
+            else
+                (inVertex ? o.raster.vertPath : o.raster.fragPath) = copy.string();
             o.verifyingEdit = true;
             o.quiet = true;
             Finding::Fix tried;
             tried.replacement = e.replacement;
+            tried.together = e.together;
             std::string text = e.editedSource;
             std::ofstream(copy, std::ios::binary) << text;
             // An edit of the vertex shader may leave another assignment that the same bug
@@ -413,12 +520,20 @@ void Engine::proposeFixes(Diagnosis &d, const VertexStage &vertex) {
                 tried.together += (tried.together.empty() ? "" : ", ") + more;
                 std::ofstream(copy, std::ios::binary) << text;
             }
+            bool noNewFinding = false;  // what the copy still has, the original had too
             try {
                 Warnings ignored;
+                if (inBindings) o.raster.bindings = readBindings(o.bindingsPath);
                 const Diagnosis again = plumb::diagnose(gl_, scene_, o, ignored);
                 std::vector<std::string> left;
-                for (const Finding &g : again.findings)
-                    if (g.id != "unused-input") left.push_back(g.id);
+                noNewFinding = true;
+                for (const Finding &g : again.findings) {
+                    if (g.id == "unused-input") continue;
+                    left.push_back(g.id);
+                    noNewFinding =
+                        noNewFinding && std::any_of(d.findings.begin(), d.findings.end(),
+                                                    [&](const Finding &x) { return x.id == g.id; });
+                }
                 tried.verified = again.shadingJudged &&
                                  std::find(left.begin(), left.end(), f.id) == left.end() &&
                                  again.errorBefore < d.errorBefore + o_.budget;
@@ -432,12 +547,17 @@ void Engine::proposeFixes(Diagnosis &d, const VertexStage &vertex) {
                 tried.note = std::string("the edited copy does not run: ") + x.what();
             }
             fs::remove_all(dir, ec);
-            if (tried.verified || k == 0) {
+            // The first candidate that removes the finding and shows no new one (the copy
+            // matches, or has only the program's other findings); else the verified one that
+            // leaves the least error; else the first tried, with why it failed.
+            const bool better =
+                k == 0 || (tried.verified && (!fix.verified || tried.errorAfter < fix.errorAfter));
+            if (better) {
                 fix = tried;
                 f.location =
                     Finding::Location{file, e.line, e.column, e.endLine, e.endColumn, e.text};
             }
-            if (tried.verified) break;
+            if (tried.verified && noNewFinding) break;
         }
         f.fix = fix;
     }
@@ -998,7 +1118,8 @@ void Engine::addImages(Diagnosis &d, const Mistakes &best) {
     for (ProbeState &ps : probes_)
         d.probes.push_back(probeImages(ps, exactRender(ps, best), best, cap_));
     const StereoNormals &test = stereoOfProgram();
-    if (test.valid > 0) d.probes.push_back(stereoImages(test, stereoOfReference(), w_, h_));
+    if (test.valid > 0)
+        d.probes.push_back(stereoImages(test, stereoOfReference(), w_, h_, probeStride(w_, h_)));
 }
 
 HypothesisScore Engine::score(const Hypothesis &h) {

@@ -74,6 +74,9 @@ struct DiagnoseOptions {
     // That nested diagnosis of an edited copy: it proposes no edit and lists nothing a
     // passing run could not see (only its findings and error are read).
     bool verifyingEdit = false;
+    // The bindings file raster.bindings was read from ("" when none): an edit may be there
+    // (texture-units-swapped: the contract's samplers given to the wrong names).
+    std::string bindingsPath;
 };
 
 struct ProbeImages {
@@ -130,6 +133,7 @@ struct Diagnosis {
     std::vector<ProbeImages> probes;
     int hypotheses = 0;  // hypotheses scored (singles, fits, pairs)
     int cachedRenders = 0, computedRenders = 0;
+    int unchangedRenders = 0;  // the reference's shading points: its image, not shaded
     double seconds = 0;
     // Per probe with outright failures (empty when there are none).
     std::vector<ProbeFailure> failures;

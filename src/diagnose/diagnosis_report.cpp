@@ -149,10 +149,13 @@ nlohmann::json diagnosisToJson(const Diagnosis &d) {
         if (!p.summaryOnly)
             j["probes"].push_back({{"name", p.name},
                                    {"description", p.description},
+                                   {"resolution", {p.test.width, p.test.height}},
                                    {"errorBefore", p.errorBefore},
                                    {"errorAfter", p.errorAfter}});
     j["hypotheses"] = d.hypotheses;
-    j["renders"] = {{"cached", d.cachedRenders}, {"computed", d.computedRenders}};
+    j["renders"] = {{"cached", d.cachedRenders},
+                    {"computed", d.computedRenders},
+                    {"unchanged", d.unchangedRenders}};
     j["seconds"] = d.seconds;
     return j;
 }
@@ -620,8 +623,8 @@ void writeDiagnosisReport(const std::string &dir, const Diagnosis &d, const std:
         h << "</div></div>";
     }
     h << "<p>" << d.hypotheses << " hypotheses scored; hypothesis renders: " << d.cachedRenders
-      << " from the cache, " << d.computedRenders << " computed; " << d.seconds
-      << " s.</p></body></html>";
+      << " from the cache, " << d.computedRenders << " computed, " << d.unchangedRenders
+      << " the reference's (same shading points); " << d.seconds << " s.</p></body></html>";
     writeText((root / "index.html").string(), h.str());
     writeText((root / "diagnosis.json").string(), diagnosisToJson(d).dump(2) + "\n");
 }

@@ -24,8 +24,9 @@ const char *headlineName(Headline h);  // "match", "mismatch", "partial", "expla
 //  "findings": [{"id", "detail", "stage", "errorBefore", "errorAfter", "worsens",
 //  "evidence"}, ...],
 //  "inputs": [...stage-1 findings...], "ranking": [{"id", "detail", "error",
-//  "perProbe": {probe: e}}], "probes": [{"name", "description", "errorBefore",
-//  "errorAfter"}], "hypotheses", "renders": {"cached", "computed"}, "seconds"}
+//  "perProbe": {probe: e}}], "probes": [{"name", "description", "resolution": [w, h] (of the
+//  pixel grid measured), "errorBefore",
+//  "errorAfter"}], "hypotheses", "renders": {"cached", "computed", "unchanged"}, "seconds"}
 nlohmann::json diagnosisToJson(const Diagnosis &d);
 
 // The terminal summary: the most likely finding in one sentence, then the others.

@@ -193,4 +193,217 @@ AppliedEdit editCalls(const std::string &source, const std::vector<CallSite> &si
     return a;
 }
 
+std::string argumentText(const std::string &source, const CallSite &c, size_t k) {
+    if (k >= c.args.size()) return "";
+    return source.substr(c.args[k].first, c.args[k].second - c.args[k].first);
+}
+
+AppliedEdit replaceCalls(const std::string &source, const std::vector<CallSite> &sites,
+                         const std::string &rewrite) {
+    AppliedEdit a;
+    if (sites.empty()) return a;
+    auto rewritten = [&](const CallSite &c) {
+        std::string r;
+        for (size_t p = 0; p < rewrite.size(); ++p) {
+            if (rewrite[p] != '$') {
+                r += rewrite[p];
+                continue;
+            }
+            if (p + 1 < rewrite.size() && std::isdigit(static_cast<unsigned char>(rewrite[p + 1])))
+                r += argumentText(source, c, size_t(rewrite[++p] - '0'));
+            else
+                r += source.substr(c.begin, c.end - c.begin);
+        }
+        return r;
+    };
+    std::vector<CallSite> ordered = sites;
+    std::sort(ordered.begin(), ordered.end(),
+              [](const CallSite &x, const CallSite &y) { return x.begin < y.begin; });
+    std::string edited = source;
+    for (auto c = ordered.rbegin(); c != ordered.rend(); ++c)
+        edited.replace(c->begin, c->end - c->begin, rewritten(*c));
+    const CallSite &first = ordered.front();
+    a.line = first.line;
+    a.column = first.column;
+    a.endLine = first.endLine;
+    a.endColumn = first.endColumn;
+    a.text = collapseSpace(source.substr(first.begin, first.end - first.begin));
+    a.replacement = collapseSpace(rewritten(first));
+    a.editedSource = edited;
+    return a;
+}
+
+namespace {
+
+// A recursive-descent reading of constantValue's grammar over the tokens [i, end).
+struct ConstantReader {
+    const std::string &text;
+    const std::vector<GlslToken> &t;
+    size_t i = 0;
+
+    bool punct(const char *p) {
+        if (isPunct(text, t, i, p)) return ++i, true;
+        return false;
+    }
+    std::optional<double> sum() {
+        std::optional<double> v = product();
+        while (v) {
+            if (punct("+")) {
+                const auto r = product();
+                v = r ? std::optional<double>(*v + *r) : std::nullopt;
+            } else if (punct("-")) {
+                const auto r = product();
+                v = r ? std::optional<double>(*v - *r) : std::nullopt;
+            } else {
+                break;
+            }
+        }
+        return v;
+    }
+    std::optional<double> product() {
+        std::optional<double> v = unary();
+        while (v) {
+            if (punct("*")) {
+                const auto r = unary();
+                v = r ? std::optional<double>(*v * *r) : std::nullopt;
+            } else if (punct("/")) {
+                const auto r = unary();
+                v = r && *r != 0 ? std::optional<double>(*v / *r) : std::nullopt;
+            } else {
+                break;
+            }
+        }
+        return v;
+    }
+    std::optional<double> unary() {
+        if (punct("-")) {
+            const auto v = unary();
+            return v ? std::optional<double>(-*v) : std::nullopt;
+        }
+        if (punct("+")) return unary();
+        return primary();
+    }
+    std::optional<double> primary() {
+        if (i >= t.size()) return std::nullopt;
+        const GlslToken &k = t[i];
+        if (k.kind == GlslToken::Kind::Number) {
+            ++i;
+            std::string n = tokenText(text, k);
+            if (!n.empty() && (n.back() == 'f' || n.back() == 'F')) n.pop_back();
+            try {
+                size_t used = 0;
+                const double v = std::stod(n, &used);
+                return used == n.size() ? std::optional<double>(v) : std::nullopt;
+            } catch (const std::exception &) {
+                return std::nullopt;
+            }
+        }
+        if (punct("(")) {
+            const auto v = sum();
+            return v && punct(")") ? v : std::nullopt;
+        }
+        if (k.kind == GlslToken::Kind::Identifier) {
+            const std::string name = tokenText(text, k);
+            if (name != "float" && name != "vec2" && name != "vec3" && name != "vec4")
+                return std::nullopt;
+            ++i;
+            if (!punct("(")) return std::nullopt;
+            std::optional<double> v = sum();
+            while (v && punct(",")) {
+                const auto next = sum();
+                if (!next || *next != *v) return std::nullopt;
+            }
+            return v && punct(")") ? v : std::nullopt;
+        }
+        return std::nullopt;
+    }
+};
+
+}  // namespace
+
+AppliedEdit editBindings(const std::string &text,
+                         const std::map<std::string, std::string> &values) {
+    AppliedEdit a;
+    // Each entry's value span, found as the key's string, a colon, the value's string.
+    struct Span {
+        size_t keyBegin, valueBegin, valueEnd;  // the value without its quotes
+    };
+    std::vector<std::pair<Span, std::string>> spans;
+    for (const auto &[key, value] : values) {
+        const std::string quoted = "\"" + key + "\"";
+        size_t k = text.find(quoted);
+        if (k == std::string::npos) return AppliedEdit{};
+        size_t p = text.find_first_not_of(" \t\r\n", k + quoted.size());
+        if (p == std::string::npos || text[p] != ':') return AppliedEdit{};
+        p = text.find_first_not_of(" \t\r\n", p + 1);
+        if (p == std::string::npos || text[p] != '"') return AppliedEdit{};
+        const size_t end = text.find('"', p + 1);
+        if (end == std::string::npos) return AppliedEdit{};
+        spans.push_back({{k, p + 1, end}, value});
+    }
+    if (spans.empty()) return a;
+    std::sort(spans.begin(), spans.end(),
+              [](const auto &x, const auto &y) { return x.first.keyBegin < y.first.keyBegin; });
+    std::string edited = text;
+    for (auto s = spans.rbegin(); s != spans.rend(); ++s)
+        edited.replace(s->first.valueBegin, s->first.valueEnd - s->first.valueBegin, s->second);
+    const Span &first = spans.front().first;
+    const size_t lineStart = text.rfind('\n', first.keyBegin);
+    a.line = 1 + int(std::count(text.begin(), text.begin() + long(first.keyBegin), '\n'));
+    a.column = int(first.keyBegin - (lineStart == std::string::npos ? 0 : lineStart + 1)) + 1;
+    a.endLine = a.line;
+    a.endColumn = a.column + int(first.valueEnd + 1 - first.keyBegin);
+    a.text = text.substr(first.keyBegin, first.valueEnd + 1 - first.keyBegin);
+    auto entry = [&](const std::pair<Span, std::string> &s) {
+        return text.substr(s.first.keyBegin, s.first.valueBegin - s.first.keyBegin) + s.second +
+               "\"";
+    };
+    a.replacement = entry(spans.front());
+    for (size_t i = 1; i < spans.size(); ++i)
+        a.together += std::string(a.together.empty() ? "" : ", ") + "`" + entry(spans[i]) + "`";
+    a.editedSource = edited;
+    return a;
+}
+
+std::optional<TextureRole> roleNamedBy(const std::string &samplerName) {
+    // The name's words, lower case: split at '_', digits and lower-to-upper steps.
+    std::vector<std::string> words(1);
+    for (size_t i = 0; i < samplerName.size(); ++i) {
+        const unsigned char c = static_cast<unsigned char>(samplerName[i]);
+        // "uAlbedo" -> u, albedo; "uAOTex" -> u, ao, tex (an acronym ends before a word).
+        const auto at = [&](size_t j) { return static_cast<unsigned char>(samplerName[j]); };
+        const bool step =
+            i > 0 && std::isupper(c) &&
+            (std::islower(at(i - 1)) ||
+             (std::isupper(at(i - 1)) && i + 1 < samplerName.size() && std::islower(at(i + 1))));
+        if (!std::isalpha(c) || step) words.emplace_back();
+        if (std::isalpha(c)) words.back() += char(std::tolower(c));
+    }
+    // Words a course or an engine uses for each role (English and French); a word counts
+    // when it starts with one of them ("normale", "albedomap").
+    static const std::vector<std::pair<TextureRole, std::vector<std::string>>> kWords = {
+        {TextureRole::BaseColor, {"albedo", "color", "colour", "couleur", "diffuse", "base"}},
+        {TextureRole::MetallicRoughness, {"metal", "rough", "orm", "arm", "mr"}},
+        {TextureRole::Normal, {"normal", "bump", "nrm"}},
+        {TextureRole::Occlusion, {"ao", "occlusion"}},
+        {TextureRole::Emissive, {"emissi", "emission", "glow"}},
+    };
+    std::optional<TextureRole> found;
+    for (const auto &[role, list] : kWords)
+        for (const std::string &w : words)
+            for (const std::string &prefix : list)
+                if (w.rfind(prefix, 0) == 0 && (prefix.size() > 2 || w == prefix)) {
+                    if (found && *found != role) return std::nullopt;
+                    found = role;
+                }
+    return found;
+}
+
+std::optional<double> constantValue(const std::string &expression) {
+    const std::vector<GlslToken> t = tokenizeGlsl(expression);
+    ConstantReader r{expression, t};
+    const std::optional<double> v = r.sum();
+    return v && r.i == t.size() ? v : std::nullopt;
+}
+
 }  // namespace plumb

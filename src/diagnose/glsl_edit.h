@@ -7,10 +7,13 @@
 // and an edit is "verified" only when the finding is gone from the copy's diagnosis.
 #pragma once
 
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "diagnose/vertex_stage.h"
+#include "materials/mistakes.h"
 
 namespace plumb {
 
@@ -20,6 +23,7 @@ struct AppliedEdit {
     std::string text;                // the statement as written: "vs_out.Normal = aNormal;"
     std::string replacement;   // the statement as edited: "vs_out.Normal = normalMatrix * aNormal;"
     std::string editedSource;  // the whole file with the edit (and the declarations) applied
+    std::string together;      // the edit's other changes, when it makes several: "`a` -> `b`"
 };
 
 // Every plain assignment to `edit.target` in `source` (`target = ...;` or `block.target =
@@ -44,5 +48,29 @@ std::vector<CallSite> findCalls(const std::string &source, const std::string &fu
 // first call before and after. `declare` as for applyVertexEdit.
 AppliedEdit editCalls(const std::string &source, const std::vector<CallSite> &sites, size_t arg,
                       const std::string &rewrite, const std::vector<std::string> &declare = {});
+
+// The calls `sites` (of one text, none inside another) each replaced by `rewrite`, all at once
+// ("$": the call as written; "$0", "$1", ...: its arguments); location, text and replacement
+// as for editCalls.
+AppliedEdit replaceCalls(const std::string &source, const std::vector<CallSite> &sites,
+                         const std::string &rewrite);
+
+// The value of a constant scalar expression as GLSL writes one: numbers (a `f` suffix too),
+// unary minus, + - * / and parentheses, and float(x) or vecN(x, ...) whose components are
+// all equal (vec3(1.0 / 2.2)). None for anything else (a name, a call, unequal components).
+std::optional<double> constantValue(const std::string &expression);
+
+// The bindings file `text` (JSON, docs/CONTRACT.md) with each contract name of `values`
+// mapped to its new program name: the location is the first changed entry's, `text` and
+// `replacement` that entry before and after. Empty (line 0) when an entry is not found as
+// `"name": "value"`.
+AppliedEdit editBindings(const std::string &text, const std::map<std::string, std::string> &values);
+
+// The texture role a program's sampler name says it holds, by the words in it ("uAlbedoTex",
+// "texture_normale", "u_MetalRoughSampler"); none when it names none or several.
+std::optional<TextureRole> roleNamedBy(const std::string &samplerName);
+
+// The text of call `c`'s argument `k` in `source`.
+std::string argumentText(const std::string &source, const CallSite &c, size_t k);
 
 }  // namespace plumb

@@ -324,6 +324,20 @@ bool touchesShadingPoint(const Mistakes &m) {
     return m.texturesRebound() || m.channelsSwapped();
 }
 
+bool actsOnlyOnShadingPoints(const Mistakes &m) {
+    Mistakes rest = m;
+    for (MistakeId id :
+         {M::UvVFlipped, M::NormalMatrixMissing, M::NormalGreenFlipped, M::TangentHandednessIgnored,
+          M::NormalMapNotRemapped, M::TbnNotOrthogonalized, M::TbnTransposed,
+          M::BasecolorDecodedTwice, M::OcclusionStrengthIgnored, M::TextureUnitsSwapped,
+          M::OrmChannelsSwapped})
+        rest.set(id, false);
+    const Mistakes none;
+    std::copy(std::begin(none.textureRead), std::end(none.textureRead), rest.textureRead);
+    std::copy(std::begin(none.ormChannel), std::end(none.ormChannel), rest.ormChannel);
+    return renderKey(rest) == renderKey(none);
+}
+
 // "01234" for the reference: the texture each role reads.
 std::string textureReadKey(const Mistakes &m) {
     std::string s;
@@ -354,14 +368,17 @@ std::string renderKey(const Mistakes &m) {
 }
 
 // Light mistakes need lights, cube-lookup mistakes an environment that varies with
-// direction, the IBL terms any environment. Reusing the reference render on the other
-// probes is exactly what the re-shade would give, and saves most of the cube
+// direction, the IBL terms an environment that is not black. Reusing the reference render on the
+// other probes is what the re-shade would give (to float rounding: tests/diagnose_test.cpp
+// HypothesisShading.RenderShortcutsMatchTheKernels), and saves most of the cube
 // permutations' renders.
 bool mayChange(const Mistakes &m, const Scene &probe) {
     const bool lights = !probe.lights.empty();
     const Environment &env = probe.environment;
     const bool constantEnv = env.kind == Environment::Kind::Constant;
-    bool lightOnly = true, cubeOnly = true;
+    // A black environment: every IBL term is 0 x (finite factors), whatever those factors.
+    const bool blackEnv = constantEnv && env.constant == glm::vec3(0.f);
+    bool lightOnly = true, cubeOnly = true, iblOnly = true;
     bool anyOn = false;
     for (int i = 0; i < int(MistakeId::Count); ++i) {
         if (!m.on[i]) continue;
@@ -376,19 +393,24 @@ bool mayChange(const Mistakes &m, const Scene &probe) {
         // The environment's directions and levels: nothing changes under a constant one.
         const bool cube = id == M::CubemapLookupRemapped || id == M::ReflectWrongIncident ||
                           id == M::PrefilterLodMapping;
+        // The IBL terms' own factors (materials/pbr_ibl.h, brdf.h's iblSplitSum forms).
+        const bool ibl = cube || id == M::KDirectUnderIbl || id == M::IblDiffuseMissingKd ||
+                         id == M::LutAxesSwapped || id == M::IrradianceExtraInvPi;
         lightOnly = lightOnly && light;
         cubeOnly = cubeOnly && cube;
+        iblOnly = iblOnly && ibl;
     }
     const Mistakes none;
     // alpha (in D), the Lambert scale and the falloff: the lights' terms only.
     if (m.alphaPower != none.alphaPower || m.lambertScale != none.lambertScale ||
         m.attenuationPower != none.attenuationPower || m.attenuationLinear != 0.f ||
         m.attenuationQuadratic != 0.f)
-        anyOn = true, cubeOnly = false;
+        anyOn = true, cubeOnly = iblOnly = false;
     if (m.irradianceScale != none.irradianceScale) anyOn = true, lightOnly = cubeOnly = false;
     if (!anyOn) return true;
     if (lightOnly && !lights) return false;
     if (cubeOnly && constantEnv) return false;
+    if (iblOnly && blackEnv) return false;
     return true;
 }
 

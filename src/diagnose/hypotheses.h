@@ -53,6 +53,10 @@ std::string textureBindingsDetail(const Mistakes &m);
 // Whether `m` changes the shading point itself (its normal, UV or material inputs), so the
 // reference's shading points cannot be reused.
 bool touchesShadingPoint(const Mistakes &m);
+// Whether every switch of `m` acts in makeShadingPoint (integrators/shading_point.cpp) and
+// nowhere else: then the kernels see the reference's inputs wherever the shading points are
+// the reference's.
+bool actsOnlyOnShadingPoints(const Mistakes &m);
 
 // A stable text of the switches that change a render (the cache key's hypothesis part).
 std::string renderKey(const Mistakes &m);

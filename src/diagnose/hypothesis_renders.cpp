@@ -2,6 +2,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <atomic>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -86,6 +88,7 @@ void HypothesisRenderer::prepareLutKDirect() {
 const Image &HypothesisRenderer::render(ProbeState &ps, const Mistakes &m, bool exact) {
     const std::string rk = renderKey(m) + (withEmission_ ? " with-emission" : "");
     auto it = ps.renders.find(rk);
+    if (it != ps.renders.end() && it->second.reference) return ps.reference;
     if (it != ps.renders.end() && (it->second.exact || !exact)) return it->second.image;
     // The mask is part of the key: only measured pixels are shaded.
     // The probe by its content, not only its name: a probe whose definition changed
@@ -102,10 +105,15 @@ const Image &HypothesisRenderer::render(ProbeState &ps, const Mistakes &m, bool 
             ++cached_;
             return ps.renders[rk] = {std::move(*img), false}, ps.renders[rk].image;
         }
-    Image img = shadeAll(ps, m);
+    std::optional<Image> img = shadeAll(ps, m);
+    if (!img) {  // the reference's shading points: the reference's image, exactly
+        ++unchanged_;
+        ps.renders[rk] = {Image(), true, true};
+        return ps.reference;
+    }
     ++computed_;
-    if (it == ps.renders.end()) cache_.store(key, img);
-    ps.renders[rk] = {std::move(img), true};
+    if (it == ps.renders.end()) cache_.store(key, *img);
+    ps.renders[rk] = {std::move(*img), true};
     return ps.renders[rk].image;
 }
 
@@ -113,17 +121,68 @@ void HypothesisRenderer::buildReferencePoints(ProbeState &ps) const {
     if (!ps.refPoints.empty()) return;
     const Scene &s = ps.probe.scene;
     ps.refPoints.resize(subs_.size());
+    const size_t kk = size_t(k_) * k_;
     tbb::parallel_for(size_t(0), subs_.size(), [&](size_t i) {
-        if (subs_[i].surface)
+        const int pixel = int(i / kk);
+        if (subs_[i].surface && onProbeGrid(pixel % w_, pixel / w_, ps.mask.stride))
             ps.refPoints[i] = makeShadingPoint(s, subs_[i].hit, subs_[i].dir, options_.inputs);
     });
 }
 
-Image HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes &m) const {
+namespace {
+
+bool sameBits(const void *a, const void *b, size_t n) {
+    return std::memcmp(a, b, n) == 0;
+}
+
+// Bit for bit (a NaN equals itself), member by member: the padding is not compared.
+bool samePoint(const ShadingPoint &a, const ShadingPoint &b) {
+    return sameBits(&a.p, &b.p, sizeof a.p) && sameBits(&a.ng, &b.ng, sizeof a.ng) &&
+           sameBits(&a.nInterp, &b.nInterp, sizeof a.nInterp) && sameBits(&a.n, &b.n, sizeof a.n) &&
+           sameBits(&a.tangent, &b.tangent, sizeof a.tangent) &&
+           sameBits(&a.uv, &b.uv, sizeof a.uv) && a.frontFacing == b.frontFacing &&
+           a.instance == b.instance && a.mesh == b.mesh && a.material == b.material &&
+           a.objectId == b.objectId && sameBits(&a.baseColor, &b.baseColor, sizeof a.baseColor) &&
+           sameBits(&a.alpha, &b.alpha, sizeof a.alpha) &&
+           sameBits(&a.metallic, &b.metallic, sizeof a.metallic) &&
+           sameBits(&a.perceptualRoughness, &b.perceptualRoughness, sizeof a.perceptualRoughness) &&
+           sameBits(&a.occlusion, &b.occlusion, sizeof a.occlusion) &&
+           sameBits(&a.emission, &b.emission, sizeof a.emission) &&
+           sameBits(&a.specularFactor, &b.specularFactor, sizeof a.specularFactor);
+}
+
+}  // namespace
+
+std::optional<Image> HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes &m) {
     const Scene &s = ps.probe.scene;
     const RenderContext ctx{s, camera_, accel_, nullptr, ps.hasTables ? &ps.tables : nullptr};
     RenderOptions ro = options_;
     if (withEmission_) ro.inputs.emission = ro.inputs.emissiveTexture = true;
+    // The shading points: the reference's, or remade where `m` acts on them. A hypothesis
+    // that acts on nothing else and remakes every measured point as the reference's (a
+    // texture swap where the probe binds neither texture, a channel mix-up without a packed
+    // texture) is the reference: the kernels get the same inputs.
+    const bool remake = touchesShadingPoint(m) || withEmission_;
+    const size_t kk = size_t(k_) * k_;
+    buildReferencePoints(ps);
+    const std::vector<ShadingPoint> *points = &ps.refPoints;
+    if (remake) {
+        points_.resize(subs_.size());
+        tbb::parallel_for(size_t(0), subs_.size(), [&](size_t i) {
+            if (subs_[i].surface && ps.mask.on[i / kk])
+                points_[i] = makeShadingPoint(s, subs_[i].hit, subs_[i].dir, ro.inputs, &m);
+        });
+        points = &points_;
+        if (!withEmission_ && actsOnlyOnShadingPoints(m)) {
+            std::atomic<bool> differs{false};
+            tbb::parallel_for(size_t(0), subs_.size(), [&](size_t i) {
+                if (subs_[i].surface && ps.mask.on[i / kk] &&
+                    !samePoint(points_[i], ps.refPoints[i]))
+                    differs.store(true, std::memory_order_relaxed);
+            });
+            if (!differs) return std::nullopt;
+        }
+    }
     FrameInputs frame = frameInputs(ctx, ro.inputs);
     if (!lutKDirect_.empty()) frame.brdfLutKDirect = &lutKDirect_;
     // view-space-mixed (materials/mistakes.h): the lights brought to view space (GLSL twin in
@@ -134,9 +193,6 @@ Image HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes &m) const {
         for (FrameLight &l : frame.lights)
             if (l.type != LightType::Directional)
                 l.position = glm::vec3(camera_.view() * glm::vec4(l.position, 1.f));
-    const bool remake = touchesShadingPoint(m) || withEmission_;
-    const size_t kk = size_t(k_) * k_;
-    if (!remake) buildReferencePoints(ps);
     Image img(w_, h_, 3);
     tbb::parallel_for(0, h_, [&](int y) {
         for (int x = 0; x < w_; ++x) {
@@ -145,9 +201,7 @@ Image HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes &m) const {
             glm::vec3 sum(0.f);
             for (size_t j = 0; j < kk; ++j) {
                 const SubSample &sub = subs_[i * kk + j];
-                const ShadingPoint sp = remake
-                                            ? makeShadingPoint(s, sub.hit, sub.dir, ro.inputs, &m)
-                                            : ps.refPoints[i * kk + j];
+                const ShadingPoint &sp = (*points)[i * kk + j];
                 sum += shadeHypothesis(ro.model, frame, sp,
                                        cameraAtOrigin ? glm::normalize(-sp.p) : -sub.dir, m);
             }

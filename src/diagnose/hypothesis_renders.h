@@ -5,6 +5,7 @@
 // in this file's .cpp, so a change of that interface is one edit here.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,11 +35,15 @@ class HypothesisRenderer {
     void setWithEmission(bool on) { withEmission_ = on; }
     int cachedRenders() const { return cached_; }
     int computedRenders() const { return computed_; }
+    // Renders that needed no shading: their shading points were the reference's.
+    int unchangedRenders() const { return unchanged_; }
 
   private:
     void traceSubsamples();
     void prepareLutKDirect();
-    Image shadeAll(ProbeState &ps, const Mistakes &m) const;
+    // The render of `ps` with `m`; none where it is the reference's exactly (shadeAll's
+    // comment says when that is known without shading).
+    std::optional<Image> shadeAll(ProbeState &ps, const Mistakes &m);
 
     const Scene &scene_;
     const Camera &camera_;
@@ -50,7 +55,8 @@ class HypothesisRenderer {
     std::string keyBase_;  // the cache key's part common to every render
     Image lutKDirect_;
     bool withEmission_ = false;
-    int cached_ = 0, computed_ = 0;
+    std::vector<ShadingPoint> points_;  // a remade render's shading points (reused)
+    int cached_ = 0, computed_ = 0, unchanged_ = 0;
 };
 
 // A reference colour as the program with output mistakes `m` writes it, after the clamp

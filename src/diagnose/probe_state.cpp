@@ -8,11 +8,12 @@
 namespace plumb::diagnose_detail {
 
 void readProgramImage(ProbeState &ps, const Image &beauty, const Image *clipped,
-                      const std::vector<SubSample> &subs, int k) {
+                      const std::vector<SubSample> &subs, int k, int stride) {
     const int w = beauty.width, h = beauty.height;
     ps.test = Image(w, h, 3);
     ps.mask.on.assign(size_t(w) * h, 0);
     ps.mask.count = 0;
+    ps.mask.stride = stride;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const size_t i = size_t(y) * w + x;
@@ -33,11 +34,25 @@ void readProgramImage(ProbeState &ps, const Image &beauty, const Image *clipped,
                 ++ps.failure.coverage;
             else if (surfaces > 0 && (!finite || negative))
                 ++ps.failure.nonFinite;
-            if (geometry && finite && !negative && !clip) {
+            if (geometry && finite && !negative && !clip && onProbeGrid(x, y, stride)) {
                 ps.mask.on[i] = 1;
                 ++ps.mask.count;
             }
         }
+}
+
+Image probeGridImage(const Image &img, int stride) {
+    if (stride <= 1) return img;
+    const int w = (img.width - stride / 2 + stride - 1) / stride,
+              h = (img.height - stride / 2 + stride - 1) / stride;
+    Image out(std::max(w, 1), std::max(h, 1), img.channels);
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            const int sx = std::min(x * stride + stride / 2, img.width - 1),
+                      sy = std::min(y * stride + stride / 2, img.height - 1);
+            std::copy_n(img.at(sx, sy), img.channels, out.at(x, y));
+        }
+    return out;
 }
 
 }  // namespace plumb::diagnose_detail

@@ -23,10 +23,12 @@ struct SubSample {
     bool surface = false;
 };
 
-// The pixels the error measure reads: geometry in both images, finite, not clipped.
+// The pixels the error measure reads: geometry in both images, finite, not clipped, on the
+// probe's grid (every stride-th pixel in x and y, the centre one of each stride x stride cell).
 struct ProbeMask {
     std::vector<uint8_t> on;
     size_t count = 0;
+    int stride = 1;
 };
 
 struct ProbeState {
@@ -38,8 +40,9 @@ struct ProbeState {
     Image reference;                      // RGB, the reference with no switch
     std::vector<ShadingPoint> refPoints;  // per sub-sample, lazily built
     struct Render {
-        Image image;         // RGB before the output transform
-        bool exact = false;  // shaded in this run (not from the half-precision cache)
+        Image image;             // RGB before the output transform
+        bool exact = false;      // shaded in this run (not from the half-precision cache)
+        bool reference = false;  // the reference's image (ProbeState::reference), not shaded
     };
     std::map<std::string, Render> renders;  // by renderKey
     std::string contentHash;                // of probe.scene, for the disk cache's keys
@@ -50,8 +53,16 @@ struct ProbeState {
 
 // Sets ps.test, ps.mask and ps.failure from the program's RGBA `beauty` and its
 // `clipped` layer (null when there is none), against the camera sub-samples `subs` (k x k
-// per pixel, row-major pixels).
+// per pixel, row-major pixels). The mask keeps the grid of `stride`; the outright failures
+// are counted on every pixel.
 void readProgramImage(ProbeState &ps, const Image &beauty, const Image *clipped,
-                      const std::vector<SubSample> &subs, int k);
+                      const std::vector<SubSample> &subs, int k, int stride = 1);
+
+// Whether pixel (x, y) lies on the grid of `stride` (always, for stride 1).
+inline bool onProbeGrid(int x, int y, int stride) {
+    return x % stride == stride / 2 && y % stride == stride / 2;
+}
+// The pixels of `img` on the grid of `stride`, as an image of their own (itself for 1).
+Image probeGridImage(const Image &img, int stride);
 
 }  // namespace plumb::diagnose_detail

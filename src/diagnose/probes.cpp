@@ -303,6 +303,10 @@ std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs) {
         p.scene.lights.clear();
         probes.push_back(std::move(p));
     }
+    // The scene and its own lights keep the user's resolution (a bug on one small object
+    // shows there); the other probes' evidence (a normal per pixel, a tilt, a channel) needs
+    // far fewer pixels.
+    for (Probe &p : probes) p.coarse = p.name != "scene" && p.name != "lights";
     return probes;
 }
 

@@ -40,6 +40,7 @@
 //                shows, whether or not the scene has packed textures
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -65,7 +66,16 @@ struct Probe {
     Scene scene;                  // the probe's scene (geometry and camera are the user's)
     bool decodesNormals = false;  // linear-env family with specularFactor 0: n = 3 (c - 0.5)
     bool stereo = false;          // one of the photometric-stereo set (scene.lights[0])
+    bool coarse = false;          // may be measured on a coarser pixel grid (kProbeMinSize)
 };
+
+// The coarse probes are measured on every s-th pixel of the user's image in x and y, the
+// largest s that keeps at least this many of them across the image's short side (s = 1 up to
+// twice this size): docs/PERFORMANCE.md "Probe resolution".
+inline constexpr int kProbeMinSize = 96;
+inline int probeStride(int width, int height) {
+    return std::max(1, std::min(width, height) / kProbeMinSize);
+}
 
 // The probes for a program that reads `needs`, on `scene` (copied into each).
 std::vector<Probe> makeProbes(const Scene &scene, const ProbeNeeds &needs);
