@@ -615,18 +615,19 @@ void Engine::worstObject(Diagnosis &d) {
     for (const ProbeState &ps : probes_) {
         std::map<int, std::pair<double, double>> sums;  // instance -> (|test - ref|, |ref|)
         std::map<int, size_t> counts;
-        for (size_t i = 0; i < pixels && i < ps.mask.on.size(); ++i) {
-            if (!ps.mask.on[i] || object[i] < 0) continue;
+        for (size_t i = 0; i < ps.mask.on.size(); ++i) {
+            const int o = object[ps.fullPixel[i]];
+            if (!ps.mask.on[i] || o < 0) continue;
             const glm::vec3 r =
                 outputView(glm::vec3(ps.reference.pixels[i * 3], ps.reference.pixels[i * 3 + 1],
                                      ps.reference.pixels[i * 3 + 2]),
                            Mistakes{}, cap_);
-            auto &[num, den] = sums[object[i]];
+            auto &[num, den] = sums[o];
             for (int c = 0; c < 3; ++c) {
                 num += std::abs(double(ps.test.pixels[i * 3 + c]) - r[c]);
                 den += std::abs(double(r[c]));
             }
-            ++counts[object[i]];
+            ++counts[o];
         }
         for (const auto &[instance, sum] : sums) {
             if (counts[instance] < kObjectMinPixels) continue;
@@ -1118,8 +1119,7 @@ void Engine::addImages(Diagnosis &d, const Mistakes &best) {
     for (ProbeState &ps : probes_)
         d.probes.push_back(probeImages(ps, exactRender(ps, best), best, cap_));
     const StereoNormals &test = stereoOfProgram();
-    if (test.valid > 0)
-        d.probes.push_back(stereoImages(test, stereoOfReference(), w_, h_, probeStride(w_, h_)));
+    if (test.valid > 0) d.probes.push_back(stereoImages(test, stereoOfReference()));
 }
 
 HypothesisScore Engine::score(const Hypothesis &h) {
@@ -1144,7 +1144,7 @@ std::string Engine::whereErrorLivesOnScene() {
 }
 
 StereoNormals Engine::stereoNormals(const std::function<Image(ProbeState &)> &image) {
-    return fitStereoNormals(probes_, renders_->subsamples(), w_, h_, k_, image);
+    return fitStereoNormals(probes_, renders_->subsamples(), k_, image);
 }
 
 const StereoNormals &Engine::stereoOfProgram() {

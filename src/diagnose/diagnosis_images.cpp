@@ -33,20 +33,17 @@ ProbeImages probeImages(const ProbeState &ps, const Image &bestRender, const Mis
             if (!ps.mask.on[i] && i * 3 + 2 < img->pixels.size())
                 for (int c = 0; c < 3; ++c) img->pixels[i * 3 + c] = 0.f;
     pi.showImages = !ps.probe.stereo;
-    for (Image *img : {&pi.test, &pi.reference, &pi.best, &pi.normalTest, &pi.normalReference})
-        if (!img->empty()) *img = probeGridImage(*img, ps.mask.stride);
     return pi;
 }
 
-ProbeImages stereoImages(const StereoNormals &test, const StereoNormals &reference, int w, int h,
-                         int stride) {
+ProbeImages stereoImages(const StereoNormals &test, const StereoNormals &reference) {
     ProbeImages pi;
     pi.name = "stereo";
     pi.description =
         "shading normals recovered by photometric stereo from the six "
         "stereo probes (RGB = 0.5 + 0.5 n)";
-    pi.normalTest = probeGridImage(stereoNormalsImage(test, w, h), stride);
-    pi.normalReference = probeGridImage(stereoNormalsImage(reference, w, h), stride);
+    pi.normalTest = stereoNormalsImage(test);
+    pi.normalReference = stereoNormalsImage(reference);
     pi.summaryOnly = true;
     return pi;
 }

@@ -10,13 +10,11 @@
 namespace plumb::diagnose_detail {
 
 // `bestRender`: the render of `ps` with switches `best`, before the output transform;
-// `cap`: outputCap. A coarse probe's images are those of its grid (probeGridImage).
+// `cap`: outputCap. A coarse probe's images are those of its grid (probe_state.h).
 ProbeImages probeImages(const ProbeState &ps, const Image &bestRender, const Mistakes &best,
                         float cap);
 
-// The stereo normals of the program (`test`) and the reference, fitted on a w x h image's
-// grid of `stride` (probe_state.h), as an image of that grid.
-ProbeImages stereoImages(const StereoNormals &test, const StereoNormals &reference, int w, int h,
-                         int stride);
+// The stereo normals of the program (`test`) and the reference, on the stereo probes' grid.
+ProbeImages stereoImages(const StereoNormals &test, const StereoNormals &reference);
 
 }  // namespace plumb::diagnose_detail

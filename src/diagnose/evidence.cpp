@@ -38,7 +38,7 @@ std::string whereErrorLives(const ProbeState &ps, const Image &hyp,
     for (size_t i = 0; i < ps.mask.on.size(); ++i) {
         if (!ps.mask.on[i] || ps.refPoints.empty()) continue;
         const ShadingPoint &sp = ps.refPoints[i * kk];
-        const float NoV = glm::dot(sp.n, -subs[i * kk].dir);
+        const float NoV = glm::dot(sp.n, -subs[ps.fullPixel[i] * kk].dir);
         double err = 0, val = 0;
         for (int c = 0; c < 3; ++c) {
             err += std::abs(ps.test.pixels[i * 3 + c] - hyp.pixels[i * 3 + c]);

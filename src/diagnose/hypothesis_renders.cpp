@@ -99,9 +99,10 @@ const Image &HypothesisRenderer::render(ProbeState &ps, const Mistakes &m, bool 
         ps.contentHash = h.str();
     }
     const std::string key = keyBase_ + " probe=" + ps.probe.name + ":" + ps.contentHash +
+                            " stride=" + std::to_string(ps.stride) +
                             " mask=" + std::to_string(ps.mask.count) + " " + rk;
     if (!exact)
-        if (auto img = cache_.load(key, w_, h_)) {
+        if (auto img = cache_.load(key, ps.test.width, ps.test.height)) {
             ++cached_;
             return ps.renders[rk] = {std::move(*img), false}, ps.renders[rk].image;
         }
@@ -120,12 +121,11 @@ const Image &HypothesisRenderer::render(ProbeState &ps, const Mistakes &m, bool 
 void HypothesisRenderer::buildReferencePoints(ProbeState &ps) const {
     if (!ps.refPoints.empty()) return;
     const Scene &s = ps.probe.scene;
-    ps.refPoints.resize(subs_.size());
     const size_t kk = size_t(k_) * k_;
-    tbb::parallel_for(size_t(0), subs_.size(), [&](size_t i) {
-        const int pixel = int(i / kk);
-        if (subs_[i].surface && onProbeGrid(pixel % w_, pixel / w_, ps.mask.stride))
-            ps.refPoints[i] = makeShadingPoint(s, subs_[i].hit, subs_[i].dir, options_.inputs);
+    ps.refPoints.resize(ps.fullPixel.size() * kk);
+    tbb::parallel_for(size_t(0), ps.refPoints.size(), [&](size_t i) {
+        const SubSample &sub = subs_[ps.fullPixel[i / kk] * kk + i % kk];
+        if (sub.surface) ps.refPoints[i] = makeShadingPoint(s, sub.hit, sub.dir, options_.inputs);
     });
 }
 
@@ -167,16 +167,17 @@ std::optional<Image> HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes
     buildReferencePoints(ps);
     const std::vector<ShadingPoint> *points = &ps.refPoints;
     if (remake) {
-        points_.resize(subs_.size());
-        tbb::parallel_for(size_t(0), subs_.size(), [&](size_t i) {
-            if (subs_[i].surface && ps.mask.on[i / kk])
-                points_[i] = makeShadingPoint(s, subs_[i].hit, subs_[i].dir, ro.inputs, &m);
+        points_.resize(ps.refPoints.size());
+        tbb::parallel_for(size_t(0), points_.size(), [&](size_t i) {
+            const SubSample &sub = subs_[ps.fullPixel[i / kk] * kk + i % kk];
+            if (sub.surface && ps.mask.on[i / kk])
+                points_[i] = makeShadingPoint(s, sub.hit, sub.dir, ro.inputs, &m);
         });
         points = &points_;
         if (!withEmission_ && actsOnlyOnShadingPoints(m)) {
             std::atomic<bool> differs{false};
-            tbb::parallel_for(size_t(0), subs_.size(), [&](size_t i) {
-                if (subs_[i].surface && ps.mask.on[i / kk] &&
+            tbb::parallel_for(size_t(0), points_.size(), [&](size_t i) {
+                if (subs_[ps.fullPixel[i / kk] * kk + i % kk].surface && ps.mask.on[i / kk] &&
                     !samePoint(points_[i], ps.refPoints[i]))
                     differs.store(true, std::memory_order_relaxed);
             });
@@ -193,14 +194,15 @@ std::optional<Image> HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes
         for (FrameLight &l : frame.lights)
             if (l.type != LightType::Directional)
                 l.position = glm::vec3(camera_.view() * glm::vec4(l.position, 1.f));
-    Image img(w_, h_, 3);
-    tbb::parallel_for(0, h_, [&](int y) {
-        for (int x = 0; x < w_; ++x) {
-            const size_t i = size_t(y) * w_ + x;
+    const int w = ps.test.width, h = ps.test.height;
+    Image img(w, h, 3);
+    tbb::parallel_for(0, h, [&](int y) {
+        for (int x = 0; x < w; ++x) {
+            const size_t i = size_t(y) * w + x;
             if (!ps.mask.on[i]) continue;  // only the measured pixels
             glm::vec3 sum(0.f);
             for (size_t j = 0; j < kk; ++j) {
-                const SubSample &sub = subs_[i * kk + j];
+                const SubSample &sub = subs_[ps.fullPixel[i] * kk + j];
                 const ShadingPoint &sp = (*points)[i * kk + j];
                 sum += shadeHypothesis(ro.model, frame, sp,
                                        cameraAtOrigin ? glm::normalize(-sp.p) : -sub.dir, m);

@@ -23,22 +23,27 @@ struct SubSample {
     bool surface = false;
 };
 
-// The pixels the error measure reads: geometry in both images, finite, not clipped, on the
-// probe's grid (every stride-th pixel in x and y, the centre one of each stride x stride cell).
+// The pixels the error measure reads: geometry in both images, finite, not clipped. Indexed
+// by the probe's own pixels (ProbeState::fullPixel).
 struct ProbeMask {
     std::vector<uint8_t> on;
     size_t count = 0;
-    int stride = 1;
 };
 
+// A probe's images (test, reference, renders) and shading points hold its own pixels: the
+// user's image, or for a coarse probe its grid (every stride-th pixel in x and y, the centre
+// one of each stride x stride cell), row-major; fullPixel maps them to the user's image
+// (the camera sub-samples, the objects).
 struct ProbeState {
     Probe probe;
     IblTables tables;
     bool hasTables = false;
-    Image test;  // RGB, the program's
+    int stride = 1;
+    std::vector<size_t> fullPixel;  // per own pixel, its index in the user's image
+    Image test;                     // RGB, the program's
     ProbeMask mask;
     Image reference;                      // RGB, the reference with no switch
-    std::vector<ShadingPoint> refPoints;  // per sub-sample, lazily built
+    std::vector<ShadingPoint> refPoints;  // per own pixel's sub-sample, lazily built
     struct Render {
         Image image;             // RGB before the output transform
         bool exact = false;      // shaded in this run (not from the half-precision cache)
@@ -51,18 +56,11 @@ struct ProbeState {
     ProbeFailure failure;
 };
 
-// Sets ps.test, ps.mask and ps.failure from the program's RGBA `beauty` and its
-// `clipped` layer (null when there is none), against the camera sub-samples `subs` (k x k
-// per pixel, row-major pixels). The mask keeps the grid of `stride`; the outright failures
-// are counted on every pixel.
+// Sets ps.stride, ps.fullPixel, ps.test, ps.mask and ps.failure from the program's RGBA
+// `beauty` and its `clipped` layer (null when there is none), against the camera sub-samples
+// `subs` (k x k per pixel, row-major pixels of the user's image). The test image and the mask
+// are the grid's of `stride`; the outright failures are counted on every pixel.
 void readProgramImage(ProbeState &ps, const Image &beauty, const Image *clipped,
                       const std::vector<SubSample> &subs, int k, int stride = 1);
-
-// Whether pixel (x, y) lies on the grid of `stride` (always, for stride 1).
-inline bool onProbeGrid(int x, int y, int stride) {
-    return x % stride == stride / 2 && y % stride == stride / 2;
-}
-// The pixels of `img` on the grid of `stride`, as an image of their own (itself for 1).
-Image probeGridImage(const Image &img, int stride);
 
 }  // namespace plumb::diagnose_detail

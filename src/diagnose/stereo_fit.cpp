@@ -84,13 +84,15 @@ double meanAngle(const StereoNormals &a, const StereoNormals &b) {
 // c_k = g . (E_k l_k) + a, four unknowns from six lights, solved by least squares on the
 // mean of RGB, robustly (robustFit). Fewer than four lights left: no normal.
 StereoNormals fitStereoNormals(std::vector<ProbeState> &probes, const std::vector<SubSample> &subs,
-                               int w, int h, int k,
-                               const std::function<Image(ProbeState &)> &image) {
+                               int k, const std::function<Image(ProbeState &)> &image) {
     std::vector<ProbeState *> set;
     for (ProbeState &ps : probes)
         if (ps.probe.stereo) set.push_back(&ps);
     StereoNormals out;
-    out.n.assign(size_t(w) * h, glm::vec3(0.f));
+    if (set.empty()) return out;
+    out.width = set[0]->test.width;
+    out.height = set[0]->test.height;
+    out.n.assign(set[0]->fullPixel.size(), glm::vec3(0.f));
     if (set.size() < 4) return out;
     std::vector<Image> images;
     for (ProbeState *ps : set) images.push_back(image(*ps));
@@ -99,7 +101,7 @@ StereoNormals fitStereoNormals(std::vector<ProbeState> &probes, const std::vecto
         bool all = true;
         for (ProbeState *ps : set) all = all && ps->mask.on[i];
         if (!all) continue;
-        const glm::vec3 p = subs[i * kk].p;
+        const glm::vec3 p = subs[set[0]->fullPixel[i] * kk].p;
         std::vector<Row> rows;
         for (size_t l = 0; l < set.size(); ++l) {
             const LightSample ls = illuminate(frameLight(set[l]->probe.scene.lights[0]), p);
@@ -132,8 +134,8 @@ std::string stereoEvidence(const StereoNormals &test, const StereoNormals &ref,
     return e.str();
 }
 
-Image stereoNormalsImage(const StereoNormals &s, int w, int h) {
-    Image img(w, h, 3);
+Image stereoNormalsImage(const StereoNormals &s) {
+    Image img(std::max(s.width, 1), std::max(s.height, 1), 3);
     for (size_t i = 0; i < s.n.size(); ++i)
         if (s.n[i] != glm::vec3(0.f))
             for (int c = 0; c < 3; ++c) img.pixels[i * 3 + c] = 0.5f + 0.5f * s.n[i][c];
