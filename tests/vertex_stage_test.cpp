@@ -413,9 +413,10 @@ int lineOf(const std::string &text, const std::string &needle) {
     return 0;
 }
 
-TEST(VertexFixCli, LocatesAndVerifiesTheEdit) {
-    const std::string dir = caseDir("fix_cli");
-    const std::string vertText = R"(#version 410 core
+// A course program (LearnOpenGL's lighting chapter, written as a student would): its vertex
+// shader passes the normal on untransformed (normal-matrix-missing); the tests below plant
+// or fix one thing each.
+const char *kCourseVert = R"(#version 410 core
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
 layout(location = 3) in vec2 aTexCoords;
@@ -435,8 +436,8 @@ void main() {
     gl_Position = projection * view * vec4(FragPos, 1.0);
 }
 )";
-    const std::string vert = writeText(dir + "/course.vert", vertText);
-    const std::string frag = writeText(dir + "/course.frag", R"(#version 410 core
+
+const char *kCourseFrag = R"(#version 410 core
 in vec3 FragPos;
 in vec3 Normal;
 in vec2 TexCoords;
@@ -461,7 +462,14 @@ void main() {
              specularStrength * pow(max(dot(n, h), 0.0), shininess) * E;
     FragColor = vec4(c, 1.0);
 }
-)");
+)";
+
+TEST(VertexFixCli, LocatesAndVerifiesTheEdit) {
+    const std::string dir = caseDir("fix_cli");
+    const std::string vertText = kCourseVert;
+    const std::string vert = writeText(dir + "/course.vert", vertText);
+    const std::string frag = writeText(dir + "/course.frag", kCourseFrag);
+
     const std::string json = dir + "/d.json", sarif = dir + "/d.sarif";
     const int code = runPlumb("diagnose " + std::string(PLUMB_SOURCE_DIR) +
                                   "/scenes/diagnose/lights.json --vert " + vert + " --frag " +
@@ -502,45 +510,21 @@ void main() {
 // once too often (1 / 2.2), not the decoy square root beside it, and the edit verified.
 TEST(FragmentFixCli, GammaEncodedTwiceIsLocatedAndVerified) {
     const std::string dir = caseDir("fix_cli_gamma");
-    const std::string vert = writeText(dir + "/course.vert", R"(#version 410 core
-layout(location = 0) in vec3 aPos;
-layout(location = 1) in vec3 aNormal;
-uniform mat4 model;
-uniform mat4 view;
-uniform mat4 projection;
-out vec3 FragPos;
-out vec3 Normal;
-void main() {
-    FragPos = vec3(model * vec4(aPos, 1.0));
-    Normal = mat3(transpose(inverse(model))) * aNormal;
-    gl_Position = projection * view * vec4(FragPos, 1.0);
-}
-)");
-    const std::string fragText = R"(#version 410 core
-in vec3 FragPos;
-in vec3 Normal;
-uniform vec3 lightPosition;
-uniform vec3 lightColor;
-uniform vec3 cameraPosition;
-uniform vec4 baseColorFactor;
-uniform float ambientStrength;
-uniform float specularStrength;
-uniform float shininess;
-layout(location = 0) out vec4 FragColor;
-void main() {
-    vec3 n = normalize(Normal);
-    vec3 toLight = lightPosition - FragPos;
-    float d2 = dot(toLight, toLight);
-    vec3 l = toLight / sqrt(d2);
-    vec3 v = normalize(cameraPosition - FragPos);
-    vec3 h = normalize(l + v);
-    vec3 E = lightColor / d2;
-    float spec = pow(pow(max(dot(n, h), 0.0), 0.5), 2.0 * shininess);
-    vec3 c = baseColorFactor.rgb * (ambientStrength + max(dot(n, l), 0.0) * E) +
-             specularStrength * spec * E;
-    FragColor = vec4(pow(c, vec3(1.0 / 2.2)), 1.0);
-}
-)";
+    // The normal transformed (the vertex stage right), the output encoded with a pow(), and
+    // a decoy pow() of exponent 0.5 (a square root) in the highlight.
+    auto replaced = [](std::string text, const std::string &from, const std::string &to) {
+        const size_t at = text.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        return at == std::string::npos ? text : text.replace(at, from.size(), to);
+    };
+    const std::string vert = writeText(
+        dir + "/course.vert", replaced(kCourseVert, "Normal = aNormal;",
+                                       "Normal = mat3(transpose(inverse(model))) * aNormal;"));
+    const std::string fragText =
+        replaced(replaced(kCourseFrag, "FragColor = vec4(c, 1.0);",
+                          "FragColor = vec4(pow(c, vec3(1.0 / 2.2)), 1.0);"),
+                 "pow(max(dot(n, h), 0.0), shininess)",
+                 "pow(pow(max(dot(n, h), 0.0), 0.5), 2.0 * shininess)");
     const std::string frag = writeText(dir + "/course.frag", fragText);
     const std::string json = dir + "/d.json";
     const int code = runPlumb("diagnose " + std::string(PLUMB_SOURCE_DIR) +

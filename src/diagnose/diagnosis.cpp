@@ -300,8 +300,16 @@ std::vector<AppliedEdit> Engine::fragmentEdits(const Finding &f, const std::stri
         std::ostringstream rewrite;
         rewrite.precision(6);
         const std::string maxLod = name("prefilterMaxLod");
-        rewrite << maxLod << " * pow(max(($) / " << std::showpoint << m.prefilterLodMax
-                << ", 0.0), " << 1.0 / m.prefilterLodPower << ")";
+        // Written as simply as the fitted form allows: p = 1 needs no pow, MAX = 1 no division.
+        std::ostringstream r;
+        r.precision(6);
+        r << "($)";
+        if (m.prefilterLodMax != 1.f) r << " / " << std::showpoint << m.prefilterLodMax;
+        if (m.prefilterLodPower == 1.f)
+            rewrite << maxLod << " * " << r.str();
+        else
+            rewrite << maxLod << " * pow(max(" << r.str() << ", 0.0), " << std::showpoint
+                    << 1.0 / m.prefilterLodPower << ")";
         const std::vector<CallSite> sites = findCalls(source, "textureLod", {name("prefilterMap")});
         for (const CallSite &c : sites)
             out.push_back(

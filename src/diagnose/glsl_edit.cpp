@@ -55,6 +55,15 @@ std::string declare(const std::string &source, const std::string &edited,
     return lines + edited;
 }
 
+// An edit's location and text: the call `c` of `source`.
+void locateAt(AppliedEdit &a, const std::string &source, const CallSite &c) {
+    a.line = c.line;
+    a.column = c.column;
+    a.endLine = c.endLine;
+    a.endColumn = c.endColumn;
+    a.text = collapseSpace(source.substr(c.begin, c.end - c.begin));
+}
+
 }  // namespace
 
 std::vector<AppliedEdit> applyVertexEdit(const std::string &source, const VertexStage::Edit &edit) {
@@ -177,11 +186,7 @@ AppliedEdit editCalls(const std::string &source, const std::vector<CallSite> &si
         edited.replace(c->args[arg].first, c->args[arg].second - c->args[arg].first, rewritten(*c));
     }
     const CallSite &first = sites.front();
-    a.line = first.line;
-    a.column = first.column;
-    a.endLine = first.endLine;
-    a.endColumn = first.endColumn;
-    a.text = collapseSpace(source.substr(first.begin, first.end - first.begin));
+    locateAt(a, source, first);
     if (arg < first.args.size()) {
         std::string call = source.substr(first.begin, first.end - first.begin);
         const size_t b = first.args[arg].first - first.begin,
@@ -223,11 +228,7 @@ AppliedEdit replaceCalls(const std::string &source, const std::vector<CallSite> 
     for (auto c = ordered.rbegin(); c != ordered.rend(); ++c)
         edited.replace(c->begin, c->end - c->begin, rewritten(*c));
     const CallSite &first = ordered.front();
-    a.line = first.line;
-    a.column = first.column;
-    a.endLine = first.endLine;
-    a.endColumn = first.endColumn;
-    a.text = collapseSpace(source.substr(first.begin, first.end - first.begin));
+    locateAt(a, source, first);
     a.replacement = collapseSpace(rewritten(first));
     a.editedSource = edited;
     return a;
@@ -245,36 +246,22 @@ struct ConstantReader {
         if (isPunct(text, t, i, p)) return ++i, true;
         return false;
     }
-    std::optional<double> sum() {
-        std::optional<double> v = product();
+    // One level of precedence: operands read by `next`, joined by `op` and `inverse` (+ and
+    // -, * and /); a division by zero is no value.
+    template <class Next>
+    std::optional<double> level(Next next, const char *op, const char *inverse) {
+        std::optional<double> v = (this->*next)();
         while (v) {
-            if (punct("+")) {
-                const auto r = product();
-                v = r ? std::optional<double>(*v + *r) : std::nullopt;
-            } else if (punct("-")) {
-                const auto r = product();
-                v = r ? std::optional<double>(*v - *r) : std::nullopt;
-            } else {
-                break;
-            }
+            const bool forward = punct(op);
+            if (!forward && !punct(inverse)) break;
+            const std::optional<double> r = (this->*next)();
+            if (!r || (!forward && *op == '*' && *r == 0)) return std::nullopt;
+            v = *op == '+' ? (forward ? *v + *r : *v - *r) : (forward ? *v * *r : *v / *r);
         }
         return v;
     }
-    std::optional<double> product() {
-        std::optional<double> v = unary();
-        while (v) {
-            if (punct("*")) {
-                const auto r = unary();
-                v = r ? std::optional<double>(*v * *r) : std::nullopt;
-            } else if (punct("/")) {
-                const auto r = unary();
-                v = r && *r != 0 ? std::optional<double>(*v / *r) : std::nullopt;
-            } else {
-                break;
-            }
-        }
-        return v;
-    }
+    std::optional<double> sum() { return level(&ConstantReader::product, "+", "-"); }
+    std::optional<double> product() { return level(&ConstantReader::unary, "*", "/"); }
     std::optional<double> unary() {
         if (punct("-")) {
             const auto v = unary();
