@@ -125,6 +125,12 @@ foreach(_t IN LISTS ${name}_TESTS)
 ${rules}  if(_l)
     set_tests_properties(\"\${_t}\" PROPERTIES LABELS \"\${_l}\")
   endif()
+  # The slow tests first: ctest starts the costliest first, and without a recorded history
+  # (a fresh clone's CI) or with one it cannot read back (a parametrised test's name holds
+  # spaces) every test costs the same, so a slow one left to the end is a tail.
+  if(\"\${_l}\" MATCHES \"(^|;)slow(;|$)\")
+    set_tests_properties(\"\${_t}\" PROPERTIES COST 100)
+  endif()
   if(NOT \"\${_l}\" MATCHES \"(^|;)(assets|slow|cli)(;|$)\")
     if(\"\${_l}\" MATCHES \"(^|;)gl(;|$)\")
       list(APPEND _unit_gl \"\${_t}\")

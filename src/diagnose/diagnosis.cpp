@@ -161,8 +161,7 @@ Diagnosis Engine::run() {
     d.vertexNote = vertex.note;
     d.vertexVaryings = vertex.varyings;
     d.inputFindings =
-        checkInputs(gl_, scene_, *camera_, *accel_,
-                    probes_[0].hasTables ? &probes_[0].tables : nullptr, o_.raster, warnings_);
+        checkInputs(gl_, scene_, *camera_, *accel_, probes_[0].tables.get(), o_.raster, warnings_);
     measureReference(d);
     const std::vector<Finding> missing = missingEmission();
     // Hypotheses explain a measured error; pixels that fail outright (NaN, coverage) are
@@ -227,16 +226,31 @@ void Engine::prepareProbes(Progress &progress) {
 void Engine::prepareProbe(ProbeState &ps) {
     const Scene &s = ps.probe.scene;
     if (reading_.needs.ibl && reading_.options.model == ShadingModel::Pbr) {
-        IblOptions io;  // the tables' own cache (~/.cache/plumb), whatever --no-cache says
-        io.quiet = true;
-        io.warnings = &warnings_;
-        ps.tables = buildIblTables(s.environment, s.profile, io);
-        ps.hasTables = true;
+        // One environment, one set of tables: the probes that keep the scene's (scene,
+        // half-rough-metal, orm) or share a probe environment (black, linear) read them once.
+        const Environment &e = s.environment;
+        for (const ProbeState &q : probes_) {
+            const Environment &f = q.probe.scene.environment;
+            if (&q == &ps || !q.tables || q.probe.scene.profile != s.profile) continue;
+            const bool same = e.kind == f.kind && e.intensity == f.intensity &&
+                              e.sourceIsSrgb == f.sourceIsSrgb &&
+                              (e.kind == Environment::Kind::Constant ? e.constant == f.constant
+                                                                     : e.cubemap == f.cubemap);
+            if (same) {
+                ps.tables = q.tables;
+                break;
+            }
+        }
+        if (!ps.tables) {
+            IblOptions io;  // the tables' own cache (~/.cache/plumb), whatever --no-cache says
+            io.quiet = true;
+            io.warnings = &warnings_;
+            ps.tables = std::make_shared<const IblTables>(buildIblTables(e, s.profile, io));
+        }
     }
     RasterOptions ro = o_.raster;
     ro.layers = false;
-    const RasterResult rr =
-        renderRaster(gl_, s, *camera_, ps.hasTables ? &ps.tables : nullptr, ro, warnings_);
+    const RasterResult rr = renderRaster(gl_, s, *camera_, ps.tables.get(), ro, warnings_);
     const Image *clipped = nullptr;
     for (const ExrLayer &l : rr.layers)
         if (l.name == "clipped") clipped = &l.image;
@@ -719,8 +733,8 @@ void Engine::addPrecomputeFindings(Diagnosis &d) {
         IblOptions io;
         io.quiet = true;
         io.warnings = &warnings_;
-        const IblTables reference = probes_[0].hasTables
-                                        ? probes_[0].tables
+        const IblTables reference = probes_[0].tables
+                                        ? *probes_[0].tables
                                         : buildIblTables(scene_.environment, scene_.profile, io);
         for (Finding &f : diagnosePrecompute(gl_, scene_.environment, scene_.profile, shaders,
                                              reference, warnings_)

@@ -155,7 +155,7 @@ bool samePoint(const ShadingPoint &a, const ShadingPoint &b) {
 
 std::optional<Image> HypothesisRenderer::shadeAll(ProbeState &ps, const Mistakes &m) {
     const Scene &s = ps.probe.scene;
-    const RenderContext ctx{s, camera_, accel_, nullptr, ps.hasTables ? &ps.tables : nullptr};
+    const RenderContext ctx{s, camera_, accel_, nullptr, ps.tables.get()};
     RenderOptions ro = options_;
     if (withEmission_) ro.inputs.emission = ro.inputs.emissiveTexture = true;
     // The shading points: the reference's, or remade where `m` acts on them. A hypothesis

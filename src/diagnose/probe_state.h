@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,8 +37,7 @@ struct ProbeMask {
 // (the camera sub-samples, the objects).
 struct ProbeState {
     Probe probe;
-    IblTables tables;
-    bool hasTables = false;
+    std::shared_ptr<const IblTables> tables;  // shared by the probes of one environment
     int stride = 1;
     std::vector<size_t> fullPixel;  // per own pixel, its index in the user's image
     Image test;                     // RGB, the program's
