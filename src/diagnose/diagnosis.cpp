@@ -256,6 +256,12 @@ void Engine::prepareProbe(ProbeState &ps) {
         if (l.name == "clipped") clipped = &l.image;
     readProgramImage(ps, rr.layers[0].image, clipped, renders_->subsamples(), k_,
                      ps.probe.coarse ? probeStride(w_, h_) : 1);
+    // A grid that falls between the surfaces (small objects, a thin view) measures next to
+    // nothing: the probe is then measured on every pixel, not judged on what it missed.
+    if (ps.stride > 1 && ps.mask.count < kObjectMinPixels) {
+        ps.failure = ProbeFailure{};
+        readProgramImage(ps, rr.layers[0].image, clipped, renders_->subsamples(), k_, 1);
+    }
     ps.reference = renders_->render(ps, Mistakes{}, true);
 }
 
