@@ -70,15 +70,22 @@ plumb_module(raster DIRS src/raster DEPS plumb_scene plumb_materials PkgConfig::
 plumb_module(compare DIRS src/compare DEPS plumb_image nlohmann_json::nlohmann_json)
 plumb_module(diagnose DIRS src/diagnose DEPS plumb_integrators plumb_raster plumb_compare)
 plumb_module(furnace DIRS src/furnace DEPS plumb_diagnose plumb_integrators plumb_raster plumb_compare nlohmann_json::nlohmann_json)
+plumb_module(capture DIRS src/capture DEPS plumb_diagnose plumb_raster nlohmann_json::nlohmann_json)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(plumb ${cli_srcs})
-target_link_libraries(plumb PRIVATE plumb_furnace plumb_diagnose plumb_integrators plumb_raster plumb_compare
+target_link_libraries(plumb PRIVATE plumb_capture plumb_furnace plumb_diagnose plumb_integrators plumb_raster plumb_compare
                       CLI11::CLI11)
 
 # ---- Tests and tools ---------------------------------------------------------------------
 enable_testing()
 include(GoogleTest)
+# The course-style application `plumb capture` is tested on (examples/capture), when GLFW is
+# installed (tools/setup.sh installs it).
+pkg_check_modules(GLFW IMPORTED_TARGET glfw3)
+if(GLFW_FOUND)
+  add_subdirectory(examples/capture)
+endif()
 add_subdirectory(tests)
 add_subdirectory(tools)
 if(PLUMB_FUZZ)  # libFuzzer harnesses, clang only (docs/FUZZING.md)

@@ -9,7 +9,8 @@ pkgs=(cmake g++ make pkg-config ninja-build
       libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
       libglm-dev libtinygltf-dev libopencolorio-dev libtbb-dev
       libegl-dev libgl1-mesa-dri libegl-mesa0 libepoxy-dev
-      libcli11-dev nlohmann-json3-dev libgtest-dev python3 clang-format)
+      libcli11-dev nlohmann-json3-dev libgtest-dev python3 clang-format
+      apitrace apitrace-tracers xvfb libglfw3-dev)
 optional=()
 [[ "${1:-}" == "--with-chromium" ]] && optional+=(chromium)
 

@@ -41,6 +41,7 @@ Command registerCompare(CLI::App &app);
 Command registerCheck(CLI::App &app);
 Command registerDiagnose(CLI::App &app);
 Command registerFurnace(CLI::App &app);
+Command registerCapture(CLI::App &app);
 
 // Runs one subcommand of a fresh command line (`args` without the program name), as if
 // typed: `plumb check` composes render, raster and compare this way, so that each keeps

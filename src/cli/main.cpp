@@ -38,7 +38,7 @@ struct Cli {
         app.set_version_flag("--version", "plumb 0.1");
         commands = {registerInfo(app),    registerRender(app), registerRaster(app),
                     registerCompare(app), registerCheck(app),  registerDiagnose(app),
-                    registerFurnace(app)};
+                    registerFurnace(app), registerCapture(app)};
     }
     // Runs the parsed subcommand; InputError and other exceptions propagate.
     int runParsed() const {

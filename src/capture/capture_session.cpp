@@ -1,0 +1,225 @@
+#include "capture/capture_session.h"
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "capture/process.h"
+#include "capture/program_uniforms.h"
+#include "capture/trace_calls.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "image/image_io.h"
+
+namespace plumb {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string readText(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// The last non-empty lines of a log, for a one-line error.
+std::string tail(const std::string &path, size_t lines = 2) {
+    std::istringstream in(readText(path));
+    std::vector<std::string> all;
+    for (std::string l; std::getline(in, l);)
+        if (!l.empty() && l.rfind("apitrace: ", 0) != 0) all.push_back(l);
+    std::string out;
+    for (size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i)
+        out += (out.empty() ? "" : " | ") + all[i];
+    return out;
+}
+
+std::string tool(const std::string &name) {
+    const std::string path = findOnPath(name);
+    if (path.empty())
+        throw InputError(name, "not installed (Debian: apt-get install apitrace apitrace-tracers)");
+    return path;
+}
+
+// Writes the dump's image to `path` as the file it was (PNG for 8-bit, PFM for float).
+std::string saveImage(const DumpImage &image, const std::string &dir, const std::string &stem) {
+    const bool png = image.encoded.rfind("\x89PNG", 0) == 0;
+    const std::string name = stem + (png ? ".png" : ".pfm");
+    std::ofstream(dir + "/" + name, std::ios::binary) << image.encoded;
+    return name;
+}
+
+std::string fileStem(const std::string &key) {  // "GL_TEXTURE0, GL_TEXTURE_2D, level = 0"
+    std::string s;
+    for (const char c : key)
+        s += std::isalnum(static_cast<unsigned char>(c))
+                 ? char(std::tolower(static_cast<unsigned char>(c)))
+                 : '_';
+    while (s.find("__") != std::string::npos) s.replace(s.find("__"), 2, "_");
+    return s;
+}
+
+}  // namespace
+
+CaptureResult runCapture(const CaptureOptions &o, const std::string &dir) {
+    CaptureResult result;
+    std::unique_ptr<VirtualDisplay> display;
+    const auto ensureDisplay = [&] {
+        if (!display) display = std::make_unique<VirtualDisplay>();
+        return display->environment();
+    };
+    const std::string work = dir + "/.work";
+    fs::create_directories(work);
+    // 1. The trace.
+    std::string trace = o.trace;
+    if (trace.empty()) {
+        if (o.app.empty())
+            throw InputError("", "plumb capture: give the application after --, or --trace FILE");
+        trace = dir + "/app.trace";
+        std::vector<std::string> argv = {tool("apitrace"), "trace", "--api=" + o.api,
+                                         "--output=" + trace};
+        argv.insert(argv.end(), o.app.begin(), o.app.end());
+        const std::string log = dir + "/app.log";
+        const ProcessResult r = runProcess(argv, ensureDisplay(), log, log, o.timeoutSeconds);
+        if (!r.started) throw InputError(o.app[0], "cannot run apitrace: " + r.error);
+        if (r.timedOut)
+            throw InputError(o.app[0], "did not exit within " +
+                                           std::to_string(int(o.timeoutSeconds)) +
+                                           " s (draw a fixed number of frames, or use --timeout)");
+        if (r.exitCode != 0) {
+            const std::string last = tail(log);
+            throw InputError(o.app[0], "exited with code " + std::to_string(r.exitCode) +
+                                           (last.empty() ? "" : ": " + last));
+        }
+    } else if (!fs::is_regular_file(trace)) {
+        throw InputError(trace, "no such trace file");
+    }
+    if (!fs::exists(trace) || fs::file_size(trace) == 0)
+        throw InputError(o.app.empty() ? trace : o.app[0],
+                         "apitrace recorded no GL call (does the program draw with OpenGL?)");
+    result.trace = trace;
+    // 2. Its calls, its frames.
+    const std::string callsFile = work + "/calls.txt";
+    const ProcessResult dumped =
+        runProcess({tool("apitrace"), "dump", "--color=never", "--multiline=no", trace}, {},
+                   callsFile, work + "/dump.log", o.timeoutSeconds);
+    if (!dumped.started || dumped.exitCode != 0)
+        throw InputError(trace, "apitrace cannot read it: " + tail(work + "/dump.log", 1));
+    std::vector<TraceCall> calls;
+    {
+        std::ifstream in(callsFile);
+        calls = parseTraceDump(in);
+    }
+    if (calls.empty()) throw InputError(trace, "the trace holds no call (unreadable, or empty)");
+    const std::vector<TraceFrame> frames = splitFrames(calls);
+    result.frames = int(frames.size());
+    int frame = o.frame;
+    if (frame < 0) {
+        for (size_t i = 0; i < frames.size() && frame < 0; ++i)
+            if (!frames[i].draws.empty()) frame = int(i);
+        if (frame < 0)
+            throw InputError(
+                trace, "no draw call in any of its " + std::to_string(frames.size()) + " frames");
+    } else if (frame >= int(frames.size())) {
+        throw InputError(trace, "has " + std::to_string(frames.size()) + " frames; --frame " +
+                                    std::to_string(frame) + " is not one");
+    } else if (frames[size_t(frame)].draws.empty()) {
+        throw InputError(trace, "frame " + std::to_string(frame) + " has no draw call");
+    }
+    result.frame = frame;
+    const TraceFrame &f = frames[size_t(frame)];
+    bool egl = false;
+    for (const TraceCall &c : calls) egl = egl || c.name.rfind("egl", 0) == 0;
+    const std::string retrace = tool(egl ? "eglretrace" : "glretrace");
+    // 3. Each draw: the state replayed, the dump at it, the colour buffer before it.
+    const auto dumpAt = [&](uint64_t call, std::string *log) {
+        const std::string json = work + "/state-" + std::to_string(call) + ".json";
+        const std::string err = work + "/retrace-" + std::to_string(call) + ".log";
+        const ProcessResult r =
+            runProcess({retrace, "-D", std::to_string(call), "--dump-format=json", trace},
+                       ensureDisplay(), json, err, o.timeoutSeconds);
+        if (!r.started || r.exitCode != 0 || !fs::exists(json) || fs::file_size(json) == 0)
+            throw InputError(trace, "glretrace cannot replay it to call " + std::to_string(call) +
+                                        (r.timedOut ? " (timed out)" : "") + ": " + tail(err, 1));
+        if (log) *log = readText(err);
+        StateDump d = readStateDump(json);
+        fs::remove(json);
+        return d;
+    };
+    TraceState state;
+    size_t next = 0;
+    Progress progress("capture: replaying draws", f.draws.size(), o.quiet);
+    std::string lastLog;
+    fs::create_directories(dir + "/draws");
+    for (size_t k = 0; k < f.draws.size(); ++k) {
+        const size_t index = f.draws[k];
+        for (; next < index; ++next) state.apply(calls[next]);
+        CapturedDraw draw;
+        draw.call = calls[index];
+        draw.state = state;
+        bool writtenSince = k == 0;
+        for (size_t i = k == 0 ? 0 : f.draws[k - 1] + 1; i < index && !writtenSince; ++i)
+            writtenSince = writesFramebuffer(calls[i].name);
+        draw.dump = dumpAt(draw.call.number, k + 1 == f.draws.size() ? &lastLog : nullptr);
+        if (writtenSince) {
+            // A clear (or another write) came first: the buffer just before the draw.
+            if (draw.call.number > 0) {
+                const StateDump before = dumpAt(draw.call.number - 1, nullptr);
+                if (const DumpImage *b = before.colourBuffer())
+                    draw.before = b->decode("framebuffer");
+            }
+        } else if (!result.draws.back().framebufferFile.empty()) {
+            // Nothing wrote it since the previous draw: that draw's colour buffer.
+            draw.before = readImage(dir + "/draws/" + result.draws.back().framebufferFile);
+        }
+        for (const auto &[stage, source] : draw.dump.shaders) {
+            if (stage == "GL_VERTEX_SHADER") draw.vertexSource = source;
+            if (stage == "GL_FRAGMENT_SHADER") draw.fragmentSource = source;
+        }
+        for (const std::string *src : {&draw.vertexSource, &draw.fragmentSource})
+            for (const UniformDeclaration &u : uniformDeclarations(*src)) {
+                bool seen = false;
+                for (const UniformDeclaration &e : draw.declarations)
+                    seen = seen || e.name == u.name;
+                if (!seen) draw.declarations.push_back(u);
+            }
+        JudgedDraw j;
+        j.call = draw.call.number;
+        j.name = draw.call.name;
+        j.program = state.currentProgram;
+        j.vertexSource = draw.vertexSource;
+        j.fragmentSource = draw.fragmentSource;
+        j.uniforms = draw.dump.uniforms;
+        for (const UniformDeclaration &u : draw.declarations)
+            if (u.type.rfind("sampler", 0) == 0 && draw.dump.uniforms.contains(u.name) &&
+                draw.dump.uniforms[u.name].is_number())
+                j.samplers.emplace_back(u.name, draw.dump.uniforms[u.name].get<int>());
+        const std::string drawDir = dir + "/draws";
+        const std::string stem = std::to_string(j.call);
+        for (const auto &[key, image] : draw.dump.textures)
+            if (key.find("level = 0") != std::string::npos)
+                j.textureFiles.emplace_back(key,
+                                            saveImage(image, drawDir, stem + "-" + fileStem(key)));
+        if (const DumpImage *fb = draw.dump.colourBuffer())
+            j.framebufferFile = saveImage(*fb, drawDir, stem + "-framebuffer");
+        j.findings = judgeDraw(draw, o.bindings);
+        result.draws.push_back(std::move(j));
+        progress.advance();
+    }
+    progress.done();
+    for (; next < calls.size(); ++next) state.apply(calls[next]);
+    // 4. The GL errors up to the frame's last draw; the findings ranked.
+    result.findings = glErrorFindings(lastLog, calls[f.draws.back()].number);
+    for (const JudgedDraw &j : result.draws)
+        result.findings.insert(result.findings.end(), j.findings.begin(), j.findings.end());
+    rankAppFindings(result.findings);
+    if (!result.draws.empty() && !result.draws.back().framebufferFile.empty())
+        result.frameFile = "draws/" + result.draws.back().framebufferFile;
+    fs::remove_all(work);
+    return result;
+}
+
+}  // namespace plumb

@@ -1,0 +1,52 @@
+// `plumb capture`: the user's application run under apitrace (or a trace they recorded),
+// the draw calls of one frame replayed with glretrace, and each judged for the
+// application-side findings (app_findings.h). docs/CAPTURE.md describes the pipeline.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "capture/app_findings.h"
+
+namespace plumb {
+
+struct CaptureOptions {
+    std::vector<std::string> app;  // the program and its arguments; empty with `trace`
+    std::string trace;             // a trace the user recorded; "" to record one
+    std::string api = "gl";        // apitrace trace --api: gl (GLX) or egl
+    int frame = -1;                // -1: the first frame that draws
+    std::map<std::string, std::string> bindings;
+    double timeoutSeconds = 120;  // for the application, and for each retrace
+    bool quiet = false;
+};
+
+// One judged draw call, as the report shows it.
+struct JudgedDraw {
+    uint64_t call = 0;
+    std::string name;  // "glDrawElements"
+    unsigned program = 0;
+    std::string vertexSource, fragmentSource;
+    nlohmann::json uniforms;                                        // the dump's values
+    std::vector<std::pair<std::string, int>> samplers;              // name, unit
+    std::vector<std::pair<std::string, std::string>> textureFiles;  // "GL_TEXTURE0, ...", PNG path
+    std::string framebufferFile;  // the colour buffer after it (PNG)
+    std::vector<AppFinding> findings;
+};
+
+struct CaptureResult {
+    std::string trace;
+    int frame = 0, frames = 0;
+    std::vector<JudgedDraw> draws;
+    std::vector<AppFinding> findings;  // all of them, ranked
+    std::string frameFile;             // the frame as the application drew it (PNG)
+};
+
+// Runs the capture into `dir` (which exists and is written by the caller's staging); the
+// trace, the application's log and the images go there. InputError (exit 2, "cannot judge")
+// when the application does not start or fails, the trace is unreadable, or the frame has no
+// draw call.
+CaptureResult runCapture(const CaptureOptions &options, const std::string &dir);
+
+}  // namespace plumb

@@ -1,0 +1,56 @@
+// The GL state at one call, as `glretrace -D CALL --dump-format=json TRACE` writes it: the
+// current program's shader sources and active uniforms with their values, every texture
+// image bound per unit (base64 PNG for 8-bit formats, PFM for float ones), the framebuffer
+// after the call, and the fixed-function parameters. The shader sources hold raw control
+// characters, which strict JSON forbids: the reader escapes them first.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "image/image.h"
+
+namespace plumb {
+
+struct DumpImage {
+    int width = 0, height = 0;
+    std::string format;   // "GL_SRGB8", "GL_RGB", "GL_DEPTH_COMPONENT"
+    std::string encoded;  // the file (PNG or PFM), decoded from base64
+    // glretrace writes texture images bottom row first (GL's t = 0 at the bottom of the
+    // file), framebuffers top row first.
+    bool bottomUp = false;
+    // The pixels, 8-bit files as stored (0..1, not colour-decoded), float files as they are;
+    // row 0 is the first row the application uploaded (a texture) or the top of the window
+    // (a framebuffer).
+    Image decode(const std::string &name) const;
+};
+
+struct StateDump {
+    std::map<std::string, std::string> shaders;  // "GL_VERTEX_SHADER" -> source
+    nlohmann::json uniforms = nlohmann::json::object();
+    nlohmann::json parameters = nlohmann::json::object();
+    // Keyed as the dump keys them: "GL_TEXTURE0, GL_TEXTURE_2D, level = 0".
+    std::map<std::string, DumpImage> textures;
+    std::map<std::string, DumpImage> framebuffer;  // "GL_BACK", "GL_COLOR_ATTACHMENT0", ...
+
+    // The image bound to `unit` for `imageTarget` (a cube face's target for a cube map) at
+    // `level`, nullptr when the dump has none.
+    const DumpImage *texture(int unit, const std::string &imageTarget, int level) const;
+    // How many consecutive levels from 0 the dump holds for that unit and target.
+    int levels(int unit, const std::string &imageTarget) const;
+    // The colour buffer the call drew into (the first colour attachment, or the back or
+    // front buffer), nullptr when the dump has none.
+    const DumpImage *colourBuffer() const;
+};
+
+// Reads the dump; InputError naming `path` when it is not one.
+StateDump readStateDump(const std::string &path);
+StateDump parseStateDump(const std::string &text, const std::string &name);
+
+// Standard base64 (RFC 4648 section 4), white space ignored; nullopt on any other character.
+std::optional<std::string> decodeBase64(const std::string &text);
+
+}  // namespace plumb

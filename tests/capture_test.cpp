@@ -1,0 +1,377 @@
+// plumb capture (src/capture): the readers of apitrace's output, the judges of texture content
+// and of cube map seams on real images, and the command end to end on the course-style
+// application of examples/capture, once clean and once per planted application-side mistake.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "capture/cube_seams.h"
+#include "capture/normal_map_fit.h"
+#include "capture/process.h"
+#include "capture/program_uniforms.h"
+#include "capture/state_dump.h"
+#include "capture/trace_calls.h"
+#include "core/error.h"
+#include "env/cubemap.h"
+#include "env/env_loader.h"
+#include "image/image_io.h"
+#include "test_util.h"
+
+namespace plumb {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- Reading apitrace's output ------------------------------------------------------------
+
+TEST(TraceCalls, ParsesDumpLines) {
+    TraceCall c;
+    ASSERT_TRUE(
+        parseTraceCall("11984 glGetUniformLocation(program = 1, name = \"colorTexture\") = 4", c));
+    EXPECT_EQ(c.number, 11984u);
+    EXPECT_EQ(c.name, "glGetUniformLocation");
+    EXPECT_EQ(c.integer("program"), 1);
+    EXPECT_EQ(c.text("name"), "colorTexture");
+    EXPECT_EQ(c.result, "4");
+    // Arrays, nested braces and strings holding the separators stay one argument each.
+    ASSERT_TRUE(parseTraceCall(
+        "12066 glUniformMatrix4fv(location = 0, count = 1, transpose = GL_FALSE, "
+        "value = {1.81066, 0, 0, 0, 0, 2.414213, 0, 0, 0, 0, -1.002002, -1, 0, 0, -0.2002002, 0})",
+        c));
+    ASSERT_EQ(c.args.size(), 4u);
+    EXPECT_EQ(printedNumbers(*c.arg("value")).size(), 16u);
+    EXPECT_DOUBLE_EQ(printedNumbers(*c.arg("value"))[10], -1.002002);
+    ASSERT_TRUE(parseTraceCall(
+        "5 glShaderSource(shader = 2, count = 1, string = &\"a, (b) = {c}\", length = NULL)", c));
+    EXPECT_EQ(c.text("string"), "a, (b) = {c}");
+    EXPECT_EQ(c.integer("length", 7), 7);  // NULL is not a number
+    // A thread id, and lines that are not calls.
+    ASSERT_TRUE(parseTraceCall("12042 @0 glUniform1f(location = 7, v0 = 12)", c));
+    EXPECT_EQ(c.name, "glUniform1f");
+    EXPECT_FALSE(parseTraceCall("apitrace: loaded into /usr/bin/apitrace", c));
+    EXPECT_FALSE(parseTraceCall("", c));
+}
+
+TEST(TraceCalls, SplitsFramesAtSwaps) {
+    std::istringstream dump(
+        "1 glClear(mask = GL_COLOR_BUFFER_BIT)\n"
+        "2 glXSwapBuffers(dpy = 0x1, drawable = 2)\n"
+        "3 glClear(mask = GL_COLOR_BUFFER_BIT)\n"
+        "4 glDrawArrays(mode = GL_TRIANGLES, first = 0, count = 3)\n"
+        "5 glDrawElements(mode = GL_TRIANGLES, count = 6, type = GL_UNSIGNED_INT, indices = NULL)\n"
+        "6 glXSwapBuffers(dpy = 0x1, drawable = 2)\n"
+        "7 glDrawArrays(mode = GL_TRIANGLES, first = 0, count = 3)\n");
+    const std::vector<TraceCall> calls = parseTraceDump(dump);
+    ASSERT_EQ(calls.size(), 7u);
+    const std::vector<TraceFrame> frames = splitFrames(calls);
+    ASSERT_EQ(frames.size(), 3u);  // the trailing calls draw: a last frame
+    EXPECT_TRUE(frames[0].draws.empty());
+    EXPECT_EQ(frames[1].draws, (std::vector<size_t>{3, 4}));
+    EXPECT_EQ(frames[2].draws, (std::vector<size_t>{6}));
+    EXPECT_FALSE(writesFramebuffer("glClearColor"));
+    EXPECT_TRUE(writesFramebuffer("glClear"));
+}
+
+TEST(StateDump, Base64MatchesRfc4648Vectors) {
+    // RFC 4648 section 10.
+    const std::pair<const char *, const char *> kVectors[] = {{"", ""},
+                                                              {"Zg==", "f"},
+                                                              {"Zm8=", "fo"},
+                                                              {"Zm9v", "foo"},
+                                                              {"Zm9vYg==", "foob"},
+                                                              {"Zm9vYmE=", "fooba"},
+                                                              {"Zm9v\nYmFy", "foobar"}};
+    for (const auto &[encoded, decoded] : kVectors)
+        EXPECT_EQ(decodeBase64(encoded).value(), decoded) << encoded;
+    EXPECT_FALSE(decodeBase64("Zm9v!").has_value());
+}
+
+TEST(StateDump, ReadsTheDumpLeniently) {
+    // Raw control characters inside strings (shader sources) and bare non-finite numbers,
+    // as glretrace writes them.
+    const std::string text =
+        "{\"shaders\": {\"GL_FRAGMENT_SHADER\": \"#version 330\n\tvoid main() {}\"},"
+        "\"uniforms\": {\"m\": [[NaN, 1], [Infinity, -Infinity]], \"k\": 2},"
+        "\"textures\": {\"GL_TEXTURE0, GL_TEXTURE_2D, level = 0\": {\"__class__\": \"image\","
+        "\"__width__\": 1, \"__height__\": 1, \"__format__\": \"GL_RGB8\", \"__data__\": "
+        "\"Zm9v\"}}}";
+    const StateDump d = parseStateDump(text, "dump.json");
+    EXPECT_EQ(d.shaders.at("GL_FRAGMENT_SHADER"), "#version 330\n\tvoid main() {}");
+    EXPECT_EQ(d.uniforms["m"][0][0], "NaN");
+    EXPECT_EQ(d.uniforms["k"], 2);
+    ASSERT_NE(d.texture(0, "GL_TEXTURE_2D", 0), nullptr);
+    EXPECT_EQ(d.texture(0, "GL_TEXTURE_2D", 0)->encoded, "foo");
+    EXPECT_TRUE(d.texture(0, "GL_TEXTURE_2D", 0)->bottomUp);
+    EXPECT_EQ(d.levels(0, "GL_TEXTURE_2D"), 1);
+    EXPECT_THROW(parseStateDump("{\"uniforms\": [1,", "broken.json"), InputError);
+}
+
+// ---- The program's declarations and sampler roles ------------------------------------------
+
+TEST(ProgramUniforms, ReadsDeclarations) {
+    const std::string src =
+        "#version 420 core\n"
+        "layout(binding = 3) uniform sampler2D albedo;\n"
+        "layout (location = 7) uniform vec3 light_position;\n"
+        "uniform highp float a = 0.5, b;\n"
+        "uniform vec3 lights[4];\n"
+        "uniform Block { mat4 hidden; } blk;\n"
+        "uniform mat4 model; // uniform int notThis;\n";
+    const std::vector<UniformDeclaration> d = uniformDeclarations(src);
+    ASSERT_EQ(d.size(), 6u);
+    EXPECT_EQ(d[0].name, "albedo");
+    EXPECT_EQ(d[0].binding, 3);
+    EXPECT_EQ(d[1].name, "light_position");
+    EXPECT_EQ(d[1].location, 7);
+    EXPECT_TRUE(d[2].initialised);
+    EXPECT_EQ(d[3].name, "b");
+    EXPECT_FALSE(d[3].initialised);
+    EXPECT_EQ(d[3].type, "float");
+    EXPECT_EQ(d[4].arraySize, 4);
+    EXPECT_EQ(d[5].name, "model");
+    EXPECT_EQ(d[5].location, -1);
+}
+
+TEST(ProgramUniforms, SamplerRolesFromUseBeforeNames) {
+    // Names that say nothing: the use decides (a read remapped by * 2 - 1 is a normal map).
+    const std::string frag =
+        "uniform sampler2D uTex0; uniform sampler2D uTex1; uniform samplerCube s;\n"
+        "void main() { vec3 c = texture(uTex0, uv).rgb;\n"
+        "  vec3 n = texture(uTex1, uv).rgb;\n  n = normalize(n * 2.0 - 1.0); }\n";
+    EXPECT_EQ(samplerRole("uTex1", "sampler2D", frag, {}), SamplerRole::Normal);
+    EXPECT_EQ(samplerRole("uTex0", "sampler2D", frag, {}), SamplerRole::Unknown);
+    EXPECT_EQ(samplerRole("s", "samplerCube", frag, {}), SamplerRole::Environment);
+    // The bindings file first; then the course's French spelling.
+    EXPECT_EQ(samplerRole("uTex0", "sampler2D", frag, {{"colorTexture", "uTex0"}}),
+              SamplerRole::Colour);
+    EXPECT_EQ(samplerRole("texture_couleur", "sampler2D", "", {}), SamplerRole::Colour);
+    EXPECT_EQ(samplerRole("carteNormale", "sampler2D", "", {}), SamplerRole::Normal);
+}
+
+TEST(ProgramUniforms, DecodedReads) {
+    EXPECT_TRUE(decodesReads("vec3 c = pow(texture(albedo, uv).rgb, vec3(2.2));", "albedo"));
+    EXPECT_TRUE(
+        decodesReads("vec3 c = texture(albedo, uv).rgb;\nc = pow(c, vec3(2.2f));", "albedo"));
+    EXPECT_TRUE(decodesReads("vec3 c = srgbToLinear(texture(albedo, uv).rgb);", "albedo"));
+    EXPECT_FALSE(decodesReads("vec3 c = texture(albedo, uv).rgb;\nout = pow(c, vec3(1.0 / 2.2));",
+                              "albedo"));
+    EXPECT_FALSE(decodesReads("vec3 c = pow(texture(other, uv).rgb, vec3(2.2));", "albedo"));
+}
+
+// ---- Texture content on real images -------------------------------------------------------
+
+// A glTF model's own normal and base colour textures: what each is, not what plumb wrote.
+TEST(NormalMapFit, TellsRealNormalMapsFromColourImages) {
+    for (const char *model : {"BoomBox/BoomBox", "WaterBottle/WaterBottle"}) {
+        PLUMB_REQUIRE_SHARED_ASSET(normal, std::string("models/") + model + "_normal.png");
+        const std::string colour =
+            test::sharedAsset(std::string("models/") + model + "_baseColor.png");
+        const NormalMapFit n = normalMapFit(readImage(normal)), c = normalMapFit(readImage(colour));
+        EXPECT_GE(n.fraction, kNormalMapFraction) << normal;
+        EXPECT_LT(c.fraction, kNotNormalMapFraction) << colour;
+        EXPECT_GT(n.texels, 0u);
+    }
+}
+
+std::array<Image, 6> facesOf(const Cubemap &cube) {
+    std::array<Image, 6> faces;
+    for (int f = 0; f < 6; ++f) faces[size_t(f)] = cube.face(f);
+    return faces;
+}
+
+// A photographed cube map (Yokohama) and an equirect panorama converted by plumb's loader:
+// correct as assembled, and each misplacement is found with the placement that undoes it
+// (known by construction).
+TEST(CubeSeams, FindsMisplacedFacesOfRealEnvironments) {
+    PLUMB_REQUIRE_SHARED_ASSET(dir, "env/Yokohama");
+    PLUMB_REQUIRE_SHARED_ASSET(venice, "env/venice_sunset_1k/venice_sunset_1k.hdr");
+    const char *const kNames[6] = {"right", "left", "top", "bottom", "front", "back"};
+    std::array<std::string, 6> files;
+    for (int f = 0; f < 6; ++f) files[size_t(f)] = dir + "/" + kNames[f] + ".jpg";
+    const std::vector<std::pair<std::string, std::array<Image, 6>>> cubes = {
+        {"Yokohama", facesOf(*loadCubemapEnvironment(files, 128).cubemap)},
+        {"venice_sunset_1k", facesOf(*loadEquirectEnvironment(venice, 64).cubemap)}};
+    const std::vector<std::array<int, 6>> uploads = {{1, 0, 2, 3, 4, 5},   // +X and -X swapped
+                                                     {0, 1, 3, 2, 4, 5},   // +Y and -Y swapped
+                                                     {0, 1, 2, 3, 5, 4},   // +Z and -Z swapped
+                                                     {4, 1, 2, 3, 0, 5},   // +X and +Z swapped
+                                                     {1, 2, 0, 3, 4, 5}};  // three faces cycled
+    for (const auto &[name, faces] : cubes) {
+        const CubeSeamFit right = fitCubeFaces(faces);
+        EXPECT_FALSE(right.misplaced)
+            << name << ": cost " << right.uploadedCost << " best " << right.bestCost;
+        EXPECT_EQ(right.best, (std::array<int, 6>{0, 1, 2, 3, 4, 5})) << name;
+        for (const std::array<int, 6> &upload : uploads) {
+            // upload[target] = the true face placed on `target`.
+            std::array<Image, 6> placed;
+            for (int t = 0; t < 6; ++t) placed[size_t(t)] = faces[size_t(upload[size_t(t)])];
+            const CubeSeamFit fit = fitCubeFaces(placed);
+            EXPECT_TRUE(fit.misplaced)
+                << name << ": cost " << fit.uploadedCost << " best " << fit.bestCost;
+            // The true face f is at target where upload[target] == f: best[f] is that target.
+            for (int f = 0; f < 6; ++f) {
+                const int at = int(std::find(upload.begin(), upload.end(), f) - upload.begin());
+                EXPECT_EQ(fit.best[size_t(f)], at) << name << ", face " << f;
+            }
+        }
+    }
+}
+
+// ---- plumb capture end to end -------------------------------------------------------------
+
+struct CaptureRun {
+    int code = -1;
+    std::string out, err;
+    nlohmann::json report;
+};
+
+std::string slurp(const std::string &p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+CaptureRun capture(const std::string &dir, const std::string &args) {
+    fs::remove_all(dir);
+    const std::string log = dir + ".log";
+    const std::string cmd = std::string(PLUMB_EXE) + " -q capture -o " + dir + " " + args + " >" +
+                            log + ".out 2>" + log + ".err";
+    const int status = std::system(cmd.c_str());
+    CaptureRun r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = slurp(log + ".out");
+    r.err = slurp(log + ".err");
+    if (fs::exists(dir + "/capture.json"))
+        r.report = nlohmann::json::parse(slurp(dir + "/capture.json"));
+    return r;
+}
+
+std::string example(const std::string &name) {
+    return std::string(PLUMB_EXAMPLES_DIR) + "/" + name;
+}
+
+bool captureTools(std::string *missing) {
+    for (const char *t : {"apitrace", "glretrace", "Xvfb"})
+        if (findOnPath(t).empty()) return *missing = t, false;
+    if (!fs::exists(example("tp8"))) return *missing = "examples/tp8 (GLFW)", false;
+    return true;
+}
+
+#define PLUMB_REQUIRE_CAPTURE_TOOLS()                                                         \
+    if (std::string missing; !captureTools(&missing))                                         \
+    GTEST_SKIP() << missing                                                                   \
+                 << " is not installed (tools/setup.sh installs apitrace, apitrace-tracers, " \
+                    "xvfb and libglfw3-dev); CI has them"
+
+TEST(CaptureCli, CleanApplicationHasNoFinding) {
+    PLUMB_REQUIRE_CAPTURE_TOOLS();
+    const std::string dir = test::outputDir("capture") + "/clean";
+    const CaptureRun r = capture(dir, "-- " + example("tp8"));
+    ASSERT_EQ(r.code, 0) << r.out << r.err << "\nreport: " << dir << "/index.html";
+    EXPECT_TRUE(r.report["findings"].empty()) << r.report["findings"].dump(2);
+    EXPECT_EQ(r.report["frame"], 1);          // frame 0 draws nothing
+    ASSERT_EQ(r.report["draws"].size(), 2u);  // the sphere and the skybox
+    EXPECT_EQ(r.report["draws"][0]["function"], "glDrawElements");
+    EXPECT_TRUE(fs::exists(dir + "/" + r.report["frame_image"].get<std::string>()));
+    EXPECT_TRUE(fs::exists(dir + "/index.html"));
+    // The trace it recorded, judged again as a user's own recording, says the same.
+    const CaptureRun again = capture(dir + "-trace", "--trace " + dir + "/app.trace");
+    EXPECT_EQ(again.code, 0) << again.out << again.err;
+    EXPECT_EQ(again.report["draws"].size(), 2u);
+}
+
+struct Planted {
+    const char *program, *finding;
+    std::vector<std::string> inFix;  // what the fix must say
+};
+
+// The test's name in ctest's list: the program, not the parameter's bytes.
+void PrintTo(const Planted &p, std::ostream *os) {
+    *os << p.program;
+}
+
+class CapturePlanted : public ::testing::TestWithParam<Planted> {};
+
+TEST_P(CapturePlanted, IsFoundFirstWithItsCalls) {
+    PLUMB_REQUIRE_CAPTURE_TOOLS();
+    const Planted &p = GetParam();
+    const std::string dir = test::outputDir("capture") + "/" + p.program;
+    const CaptureRun r = capture(dir, "-- " + example(p.program));
+    ASSERT_EQ(r.code, 1) << r.out << r.err;
+    ASSERT_FALSE(r.report["findings"].empty());
+    const nlohmann::json &first = r.report["findings"][0];
+    EXPECT_EQ(first["id"], p.finding)
+        << "expected " << p.finding << " first; saw " << r.report["findings"].dump(2)
+        << "\nreport: " << dir << "/index.html";
+    EXPECT_FALSE(first["calls"].empty()) << first.dump(2);
+    for (const std::string &s : p.inFix)
+        EXPECT_NE(first["fix"].get<std::string>().find(s), std::string::npos)
+            << "fix lacks \"" << s << "\": " << first.dump(2);
+    // Every call it names is a call of the trace (within the frame's reach).
+    for (const auto &c : first["calls"]) EXPECT_GT(c.get<uint64_t>(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Tp8, CapturePlanted,
+    ::testing::Values(
+        Planted{"tp8-sampler-units-collide",
+                "sampler-units-collide",
+                {"glUniform1i(colorTexture, 0)", "glUniform1i(normalTexture, 1)", "glUseProgram"}},
+        Planted{"tp8-texture-role-mismatch", "texture-role-mismatch", {"swapped"}},
+        Planted{"tp8-uniform-never-set", "uniform-never-set", {"lightPos"}},
+        Planted{"tp8-matrix-not-invertible", "matrix-not-invertible", {}},
+        Planted{"tp8-normal-matrix-inconsistent",
+                "normal-matrix-inconsistent",
+                {"transpose(inverse(mat3(model)))"}},
+        Planted{"tp8-texture-colour-space", "texture-colour-space", {"GL_SRGB8"}},
+        Planted{"tp8-texture-incomplete", "texture-incomplete", {"glGenerateMipmap"}},
+        Planted{"tp8-cubemap-faces-misplaced",
+                "cubemap-faces-misplaced",
+                {"GL_TEXTURE_CUBE_MAP_POSITIVE_X", "GL_TEXTURE_CUBE_MAP_NEGATIVE_X"}},
+        Planted{"tp8-gl-error", "gl-error", {}}, Planted{"tp8-nothing-drawn", "nothing-drawn", {}}),
+    [](const ::testing::TestParamInfo<Planted> &i) {
+        std::string s = i.param.finding;
+        for (char &c : s)
+            if (c == '-') c = '_';
+        return s;
+    });
+
+TEST(CaptureCli, CannotJudgeSaysWhyAndLeavesNoReport) {
+    PLUMB_REQUIRE_CAPTURE_TOOLS();
+    const std::string base = test::outputDir("capture");
+    const auto expectCannotJudge = [&](const std::string &name, const std::string &args,
+                                       const std::string &needle) {
+        const std::string dir = base + "/" + name;
+        const CaptureRun r = capture(dir, args);
+        EXPECT_EQ(r.code, 2) << name << ": " << r.out << r.err;
+        EXPECT_NE(r.err.find(needle), std::string::npos)
+            << name << ": expected \"" << needle << "\" in: " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << name << ": " << r.err;
+        EXPECT_FALSE(fs::exists(dir)) << name << ": a report was left at " << dir;
+    };
+    expectCannotJudge("app-fails", "-- " + example("tp8") + " --no-such-option",
+                      "exited with code 1");
+    expectCannotJudge("app-missing", "-- /nonexistent/app", "/nonexistent/app");
+    const std::string garbage = base + "/garbage.trace";
+    std::ofstream(garbage) << "not a trace";
+    expectCannotJudge("trace-garbage", "--trace " + garbage, garbage);
+    expectCannotJudge("trace-missing", "--trace " + base + "/none.trace", "no such trace file");
+    // Frame 0 of tp8 ends at GLFW's first swap, before anything is drawn.
+    const CaptureRun clean = capture(base + "/for-frames", "-- " + example("tp8"));
+    ASSERT_EQ(clean.code, 0) << clean.err;
+    expectCannotJudge("frame-without-draw", "--frame 0 --trace " + base + "/for-frames/app.trace",
+                      "frame 0 has no draw call");
+    expectCannotJudge("frame-out-of-range", "--frame 99 --trace " + base + "/for-frames/app.trace",
+                      "--frame 99");
+}
+
+}  // namespace
+}  // namespace plumb
