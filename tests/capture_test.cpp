@@ -16,12 +16,17 @@
 #include "capture/normal_map_fit.h"
 #include "capture/process.h"
 #include "capture/program_uniforms.h"
+#include "capture/scene_export.h"
 #include "capture/state_dump.h"
 #include "capture/trace_calls.h"
 #include "core/error.h"
 #include "env/cubemap.h"
 #include "env/env_loader.h"
 #include "image/image_io.h"
+#include "scene/scene.h"
+#include "scene/scene_file.h"
+
+#include <glm/gtc/matrix_transform.hpp>
 #include "test_util.h"
 
 namespace plumb {
@@ -224,6 +229,104 @@ TEST(CubeSeams, FindsMisplacedFacesOfRealEnvironments) {
     }
 }
 
+// ---- The draw rebuilt as a plumb scene -----------------------------------------------------
+
+// A quad drawn with the course report's spellings (light_position, light_colour) and names
+// that are none of the contract's (uModel, matView, projectionMatrix), rebuilt and loaded by
+// plumb's own scene loader: the camera, the light and the mesh's world bounds are those the
+// matrices and uniforms say, computed here with glm from the same inputs.
+TEST(SceneExport, RebuildsTheDrawFromItsUniforms) {
+    const glm::vec3 eye(0.5f, 1.0f, 4.0f), target(0.f, 0.2f, 0.f), lightPos(1.f, 3.f, 2.f);
+    const glm::mat4 view = glm::lookAt(eye, target, glm::vec3(0, 1, 0));
+    const float fov = glm::radians(50.f), aspect = 320.f / 200.f;
+    const glm::mat4 proj = glm::perspective(fov, aspect, 0.2f, 50.f);
+    const glm::mat4 model = glm::scale(glm::translate(glm::mat4(1.f), glm::vec3(0.f, 0.5f, -1.f)),
+                                       glm::vec3(2.f, 1.f, 1.f));
+    const auto columns = [](const auto &m, int n) {
+        nlohmann::json j = nlohmann::json::array();
+        for (int c = 0; c < n; ++c) {
+            nlohmann::json col = nlohmann::json::array();
+            for (int r = 0; r < n; ++r) col.push_back(m[c][r]);
+            j.push_back(col);
+        }
+        return j;
+    };
+    CapturedDraw d;
+    ASSERT_TRUE(parseTraceCall(
+        "40 glDrawElements(mode = GL_TRIANGLES, count = 6, type = GL_UNSIGNED_INT, indices = NULL)",
+        d.call));
+    d.vertexSource =
+        "#version 330 core\nlayout (location = 0) in vec3 inPosition;\nin vec3 inNormal;\nin vec2 "
+        "inUv;\n"
+        "uniform mat4 uModel, matView, projectionMatrix;\nvoid main() { gl_Position = "
+        "projectionMatrix * matView * uModel * vec4(inPosition, 1.0); }\n";
+    d.fragmentSource =
+        "#version 330 core\nuniform vec3 light_position; uniform vec3 light_colour;\nout vec4 c; "
+        "void main() { c = vec4(light_colour, 1.0); }\n";
+    for (const std::string *src : {&d.vertexSource, &d.fragmentSource})
+        for (const UniformDeclaration &u : uniformDeclarations(*src)) d.declarations.push_back(u);
+    d.dump.uniforms = {{"uModel", columns(model, 4)},
+                       {"matView", columns(view, 4)},
+                       {"projectionMatrix", columns(proj, 4)},
+                       {"light_position", {lightPos.x, lightPos.y, lightPos.z}},
+                       {"light_colour", {6.0, 3.0, 1.5}}};
+    const float quad[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    d.dump.buffers["vertices"] = nlohmann::json::array();
+    for (const auto &q : quad)
+        d.dump.buffers["vertices"].push_back({{"inPosition", {q[0], q[1], 0.0}},
+                                              {"inNormal", {0.0, 0.0, 1.0}},
+                                              {"inUv", {(q[0] + 1) / 2, (q[1] + 1) / 2}}});
+    DumpImage fb;
+    fb.width = 320, fb.height = 200;
+    d.dump.framebuffer["GL_BACK"] = fb;
+    const std::string dir = test::outputDir("capture") + "/scene-export";
+    const DrawScene s =
+        exportDrawScene(d, {}, std::vector<uint32_t>{0, 1, 2, 0, 2, 3}, std::nullopt, dir);
+    ASSERT_TRUE(s.ok) << s.reason;
+    const Scene scene = loadScene(s.scene);
+    const glm::vec3 position(scene.camera.cameraToWorld[3]);
+    EXPECT_LT(glm::length(position - eye), 1e-4f) << s.scene;
+    const glm::vec3 forward = -glm::vec3(scene.camera.cameraToWorld[2]);
+    EXPECT_LT(glm::length(forward - glm::normalize(target - eye)), 1e-4f);
+    EXPECT_NEAR(scene.camera.yfov, fov, 1e-5f);
+    EXPECT_NEAR(scene.camera.znear, 0.2f, 1e-4f);
+    EXPECT_NEAR(scene.camera.zfar, 50.f, 1e-2f);
+    EXPECT_EQ(scene.width, 320);
+    EXPECT_EQ(scene.height, 200);
+    ASSERT_EQ(scene.lights.size(), 1u);
+    EXPECT_LT(glm::length(scene.lights[0].position - lightPos), 1e-5f);
+    EXPECT_LT(
+        glm::length(scene.lights[0].color * scene.lights[0].intensity - glm::vec3(6.f, 3.f, 1.5f)),
+        1e-5f);
+    EXPECT_EQ(scene.triangleCount(), 2u);
+    const Bounds b = scene.worldBounds();
+    const glm::vec3 lo(model * glm::vec4(-1, -1, 0, 1)), hi(model * glm::vec4(1, 1, 0, 1));
+    EXPECT_LT(glm::length(b.lo - lo), 1e-5f)
+        << "bounds " << b.lo.x << " " << b.lo.y << " " << b.lo.z;
+    EXPECT_LT(glm::length(b.hi - hi), 1e-5f);
+    EXPECT_NE(s.uniformsUsed.find("light = light_position"), std::string::npos) << s.uniformsUsed;
+    // A draw it cannot rebuild says why.
+    CapturedDraw lines = d;
+    ASSERT_TRUE(
+        parseTraceCall("41 glDrawArrays(mode = GL_LINES, first = 0, count = 4)", lines.call));
+    const DrawScene no = exportDrawScene(lines, {}, std::nullopt, std::nullopt, dir + "-lines");
+    EXPECT_FALSE(no.ok);
+    EXPECT_NE(no.reason.find("GL_LINES"), std::string::npos) << no.reason;
+}
+
+TEST(SceneExport, ReadsIndicesOfEachType) {
+    std::string reason;
+    const std::string blob("\x01\x00\x02\x00\x03\x00\x04\x00", 8);
+    EXPECT_EQ(readIndices(blob, "GL_UNSIGNED_SHORT", 3, 2, &reason).value(),
+              (std::vector<uint32_t>{2, 3, 4}));
+    EXPECT_EQ(readIndices(blob, "GL_UNSIGNED_INT", 2, 0, &reason).value(),
+              (std::vector<uint32_t>{0x20001, 0x40003}));
+    EXPECT_EQ(readIndices(blob, "GL_UNSIGNED_BYTE", 2, 0, &reason).value(),
+              (std::vector<uint32_t>{1, 0}));
+    EXPECT_FALSE(readIndices(blob, "GL_UNSIGNED_INT", 3, 0, &reason).has_value());
+    EXPECT_NE(reason.find("8 bytes"), std::string::npos) << reason;
+}
+
 // ---- plumb capture end to end -------------------------------------------------------------
 
 struct CaptureRun {
@@ -271,10 +374,14 @@ bool captureTools(std::string *missing) {
                  << " is not installed (tools/setup.sh installs apitrace, apitrace-tracers, " \
                     "xvfb and libglfw3-dev); CI has them"
 
+// The course program's own options: its bindings file and what it writes.
+const std::string kCourse = std::string("--bindings ") + PLUMB_SOURCE_DIR +
+                            "/examples/course/bindings.json --output-encoding gamma2.2 ";
+
 TEST(CaptureCli, CleanApplicationHasNoFinding) {
     PLUMB_REQUIRE_CAPTURE_TOOLS();
     const std::string dir = test::outputDir("capture") + "/clean";
-    const CaptureRun r = capture(dir, "-- " + example("tp8"));
+    const CaptureRun r = capture(dir, kCourse + "-- " + example("tp8"));
     ASSERT_EQ(r.code, 0) << r.out << r.err << "\nreport: " << dir << "/index.html";
     EXPECT_TRUE(r.report["findings"].empty()) << r.report["findings"].dump(2);
     EXPECT_EQ(r.report["frame"], 1);          // frame 0 draws nothing
@@ -282,8 +389,18 @@ TEST(CaptureCli, CleanApplicationHasNoFinding) {
     EXPECT_EQ(r.report["draws"][0]["function"], "glDrawElements");
     EXPECT_TRUE(fs::exists(dir + "/" + r.report["frame_image"].get<std::string>()));
     EXPECT_TRUE(fs::exists(dir + "/index.html"));
+    // The sphere's shader, judged on the application's own inputs, matches plumb's reference;
+    // the skybox (no normals) is judged for its state only, saying why.
+    const nlohmann::json &sphere = r.report["draws"][0]["shader"],
+                         &sky = r.report["draws"][1]["shader"];
+    EXPECT_TRUE(sphere["judged"].get<bool>()) << sphere.dump(2);
+    EXPECT_EQ(sphere.value("verdict", ""), "match")
+        << sphere.dump(2) << "\nreport: " << dir << "/index.html";
+    EXPECT_FALSE(sky["judged"].get<bool>());
+    EXPECT_NE(sky.value("notRebuilt", ""), "") << sky.dump(2);
+    EXPECT_TRUE(fs::exists(dir + "/" + sphere.value("scene", std::string("none"))));
     // The trace it recorded, judged again as a user's own recording, says the same.
-    const CaptureRun again = capture(dir + "-trace", "--trace " + dir + "/app.trace");
+    const CaptureRun again = capture(dir + "-trace", "--state-only --trace " + dir + "/app.trace");
     EXPECT_EQ(again.code, 0) << again.out << again.err;
     EXPECT_EQ(again.report["draws"].size(), 2u);
 }
@@ -304,7 +421,7 @@ TEST_P(CapturePlanted, IsFoundFirstWithItsCalls) {
     PLUMB_REQUIRE_CAPTURE_TOOLS();
     const Planted &p = GetParam();
     const std::string dir = test::outputDir("capture") + "/" + p.program;
-    const CaptureRun r = capture(dir, "-- " + example(p.program));
+    const CaptureRun r = capture(dir, "--state-only -- " + example(p.program));
     ASSERT_EQ(r.code, 1) << r.out << r.err;
     ASSERT_FALSE(r.report["findings"].empty());
     const nlohmann::json &first = r.report["findings"][0];
@@ -344,6 +461,39 @@ INSTANTIATE_TEST_SUITE_P(
         return s;
     });
 
+// A program whose only bug is in its GLSL gets, from its captured frame, the finding plumb
+// diagnose gives on the same shaders on one of plumb's own scenes.
+TEST(CaptureCli, ShaderBugGetsTheFindingOfPlumbDiagnose) {
+    PLUMB_REQUIRE_CAPTURE_TOOLS();
+    const std::string dir = test::outputDir("capture") + "/shader-bug";
+    const std::string course = std::string(PLUMB_SOURCE_DIR) + "/examples/course";
+    std::string frag = slurp(course + "/normal_mapping.frag");
+    const std::string remap = "texture(normalTexture, fs_in.TexCoords).rgb * 2.0 - 1.0";
+    const size_t at = frag.find(remap);
+    ASSERT_NE(at, std::string::npos)
+        << "examples/course/normal_mapping.frag no longer reads its normal map as " << remap;
+    frag.replace(at, remap.size(),
+                 "texture(normalTexture, fs_in.TexCoords).rgb");  // the * 2 - 1 forgotten
+    const std::string bug = test::outputDir("capture") + "/normal_not_remapped.frag";
+    std::ofstream(bug) << frag;
+    const CaptureRun r = capture(dir, kCourse + "-- " + example("tp8") + " --frag " + bug);
+    ASSERT_EQ(r.code, 1) << r.out << r.err;
+    const std::string json = dir + "-diagnose.json";
+    const std::string cmd =
+        std::string(PLUMB_EXE) + " -q diagnose " + PLUMB_SOURCE_DIR +
+        "/scenes/default/default.json --vert " + course + "/normal_mapping.vert --frag " + bug +
+        " " + kCourse + "--width 160 -o " + dir + "-diagnose --json " + json + " >/dev/null 2>&1";
+    ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 1) << cmd;
+    const nlohmann::json d = nlohmann::json::parse(slurp(json));
+    ASSERT_FALSE(d["findings"].empty()) << d.dump(2);
+    ASSERT_FALSE(r.report["findings"].empty());
+    const nlohmann::json &first = r.report["findings"][0];
+    EXPECT_EQ(first["id"], d["findings"][0]["id"])
+        << "capture: " << r.report["findings"].dump(2) << "\nreport: " << dir << "/index.html";
+    EXPECT_EQ(first["draw"], r.report["draws"][0]["call"]);
+    EXPECT_NE(first["fix"].get<std::string>().find("line "), std::string::npos) << first.dump(2);
+}
+
 TEST(CaptureCli, CannotJudgeSaysWhyAndLeavesNoReport) {
     PLUMB_REQUIRE_CAPTURE_TOOLS();
     const std::string base = test::outputDir("capture");
@@ -365,7 +515,7 @@ TEST(CaptureCli, CannotJudgeSaysWhyAndLeavesNoReport) {
     expectCannotJudge("trace-garbage", "--trace " + garbage, garbage);
     expectCannotJudge("trace-missing", "--trace " + base + "/none.trace", "no such trace file");
     // Frame 0 of tp8 ends at GLFW's first swap, before anything is drawn.
-    const CaptureRun clean = capture(base + "/for-frames", "-- " + example("tp8"));
+    const CaptureRun clean = capture(base + "/for-frames", "--state-only -- " + example("tp8"));
     ASSERT_EQ(clean.code, 0) << clean.err;
     expectCannotJudge("frame-without-draw", "--frame 0 --trace " + base + "/for-frames/app.trace",
                       "frame 0 has no draw call");

@@ -47,9 +47,19 @@ nlohmann::json captureJson(const CaptureResult &r) {
         for (const auto &[key, file] : d.textureFiles) dj["textures"][key] = "draws/" + file;
         dj["findings"] = nlohmann::json::array();
         for (const AppFinding &f : d.findings) dj["findings"].push_back(f.id);
+        // The shader on the application's inputs.
+        nlohmann::json sj = {{"judged", d.diagnosisExit >= 0}};
+        if (!d.sceneDir.empty())
+            sj["scene"] = d.sceneDir + "/scene.json", sj["uniforms"] = d.uniformsUsed;
+        else
+            sj["notRebuilt"] = d.sceneReason;
+        if (d.diagnosisExit >= 0)
+            sj["diagnosis"] = d.diagnosisDir + "/index.html", sj["verdict"] = d.diagnosisVerdict;
+        dj["shader"] = sj;
         j["draws"].push_back(dj);
     }
     if (!r.frameFile.empty()) j["frame_image"] = r.frameFile;
+    j["cannotJudge"] = r.cannotJudge;
     return j;
 }
 
@@ -89,6 +99,25 @@ std::string captureHtml(const CaptureResult &r) {
             if (file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0)
                 h += "<div class=\"tex\"><img src=\"draws/" + escapeHtml(file) +
                      "\" width=\"96\"><br>" + escapeHtml(key) + "</div>";
+        if (d.diagnosisExit >= 0) {
+            // The application's frame beside plumb's reference of the same inputs (the rebuilt
+            // scene), and the program in plumb's harness on them.
+            h +=
+                "<div class=\"tex\"><img src=\"" + escapeHtml(d.diagnosisDir) +
+                "/probe-scene-reference.png\" width=\"240\"><br>plumb's reference of these "
+                "inputs</div>"
+                "<div class=\"tex\"><img src=\"" +
+                escapeHtml(d.diagnosisDir) +
+                "/probe-scene-program.png\" width=\"240\"><br>the program in plumb's harness</div>";
+            h += "<p>The shader on the application's inputs (" + escapeHtml(d.uniformsUsed) +
+                 "; <a href=\"" + escapeHtml(d.sceneDir) +
+                 "/scene.json\">the rebuilt scene</a>): plumb diagnose says <b>" +
+                 escapeHtml(d.diagnosisVerdict) + "</b> (<a href=\"" + escapeHtml(d.diagnosisDir) +
+                 "/index.html\">its report</a>).</p>";
+        } else if (!d.sceneReason.empty()) {
+            h += "<p>Judged for the application's state only: its scene could not be rebuilt (" +
+                 escapeHtml(d.sceneReason) + ").</p>";
+        }
         h += "\n<table><tr><th>uniform</th><th>value</th></tr>\n";
         for (const auto &[name, value] : d.uniforms.items())
             h += "<tr><td>" + escapeHtml(name) + "</td><td><code>" + escapeHtml(value.dump()) +

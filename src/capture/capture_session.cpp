@@ -3,10 +3,12 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "capture/process.h"
 #include "capture/program_uniforms.h"
+#include "capture/scene_export.h"
 #include "capture/trace_calls.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -60,6 +62,140 @@ std::string fileStem(const std::string &key) {  // "GL_TEXTURE0, GL_TEXTURE_2D, 
                  : '_';
     while (s.find("__") != std::string::npos) s.replace(s.find("__"), 2, "_");
     return s;
+}
+
+// The application's environment: the cube map its environment sampler (a skybox) reads,
+// from the first draw that has one, as uploaded.
+std::optional<std::array<Image, 6>> applicationSky(
+    const std::vector<CapturedDraw> &draws, const std::map<std::string, std::string> &bindings) {
+    static const char *kFaces[6] = {
+        "GL_TEXTURE_CUBE_MAP_POSITIVE_X", "GL_TEXTURE_CUBE_MAP_NEGATIVE_X",
+        "GL_TEXTURE_CUBE_MAP_POSITIVE_Y", "GL_TEXTURE_CUBE_MAP_NEGATIVE_Y",
+        "GL_TEXTURE_CUBE_MAP_POSITIVE_Z", "GL_TEXTURE_CUBE_MAP_NEGATIVE_Z"};
+    for (const CapturedDraw &d : draws)
+        for (const UniformDeclaration &u : d.declarations) {
+            if (u.type != "samplerCube" || !d.dump.uniforms.contains(u.name) ||
+                !d.dump.uniforms[u.name].is_number())
+                continue;
+            if (samplerRole(u.name, u.type, d.fragmentSource, bindings) != SamplerRole::Environment)
+                continue;
+            std::array<Image, 6> faces;
+            bool whole = true;
+            for (int f = 0; f < 6 && whole; ++f) {
+                const DumpImage *img =
+                    d.dump.texture(d.dump.uniforms[u.name].get<int>(), kFaces[f], 0);
+                whole = img != nullptr;
+                if (whole) faces[size_t(f)] = img->decode(kFaces[f]);
+            }
+            if (whole) return faces;
+        }
+    return std::nullopt;
+}
+
+// Each draw whose scene can be rebuilt, diagnosed by plumb diagnose (run as a child, so that
+// its output and memory stay its own) with the program's sources from the trace.
+void judgeShaders(const CaptureOptions &o, const std::string &trace, const std::string &dir,
+                  const std::string &work, const std::vector<CapturedDraw> &draws,
+                  CaptureResult &result) {
+    const std::optional<std::array<Image, 6>> sky = applicationSky(draws, o.bindings);
+    for (size_t k = 0; k < draws.size(); ++k) {
+        const CapturedDraw &d = draws[k];
+        JudgedDraw &j = result.draws[k];
+        // The indices, from the element buffer's contents (apitrace dump --blobs).
+        std::optional<std::vector<uint32_t>> indices;
+        if (d.call.name.rfind("glDrawElements", 0) == 0) {
+            const unsigned eb = d.state.elementBuffer();
+            const auto b = d.state.buffers.find(eb);
+            if (eb == 0 || b == d.state.buffers.end()) {
+                j.sceneReason = "no element buffer is bound";
+                continue;
+            }
+            const std::string n = std::to_string(b->second.dataCall);
+            runProcess({tool("apitrace"), "dump", "--blobs", "--calls=" + n, trace}, {}, "", "",
+                       o.timeoutSeconds, work);
+            const std::string blob = readText(work + "/blob_call" + n + ".bin");
+            const std::string *at = d.call.arg("indices");
+            const long long offset =
+                at && *at != "NULL" ? std::strtoll(at->c_str(), nullptr, 0) : 0;
+            std::string why;
+            indices =
+                readIndices(blob, d.call.text("type"), d.call.integer("count", 0), offset, &why);
+            if (!indices) {
+                j.sceneReason = why;
+                continue;
+            }
+        }
+        const std::string sceneDir = "draws/" + std::to_string(j.call) + "-scene";
+        const DrawScene scene = exportDrawScene(d, o.bindings, indices, sky, dir + "/" + sceneDir);
+        if (!scene.ok) {
+            j.sceneReason = scene.reason;
+            continue;
+        }
+        j.sceneDir = sceneDir;
+        j.uniformsUsed = scene.uniformsUsed;
+        j.diagnosisDir = "draws/" + std::to_string(j.call) + "-diagnosis";
+        const std::string json = work + "/diagnosis-" + std::to_string(j.call) + ".json";
+        std::vector<std::string> argv = {o.plumb,    "-q",
+                                         "diagnose", scene.scene,
+                                         "--vert",   scene.vert,
+                                         "--frag",   scene.frag,
+                                         "-o",       dir + "/" + j.diagnosisDir,
+                                         "--json",   json,
+                                         "--width",  std::to_string(scene.width),
+                                         "--height", std::to_string(scene.height)};
+        if (!o.bindingsPath.empty()) argv.insert(argv.end(), {"--bindings", o.bindingsPath});
+        if (!o.outputEncoding.empty())
+            argv.insert(argv.end(), {"--output-encoding", o.outputEncoding});
+        if (!o.model.empty()) argv.insert(argv.end(), {"--model", o.model});
+        const std::string log = work + "/diagnosis-" + std::to_string(j.call) + ".log";
+        const ProcessResult r = runProcess(argv, {}, log, log, 0);
+        j.diagnosisExit = r.exitCode;
+        if (!r.started || r.exitCode == 2 || !fs::exists(json)) {
+            j.diagnosisVerdict = "could not judge: " + tail(log, 1);
+            result.cannotJudge.push_back("draw call " + std::to_string(j.call) +
+                                         ": plumb diagnose " + j.diagnosisVerdict);
+            continue;
+        }
+        const nlohmann::json dj = nlohmann::json::parse(readText(json), nullptr, false);
+        j.diagnosisVerdict = dj.is_object() ? dj.value("verdict", "") : "";
+        if (!dj.is_object() || !dj.contains("findings")) continue;
+        for (const nlohmann::json &f : dj["findings"]) {
+            if (f.value("id", "") == "unused-input") continue;
+            AppFinding a;
+            a.id = f.value("id", "");
+            a.draw = j.call;
+            a.calls = {j.call};
+            a.detail = f.value("detail", "");
+            a.title = "the shader of draw call " + std::to_string(j.call) + ": " + a.id +
+                      " (plumb diagnose on the captured inputs)";
+            if (f.contains("location") && f["location"].is_object() && f.contains("fix") &&
+                f["fix"].is_object()) {
+                const nlohmann::json &l = f["location"];
+                a.fix =
+                    "line " + std::to_string(l.value("line", 0)) + " of the program's " +
+                    (fs::path(l.value("file", std::string())).extension() == ".vert" ? "vertex"
+                                                                                     : "fragment") +
+                    std::string(" shader: `") + l.value("text", "") + "` -> `" +
+                    f["fix"].value("replacement", "") + "`" +
+                    (f["fix"].value("verified", false) ? " (verified)" : "");
+            }
+            if (a.fix.empty())
+                a.fix = "see the diagnosis report, " + j.diagnosisDir + "/index.html";
+            result.shaderFindings.push_back(a);
+        }
+        if (r.exitCode == 1 && result.shaderFindings.empty())
+            result.shaderFindings.push_back({"unexplained-difference",
+                                             "the shader of draw call " + std::to_string(j.call) +
+                                                 " differs from the reference",
+                                             "plumb diagnose: " + j.diagnosisVerdict,
+                                             "see " + j.diagnosisDir + "/index.html",
+                                             {j.call},
+                                             j.call,
+                                             "",
+                                             -1,
+                                             0,
+                                             std::nullopt});
+    }
 }
 
 }  // namespace
@@ -154,6 +290,7 @@ CaptureResult runCapture(const CaptureOptions &o, const std::string &dir) {
     Progress progress("capture: replaying draws", f.draws.size(), o.quiet);
     std::string lastLog;
     fs::create_directories(dir + "/draws");
+    std::vector<CapturedDraw> captured;
     for (size_t k = 0; k < f.draws.size(); ++k) {
         const size_t index = f.draws[k];
         for (; next < index; ++next) state.apply(calls[next]);
@@ -207,15 +344,21 @@ CaptureResult runCapture(const CaptureOptions &o, const std::string &dir) {
             j.framebufferFile = saveImage(*fb, drawDir, stem + "-framebuffer");
         j.findings = judgeDraw(draw, o.bindings);
         result.draws.push_back(std::move(j));
+        captured.push_back(std::move(draw));
         progress.advance();
     }
     progress.done();
     for (; next < calls.size(); ++next) state.apply(calls[next]);
-    // 4. The GL errors up to the frame's last draw; the findings ranked.
+    // 4. The shader on the application's own inputs.
+    if (o.judgeShader) judgeShaders(o, fs::absolute(trace).string(), dir, work, captured, result);
+    // 5. The GL errors up to the frame's last draw; the findings ranked.
     result.findings = glErrorFindings(lastLog, calls[f.draws.back()].number);
     for (const JudgedDraw &j : result.draws)
         result.findings.insert(result.findings.end(), j.findings.begin(), j.findings.end());
     rankAppFindings(result.findings);
+    // The shader's findings after the application's: what it was given comes first.
+    result.findings.insert(result.findings.end(), result.shaderFindings.begin(),
+                           result.shaderFindings.end());
     if (!result.draws.empty() && !result.draws.back().framebufferFile.empty())
         result.frameFile = "draws/" + result.draws.back().framebufferFile;
     fs::remove_all(work);

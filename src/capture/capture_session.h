@@ -20,6 +20,14 @@ struct CaptureOptions {
     std::map<std::string, std::string> bindings;
     double timeoutSeconds = 120;  // for the application, and for each retrace
     bool quiet = false;
+    // The shader judged on the application's own inputs (scene_export.h): each draw whose
+    // scene can be rebuilt is diagnosed by `plumb diagnose` with the program's sources from
+    // the trace. Off with --state-only.
+    bool judgeShader = true;
+    std::string plumb;           // the plumb executable that runs the diagnosis
+    std::string bindingsPath;    // passed on to plumb diagnose
+    std::string outputEncoding;  // what the program writes (plumb diagnose --output-encoding)
+    std::string model;           // plumb diagnose --model, "" to infer
 };
 
 // One judged draw call, as the report shows it.
@@ -33,14 +41,21 @@ struct JudgedDraw {
     std::vector<std::pair<std::string, std::string>> textureFiles;  // "GL_TEXTURE0, ...", PNG path
     std::string framebufferFile;  // the colour buffer after it (PNG)
     std::vector<AppFinding> findings;
+    // The shader on the application's inputs: the rebuilt scene (its folder, relative to the
+    // report) or why it could not be rebuilt; plumb diagnose's verdict and report.
+    std::string sceneDir, sceneReason, uniformsUsed;
+    std::string diagnosisDir, diagnosisVerdict;
+    int diagnosisExit = -1;  // -1: not run
 };
 
 struct CaptureResult {
     std::string trace;
     int frame = 0, frames = 0;
     std::vector<JudgedDraw> draws;
-    std::vector<AppFinding> findings;  // all of them, ranked
-    std::string frameFile;             // the frame as the application drew it (PNG)
+    std::vector<AppFinding> findings;        // all of them, ranked
+    std::vector<AppFinding> shaderFindings;  // plumb diagnose's, on the captured inputs
+    std::vector<std::string> cannotJudge;    // draws whose shader could not be judged, why
+    std::string frameFile;                   // the frame as the application drew it (PNG)
 };
 
 // Runs the capture into `dir` (which exists and is written by the caller's staging); the

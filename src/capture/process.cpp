@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 
 extern char **environ;
 
@@ -56,6 +57,27 @@ std::vector<std::string> mergedEnvironment(const std::vector<std::string> &extra
     return merged;
 }
 
+// A child in a process group of its own (so that a timeout or an interrupt kills what it
+// started too), with SIGINT and SIGTERM unblocked and at their default action: plumb blocks
+// them in every thread (core/interrupt.h), and a child would inherit the mask.
+struct SpawnAttributes {
+    posix_spawnattr_t a;
+    SpawnAttributes() {
+        posix_spawnattr_init(&a);
+        posix_spawnattr_setflags(
+            &a, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+        posix_spawnattr_setpgroup(&a, 0);
+        sigset_t none, defaults;
+        sigemptyset(&none);
+        posix_spawnattr_setsigmask(&a, &none);
+        sigemptyset(&defaults);
+        sigaddset(&defaults, SIGINT);
+        sigaddset(&defaults, SIGTERM);
+        posix_spawnattr_setsigdefault(&a, &defaults);
+    }
+    ~SpawnAttributes() { posix_spawnattr_destroy(&a); }
+};
+
 std::vector<char *> pointers(std::vector<std::string> &strings) {
     std::vector<char *> p;
     for (std::string &s : strings) p.push_back(s.data());
@@ -67,7 +89,7 @@ std::vector<char *> pointers(std::vector<std::string> &strings) {
 
 ProcessResult runProcess(const std::vector<std::string> &argv, const std::vector<std::string> &env,
                          const std::string &stdoutPath, const std::string &stderrPath,
-                         double timeoutSeconds) {
+                         double timeoutSeconds, const std::string &cwd) {
     ProcessResult r;
     if (argv.empty()) return r.error = "no program", r;
     const std::string program = findOnPath(argv[0]);
@@ -82,24 +104,24 @@ ProcessResult runProcess(const std::vector<std::string> &argv, const std::vector
     posix_spawn_file_actions_addopen(&actions, 2,
                                      stderrPath.empty() ? "/dev/null" : stderrPath.c_str(),
                                      O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawnattr_t attributes;
-    posix_spawnattr_init(&attributes);
-    // Its own process group, so that a timeout kills what it started too.
-    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&attributes, 0);
+    if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());  // glibc 2.29
+    SpawnAttributes attributes;
     pid_t pid = -1;
-    const int failed = posix_spawn(&pid, program.c_str(), &actions, &attributes,
+    const int failed = posix_spawn(&pid, program.c_str(), &actions, &attributes.a,
                                    pointers(args).data(), pointers(environment).data());
     posix_spawn_file_actions_destroy(&actions);
-    posix_spawnattr_destroy(&attributes);
     if (failed != 0) return r.error = argv[0] + ": " + std::strerror(failed), r;
     r.started = true;
+    registerChildGroup(pid);
     const auto start = std::chrono::steady_clock::now();
     int status = 0;
     while (true) {
         const pid_t done = waitpid(pid, &status, WNOHANG);
         if (done == pid) break;
-        if (done < 0 && errno != EINTR) return r.error = std::strerror(errno), r;
+        if (done < 0 && errno != EINTR) {
+            unregisterChildGroup(pid);
+            return r.error = std::strerror(errno), r;
+        }
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (timeoutSeconds > 0 && elapsed > timeoutSeconds) {
@@ -110,6 +132,7 @@ ProcessResult runProcess(const std::vector<std::string> &argv, const std::vector
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
+    unregisterChildGroup(pid);
     r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return r;
 }
@@ -136,8 +159,9 @@ VirtualDisplay::VirtualDisplay() {
     posix_spawn_file_actions_adddup2(&actions, fds[1], 3);
     pid_t pid = -1;
     std::vector<std::string> environment = mergedEnvironment({});
-    const int failed = posix_spawn(&pid, xvfb.c_str(), &actions, nullptr, pointers(args).data(),
-                                   pointers(environment).data());
+    SpawnAttributes attributes;
+    const int failed = posix_spawn(&pid, xvfb.c_str(), &actions, &attributes.a,
+                                   pointers(args).data(), pointers(environment).data());
     posix_spawn_file_actions_destroy(&actions);
     close(fds[1]);
     if (failed != 0) {
@@ -145,6 +169,7 @@ VirtualDisplay::VirtualDisplay() {
         throw InputError("Xvfb", "cannot start: " + std::string(std::strerror(failed)));
     }
     pid_ = pid;
+    registerChildGroup(pid_);
     // Xvfb writes the display number and a newline once it accepts connections.
     std::string number;
     pollfd p{fds[0], POLLIN, 0};
@@ -161,8 +186,9 @@ VirtualDisplay::VirtualDisplay() {
     close(fds[0]);
     while (!number.empty() && (number.back() == '\n' || number.back() == '\r')) number.pop_back();
     if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos) {
-        kill(pid_, SIGTERM);
+        kill(pid_, SIGKILL);
         waitpid(pid_, nullptr, 0);
+        unregisterChildGroup(pid_);
         pid_ = -1;
         throw InputError("Xvfb", "started but reported no display within 20 s");
     }
@@ -171,6 +197,7 @@ VirtualDisplay::VirtualDisplay() {
 
 VirtualDisplay::~VirtualDisplay() {
     if (pid_ <= 0) return;
+    unregisterChildGroup(pid_);
     kill(pid_, SIGTERM);
     int status = 0;
     for (int i = 0; i < 200 && waitpid(pid_, &status, WNOHANG) == 0; ++i)

@@ -16,10 +16,10 @@ struct ProcessResult {
 
 // Runs `argv` (argv[0] looked up on PATH) with `env` (NAME=VALUE) added to this process's
 // environment, its standard output and error written to the files given ("" discards them),
-// and waits for it at most `timeoutSeconds` (0: no limit).
+// and waits for it at most `timeoutSeconds` (0: no limit); in folder `cwd` ("" this one).
 ProcessResult runProcess(const std::vector<std::string> &argv, const std::vector<std::string> &env,
                          const std::string &stdoutPath, const std::string &stderrPath,
-                         double timeoutSeconds);
+                         double timeoutSeconds, const std::string &cwd = "");
 
 // The full path of `program` on PATH, or "" when it is not there.
 std::string findOnPath(const std::string &program);

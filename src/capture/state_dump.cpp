@@ -122,6 +122,7 @@ StateDump parseStateDump(const std::string &text, const std::string &name) {
             if (source.is_string()) d.shaders[stage] = source.get<std::string>();
     if (j.contains("uniforms") && j["uniforms"].is_object()) d.uniforms = j["uniforms"];
     if (j.contains("parameters") && j["parameters"].is_object()) d.parameters = j["parameters"];
+    if (j.contains("buffers") && j["buffers"].is_object()) d.buffers = j["buffers"];
     if (j.contains("textures")) d.textures = images(j["textures"], name, true);
     if (j.contains("framebuffer")) d.framebuffer = images(j["framebuffer"], name, false);
     return d;

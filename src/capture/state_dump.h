@@ -32,6 +32,8 @@ struct StateDump {
     std::map<std::string, std::string> shaders;  // "GL_VERTEX_SHADER" -> source
     nlohmann::json uniforms = nlohmann::json::object();
     nlohmann::json parameters = nlohmann::json::object();
+    // "vertices": the vertices the draw reads, each the vertex shader's inputs by name.
+    nlohmann::json buffers = nlohmann::json::object();
     // Keyed as the dump keys them: "GL_TEXTURE0, GL_TEXTURE_2D, level = 0".
     std::map<std::string, DumpImage> textures;
     std::map<std::string, DumpImage> framebuffer;  // "GL_BACK", "GL_COLOR_ATTACHMENT0", ...

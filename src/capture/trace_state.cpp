@@ -34,6 +34,11 @@ const TextureObject *TraceState::bound(int unit, const std::string &target,
     return t == textures.end() ? nullptr : &t->second;
 }
 
+unsigned TraceState::elementBuffer() const {
+    const auto e = vaoElementBuffer.find(currentVao);
+    return e == vaoElementBuffer.end() ? 0 : e->second;
+}
+
 TextureObject *TraceState::boundForImage(const std::string &imageTarget) {
     const auto &binding = units[activeUnit][bindingTarget(imageTarget)];
     if (binding.texture == 0) return nullptr;
@@ -153,6 +158,23 @@ void TraceState::apply(const TraceCall &c) {
         const std::string target = c.text("target");
         if (target == "GL_FRAMEBUFFER" || target == "GL_DRAW_FRAMEBUFFER")
             drawFramebuffer = unsigned(c.integer("framebuffer", 0));
+    } else if (n == "glBindVertexArray" || n == "glBindVertexArrayAPPLE") {
+        currentVao = unsigned(c.integer("array", 0));
+    } else if (n == "glBindBuffer" || n == "glBindBufferARB") {
+        const std::string target = c.text("target");
+        const unsigned buffer = unsigned(c.integer("buffer", 0));
+        // The element binding is the vertex array's state (GL 4.6 section 10.3.1).
+        if (target == "GL_ELEMENT_ARRAY_BUFFER")
+            vaoElementBuffer[currentVao] = buffer;
+        else
+            boundBuffers[target] = buffer;
+    } else if (n == "glBufferData" || n == "glBufferDataARB") {
+        const std::string target = c.text("target");
+        const unsigned buffer =
+            target == "GL_ELEMENT_ARRAY_BUFFER" ? elementBuffer() : boundBuffers[target];
+        if (buffer) buffers[buffer] = {c.number, c.integer("size", 0)};
+    } else if (n == "glNamedBufferData") {
+        buffers[unsigned(c.integer("buffer", 0))] = {c.number, c.integer("size", 0)};
     } else if (n == "glEnable" || n == "glDisable") {
         lastSet[c.text("cap")] = c;
     } else if (n == "glDepthFunc" || n == "glDepthMask" || n == "glColorMask" ||

@@ -43,6 +43,11 @@ struct ProgramRecord {
     uint64_t linkCall = 0, useCall = 0;
 };
 
+struct BufferObject {
+    uint64_t dataCall = 0;  // the last glBufferData (its blob holds the contents)
+    long long size = 0;
+};
+
 class TraceState {
   public:
     void apply(const TraceCall &call);
@@ -54,6 +59,12 @@ class TraceState {
     std::map<unsigned, TextureObject> textures;
     std::map<unsigned, ProgramRecord> programs;
     unsigned drawFramebuffer = 0;
+    unsigned currentVao = 0;
+    std::map<std::string, unsigned> boundBuffers;   // target -> buffer (not the element one)
+    std::map<unsigned, unsigned> vaoElementBuffer;  // vertex array -> its element buffer
+    std::map<unsigned, BufferObject> buffers;
+    // The element buffer of the current vertex array, 0 when none.
+    unsigned elementBuffer() const;
     // The last call of each state setter, by function name ("glDepthFunc", "glColorMask",
     // "glViewport", "glCullFace"); glEnable / glDisable by capability ("GL_DEPTH_TEST").
     std::map<std::string, TraceCall> lastSet;

@@ -2,6 +2,7 @@
 // plumb capture --trace FILE.trace -o DIR ...
 // The application run under apitrace (on an Xvfb display when there is none), one frame's
 // draw calls replayed and judged for application-side mistakes (src/capture/).
+#include <filesystem>
 #include <fstream>
 
 #include "capture/capture_report.h"
@@ -16,8 +17,11 @@ namespace plumb::cli {
 
 namespace {
 
+namespace fs = std::filesystem;
+
 struct CaptureArgs {
-    std::string outDir, json, trace, bindings, api = "gl";
+    std::string outDir, json, trace, bindings, api = "gl", outputEncoding, model;
+    bool stateOnly = false;
     int frame = -1;
     double timeout = 120;
     std::vector<std::string> app;
@@ -40,8 +44,17 @@ int runCaptureCommand(const CaptureArgs &a) {
     o.timeoutSeconds = a.timeout;
     o.quiet = globalOptions().quiet;
     if (!a.bindings.empty()) o.bindings = readBindings(a.bindings);
+    o.bindingsPath = a.bindings;
+    o.outputEncoding = a.outputEncoding;
+    o.model = a.model;
+    o.judgeShader = !a.stateOnly;
+    o.plumb = fs::read_symlink("/proc/self/exe").string();
     StagedFolder out(a.outDir);
     CaptureResult r = runCapture(o, out.path());
+    // Fail closed: a draw whose shader could be modelled but not judged, with nothing else
+    // found, is "cannot judge", not a pass.
+    if (r.findings.empty() && !r.cannotJudge.empty())
+        throw InputError(a.trace.empty() ? a.app[0] : a.trace, r.cannotJudge.front());
     if (a.trace.empty()) r.trace = finalPath(r.trace);
     const nlohmann::json j = captureJson(r);
     writeAtomically(out.path() + "/capture.json",
@@ -92,6 +105,14 @@ Command registerCapture(CLI::App &app) {
     sub->add_option("--timeout", a->timeout,
                     "Seconds the application (and each replay) may run (default 120)")
         ->check(CLI::PositiveNumber);
+    sub->add_option("--output-encoding", a->outputEncoding,
+                    "What the program writes (as plumb diagnose --output-encoding), for the "
+                    "shader's diagnosis");
+    sub->add_option("--model", a->model,
+                    "The model the program implements (as plumb diagnose --model)")
+        ->check(CLI::IsMember({"pbr", "blinn-phong", "unlit", "mirror"}));
+    sub->add_flag("--state-only", a->stateOnly,
+                  "Judge the application's state only, not the shader on the captured inputs");
     sub->add_option("app", a->app, "The application and its arguments, after --");
     sub->prefix_command(false);
     return {sub, [a] { return runCaptureCommand(*a); }};

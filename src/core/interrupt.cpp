@@ -29,6 +29,11 @@ std::set<std::string> &registry() {
     return r;
 }
 
+std::set<int> &children() {
+    static std::set<int> c;
+    return c;
+}
+
 std::string normalised(const std::string &path) {
     std::error_code ec;
     return fs::absolute(path, ec).lexically_normal().string();
@@ -40,6 +45,7 @@ void waitForSignals(sigset_t set) {
     std::lock_guard<std::mutex> defer(deferMutex());
     {
         std::lock_guard<std::mutex> lock(registryMutex());
+        for (const int pgid : children()) kill(-pgid, SIGKILL);
         std::error_code ec;
         for (const std::string &p : registry()) fs::remove_all(p, ec);
         registry().clear();
@@ -69,6 +75,16 @@ void registerPartial(const std::string &path) {
 void unregisterPartial(const std::string &path) {
     std::lock_guard<std::mutex> lock(registryMutex());
     registry().erase(normalised(path));
+}
+
+void registerChildGroup(int pgid) {
+    std::lock_guard<std::mutex> lock(registryMutex());
+    children().insert(pgid);
+}
+
+void unregisterChildGroup(int pgid) {
+    std::lock_guard<std::mutex> lock(registryMutex());
+    children().erase(pgid);
 }
 
 std::unique_lock<std::mutex> deferInterrupts() {

@@ -23,6 +23,12 @@ void installInterruptCleanup();
 void registerPartial(const std::string &path);
 void unregisterPartial(const std::string &path);
 
+// While registered, the process group `pgid` (a child started in a group of its own: the
+// application under apitrace, Xvfb) is killed (SIGKILL) if the process is interrupted, so
+// that no child outlives plumb.
+void registerChildGroup(int pgid);
+void unregisterChildGroup(int pgid);
+
 // While the returned lock is held, an interrupt waits: the removal runs after it is
 // released (a report being moved into place is not cut in half by SIGINT / SIGTERM).
 std::unique_lock<std::mutex> deferInterrupts();
