@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "capture/capture_session.h"
 #include "capture/cube_seams.h"
 #include "capture/normal_map_fit.h"
 #include "capture/process.h"
@@ -399,6 +400,11 @@ TEST(CaptureCli, CleanApplicationHasNoFinding) {
     EXPECT_FALSE(sky["judged"].get<bool>());
     EXPECT_NE(sky.value("notRebuilt", ""), "") << sky.dump(2);
     EXPECT_TRUE(fs::exists(dir + "/" + sphere.value("scene", std::string("none"))));
+    // Its own pixels are those of plumb's reference of the same inputs, within the limits.
+    const nlohmann::json &frame = sphere["frame"];
+    EXPECT_GT(frame.value("pixels", 0), 10000) << sphere.dump(2);
+    EXPECT_LE(frame.value("meanDifference", 1.0), kFrameMeanLimit) << sphere.dump(2);
+    EXPECT_LE(frame.value("farShare", 1.0), kFrameFarShare) << sphere.dump(2);
     // The trace it recorded, judged again as a user's own recording, says the same.
     const CaptureRun again = capture(dir + "-trace", "--state-only --trace " + dir + "/app.trace");
     EXPECT_EQ(again.code, 0) << again.out << again.err;
@@ -492,6 +498,22 @@ TEST(CaptureCli, ShaderBugGetsTheFindingOfPlumbDiagnose) {
         << "capture: " << r.report["findings"].dump(2) << "\nreport: " << dir << "/index.html";
     EXPECT_EQ(first["draw"], r.report["draws"][0]["call"]);
     EXPECT_NE(first["fix"].get<std::string>().find("line "), std::string::npos) << first.dump(2);
+}
+
+// A mistake no state finding names (GL_FRAMEBUFFER_SRGB over a shader that encodes its own
+// output): the application's pixels against plumb's reference of its inputs fail closed.
+TEST(CaptureCli, FrameUnlikeItsInputsIsAnUnexplainedDifference) {
+    PLUMB_REQUIRE_CAPTURE_TOOLS();
+    const std::string dir = test::outputDir("capture") + "/framebuffer-srgb";
+    const CaptureRun r = capture(dir, kCourse + "-- " + example("tp8-framebuffer-srgb"));
+    ASSERT_EQ(r.code, 1) << r.out << r.err;
+    ASSERT_FALSE(r.report["findings"].empty());
+    const nlohmann::json &first = r.report["findings"][0];
+    EXPECT_EQ(first["id"], "unexplained-difference")
+        << r.report["findings"].dump(2) << "\nreport: " << dir << "/index.html";
+    const nlohmann::json &frame = r.report["draws"][0]["shader"]["frame"];
+    EXPECT_GT(frame["meanDifference"].get<double>(), kFrameMeanLimit) << frame.dump(2);
+    // The clean program's frame is within the limits (CleanApplicationHasNoFinding).
 }
 
 TEST(CaptureCli, CannotJudgeSaysWhyAndLeavesNoReport) {

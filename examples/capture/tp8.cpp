@@ -16,6 +16,9 @@
 //   PLANT_CUBEMAP_FACES_MISPLACED     the skybox's +X and -X faces swapped at upload
 //   PLANT_GL_ERROR                    glUniform1f on a vec3 uniform (GL_INVALID_OPERATION)
 //   PLANT_NOTHING_DRAWN               the sphere drawn with glDepthFunc(GL_GREATER)
+//   PLANT_FRAMEBUFFER_SRGB            GL_FRAMEBUFFER_SRGB enabled under a shader that already
+//                                     encodes its output (gamma applied twice): no state
+//                                     finding names it; the frame against the reference does
 //
 // Usage: tp8 [--vert FILE] [--frag FILE] [--frames N] [--size WxH]
 // The shaders default to examples/course/normal_mapping.{vert,frag}; the textures and the
@@ -47,6 +50,7 @@
 #define PLANT_CUBEMAP_FACES_MISPLACED 8
 #define PLANT_GL_ERROR 9
 #define PLANT_NOTHING_DRAWN 10
+#define PLANT_FRAMEBUFFER_SRGB 11
 #ifndef PLANT
 #define PLANT PLANT_NONE
 #endif
@@ -271,6 +275,7 @@ int main(int argc, char **argv) {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_TRUE);  // GL_FRAMEBUFFER_SRGB takes effect where enabled
     GLFWwindow *window = glfwCreateWindow(width, height, "TP8", nullptr, nullptr);
     if (!window) {
         std::fprintf(stderr, "tp8: cannot open an OpenGL 3.3 window\n");
@@ -361,6 +366,9 @@ int main(int argc, char **argv) {
 #endif
 
     glEnable(GL_DEPTH_TEST);
+#if PLANT == PLANT_FRAMEBUFFER_SRGB
+    glEnable(GL_FRAMEBUFFER_SRGB);
+#endif
     for (int frame = 0; frame < frames && !glfwWindowShouldClose(window); ++frame) {
         glClearColor(0.1f, 0.1f, 0.1f, 1.0f);
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);

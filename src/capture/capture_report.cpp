@@ -55,6 +55,11 @@ nlohmann::json captureJson(const CaptureResult &r) {
             sj["notRebuilt"] = d.sceneReason;
         if (d.diagnosisExit >= 0)
             sj["diagnosis"] = d.diagnosisDir + "/index.html", sj["verdict"] = d.diagnosisVerdict;
+        if (d.framePixels)
+            sj["frame"] = {{"pixels", d.framePixels},
+                           {"meanDifference", d.frameMeanDifference},
+                           {"farShare", d.frameFarShare},
+                           {"reference", d.referenceFile}};
         dj["shader"] = sj;
         j["draws"].push_back(dj);
     }
@@ -103,9 +108,10 @@ std::string captureHtml(const CaptureResult &r) {
             // The application's frame beside plumb's reference of the same inputs (the rebuilt
             // scene), and the program in plumb's harness on them.
             h +=
-                "<div class=\"tex\"><img src=\"" + escapeHtml(d.diagnosisDir) +
-                "/probe-scene-reference.png\" width=\"240\"><br>plumb's reference of these "
-                "inputs</div>"
+                "<div class=\"tex\"><img src=\"" +
+                escapeHtml(d.referenceFile.empty() ? d.diagnosisDir + "/probe-scene-reference.png"
+                                                   : d.referenceFile) +
+                "\" width=\"240\"><br>plumb's reference of these inputs</div>"
                 "<div class=\"tex\"><img src=\"" +
                 escapeHtml(d.diagnosisDir) +
                 "/probe-scene-program.png\" width=\"240\"><br>the program in plumb's harness</div>";
@@ -114,6 +120,11 @@ std::string captureHtml(const CaptureResult &r) {
                  "/scene.json\">the rebuilt scene</a>): plumb diagnose says <b>" +
                  escapeHtml(d.diagnosisVerdict) + "</b> (<a href=\"" + escapeHtml(d.diagnosisDir) +
                  "/index.html\">its report</a>).</p>";
+            if (d.framePixels)
+                h += "<p>The application's pixels against the reference, over the " +
+                     std::to_string(d.framePixels) + " pixels the call changed: mean difference " +
+                     std::to_string(d.frameMeanDifference) + " in the output encoding, " +
+                     std::to_string(100.0 * d.frameFarShare) + "% beyond 8/255.</p>";
         } else if (!d.sceneReason.empty()) {
             h += "<p>Judged for the application's state only: its scene could not be rebuilt (" +
                  escapeHtml(d.sceneReason) + ").</p>";

@@ -1,5 +1,7 @@
 #include "capture/capture_session.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -13,6 +15,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "image/image_io.h"
+#include "raster/raster_renderer.h"
 
 namespace plumb {
 
@@ -92,6 +95,72 @@ std::optional<std::array<Image, 6>> applicationSky(
     return std::nullopt;
 }
 
+// The application's own pixels of draw `d` against plumb's reference of its rebuilt scene
+// (plumb check's reference.exr, run as a child like the diagnosis), over the pixels the draw
+// changed, in the program's output encoding.
+void compareFrame(const CaptureOptions &o, const CapturedDraw &d, const DrawScene &scene,
+                  const std::string &dir, const std::string &work, JudgedDraw &j) {
+    const DumpImage *after = d.dump.colourBuffer();
+    if (!d.before || !after) return;
+    const std::string checkDir = work + "/check-" + std::to_string(j.call);
+    std::vector<std::string> argv = {o.plumb,
+                                     "-q",
+                                     "check",
+                                     scene.scene,
+                                     "--vert",
+                                     scene.vert,
+                                     "--frag",
+                                     scene.frag,
+                                     "--no-path",
+                                     "--ssaa",
+                                     "1",
+                                     "-o",
+                                     checkDir,
+                                     "--width",
+                                     std::to_string(scene.width),
+                                     "--height",
+                                     std::to_string(scene.height)};
+    if (!o.bindingsPath.empty()) argv.insert(argv.end(), {"--bindings", o.bindingsPath});
+    if (!o.outputEncoding.empty()) argv.insert(argv.end(), {"--output-encoding", o.outputEncoding});
+    if (!o.model.empty()) argv.insert(argv.end(), {"--model", o.model});
+    const ProcessResult r = runProcess(argv, {}, work + "/check.log", work + "/check.log", 0);
+    if (!r.started || r.exitCode == 2 || !fs::exists(checkDir + "/reference.exr")) return;
+    const Image reference = readImage(checkDir + "/reference.exr");
+    const Image frame = after->decode("framebuffer");
+    const Image &before = *d.before;
+    if (reference.width != frame.width || reference.height != frame.height ||
+        before.width != frame.width || before.height != frame.height)
+        return;
+    const OutputEncoding encoding =
+        o.outputEncoding.empty() ? OutputEncoding::Linear : parseOutputEncoding(o.outputEncoding);
+    size_t pixels = 0, far = 0;
+    double sum = 0;
+    for (int y = 0; y < frame.height; ++y)
+        for (int x = 0; x < frame.width; ++x) {
+            const float *a = frame.at(x, y), *b = before.at(x, y), *ref = reference.at(x, y);
+            bool changed = false;
+            for (int c = 0; c < 3; ++c) changed = changed || a[c] != b[c];
+            if (!changed) continue;
+            double worst = 0;
+            for (int c = 0; c < 3; ++c) {
+                const double e = std::fabs(
+                    double(a[c]) - std::clamp(double(encodeOutput(encoding, ref[c])), 0.0, 1.0));
+                sum += e / 3.0;
+                worst = std::max(worst, e);
+            }
+            ++pixels;
+            far += worst > kFrameFar;
+        }
+    j.framePixels = pixels;
+    j.frameMeanDifference = pixels ? sum / double(pixels) : 0.0;
+    j.frameFarShare = pixels ? double(far) / double(pixels) : 0.0;
+    if (fs::exists(checkDir + "/reference.png")) {
+        j.referenceFile = "draws/" + std::to_string(j.call) + "-reference.png";
+        fs::copy_file(checkDir + "/reference.png", dir + "/" + j.referenceFile,
+                      fs::copy_options::overwrite_existing);
+    }
+}
+
 // Each draw whose scene can be rebuilt, diagnosed by plumb diagnose (run as a child, so that
 // its output and memory stay its own) with the program's sources from the trace.
 void judgeShaders(const CaptureOptions &o, const std::string &trace, const std::string &dir,
@@ -158,8 +227,10 @@ void judgeShaders(const CaptureOptions &o, const std::string &trace, const std::
         }
         const nlohmann::json dj = nlohmann::json::parse(readText(json), nullptr, false);
         j.diagnosisVerdict = dj.is_object() ? dj.value("verdict", "") : "";
-        if (!dj.is_object() || !dj.contains("findings")) continue;
-        for (const nlohmann::json &f : dj["findings"]) {
+        const size_t first = result.shaderFindings.size();
+        const nlohmann::json none = nlohmann::json::array();
+        for (const nlohmann::json &f :
+             dj.is_object() && dj.contains("findings") ? dj["findings"] : none) {
             if (f.value("id", "") == "unused-input") continue;
             AppFinding a;
             a.id = f.value("id", "");
@@ -183,7 +254,36 @@ void judgeShaders(const CaptureOptions &o, const std::string &trace, const std::
                 a.fix = "see the diagnosis report, " + j.diagnosisDir + "/index.html";
             result.shaderFindings.push_back(a);
         }
-        if (r.exitCode == 1 && result.shaderFindings.empty())
+        compareFrame(o, d, scene, dir, work, j);
+        const bool explained = !j.findings.empty() || result.shaderFindings.size() > first;
+        const bool differs = j.framePixels > 0 && (j.frameMeanDifference > kFrameMeanLimit ||
+                                                   j.frameFarShare > kFrameFarShare);
+        if (differs && !explained) {
+            AppFinding a;
+            a.id = "unexplained-difference";
+            a.draw = j.call;
+            a.calls = {j.call};
+            a.measure = j.frameMeanDifference;
+            a.title =
+                "the application's frame differs from plumb's reference of its own inputs at draw "
+                "call " +
+                std::to_string(j.call);
+            a.detail = "Over the " + std::to_string(j.framePixels) + " pixels draw call " +
+                       std::to_string(j.call) +
+                       " changed, the application's colour differs from plumb's reference of the "
+                       "rebuilt scene by " +
+                       std::to_string(j.frameMeanDifference) +
+                       " on average in the output encoding, and " +
+                       std::to_string(100.0 * j.frameFarShare) +
+                       "% of them by more than 8/255; neither the state nor the shader's diagnosis "
+                       "explains it.";
+            a.fix =
+                "compare the frame with the reference in the report; look for state plumb's "
+                "harness does not reproduce "
+                "(blending, an sRGB framebuffer, a texture's format or filtering)";
+            result.shaderFindings.push_back(a);
+        }
+        if (r.exitCode == 1 && result.shaderFindings.size() == first)
             result.shaderFindings.push_back({"unexplained-difference",
                                              "the shader of draw call " + std::to_string(j.call) +
                                                  " differs from the reference",

@@ -46,7 +46,21 @@ struct JudgedDraw {
     std::string sceneDir, sceneReason, uniformsUsed;
     std::string diagnosisDir, diagnosisVerdict;
     int diagnosisExit = -1;  // -1: not run
+    // The application's own pixels against plumb's reference of the rebuilt scene (plumb
+    // check's reference.exr), over the pixels the draw changed, in the program's output
+    // encoding (0..1): how many, their mean |difference|, the share beyond kFrameFar.
+    size_t framePixels = 0;
+    double frameMeanDifference = 0, frameFarShare = 0;
+    std::string referenceFile;  // the reference's preview (PNG), relative to the report
 };
+
+// The application's frame against the reference of its own inputs: a pixel is far past
+// kFrameFar in the output encoding (8 steps of 255); a draw whose pixels differ by more than
+// kFrameMeanLimit on average, or have more than kFrameFarShare of them far, with no finding
+// that explains it, is an unexplained difference. Texture filtering differs between the
+// application's mip chain and plumb's, at the texture's edges and the silhouette: the clean
+// example measures a mean of 0.004 and 4.8% far (docs/CAPTURE.md).
+inline constexpr double kFrameFar = 8.0 / 255.0, kFrameMeanLimit = 0.02, kFrameFarShare = 0.25;
 
 struct CaptureResult {
     std::string trace;
