@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "capture/app_findings.h"
 #include "capture/capture_session.h"
 #include "capture/cube_seams.h"
 #include "capture/normal_map_fit.h"
@@ -143,6 +144,55 @@ TEST(ProgramUniforms, ReadsDeclarations) {
     EXPECT_EQ(d[4].arraySize, 4);
     EXPECT_EQ(d[5].name, "model");
     EXPECT_EQ(d[5].location, -1);
+}
+
+// LearnOpenGL's "Lighting maps": samplers inside a struct, the course's own collision when
+// neither gets its unit (both read unit 0, the diffuse map).
+TEST(ProgramUniforms, StructMembersAreUniformsToo) {
+    const std::string frag =
+        "#version 330 core\nstruct Material {\n    sampler2D diffuse;\n    sampler2D specular;\n"
+        "    float shininess;\n};\nuniform Material material;\nuniform vec3 viewPos;\nin vec2 uv; "
+        "out vec4 c;\n"
+        "void main() { c = texture(material.diffuse, uv) + texture(material.specular, uv); }\n";
+    const std::vector<UniformDeclaration> d = uniformDeclarations(frag);
+    ASSERT_EQ(d.size(), 4u);
+    EXPECT_EQ(d[0].name, "material.diffuse");
+    EXPECT_EQ(d[0].type, "sampler2D");
+    EXPECT_EQ(d[2].name, "material.shininess");
+    EXPECT_EQ(d[3].name, "viewPos");
+    EXPECT_EQ(samplerRole("material.diffuse", "sampler2D", frag, {}), SamplerRole::Colour);
+
+    CapturedDraw draw;
+    ASSERT_TRUE(
+        parseTraceCall("90 glDrawArrays(mode = GL_TRIANGLES, first = 0, count = 36)", draw.call));
+    draw.fragmentSource = frag;
+    draw.declarations = d;
+    draw.dump.uniforms = {{"material.diffuse", 0},
+                          {"material.specular", 0},
+                          {"material.shininess", 32.0},
+                          {"viewPos", {0, 0, 3}}};
+    TraceState &st = draw.state;
+    for (const char *line :
+         {"10 glUseProgram(program = 3)", "11 glActiveTexture(texture = GL_TEXTURE0)",
+          "12 glBindTexture(target = GL_TEXTURE_2D, texture = 1)",
+          "13 glActiveTexture(texture = GL_TEXTURE1)",
+          "14 glBindTexture(target = GL_TEXTURE_2D, texture = 2)",
+          "15 glGetUniformLocation(program = 3, name = \"material.shininess\") = 2",
+          "16 glUniform1f(location = 2, v0 = 32)",
+          "17 glGetUniformLocation(program = 3, name = \"viewPos\") = 3",
+          "18 glUniform3fv(location = 3, count = 1, value = {0, 0, 3})"}) {
+        TraceCall c;
+        ASSERT_TRUE(parseTraceCall(line, c)) << line;
+        st.apply(c);
+    }
+    const std::vector<AppFinding> f = judgeDraw(draw, {});
+    ASSERT_FALSE(f.empty());
+    EXPECT_EQ(f[0].id, "sampler-units-collide");
+    EXPECT_NE(f[0].title.find("material.diffuse, material.specular"), std::string::npos)
+        << f[0].title;
+    EXPECT_NE(f[0].fix.find("glUniform1i(material.specular, 1)"), std::string::npos) << f[0].fix;
+    for (const AppFinding &x : f)
+        EXPECT_NE(x.id, "uniform-never-set") << x.title;  // every uniform was set
 }
 
 TEST(ProgramUniforms, SamplerRolesFromUseBeforeNames) {
@@ -459,9 +509,10 @@ INSTANTIATE_TEST_SUITE_P(
         Planted{"tp8-cubemap-faces-misplaced",
                 "cubemap-faces-misplaced",
                 {"GL_TEXTURE_CUBE_MAP_POSITIVE_X", "GL_TEXTURE_CUBE_MAP_NEGATIVE_X"}},
+        Planted{"tp8-cubemap-face-sizes", "texture-incomplete", {"every face"}},
         Planted{"tp8-gl-error", "gl-error", {}}, Planted{"tp8-nothing-drawn", "nothing-drawn", {}}),
     [](const ::testing::TestParamInfo<Planted> &i) {
-        std::string s = i.param.finding;
+        std::string s = std::string(i.param.program).substr(4);  // "tp8-"
         for (char &c : s)
             if (c == '-') c = '_';
         return s;
@@ -498,6 +549,29 @@ TEST(CaptureCli, ShaderBugGetsTheFindingOfPlumbDiagnose) {
         << "capture: " << r.report["findings"].dump(2) << "\nreport: " << dir << "/index.html";
     EXPECT_EQ(first["draw"], r.report["draws"][0]["call"]);
     EXPECT_NE(first["fix"].get<std::string>().find("line "), std::string::npos) << first.dump(2);
+}
+
+// A colour texture uploaded as GL_SRGB8 (GL decodes it) and decoded again by the shader.
+TEST(CaptureCli, ColourTextureDecodedTwice) {
+    PLUMB_REQUIRE_CAPTURE_TOOLS();
+    std::string frag =
+        slurp(std::string(PLUMB_SOURCE_DIR) + "/examples/course/normal_mapping.frag");
+    const std::string read = "vec3 color = texture(colorTexture, fs_in.TexCoords).rgb;";
+    const size_t at = frag.find(read);
+    ASSERT_NE(at, std::string::npos)
+        << "examples/course/normal_mapping.frag no longer reads its colour as " << read;
+    frag.replace(at, read.size(),
+                 "vec3 color = pow(texture(colorTexture, fs_in.TexCoords).rgb, vec3(2.2));");
+    const std::string bug = test::outputDir("capture") + "/decoded_twice.frag";
+    std::ofstream(bug) << frag;
+    const std::string dir = test::outputDir("capture") + "/decoded-twice";
+    const CaptureRun r = capture(dir, "--state-only -- " + example("tp8") + " --frag " + bug);
+    ASSERT_EQ(r.code, 1) << r.out << r.err;
+    const nlohmann::json &first = r.report["findings"][0];
+    EXPECT_EQ(first["id"], "texture-colour-space") << r.report["findings"].dump(2);
+    EXPECT_NE(first["detail"].get<std::string>().find("decoded again"), std::string::npos)
+        << first.dump(2);
+    EXPECT_EQ(first["uniform"], "colorTexture");
 }
 
 // A mistake no state finding names (GL_FRAMEBUFFER_SRGB over a shader that encodes its own

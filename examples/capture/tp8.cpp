@@ -16,6 +16,7 @@
 //   PLANT_CUBEMAP_FACES_MISPLACED     the skybox's +X and -X faces swapped at upload
 //   PLANT_GL_ERROR                    glUniform1f on a vec3 uniform (GL_INVALID_OPERATION)
 //   PLANT_NOTHING_DRAWN               the sphere drawn with glDepthFunc(GL_GREATER)
+//   PLANT_CUBEMAP_FACE_SIZES          the skybox's -Z face uploaded at half the size of the others
 //   PLANT_FRAMEBUFFER_SRGB            GL_FRAMEBUFFER_SRGB enabled under a shader that already
 //                                     encodes its output (gamma applied twice): no state
 //                                     finding names it; the frame against the reference does
@@ -51,6 +52,7 @@
 #define PLANT_GL_ERROR 9
 #define PLANT_NOTHING_DRAWN 10
 #define PLANT_FRAMEBUFFER_SRGB 11
+#define PLANT_CUBEMAP_FACE_SIZES 12
 #ifndef PLANT
 #define PLANT PLANT_NONE
 #endif
@@ -198,8 +200,12 @@ GLuint makeSkybox(int size) {
 #if PLANT == PLANT_CUBEMAP_FACES_MISPLACED
         if (face < 2) target = 1 - face;
 #endif
-        glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + target, 0, GL_SRGB8, size, size, 0, GL_RGB,
-                     GL_UNSIGNED_BYTE, texels.data());
+        int uploaded = size;
+#if PLANT == PLANT_CUBEMAP_FACE_SIZES
+        if (face == 5) uploaded = size / 2;  // the first size / 2 rows' texels, as a smaller face
+#endif
+        glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + target, 0, GL_SRGB8, uploaded, uploaded, 0,
+                     GL_RGB, GL_UNSIGNED_BYTE, texels.data());
     }
     glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);

@@ -33,8 +33,36 @@ std::string lower(std::string s) {
 
 }  // namespace
 
+namespace {
+
+// The members of each `struct Name { type a; type b, c; ... };` of the source.
+std::map<std::string, std::vector<std::pair<std::string, std::string>>> structMembers(
+    const Tokens &k) {
+    std::map<std::string, std::vector<std::pair<std::string, std::string>>> out;
+    for (size_t i = 0; i + 2 < k.size(); ++i) {
+        if (k.at(i) != "struct" || k.at(i + 2) != "{") continue;
+        auto &members = out[k.at(i + 1)];
+        size_t j = i + 3;
+        while (j < k.size() && k.at(j) != "}") {
+            while (isQualifier(k.at(j))) ++j;
+            const std::string type = k.at(j++);
+            while (j < k.size() && k.at(j) != ";") {
+                members.emplace_back(type, k.at(j++));
+                while (j < k.size() && k.at(j) != "," && k.at(j) != ";") ++j;  // [N]
+                if (k.at(j) == ",") ++j;
+            }
+            ++j;
+        }
+        i = j;
+    }
+    return out;
+}
+
+}  // namespace
+
 std::vector<UniformDeclaration> uniformDeclarations(const std::string &source) {
     const Tokens k(source);
+    const auto structs = structMembers(k);
     std::vector<UniformDeclaration> out;
     int location = -1, binding = -1;  // the pending layout(...)'s
     for (size_t i = 0; i < k.size(); ++i) {
@@ -88,7 +116,18 @@ std::vector<UniformDeclaration> uniformDeclarations(const std::string &source) {
                     if (depth == 0 && (x == "," || x == ";")) break;
                 }
             }
-            out.push_back(d);
+            // A struct uniform is its members, as GL names them ("material.diffuse").
+            if (const auto st = structs.find(type); st != structs.end() && d.arraySize == 0) {
+                for (const auto &[memberType, member] : st->second) {
+                    UniformDeclaration m = d;
+                    m.type = memberType;
+                    m.name = d.name + "." + member;
+                    m.location = -1;
+                    out.push_back(m);
+                }
+            } else {
+                out.push_back(d);
+            }
             if (k.at(j) == ",") ++j;
         }
         i = j;

@@ -19,7 +19,9 @@ struct UniformDeclaration {
     bool initialised = false;         // `uniform float k = 0.5;`
 };
 
-// The uniform declarations of one shader stage's source (interface blocks are skipped).
+// The uniform declarations of one shader stage's source (interface blocks are skipped); a
+// uniform of a struct type is listed as its members, named as GL names them
+// ("material.diffuse", LearnOpenGL's "Lighting maps"); arrays of structs are not expanded.
 std::vector<UniformDeclaration> uniformDeclarations(const std::string &source);
 
 enum class SamplerRole { Colour, Normal, Data, Environment, Unknown };
