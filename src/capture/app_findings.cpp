@@ -63,50 +63,6 @@ std::string samplerTarget(const std::string &type) {
     return "GL_TEXTURE_2D";
 }
 
-const char *kFaces[6] = {"GL_TEXTURE_CUBE_MAP_POSITIVE_X", "GL_TEXTURE_CUBE_MAP_NEGATIVE_X",
-                         "GL_TEXTURE_CUBE_MAP_POSITIVE_Y", "GL_TEXTURE_CUBE_MAP_NEGATIVE_Y",
-                         "GL_TEXTURE_CUBE_MAP_POSITIVE_Z", "GL_TEXTURE_CUBE_MAP_NEGATIVE_Z"};
-
-// The dump's uniform name for a declaration: arrays appear as "name[0]".
-const nlohmann::json *uniformValue(const StateDump &d, const std::string &name) {
-    for (const std::string &key : {name, name + "[0]"})
-        if (d.uniforms.contains(key)) return &d.uniforms[key];
-    return nullptr;
-}
-
-std::vector<double> flatten(const nlohmann::json &v) {
-    std::vector<double> out;
-    if (v.is_number())
-        out.push_back(v.get<double>());
-    else if (v.is_string())  // a non-finite number, quoted by the dump reader
-        out.push_back(v == "NaN" ? std::nan("") : v == "-Infinity" ? -HUGE_VAL : HUGE_VAL);
-    else if (v.is_array())
-        for (const auto &e : v) {
-            const std::vector<double> inner = flatten(e);
-            out.insert(out.end(), inner.begin(), inner.end());
-        }
-    return out;
-}
-
-// Column-major, as uploaded and as the dump lists them (one list per column).
-std::optional<glm::dmat4> mat4Of(const nlohmann::json &v) {
-    const std::vector<double> f = flatten(v);
-    if (f.size() != 16) return std::nullopt;
-    glm::dmat4 m;
-    for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r) m[c][r] = f[size_t(c * 4 + r)];
-    return m;
-}
-std::optional<glm::dmat3> mat3Of(const nlohmann::json &v) {
-    const std::vector<double> f = flatten(v);
-    if (f.size() == 16) return glm::dmat3(*mat4Of(v));
-    if (f.size() != 9) return std::nullopt;
-    glm::dmat3 m;
-    for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r) m[c][r] = f[size_t(c * 3 + r)];
-    return m;
-}
-
 bool finite(const glm::dmat3 &m) {
     for (int c = 0; c < 3; ++c)
         for (int r = 0; r < 3; ++r)
@@ -195,12 +151,12 @@ struct DrawJudge {
     std::vector<const UniformDeclaration *> samplers() const {
         std::vector<const UniformDeclaration *> s;
         for (const UniformDeclaration &u : d.declarations)
-            if (u.type.rfind("sampler", 0) == 0 && uniformValue(d.dump, u.name)) s.push_back(&u);
+            if (u.type.rfind("sampler", 0) == 0 && d.dump.uniform(u.name)) s.push_back(&u);
         return s;
     }
 
     int unitOf(const UniformDeclaration &u) const {
-        const nlohmann::json *v = uniformValue(d.dump, u.name);
+        const nlohmann::json *v = d.dump.uniform(u.name);
         return v && v->is_number() ? v->get<int>() : (u.binding >= 0 ? u.binding : 0);
     }
 
@@ -300,12 +256,12 @@ struct DrawJudge {
 
     void uniformsSet() {
         for (const UniformDeclaration &u : d.declarations) {
-            if (u.type.rfind("sampler", 0) == 0 || u.initialised || !uniformValue(d.dump, u.name))
+            if (u.type.rfind("sampler", 0) == 0 || u.initialised || !d.dump.uniform(u.name))
                 continue;
             if (writeOf(u)) continue;
             AppFinding f = make("uniform-never-set");
             f.uniform = u.name;
-            const std::vector<double> v = flatten(*uniformValue(d.dump, u.name));
+            const std::vector<double> v = uniformNumbers(*d.dump.uniform(u.name));
             const bool zero = std::all_of(v.begin(), v.end(), [](double x) { return x == 0; });
             f.title = "uniform " + u.type + " " + u.name + " is never set";
             const bool asked = program && program->locations.count(u.name);
@@ -325,28 +281,28 @@ struct DrawJudge {
     void matrices() {
         std::map<std::string, glm::dmat4> mat4s;
         for (const UniformDeclaration &u : d.declarations) {
-            const nlohmann::json *v = uniformValue(d.dump, u.name);
+            const nlohmann::json *v = d.dump.uniform(u.name);
             if (!v || !writeOf(u)) continue;
             if (u.type == "mat4")
-                if (const auto m = mat4Of(*v)) mat4s[u.name] = *m;
+                if (const auto m = uniformMat4(*v)) mat4s[u.name] = *m;
         }
         // A matrix computed from a singular one (its inverse) is not finite: a consequence,
         // said in the singular matrix's finding.
         std::vector<std::string> notFinite;
         size_t singular = out.size();
         for (const UniformDeclaration &u : d.declarations) {
-            const nlohmann::json *v = uniformValue(d.dump, u.name);
+            const nlohmann::json *v = d.dump.uniform(u.name);
             if (v && writeOf(u) && (u.type == "mat4" || u.type == "mat3") &&
-                !finite(glm::dmat3(*mat3Of(*v))))
+                !finite(glm::dmat3(*uniformMat3(*v))))
                 notFinite.push_back(u.name);
         }
         for (const UniformDeclaration &u : d.declarations) {
-            const nlohmann::json *v = uniformValue(d.dump, u.name);
+            const nlohmann::json *v = d.dump.uniform(u.name);
             const uint64_t set = writeOf(u);
             if (!v || !set || (u.type != "mat4" && u.type != "mat3")) continue;
             if (std::find(notFinite.begin(), notFinite.end(), u.name) != notFinite.end()) continue;
-            const double rel = u.type == "mat4" ? relativeDeterminant(*mat4Of(*v))
-                                                : relativeDeterminant(*mat3Of(*v));
+            const double rel = u.type == "mat4" ? relativeDeterminant(*uniformMat4(*v))
+                                                : relativeDeterminant(*uniformMat3(*v));
             if (rel < kSingular) {
                 AppFinding f = make("matrix-not-invertible");
                 f.uniform = u.name;
@@ -380,11 +336,11 @@ struct DrawJudge {
         }
         // The normal matrix: a mat3 the program names as one.
         for (const UniformDeclaration &u : d.declarations) {
-            const nlohmann::json *v = uniformValue(d.dump, u.name);
+            const nlohmann::json *v = d.dump.uniform(u.name);
             const uint64_t set = writeOf(u);
             if (!v || !set || u.type != "mat3" || lower(u.name).find("normal") == std::string::npos)
                 continue;
-            const glm::dmat3 n = *mat3Of(*v);
+            const glm::dmat3 n = *uniformMat3(*v);
             if (!finite(n)) continue;  // said above
             std::vector<std::pair<std::string, glm::dmat4>> candidates(mat4s.begin(), mat4s.end());
             for (const auto &[a, ma] : mat4s)
@@ -462,7 +418,7 @@ struct DrawJudge {
                       const TextureObject &t, const UnitBinding &b) {
         std::vector<std::string> images;
         if (target == "GL_TEXTURE_CUBE_MAP")
-            images.assign(kFaces, kFaces + 6);
+            images.assign(kCubeFaceTargets, kCubeFaceTargets + 6);
         else
             images.push_back(target);
         const auto level0 = [&](const std::string &image) -> const TextureLevel * {
@@ -639,10 +595,10 @@ struct DrawJudge {
                    const UnitBinding &b) {
         std::array<Image, 6> faces;
         for (int i = 0; i < 6; ++i) {
-            const DumpImage *img = d.dump.texture(unit, kFaces[i], 0);
+            const DumpImage *img = d.dump.texture(unit, kCubeFaceTargets[i], 0);
             if (!img) return;
             try {
-                faces[size_t(i)] = img->decode(kFaces[i]);
+                faces[size_t(i)] = img->decode(kCubeFaceTargets[i]);
             } catch (const std::exception &) {
                 return;
             }
@@ -662,13 +618,13 @@ struct DrawJudge {
             const int from = fit.best[size_t(target)];
             if (from == target) continue;
             uint64_t call = 0;
-            if (const auto i = t.images.find(kFaces[from]);
+            if (const auto i = t.images.find(kCubeFaceTargets[from]);
                 i != t.images.end() && i->second.count(0))
                 call = i->second.at(0).call;
             if (call) f.calls.push_back(call);
             moves += (moves.empty() ? "" : "; ") + std::string("the image uploaded to ") +
-                     kFaces[from] + (call ? " (" + callRef(call) + ")" : "") + " belongs on " +
-                     kFaces[target];
+                     kCubeFaceTargets[from] + (call ? " (" + callRef(call) + ")" : "") +
+                     " belongs on " + kCubeFaceTargets[target];
         }
         f.title = "the faces of cube map " + std::to_string(b.texture) + " (" + s.name +
                   ") are on the wrong targets";

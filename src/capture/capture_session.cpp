@@ -71,10 +71,6 @@ std::string fileStem(const std::string &key) {  // "GL_TEXTURE0, GL_TEXTURE_2D, 
 // from the first draw that has one, as uploaded.
 std::optional<std::array<Image, 6>> applicationSky(
     const std::vector<CapturedDraw> &draws, const std::map<std::string, std::string> &bindings) {
-    static const char *kFaces[6] = {
-        "GL_TEXTURE_CUBE_MAP_POSITIVE_X", "GL_TEXTURE_CUBE_MAP_NEGATIVE_X",
-        "GL_TEXTURE_CUBE_MAP_POSITIVE_Y", "GL_TEXTURE_CUBE_MAP_NEGATIVE_Y",
-        "GL_TEXTURE_CUBE_MAP_POSITIVE_Z", "GL_TEXTURE_CUBE_MAP_NEGATIVE_Z"};
     for (const CapturedDraw &d : draws)
         for (const UniformDeclaration &u : d.declarations) {
             if (u.type != "samplerCube" || !d.dump.uniforms.contains(u.name) ||
@@ -86,9 +82,9 @@ std::optional<std::array<Image, 6>> applicationSky(
             bool whole = true;
             for (int f = 0; f < 6 && whole; ++f) {
                 const DumpImage *img =
-                    d.dump.texture(d.dump.uniforms[u.name].get<int>(), kFaces[f], 0);
+                    d.dump.texture(d.dump.uniforms[u.name].get<int>(), kCubeFaceTargets[f], 0);
                 whole = img != nullptr;
-                if (whole) faces[size_t(f)] = img->decode(kFaces[f]);
+                if (whole) faces[size_t(f)] = img->decode(kCubeFaceTargets[f]);
             }
             if (whole) return faces;
         }

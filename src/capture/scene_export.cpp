@@ -99,24 +99,6 @@ std::map<std::string, std::string> attributeRoles(const std::string &vertexSourc
     return roles;
 }
 
-const nlohmann::json *value(const StateDump &d, const std::string &name) {
-    for (const std::string &k : {name, name + "[0]"})
-        if (d.uniforms.contains(k)) return &d.uniforms[k];
-    return nullptr;
-}
-
-std::vector<double> numbers(const nlohmann::json &v) {
-    std::vector<double> out;
-    if (v.is_number())
-        out.push_back(v.get<double>());
-    else if (v.is_array())
-        for (const auto &e : v) {
-            const auto inner = numbers(e);
-            out.insert(out.end(), inner.begin(), inner.end());
-        }
-    return out;
-}
-
 // The program's uniform for contract name `contract` of GLSL type `type`: the bindings file's
 // name, the contract's own, then a declared one whose name holds every word of one of `words`.
 std::string uniformFor(const CapturedDraw &d, const std::map<std::string, std::string> &bindings,
@@ -124,7 +106,7 @@ std::string uniformFor(const CapturedDraw &d, const std::map<std::string, std::s
                        const std::vector<std::vector<std::string>> &words) {
     const auto declared = [&](const std::string &name) {
         for (const UniformDeclaration &u : d.declarations)
-            if (u.name == name && u.type == type && value(d.dump, name)) return true;
+            if (u.name == name && u.type == type && d.dump.uniform(name)) return true;
         return false;
     };
     if (const auto b = bindings.find(contract); b != bindings.end() && declared(b->second))
@@ -132,7 +114,7 @@ std::string uniformFor(const CapturedDraw &d, const std::map<std::string, std::s
     if (declared(contract)) return contract;
     for (const std::vector<std::string> &all : words)
         for (const UniformDeclaration &u : d.declarations) {
-            if (u.type != type || !value(d.dump, u.name)) continue;
+            if (u.type != type || !d.dump.uniform(u.name)) continue;
             const std::string n = lower(u.name);
             if (std::all_of(all.begin(), all.end(),
                             [&](const std::string &w) { return n.find(w) != std::string::npos; }))
@@ -142,18 +124,12 @@ std::string uniformFor(const CapturedDraw &d, const std::map<std::string, std::s
 }
 
 std::optional<glm::dmat4> mat4(const CapturedDraw &d, const std::string &name) {
-    if (name.empty()) return std::nullopt;
-    const std::vector<double> f = numbers(*value(d.dump, name));
-    if (f.size() != 16) return std::nullopt;
-    glm::dmat4 m;
-    for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r) m[c][r] = f[size_t(c * 4 + r)];
-    return m;
+    return name.empty() ? std::nullopt : uniformMat4(*d.dump.uniform(name));
 }
 
 std::optional<glm::dvec3> vec3(const CapturedDraw &d, const std::string &name) {
     if (name.empty()) return std::nullopt;
-    const std::vector<double> f = numbers(*value(d.dump, name));
+    const std::vector<double> f = uniformNumbers(*d.dump.uniform(name));
     if (f.size() != 3) return std::nullopt;
     return glm::dvec3(f[0], f[1], f[2]);
 }
@@ -205,7 +181,7 @@ DrawScene exportDrawScene(const CapturedDraw &d, const std::map<std::string, std
         if (r == roles.end()) return std::nullopt;
         const nlohmann::json &v = vertices[i - base];
         if (!v.contains(r->second)) return std::nullopt;
-        std::vector<double> f = numbers(v[r->second]);
+        std::vector<double> f = uniformNumbers(v[r->second]);
         if (f.size() < n) return std::nullopt;
         return std::vector<float>(f.begin(), f.begin() + ptrdiff_t(n));
     };
@@ -293,7 +269,8 @@ DrawScene exportDrawScene(const CapturedDraw &d, const std::map<std::string, std
                    material = {{"name", "captured"}};
     material["pbrMetallicRoughness"] = {{"metallicFactor", 0.0}, {"roughnessFactor", 0.5}};
     for (const UniformDeclaration &u : d.declarations) {
-        if (u.type != "sampler2D" || !value(d.dump, u.name) || !value(d.dump, u.name)->is_number())
+        if (u.type != "sampler2D" || !d.dump.uniform(u.name) ||
+            !d.dump.uniform(u.name)->is_number())
             continue;
         const SamplerRole role = roleOf(d, u, bindings);
         const char *slot = role == SamplerRole::Colour   ? "baseColorTexture"
@@ -301,7 +278,7 @@ DrawScene exportDrawScene(const CapturedDraw &d, const std::map<std::string, std
                                                          : nullptr;
         if (!slot) continue;
         const DumpImage *img =
-            d.dump.texture(value(d.dump, u.name)->get<int>(), "GL_TEXTURE_2D", 0);
+            d.dump.texture(d.dump.uniform(u.name)->get<int>(), "GL_TEXTURE_2D", 0);
         if (!img) continue;
         const std::string file = std::string(slot) + ".png";
         writeImage8(dir + "/" + file, img->decode(u.name));

@@ -1,6 +1,7 @@
 #include "capture/state_dump.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -146,6 +147,45 @@ int StateDump::levels(int unit, const std::string &imageTarget) const {
     int n = 0;
     while (texture(unit, imageTarget, n)) ++n;
     return n;
+}
+
+const nlohmann::json *StateDump::uniform(const std::string &name) const {
+    for (const std::string &key : {name, name + "[0]"})
+        if (uniforms.contains(key)) return &uniforms[key];
+    return nullptr;
+}
+
+std::vector<double> uniformNumbers(const nlohmann::json &v) {
+    std::vector<double> out;
+    if (v.is_number())
+        out.push_back(v.get<double>());
+    else if (v.is_string())
+        out.push_back(v == "NaN" ? std::nan("") : v == "-Infinity" ? -HUGE_VAL : HUGE_VAL);
+    else if (v.is_array())
+        for (const auto &e : v) {
+            const std::vector<double> inner = uniformNumbers(e);
+            out.insert(out.end(), inner.begin(), inner.end());
+        }
+    return out;
+}
+
+std::optional<glm::dmat4> uniformMat4(const nlohmann::json &v) {
+    const std::vector<double> f = uniformNumbers(v);
+    if (f.size() != 16) return std::nullopt;
+    glm::dmat4 m;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) m[c][r] = f[size_t(c * 4 + r)];
+    return m;
+}
+
+std::optional<glm::dmat3> uniformMat3(const nlohmann::json &v) {
+    const std::vector<double> f = uniformNumbers(v);
+    if (f.size() == 16) return glm::dmat3(*uniformMat4(v));
+    if (f.size() != 9) return std::nullopt;
+    glm::dmat3 m;
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) m[c][r] = f[size_t(c * 3 + r)];
+    return m;
 }
 
 const DumpImage *StateDump::colourBuffer() const {

@@ -9,7 +9,9 @@
 #include <optional>
 #include <string>
 
+#include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "image/image.h"
 
@@ -43,10 +45,20 @@ struct StateDump {
     const DumpImage *texture(int unit, const std::string &imageTarget, int level) const;
     // How many consecutive levels from 0 the dump holds for that unit and target.
     int levels(int unit, const std::string &imageTarget) const;
+    // The value of uniform `name` (an array's first element appears as "name[0]"), nullptr
+    // when the dump has none.
+    const nlohmann::json *uniform(const std::string &name) const;
     // The colour buffer the call drew into (the first colour attachment, or the back or
     // front buffer), nullptr when the dump has none.
     const DumpImage *colourBuffer() const;
 };
+
+// A uniform's numbers in the dump's order (a matrix column by column, as uploaded); the
+// non-finite ones, which the reader quotes, as NaN and infinities.
+std::vector<double> uniformNumbers(const nlohmann::json &value);
+// A mat4 uniform (16 numbers); a mat3 one (9, or a mat4's upper-left 3x3).
+std::optional<glm::dmat4> uniformMat4(const nlohmann::json &value);
+std::optional<glm::dmat3> uniformMat3(const nlohmann::json &value);
 
 // Reads the dump; InputError naming `path` when it is not one.
 StateDump readStateDump(const std::string &path);

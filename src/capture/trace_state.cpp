@@ -4,6 +4,11 @@
 
 namespace plumb {
 
+const char *const kCubeFaceTargets[6] = {
+    "GL_TEXTURE_CUBE_MAP_POSITIVE_X", "GL_TEXTURE_CUBE_MAP_NEGATIVE_X",
+    "GL_TEXTURE_CUBE_MAP_POSITIVE_Y", "GL_TEXTURE_CUBE_MAP_NEGATIVE_Y",
+    "GL_TEXTURE_CUBE_MAP_POSITIVE_Z", "GL_TEXTURE_CUBE_MAP_NEGATIVE_Z"};
+
 std::string bindingTarget(const std::string &imageTarget) {
     return imageTarget.rfind("GL_TEXTURE_CUBE_MAP_", 0) == 0 &&
                    imageTarget != "GL_TEXTURE_CUBE_MAP_ARRAY"
@@ -123,14 +128,10 @@ void TraceState::apply(const TraceCall &c) {
             const int levels = int(c.integer("levels", 1));
             int w = int(c.integer("width", 0)), h = int(c.integer("height", 1));
             const bool cube = t->target == "GL_TEXTURE_CUBE_MAP";
-            static const char *kFaces[6] = {
-                "GL_TEXTURE_CUBE_MAP_POSITIVE_X", "GL_TEXTURE_CUBE_MAP_NEGATIVE_X",
-                "GL_TEXTURE_CUBE_MAP_POSITIVE_Y", "GL_TEXTURE_CUBE_MAP_NEGATIVE_Y",
-                "GL_TEXTURE_CUBE_MAP_POSITIVE_Z", "GL_TEXTURE_CUBE_MAP_NEGATIVE_Z"};
             for (int l = 0; l < levels; ++l) {
                 for (int f = 0; f < (cube ? 6 : 1); ++f)
-                    t->images[cube ? kFaces[f] : t->target][l] = {w, h, c.text("internalformat"),
-                                                                  c.number};
+                    t->images[cube ? kCubeFaceTargets[f] : t->target][l] = {
+                        w, h, c.text("internalformat"), c.number};
                 w = std::max(1, w / 2), h = std::max(1, h / 2);
             }
         }

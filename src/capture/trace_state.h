@@ -77,6 +77,9 @@ class TraceState {
     TextureObject *boundForImage(const std::string &imageTarget);
 };
 
+// The cube map face targets in GL order (+X -X +Y -Y +Z -Z, GL 4.6 table 8.19).
+extern const char *const kCubeFaceTargets[6];
+
 // "GL_TEXTURE_CUBE_MAP_POSITIVE_X" -> "GL_TEXTURE_CUBE_MAP"; other targets as they are.
 std::string bindingTarget(const std::string &imageTarget);
 // A call as apitrace prints it: "glUniform1i(location = 4, v0 = 0)".
