@@ -510,7 +510,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "cubemap-faces-misplaced",
                 {"GL_TEXTURE_CUBE_MAP_POSITIVE_X", "GL_TEXTURE_CUBE_MAP_NEGATIVE_X"}},
         Planted{"tp8-cubemap-face-sizes", "texture-incomplete", {"every face"}},
-        Planted{"tp8-gl-error", "gl-error", {}}, Planted{"tp8-nothing-drawn", "nothing-drawn", {}}),
+        Planted{"tp8-gl-error", "gl-error", {}},
+        Planted{"tp8-framebuffer-srgb", "output-encoded-twice", {"glEnable(GL_FRAMEBUFFER_SRGB)"}},
+        Planted{"tp8-nothing-drawn", "nothing-drawn", {}}),
     [](const ::testing::TestParamInfo<Planted> &i) {
         std::string s = std::string(i.param.program).substr(4);  // "tp8-"
         for (char &c : s)
@@ -574,12 +576,12 @@ TEST(CaptureCli, ColourTextureDecodedTwice) {
     EXPECT_EQ(first["uniform"], "colorTexture");
 }
 
-// A mistake no state finding names (GL_FRAMEBUFFER_SRGB over a shader that encodes its own
-// output): the application's pixels against plumb's reference of its inputs fail closed.
+// A mistake no state finding names (the sphere drawn with a colour mask): the application's
+// pixels against plumb's reference of its inputs fail closed.
 TEST(CaptureCli, FrameUnlikeItsInputsIsAnUnexplainedDifference) {
     PLUMB_REQUIRE_CAPTURE_TOOLS();
-    const std::string dir = test::outputDir("capture") + "/framebuffer-srgb";
-    const CaptureRun r = capture(dir, kCourse + "-- " + example("tp8-framebuffer-srgb"));
+    const std::string dir = test::outputDir("capture") + "/colour-mask";
+    const CaptureRun r = capture(dir, kCourse + "-- " + example("tp8-colour-mask"));
     ASSERT_EQ(r.code, 1) << r.out << r.err;
     ASSERT_FALSE(r.report["findings"].empty());
     const nlohmann::json &first = r.report["findings"][0];

@@ -18,7 +18,8 @@
 //   PLANT_NOTHING_DRAWN               the sphere drawn with glDepthFunc(GL_GREATER)
 //   PLANT_CUBEMAP_FACE_SIZES          the skybox's -Z face uploaded at half the size of the others
 //   PLANT_FRAMEBUFFER_SRGB            GL_FRAMEBUFFER_SRGB enabled under a shader that already
-//                                     encodes its output (gamma applied twice): no state
+//                                     encodes its output (gamma applied twice)
+//   PLANT_COLOUR_MASK                 the sphere drawn with its green channel masked: no state
 //                                     finding names it; the frame against the reference does
 //
 // Usage: tp8 [--vert FILE] [--frag FILE] [--frames N] [--size WxH]
@@ -53,6 +54,7 @@
 #define PLANT_NOTHING_DRAWN 10
 #define PLANT_FRAMEBUFFER_SRGB 11
 #define PLANT_CUBEMAP_FACE_SIZES 12
+#define PLANT_COLOUR_MASK 13
 #ifndef PLANT
 #define PLANT PLANT_NONE
 #endif
@@ -413,8 +415,12 @@ int main(int argc, char **argv) {
 #else
         glDepthFunc(GL_LESS);
 #endif
+#if PLANT == PLANT_COLOUR_MASK
+        glColorMask(GL_TRUE, GL_FALSE, GL_TRUE, GL_TRUE);
+#endif
         glBindVertexArray(vao);
         glDrawElements(GL_TRIANGLES, (GLsizei)indices.size(), GL_UNSIGNED_INT, nullptr);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 
         // The skybox last, at depth 1, where nothing was drawn.
         glDepthFunc(GL_LEQUAL);

@@ -9,6 +9,7 @@
 
 #include "capture/cube_seams.h"
 #include "capture/normal_map_fit.h"
+#include "diagnose/glsl_edit.h"
 
 namespace plumb {
 
@@ -23,6 +24,7 @@ const std::vector<std::string> &appFindingIds() {
                                                   "texture-role-mismatch",
                                                   "texture-colour-space",
                                                   "cubemap-faces-misplaced",
+                                                  "output-encoded-twice",
                                                   "nothing-drawn"};
     return kIds;
 }
@@ -636,6 +638,43 @@ struct DrawJudge {
         out.push_back(f);
     }
 
+    // GL_FRAMEBUFFER_SRGB encodes every write to an sRGB-capable framebuffer (GL 4.6 section
+    // 17.3.7); a shader that also writes pow(c, 1 / 2.2) has its output encoded twice.
+    void outputEncoding() {
+        const auto param = [&](const char *key) -> std::string {
+            return d.dump.parameters.contains(key) && d.dump.parameters[key].is_string()
+                       ? d.dump.parameters[key].get<std::string>()
+                       : "";
+        };
+        if (param("GL_FRAMEBUFFER_SRGB") != "GL_TRUE" ||
+            param("GL_FRAMEBUFFER_SRGB_CAPABLE_EXT") == "GL_FALSE")
+            return;
+        std::string encode;
+        for (const CallSite &p : findCalls(d.fragmentSource, "pow"))
+            if (p.args.size() == 2)
+                if (const auto e = constantValue(argumentText(d.fragmentSource, p, 1));
+                    e && *e >= 0.38 && *e <= 0.5)
+                    encode = "pow(..., " + argumentText(d.fragmentSource, p, 1) + ") at line " +
+                             std::to_string(p.line);
+        if (encode.empty()) return;
+        AppFinding f = make("output-encoded-twice");
+        const auto set = d.state.lastSet.find("GL_FRAMEBUFFER_SRGB");
+        if (set != d.state.lastSet.end()) f.calls.push_back(set->second.number);
+        f.title = "the output is encoded twice: GL_FRAMEBUFFER_SRGB and the shader's " + encode;
+        f.detail =
+            "GL_FRAMEBUFFER_SRGB is enabled" +
+            std::string(set != d.state.lastSet.end() ? " (" + callRef(set->second.number) + ")"
+                                                     : "") +
+            " on an sRGB-capable framebuffer, so GL encodes every colour the fragment shader "
+            "writes, and the shader already encodes its own with " +
+            encode + ": the frame is too bright and washed out.";
+        f.fix = set != d.state.lastSet.end()
+                    ? "remove glEnable(GL_FRAMEBUFFER_SRGB) (" + callRef(set->second.number) +
+                          "), or the shader's " + encode
+                    : "disable GL_FRAMEBUFFER_SRGB, or remove the shader's " + encode;
+        out.push_back(f);
+    }
+
     void drew() {
         if (!d.before) return;
         const DumpImage *after = d.dump.colourBuffer();
@@ -687,6 +726,7 @@ std::vector<AppFinding> judgeDraw(const CapturedDraw &draw,
     j.uniformsSet();
     j.matrices();
     j.textures();
+    j.outputEncoding();
     j.drew();
     rankAppFindings(j.out);
     return j.out;

@@ -276,7 +276,7 @@ void judgeShaders(const CaptureOptions &o, const std::string &trace, const std::
             a.fix =
                 "compare the frame with the reference in the report; look for state plumb's "
                 "harness does not reproduce "
-                "(blending, an sRGB framebuffer, a texture's format or filtering)";
+                "(blending, a colour mask, an sRGB framebuffer, a texture's format or filtering)";
             result.shaderFindings.push_back(a);
         }
         if (r.exitCode == 1 && result.shaderFindings.size() == first)
