@@ -79,7 +79,7 @@ std::string captureHtml(const CaptureResult &r) {
          " of " + std::to_string(r.frames) + ", " + std::to_string(r.draws.size()) + " draw call" +
          (r.draws.size() == 1 ? "" : "s") + ".</p>\n";
     h += "<p class=\"verdict " +
-         std::string(r.findings.empty() ? "pass\">No application-side finding"
+         std::string(r.findings.empty() ? "pass\">No finding"
                                         : "fail\">" + std::to_string(r.findings.size()) +
                                               " finding" + (r.findings.size() == 1 ? "" : "s")) +
          "</p>\n";

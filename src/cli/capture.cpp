@@ -68,7 +68,7 @@ int runCaptureCommand(const CaptureArgs &a) {
     {
         if (r.findings.empty()) {
             std::printf(
-                "plumb capture: no application-side finding in frame %d (%zu draw calls); report "
+                "plumb capture: no finding in frame %d (%zu draw calls); report "
                 "%s/index.html\n",
                 r.frame, r.draws.size(), a.outDir.c_str());
         } else {
