@@ -93,11 +93,11 @@ std::optional<std::array<Image, 6>> applicationSky(
 
 // The application's own pixels of draw `d` against plumb's reference of its rebuilt scene
 // (plumb check's reference.exr, run as a child like the diagnosis), over the pixels the draw
-// changed, in the program's output encoding.
-void compareFrame(const CaptureOptions &o, const CapturedDraw &d, const DrawScene &scene,
-                  const std::string &dir, const std::string &work, JudgedDraw &j) {
+// changed, in the program's output encoding. "" when compared, else why it could not be.
+std::string compareFrame(const CaptureOptions &o, const CapturedDraw &d, const DrawScene &scene,
+                         const std::string &dir, const std::string &work, JudgedDraw &j) {
     const DumpImage *after = d.dump.colourBuffer();
-    if (!d.before || !after) return;
+    if (!d.before || !after) return "the dump holds no colour buffer before or after the draw";
     const std::string checkDir = work + "/check-" + std::to_string(j.call);
     std::vector<std::string> argv = {o.plumb,
                                      "-q",
@@ -120,13 +120,17 @@ void compareFrame(const CaptureOptions &o, const CapturedDraw &d, const DrawScen
     if (!o.outputEncoding.empty()) argv.insert(argv.end(), {"--output-encoding", o.outputEncoding});
     if (!o.model.empty()) argv.insert(argv.end(), {"--model", o.model});
     const ProcessResult r = runProcess(argv, {}, work + "/check.log", work + "/check.log", 0);
-    if (!r.started || r.exitCode == 2 || !fs::exists(checkDir + "/reference.exr")) return;
+    if (!r.started || r.exitCode == 2 || !fs::exists(checkDir + "/reference.exr"))
+        return "plumb check could not render the reference of the rebuilt scene: " +
+               tail(work + "/check.log", 1);
     const Image reference = readImage(checkDir + "/reference.exr");
     const Image frame = after->decode("framebuffer");
     const Image &before = *d.before;
     if (reference.width != frame.width || reference.height != frame.height ||
         before.width != frame.width || before.height != frame.height)
-        return;
+        return "the reference is " + std::to_string(reference.width) + "x" +
+               std::to_string(reference.height) + ", the frame " + std::to_string(frame.width) +
+               "x" + std::to_string(frame.height);
     const OutputEncoding encoding =
         o.outputEncoding.empty() ? OutputEncoding::Linear : parseOutputEncoding(o.outputEncoding);
     size_t pixels = 0, far = 0;
@@ -155,6 +159,7 @@ void compareFrame(const CaptureOptions &o, const CapturedDraw &d, const DrawScen
         fs::copy_file(checkDir + "/reference.png", dir + "/" + j.referenceFile,
                       fs::copy_options::overwrite_existing);
     }
+    return "";
 }
 
 // Each draw whose scene can be rebuilt, diagnosed by plumb diagnose (run as a child, so that
@@ -250,7 +255,9 @@ void judgeShaders(const CaptureOptions &o, const std::string &trace, const std::
                 a.fix = "see the diagnosis report, " + j.diagnosisDir + "/index.html";
             result.shaderFindings.push_back(a);
         }
-        compareFrame(o, d, scene, dir, work, j);
+        // Fail closed: a frame that cannot be held against its reference is not judged.
+        if (const std::string why = compareFrame(o, d, scene, dir, work, j); !why.empty())
+            result.cannotJudge.push_back("draw call " + std::to_string(j.call) + ": " + why);
         const bool explained = !j.findings.empty() || result.shaderFindings.size() > first;
         const bool differs = j.framePixels > 0 && (j.frameMeanDifference > kFrameMeanLimit ||
                                                    j.frameFarShare > kFrameFarShare);
