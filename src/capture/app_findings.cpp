@@ -99,11 +99,6 @@ bool proportional(const glm::dmat3 &a, const glm::dmat3 &b) {
     return std::sqrt(err / aa) < 1e-3;
 }
 
-std::string lower(std::string s) {
-    for (char &c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
 bool isLinear8(const std::string &format) {
     static const std::set<std::string> kFormats = {"GL_RGB8", "GL_RGBA8", "GL_RGB",     "GL_RGBA",
                                                    "GL_RGB4", "GL_RGB5",  "GL_RGB5_A1", "GL_RGBA4"};
@@ -340,7 +335,8 @@ struct DrawJudge {
         for (const UniformDeclaration &u : d.declarations) {
             const nlohmann::json *v = d.dump.uniform(u.name);
             const uint64_t set = writeOf(u);
-            if (!v || !set || u.type != "mat3" || lower(u.name).find("normal") == std::string::npos)
+            if (!v || !set || u.type != "mat3" ||
+                lowerCase(u.name).find("normal") == std::string::npos)
                 continue;
             const glm::dmat3 n = *uniformMat3(*v);
             if (!finite(n)) continue;  // said above
@@ -366,7 +362,7 @@ struct DrawJudge {
             f.title = "normal matrix " + u.name + " does not match the model matrix";
             std::string model;
             for (const auto &[name, m] : mat4s)
-                if (lower(name).find("model") != std::string::npos) model = name;
+                if (lowerCase(name).find("model") != std::string::npos) model = name;
             if (model.empty()) model = mat4s.begin()->first;
             f.detail =
                 "mat3 " + u.name + ", set at " + callRef(set) +
@@ -737,6 +733,7 @@ std::vector<AppFinding> glErrorFindings(const std::string &log, uint64_t lastCal
     std::istringstream in(log);
     std::string line, message;
     uint64_t messageCall = 0;
+    std::map<std::string, size_t> byError;  // "glUniform1f GL_INVALID_OPERATION" -> index in out
     while (std::getline(in, line)) {
         const size_t colon = line.find(": ");
         if (colon == std::string::npos || colon == 0) continue;
@@ -754,16 +751,14 @@ std::vector<AppFinding> glErrorFindings(const std::string &log, uint64_t lastCal
         if (close == std::string::npos) continue;
         const std::string function = rest.substr(tag.size(), close - tag.size());
         const std::string error = rest.substr(close + 4);
-        AppFinding *same = nullptr;
-        for (AppFinding &f : out)
-            if (f.uniform == function + " " + error) same = &f;
-        if (same) {
-            same->calls.push_back(call);
+        // One finding per function and error, with every call that raised it.
+        if (const auto seen = byError.find(function + " " + error); seen != byError.end()) {
+            out[seen->second].calls.push_back(call);
             continue;
         }
+        byError[function + " " + error] = out.size();
         AppFinding f;
         f.id = "gl-error";
-        f.uniform = function + " " + error;  // the grouping key; not shown
         f.calls.push_back(call);
         f.title = function + " raised " + error + " at " + callRef(call);
         f.detail =
@@ -777,7 +772,6 @@ std::vector<AppFinding> glErrorFindings(const std::string &log, uint64_t lastCal
         if (f.calls.size() > 1)
             f.detail += " It happened " + std::to_string(f.calls.size()) + " times, the first at " +
                         callRef(f.calls.front()) + ".";
-        f.uniform.clear();
     }
     return out;
 }

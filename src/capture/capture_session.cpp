@@ -91,6 +91,13 @@ std::optional<std::array<Image, 6>> applicationSky(
     return std::nullopt;
 }
 
+// What plumb diagnose and plumb check are told of the program: the options given to capture.
+void passProgramOptions(const CaptureOptions &o, std::vector<std::string> &argv) {
+    if (!o.bindingsPath.empty()) argv.insert(argv.end(), {"--bindings", o.bindingsPath});
+    if (!o.outputEncoding.empty()) argv.insert(argv.end(), {"--output-encoding", o.outputEncoding});
+    if (!o.model.empty()) argv.insert(argv.end(), {"--model", o.model});
+}
+
 // The application's own pixels of draw `d` against plumb's reference of its rebuilt scene
 // (plumb check's reference.exr, run as a child like the diagnosis), over the pixels the draw
 // changed, in the program's output encoding. "" when compared, else why it could not be.
@@ -116,9 +123,7 @@ std::string compareFrame(const CaptureOptions &o, const CapturedDraw &d, const D
                                      std::to_string(scene.width),
                                      "--height",
                                      std::to_string(scene.height)};
-    if (!o.bindingsPath.empty()) argv.insert(argv.end(), {"--bindings", o.bindingsPath});
-    if (!o.outputEncoding.empty()) argv.insert(argv.end(), {"--output-encoding", o.outputEncoding});
-    if (!o.model.empty()) argv.insert(argv.end(), {"--model", o.model});
+    passProgramOptions(o, argv);
     const ProcessResult r = runProcess(argv, {}, work + "/check.log", work + "/check.log", 0);
     if (!r.started || r.exitCode == 2 || !fs::exists(checkDir + "/reference.exr"))
         return "plumb check could not render the reference of the rebuilt scene: " +
@@ -213,10 +218,7 @@ void judgeShaders(const CaptureOptions &o, const std::string &trace, const std::
                                          "--json",   json,
                                          "--width",  std::to_string(scene.width),
                                          "--height", std::to_string(scene.height)};
-        if (!o.bindingsPath.empty()) argv.insert(argv.end(), {"--bindings", o.bindingsPath});
-        if (!o.outputEncoding.empty())
-            argv.insert(argv.end(), {"--output-encoding", o.outputEncoding});
-        if (!o.model.empty()) argv.insert(argv.end(), {"--model", o.model});
+        passProgramOptions(o, argv);
         const std::string log = work + "/diagnosis-" + std::to_string(j.call) + ".log";
         const ProcessResult r = runProcess(argv, {}, log, log, 0);
         j.diagnosisExit = r.exitCode;

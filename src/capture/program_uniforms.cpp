@@ -26,11 +26,6 @@ bool isQualifier(const std::string &w) {
     return std::find(std::begin(kWords), std::end(kWords), w) != std::end(kWords);
 }
 
-std::string lower(std::string s) {
-    for (char &c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
 }  // namespace
 
 namespace {
@@ -59,6 +54,11 @@ std::map<std::string, std::vector<std::pair<std::string, std::string>>> structMe
 }
 
 }  // namespace
+
+std::string lowerCase(std::string s) {
+    for (char &c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
 
 std::vector<UniformDeclaration> uniformDeclarations(const std::string &source) {
     const Tokens k(source);
@@ -211,7 +211,7 @@ bool decodesReads(const std::string &source, const std::string &sampler) {
                     return true;
         const Tokens k(st);
         for (size_t i = 0; i + 1 < k.size(); ++i) {
-            const std::string w = lower(k.at(i));
+            const std::string w = lowerCase(k.at(i));
             if (k.at(i + 1) == "(" &&
                 (w.find("linear") != std::string::npos || w.find("srgbto") != std::string::npos ||
                  w.find("degamma") != std::string::npos || w.find("decode") != std::string::npos))

@@ -24,6 +24,9 @@ struct UniformDeclaration {
 // ("material.diffuse", LearnOpenGL's "Lighting maps"); arrays of structs are not expanded.
 std::vector<UniformDeclaration> uniformDeclarations(const std::string &source);
 
+// `s` in lower case (ASCII), for matching the words of a program's names.
+std::string lowerCase(std::string s);
+
 enum class SamplerRole { Colour, Normal, Data, Environment, Unknown };
 const char *samplerRoleName(SamplerRole r);  // "colour", "normal map", ...
 

@@ -41,11 +41,6 @@ std::optional<std::vector<uint32_t>> readIndices(const std::string &blob, const 
 
 namespace {
 
-std::string lower(std::string s) {
-    for (char &c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
 // The vertex shader's inputs: name -> explicit location (-1 when none).
 std::map<std::string, int> vertexInputs(const std::string &source) {
     const std::vector<GlslToken> t = tokenizeGlsl(source);
@@ -82,7 +77,7 @@ std::map<std::string, std::string> attributeRoles(const std::string &vertexSourc
     for (const auto &[name, location] : inputs)
         if (location >= 0 && location < 4) roles[kByLocation[location]] = name;
     for (const auto &[name, location] : inputs) {
-        const std::string n = lower(name);
+        const std::string n = lowerCase(name);
         const auto claim = [&](const char *role) {
             if (!roles.count(role)) roles[role] = name;
         };
@@ -115,7 +110,7 @@ std::string uniformFor(const CapturedDraw &d, const std::map<std::string, std::s
     for (const std::vector<std::string> &all : words)
         for (const UniformDeclaration &u : d.declarations) {
             if (u.type != type || !d.dump.uniform(u.name)) continue;
-            const std::string n = lower(u.name);
+            const std::string n = lowerCase(u.name);
             if (std::all_of(all.begin(), all.end(),
                             [&](const std::string &w) { return n.find(w) != std::string::npos; }))
                 return u.name;
