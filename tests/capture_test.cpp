@@ -36,6 +36,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+std::string slurp(const std::string &p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
 // ---- Reading apitrace's output ------------------------------------------------------------
 
 TEST(TraceCalls, ParsesDumpLines) {
@@ -331,8 +338,8 @@ TEST(SceneExport, RebuildsTheDrawFromItsUniforms) {
     fb.width = 320, fb.height = 200;
     d.dump.framebuffer["GL_BACK"] = fb;
     const std::string dir = test::outputDir("capture") + "/scene-export";
-    const DrawScene s =
-        exportDrawScene(d, {}, std::vector<uint32_t>{0, 1, 2, 0, 2, 3}, std::nullopt, dir);
+    const DrawScene s = exportDrawScene({&d}, {{std::vector<uint32_t>{0, 1, 2, 0, 2, 3}, nullptr}},
+                                        {}, std::nullopt, dir);
     ASSERT_TRUE(s.ok) << s.reason;
     const Scene scene = loadScene(s.scene);
     const glm::vec3 position(scene.camera.cameraToWorld[3]);
@@ -360,7 +367,8 @@ TEST(SceneExport, RebuildsTheDrawFromItsUniforms) {
     CapturedDraw lines = d;
     ASSERT_TRUE(
         parseTraceCall("41 glDrawArrays(mode = GL_LINES, first = 0, count = 4)", lines.call));
-    const DrawScene no = exportDrawScene(lines, {}, std::nullopt, std::nullopt, dir + "-lines");
+    const DrawScene no =
+        exportDrawScene({&lines}, {DrawGeometry{}}, {}, std::nullopt, dir + "-lines");
     EXPECT_FALSE(no.ok);
     EXPECT_NE(no.reason.find("GL_LINES"), std::string::npos) << no.reason;
 }
@@ -378,6 +386,171 @@ TEST(SceneExport, ReadsIndicesOfEachType) {
     EXPECT_NE(reason.find("8 bytes"), std::string::npos) << reason;
 }
 
+// A run of two draws in LearnOpenGL's style: the uvs at location 2 (where the contract has the
+// tangent), a clockwise triangle strip, four lights in arrays, the material in uniforms named
+// albedo / metallic / roughness, the camera in camPos. One scene, one node and one material
+// per draw, each as its draw's uniforms say.
+TEST(SceneExport, RebuildsARunOfDrawsInLearnOpenGLStyle) {
+    const glm::vec3 eye(0.f, 0.f, 6.f);
+    const glm::mat4 view = glm::lookAt(eye, glm::vec3(0.f), glm::vec3(0, 1, 0));
+    const glm::mat4 proj = glm::perspective(glm::radians(45.f), 4.f / 3.f, 0.1f, 100.f);
+    const auto columns = [](const auto &m, int n) {
+        nlohmann::json j = nlohmann::json::array();
+        for (int c = 0; c < n; ++c) {
+            nlohmann::json col = nlohmann::json::array();
+            for (int r = 0; r < n; ++r) col.push_back(m[c][r]);
+            j.push_back(col);
+        }
+        return j;
+    };
+    CapturedDraw base;
+    base.vertexSource =
+        "#version 330 core\nlayout (location = 0) in vec3 aPos;\nlayout (location = 1) in vec3 "
+        "aNormal;\nlayout (location = 2) in vec2 aTexCoords;\nout vec2 uv;\nuniform mat4 "
+        "projection, view, model;\nvoid main() { uv = aTexCoords; gl_Position = projection * "
+        "view * model * vec4(aPos, 1.0); }\n";
+    base.fragmentSource =
+        "#version 330 core\nin vec2 uv;\nuniform vec3 albedo; uniform float metallic; uniform "
+        "float roughness;\nuniform vec3 lightPositions[4]; uniform vec3 lightColors[4]; uniform "
+        "vec3 camPos;\nout vec4 c; void main() { c = vec4(albedo * metallic * roughness + "
+        "lightPositions[0] + lightColors[0] + camPos, 1.0); }\n";
+    for (const std::string *src : {&base.vertexSource, &base.fragmentSource})
+        for (const UniformDeclaration &u : uniformDeclarations(*src))
+            base.declarations.push_back(u);
+    // A strip over the quad (-1..1)^2 at z = 0 whose first triangle (0, 1, 2) is clockwise
+    // seen from +z, where its normals point.
+    const float quad[4][2] = {{-1, 1}, {1, 1}, {-1, -1}, {1, -1}};
+    base.dump.buffers["vertices"] = nlohmann::json::array();
+    for (const auto &q : quad)
+        base.dump.buffers["vertices"].push_back({{"aPos", {q[0], q[1], 0.0}},
+                                                 {"aNormal", {0.0, 0.0, 1.0}},
+                                                 {"aTexCoords", {(q[0] + 1) / 2, (q[1] + 1) / 2}}});
+    DumpImage fb;
+    fb.width = 320, fb.height = 240;
+    base.dump.framebuffer["GL_BACK"] = fb;
+    base.dump.uniforms = {{"projection", columns(proj, 4)},
+                          {"view", columns(view, 4)},
+                          {"albedo", {0.5, 0.25, 0.0}},
+                          {"camPos", {eye.x, eye.y, eye.z}},
+                          {"lightPositions", {{-3, 3, 5}, {3, 3, 5}, {0, 0, 0}, {0, 0, 0}}},
+                          {"lightColors", {{300, 300, 300}, {0, 150, 300}, {0, 0, 0}, {0, 0, 0}}}};
+    std::vector<CapturedDraw> draws(2, base);
+    const float metallic[2] = {0.f, 0.75f}, roughness[2] = {0.3f, 0.9f}, x[2] = {-1.5f, 1.5f};
+    for (int k = 0; k < 2; ++k) {
+        ASSERT_TRUE(parseTraceCall("5" + std::to_string(k) +
+                                       " glDrawArrays(mode = GL_TRIANGLE_STRIP, first = 0, "
+                                       "count = 4)",
+                                   draws[size_t(k)].call));
+        nlohmann::json &u = draws[size_t(k)].dump.uniforms;
+        u["metallic"] = metallic[k];
+        u["roughness"] = roughness[k];
+        u["model"] = columns(glm::translate(glm::mat4(1.f), glm::vec3(x[k], 0.f, 0.f)), 4);
+    }
+    // The per-object uniforms differ, the frame's do not: one run.
+    EXPECT_EQ(frameSetupKey(draws[0], {}), frameSetupKey(draws[1], {}));
+    CapturedDraw moved = draws[1];
+    moved.dump.uniforms["camPos"] = {1.0, 0.0, 6.0};
+    EXPECT_NE(frameSetupKey(draws[0], {}), frameSetupKey(moved, {}));
+
+    const std::string dir = test::outputDir("capture") + "/scene-export-run";
+    const DrawScene s = exportDrawScene({&draws[0], &draws[1]}, {DrawGeometry{}, DrawGeometry{}},
+                                        {}, std::nullopt, dir);
+    ASSERT_TRUE(s.ok) << s.reason;
+    const Scene scene = loadScene(s.scene);
+    ASSERT_EQ(scene.instances.size(), 2u) << s.scene;
+    for (int k = 0; k < 2; ++k) {
+        const Instance &inst = scene.instances[size_t(k)];
+        EXPECT_NEAR(inst.model[3].x, x[k], 1e-6f);
+        const Mesh &mesh = scene.meshes[size_t(inst.mesh)];
+        const Material &m = scene.materials[size_t(mesh.material)];
+        EXPECT_NEAR(m.metallicFactor, metallic[k], 1e-6f);
+        EXPECT_NEAR(m.roughnessFactor, roughness[k], 1e-6f);
+        EXPECT_LT(glm::length(glm::vec3(m.baseColorFactor) - glm::vec3(0.5f, 0.25f, 0.f)), 1e-6f);
+        // The strip's two triangles, each wound to face +z, where the normals point.
+        ASSERT_EQ(mesh.triangleCount(), 2u);
+        for (size_t t = 0; t < 2; ++t) {
+            const glm::vec3 &a = mesh.positions[mesh.indices[3 * t]],
+                            &b = mesh.positions[mesh.indices[3 * t + 1]],
+                            &c = mesh.positions[mesh.indices[3 * t + 2]];
+            EXPECT_GT(glm::cross(b - a, c - a).z, 0.f) << "triangle " << t << " of draw " << k;
+        }
+        // The uvs are the uvs (TEXCOORD_0), not a tangent.
+        ASSERT_EQ(mesh.uv0.size(), mesh.positions.size());
+        for (size_t v = 0; v < mesh.positions.size(); ++v)
+            EXPECT_LT(glm::length(mesh.uv0[v] - (glm::vec2(mesh.positions[v]) + 1.f) / 2.f), 1e-6f)
+                << "vertex " << v;
+    }
+    // The two lit lights of the arrays, colour x intensity as uploaded.
+    ASSERT_EQ(scene.lights.size(), 2u);
+    EXPECT_LT(glm::length(scene.lights[1].position - glm::vec3(3, 3, 5)), 1e-6f);
+    EXPECT_LT(
+        glm::length(scene.lights[1].color * scene.lights[1].intensity - glm::vec3(0, 150, 300)),
+        1e-4f);
+    // The program's names bound to the contract's, and its uv input moved to the contract's
+    // uv location (3), the others kept.
+    const nlohmann::json b = nlohmann::json::parse(slurp(s.bindings));
+    EXPECT_EQ(b.value("cameraPosition", ""), "camPos") << b.dump();
+    EXPECT_EQ(b.value("baseColorFactor", ""), "albedo") << b.dump();
+    EXPECT_EQ(b.value("metallicFactor", ""), "metallic") << b.dump();
+    EXPECT_EQ(b.value("roughnessFactor", ""), "roughness") << b.dump();
+    EXPECT_FALSE(b.contains("lightPositions")) << "the contract's own name needs no binding";
+    const std::string vert = slurp(s.vert);
+    EXPECT_NE(vert.find("layout (location = 3) in vec2 aTexCoords"), std::string::npos) << vert;
+    EXPECT_NE(vert.find("layout (location = 1) in vec3 aNormal"), std::string::npos) << vert;
+}
+
+// Vertices the dump does not list, read from the array buffer's contents: each input matched
+// to the attribute array that holds its values, whatever its index.
+TEST(SceneExport, ReadsVerticesFromTheArrayBuffer) {
+    CapturedDraw d;
+    // Interleaved: uv (2 floats) then position (3), 20 bytes a vertex, 6 vertices.
+    std::vector<float> data;
+    for (int v = 0; v < 6; ++v)
+        data.insert(data.end(), {v * 0.1f, 1.f - v * 0.1f, float(v), 2.f * v, -1.f});
+    const std::string blob(reinterpret_cast<const char *>(data.data()), data.size() * 4);
+    d.state.currentVao = 3;
+    d.state.buffers[7] = {40, static_cast<long long>(blob.size())};
+    d.state.vaoAttributes[3][0] = {7, 3, "GL_FLOAT", false, 20, 8, true, 30};
+    d.state.vaoAttributes[3][5] = {7, 2, "GL_FLOAT", false, 20, 0, true, 31};
+    d.dump.buffers["vertices"] = nlohmann::json::array();
+    for (int v = 0; v < 2; ++v)  // the dump lists the first two only
+        d.dump.buffers["vertices"].push_back(
+            {{"inUv", {v * 0.1f, 1.f - v * 0.1f}}, {"inPos", {float(v), 2.f * v, -1.f}}});
+    const auto blobOf = [&](uint64_t call) { return call == 40 ? &blob : nullptr; };
+    std::string why;
+    const std::optional<nlohmann::json> all = verticesFromBuffers(d, 0, 6, blobOf, &why);
+    ASSERT_TRUE(all) << why;
+    ASSERT_EQ(all->size(), 6u);
+    for (int v = 0; v < 6; ++v) {
+        EXPECT_EQ(uniformNumbers((*all)[size_t(v)]["inPos"]),
+                  (std::vector<double>{float(v), 2.f * v, -1.f}));
+        EXPECT_EQ(uniformNumbers((*all)[size_t(v)]["inUv"]),
+                  (std::vector<double>{v * 0.1f, 1.f - v * 0.1f}));
+    }
+    // More than the buffer holds: said, not read past its end.
+    EXPECT_FALSE(verticesFromBuffers(d, 0, 7, blobOf, &why));
+    EXPECT_NE(why.find("bytes"), std::string::npos) << why;
+}
+
+TEST(AppFindings, RepeatedFindingsAreMergedWithTheirDraws) {
+    std::vector<AppFinding> f(3);
+    for (int i = 0; i < 3; ++i) {
+        f[size_t(i)].id = "uniform-never-set";
+        f[size_t(i)].title = "uniform vec3 camPos is never set";
+        f[size_t(i)].uniform = "camPos";
+        f[size_t(i)].draw = uint64_t(100 + i);
+        f[size_t(i)].calls = {9, uint64_t(100 + i)};
+    }
+    f.push_back(f[0]);
+    f.back().uniform = f.back().title = "another";
+    mergeRepeatedFindings(f);
+    ASSERT_EQ(f.size(), 2u);
+    EXPECT_EQ(f[0].draw, 100u);
+    EXPECT_EQ(f[0].calls, (std::vector<uint64_t>{9, 100, 101, 102}));
+    EXPECT_NE(f[0].detail.find("2 more draw calls (101 to 102)"), std::string::npos) << f[0].detail;
+    EXPECT_EQ(f[1].uniform, "another");
+}
+
 // ---- plumb capture end to end -------------------------------------------------------------
 
 struct CaptureRun {
@@ -385,13 +558,6 @@ struct CaptureRun {
     std::string out, err;
     nlohmann::json report;
 };
-
-std::string slurp(const std::string &p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 CaptureRun capture(const std::string &dir, const std::string &args) {
     fs::remove_all(dir);
@@ -415,7 +581,9 @@ std::string example(const std::string &name) {
 bool captureTools(std::string *missing) {
     for (const char *t : {"apitrace", "glretrace", "Xvfb"})
         if (findOnPath(t).empty()) return *missing = t, false;
-    if (!fs::exists(example("tp8"))) return *missing = "examples/tp8 (GLFW)", false;
+    for (const char *app : {"tp8", "tp9"})
+        if (!fs::exists(example(app)))
+            return *missing = "examples/" + std::string(app) + " (GLFW)", false;
     return true;
 }
 
@@ -464,6 +632,7 @@ TEST(CaptureCli, CleanApplicationHasNoFinding) {
 struct Planted {
     const char *program, *finding;
     std::vector<std::string> inFix;  // what the fix must say
+    std::string appArgs = "";        // the application's own arguments
 };
 
 // The test's name in ctest's list: the program, not the parameter's bytes.
@@ -477,7 +646,7 @@ TEST_P(CapturePlanted, IsFoundFirstWithItsCalls) {
     PLUMB_REQUIRE_CAPTURE_TOOLS();
     const Planted &p = GetParam();
     const std::string dir = test::outputDir("capture") + "/" + p.program;
-    const CaptureRun r = capture(dir, "--state-only -- " + example(p.program));
+    const CaptureRun r = capture(dir, "--state-only -- " + example(p.program) + " " + p.appArgs);
     ASSERT_EQ(r.code, 1) << r.out << r.err;
     ASSERT_FALSE(r.report["findings"].empty());
     const nlohmann::json &first = r.report["findings"][0];
@@ -520,6 +689,57 @@ INSTANTIATE_TEST_SUITE_P(
         return s;
     });
 
+INSTANTIATE_TEST_SUITE_P(
+    Tp9, CapturePlanted,
+    ::testing::Values(Planted{"tp9-uniform-never-set", "uniform-never-set", {"camPos"}, "--grid 3"},
+                      Planted{"tp9-lights-count-one",
+                              "uniform-never-set",
+                              {"all 4 elements", "lightColors"},
+                              "--grid 3"}),
+    [](const ::testing::TestParamInfo<Planted> &i) {
+        std::string s = std::string(i.param.program).substr(4);  // "tp9-"
+        for (char &c : s)
+            if (c == '-') c = '_';
+        return s;
+    });
+
+// TP9's sphere grid (LearnOpenGL's PBR "Lighting"), with no bindings file: the names are
+// found from the program (albedo, metallic, roughness, camPos, the light arrays), the nine
+// draws are one scene whose nodes carry each draw's own uniforms, and the application's
+// pixels are those of plumb's reference of that scene.
+TEST(CaptureCli, PbrSphereGridIsOneSceneOfItsOwnUniforms) {
+    PLUMB_REQUIRE_CAPTURE_TOOLS();
+    const std::string dir = test::outputDir("capture") + "/tp9";
+    const CaptureRun r =
+        capture(dir, "--output-encoding reinhard-gamma2.2 -- " + example("tp9") + " --grid 3");
+    ASSERT_EQ(r.code, 0) << r.out << r.err << "\nreport: " << dir << "/index.html";
+    EXPECT_TRUE(r.report["findings"].empty()) << r.report["findings"].dump(2);
+    const nlohmann::json &draws = r.report["draws"];
+    ASSERT_EQ(draws.size(), 9u);
+    const nlohmann::json &shader = draws[0]["shader"];
+    EXPECT_EQ(shader.value("verdict", ""), "match") << shader.dump(2);
+    EXPECT_EQ(shader["run"], nlohmann::json({draws[0]["call"], draws[8]["call"]}));
+    for (size_t k = 1; k < 9; ++k) EXPECT_EQ(draws[k]["shader"]["judgedWith"], draws[0]["call"]);
+    const nlohmann::json &frame = shader["frame"];
+    EXPECT_GT(frame.value("pixels", 0), 9 * 1000) << shader.dump(2);
+    EXPECT_LE(frame.value("meanDifference", 1.0), kFrameMeanLimit) << shader.dump(2);
+    EXPECT_LE(frame.value("farShare", 1.0), kFrameFarShare) << shader.dump(2);
+    // Each node of the rebuilt scene holds its draw's own material and place, as the state
+    // dump of that draw reports them.
+    const Scene scene = loadScene(dir + "/" + shader["scene"].get<std::string>());
+    ASSERT_EQ(scene.instances.size(), 9u);
+    ASSERT_EQ(scene.lights.size(), 4u);
+    for (size_t k = 0; k < 9; ++k) {
+        const nlohmann::json &u = draws[k]["uniforms"];
+        const Instance &inst = scene.instances[k];
+        const Material &m = scene.materials[size_t(scene.meshes[size_t(inst.mesh)].material)];
+        EXPECT_NEAR(m.metallicFactor, u["metallic"].get<double>(), 1e-6) << "draw " << k;
+        EXPECT_NEAR(m.roughnessFactor, u["roughness"].get<double>(), 1e-6) << "draw " << k;
+        EXPECT_NEAR(inst.model[3].x, u["model"][3][0].get<double>(), 1e-5) << "draw " << k;
+        EXPECT_NEAR(inst.model[3].y, u["model"][3][1].get<double>(), 1e-5) << "draw " << k;
+    }
+}
+
 // A program whose only bug is in its GLSL gets, from its captured frame, the finding plumb
 // diagnose gives on the same shaders on one of plumb's own scenes.
 TEST(CaptureCli, ShaderBugGetsTheFindingOfPlumbDiagnose) {
@@ -551,6 +771,39 @@ TEST(CaptureCli, ShaderBugGetsTheFindingOfPlumbDiagnose) {
         << "capture: " << r.report["findings"].dump(2) << "\nreport: " << dir << "/index.html";
     EXPECT_EQ(first["draw"], r.report["draws"][0]["call"]);
     EXPECT_NE(first["fix"].get<std::string>().find("line "), std::string::npos) << first.dump(2);
+}
+
+// The same for TP9's PBR program: the IBL's k = alpha / 2 used for the point lights (the
+// course's TP9 bug class), found from the capture as plumb diagnose finds it on plumb's own
+// lights scene with the course's bindings.
+TEST(CaptureCli, PbrShaderBugGetsTheFindingOfPlumbDiagnose) {
+    PLUMB_REQUIRE_CAPTURE_TOOLS();
+    const std::string dir = test::outputDir("capture") + "/tp9-shader-bug";
+    const std::string course = std::string(PLUMB_SOURCE_DIR) + "/examples/course";
+    std::string frag = slurp(course + "/pbr_lighting.frag");
+    const std::string k = "float k = (r * r) / 8.0;";
+    const size_t at = frag.find(k);
+    ASSERT_NE(at, std::string::npos) << "examples/course/pbr_lighting.frag no longer has " << k;
+    frag.replace(at, k.size(), "float k = (rugosite * rugosite) / 2.0;");
+    const std::string bug = test::outputDir("capture") + "/k_ibl_for_lights.frag";
+    std::ofstream(bug) << frag;
+    const CaptureRun r = capture(dir, "--output-encoding reinhard-gamma2.2 -- " + example("tp9") +
+                                          " --grid 3 --frag " + bug);
+    ASSERT_EQ(r.code, 1) << r.out << r.err;
+    const std::string json = dir + "-diagnose.json";
+    const std::string cmd = std::string(PLUMB_EXE) + " -q diagnose " + PLUMB_SOURCE_DIR +
+                            "/scenes/diagnose/lights.json --vert " + course +
+                            "/pbr_lighting.vert --frag " + bug + " --bindings " + course +
+                            "/pbr_lighting_bindings.json --output-encoding reinhard-gamma2.2 "
+                            "--width 160 -o " +
+                            dir + "-diagnose --json " + json + " >/dev/null 2>&1";
+    ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 1) << cmd;
+    const nlohmann::json d = nlohmann::json::parse(slurp(json));
+    ASSERT_FALSE(d["findings"].empty()) << d.dump(2);
+    ASSERT_FALSE(r.report["findings"].empty());
+    EXPECT_EQ(r.report["findings"][0]["id"], d["findings"][0]["id"])
+        << "capture: " << r.report["findings"].dump(2) << "\nreport: " << dir << "/index.html";
+    EXPECT_EQ(r.report["findings"].size(), 1u) << r.report["findings"].dump(2);
 }
 
 // A colour texture uploaded as GL_SRGB8 (GL decodes it) and decoded again by the shader.
@@ -619,6 +872,19 @@ TEST(CaptureCli, CannotJudgeSaysWhyAndLeavesNoReport) {
                       "frame 0 has no draw call");
     expectCannotJudge("frame-out-of-range", "--frame 99 --trace " + base + "/for-frames/app.trace",
                       "--frame 99");
+    // A sphere whose vertex shader takes its normals from the positions: plumb cannot rebuild
+    // a mesh without normals, so no shader is judged, and the state alone does not pass it.
+    std::string vert = slurp(std::string(PLUMB_SOURCE_DIR) + "/examples/course/pbr_lighting.vert");
+    for (const std::string &from : {std::string("layout (location = 1) in vec3 aNormal;\n"),
+                                    std::string("normalMatrix * aNormal")}) {
+        const size_t at = vert.find(from);
+        ASSERT_NE(at, std::string::npos) << "examples/course/pbr_lighting.vert lacks " << from;
+        vert.replace(at, from.size(), from[0] == 'l' ? "" : "normalMatrix * aPos");
+    }
+    const std::string noNormals = base + "/normals_from_positions.vert";
+    std::ofstream(noNormals) << vert;
+    expectCannotJudge("no-draw-rebuilt", "-- " + example("tp9") + " --grid 2 --vert " + noNormals,
+                      "no shader was judged");
 }
 
 }  // namespace

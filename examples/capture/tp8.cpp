@@ -25,9 +25,6 @@
 // Usage: tp8 [--vert FILE] [--frag FILE] [--frames N] [--size WxH]
 // The shaders default to examples/course/normal_mapping.{vert,frag}; the textures and the
 // sky are made here, so the program needs no file of its own.
-#include <epoxy/gl.h>
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -36,10 +33,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "course_window.h"
 
 #define PLANT_NONE 0
 #define PLANT_SAMPLER_UNITS_COLLIDE 1
@@ -65,47 +62,6 @@
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-
-std::string readFile(const std::string &path) {
-    std::ifstream in(path);
-    if (!in) {
-        std::fprintf(stderr, "tp8: cannot read %s\n", path.c_str());
-        std::exit(1);
-    }
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-GLuint compile(GLenum stage, const std::string &source, const std::string &name) {
-    GLuint shader = glCreateShader(stage);
-    const char *text = source.c_str();
-    glShaderSource(shader, 1, &text, nullptr);
-    glCompileShader(shader);
-    GLint ok = 0;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[2048];
-        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-        std::fprintf(stderr, "tp8: %s: %s\n", name.c_str(), log);
-        std::exit(1);
-    }
-    return shader;
-}
-
-GLuint link(const std::string &vert, const std::string &frag, const std::string &name) {
-    GLuint program = glCreateProgram();
-    glAttachShader(program, compile(GL_VERTEX_SHADER, vert, name + " (vertex)"));
-    glAttachShader(program, compile(GL_FRAGMENT_SHADER, frag, name + " (fragment)"));
-    glLinkProgram(program);
-    GLint ok = 0;
-    glGetProgramiv(program, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        std::fprintf(stderr, "tp8: %s does not link\n", name.c_str());
-        std::exit(1);
-    }
-    return program;
-}
 
 // A UV sphere with the attribute layout of the course shaders: position (location 0),
 // normal (1), tangent with handedness (2), uv (3).
@@ -276,23 +232,11 @@ int main(int argc, char **argv) {
             return 1;
         }
     }
-    if (!glfwInit()) {
-        std::fprintf(stderr, "tp8: cannot initialise GLFW (no display?)\n");
-        return 1;
-    }
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_TRUE);  // GL_FRAMEBUFFER_SRGB takes effect where enabled
-    GLFWwindow *window = glfwCreateWindow(width, height, "TP8", nullptr, nullptr);
-    if (!window) {
-        std::fprintf(stderr, "tp8: cannot open an OpenGL 3.3 window\n");
-        return 1;
-    }
-    glfwMakeContextCurrent(window);
+    GLFWwindow *window = course::openWindow("tp8", "TP8", width, height);
 
-    GLuint program = link(readFile(vertPath), readFile(fragPath), "normal mapping");
-    GLuint skyProgram = link(kSkyboxVert, kSkyboxFrag, "skybox");
+    GLuint program = course::link("tp8", course::readFile("tp8", vertPath),
+                                  course::readFile("tp8", fragPath), "normal mapping");
+    GLuint skyProgram = course::link("tp8", kSkyboxVert, kSkyboxFrag, "skybox");
 
     std::vector<Vertex> vertices;
     std::vector<unsigned> indices;

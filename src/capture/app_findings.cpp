@@ -38,6 +38,34 @@ void rankAppFindings(std::vector<AppFinding> &findings) {
                      [&](const AppFinding &a, const AppFinding &b) { return rank(a) < rank(b); });
 }
 
+void mergeRepeatedFindings(std::vector<AppFinding> &findings) {
+    std::vector<AppFinding> out;
+    std::vector<std::vector<uint64_t>> draws;
+    for (AppFinding &f : findings) {
+        auto same = std::find_if(out.begin(), out.end(), [&](const AppFinding &o) {
+            return o.id == f.id && o.title == f.title && o.uniform == f.uniform &&
+                   o.unit == f.unit && o.texture == f.texture;
+        });
+        if (same == out.end()) {
+            out.push_back(f);
+            draws.push_back({f.draw});
+            continue;
+        }
+        draws[size_t(same - out.begin())].push_back(f.draw);
+        for (uint64_t c : f.calls)
+            if (std::find(same->calls.begin(), same->calls.end(), c) == same->calls.end())
+                same->calls.push_back(c);
+    }
+    for (size_t i = 0; i < out.size(); ++i) {
+        if (draws[i].size() < 2) continue;
+        out[i].detail +=
+            " The same holds at " + std::to_string(draws[i].size() - 1) + " more draw call" +
+            (draws[i].size() > 2 ? "s" : "") + " (" + std::to_string(draws[i][1]) +
+            (draws[i].size() > 2 ? " to " + std::to_string(draws[i].back()) : "") + ").";
+    }
+    findings = std::move(out);
+}
+
 namespace {
 
 std::string callRef(uint64_t n) {
@@ -255,7 +283,10 @@ struct DrawJudge {
         for (const UniformDeclaration &u : d.declarations) {
             if (u.type.rfind("sampler", 0) == 0 || u.initialised || !d.dump.uniform(u.name))
                 continue;
-            if (writeOf(u)) continue;
+            if (writeOf(u)) {
+                elementsSet(u);
+                continue;
+            }
             AppFinding f = make("uniform-never-set");
             f.uniform = u.name;
             const std::vector<double> v = uniformNumbers(*d.dump.uniform(u.name));
@@ -273,6 +304,51 @@ struct DrawJudge {
             if (useCall) f.calls.push_back(useCall);
             out.push_back(f);
         }
+    }
+
+    // An array written in part (glUniform3fv(location, 1, ...) where the shader reads four):
+    // the elements never written read their default. Element k's location is the one the
+    // application asked for as "name[k]", else the array's plus k (GL 4.6 section 7.6: an
+    // array's elements have consecutive locations from the first's, which glUniform*v with
+    // a count relies on).
+    void elementsSet(const UniformDeclaration &u) {
+        const nlohmann::json *v = d.dump.uniform(u.name);
+        if (!program || u.arraySize < 2 || !v || !v->is_array()) return;
+        int base = u.location;
+        for (const std::string &key : {u.name, u.name + "[0]"})
+            if (const auto l = program->locations.find(key); l != program->locations.end())
+                base = l->second;
+        if (base < 0) return;
+        std::vector<size_t> missing;
+        for (size_t k = 1; k < v->size(); ++k) {
+            int location = base + int(k);
+            const auto asked = program->locations.find(u.name + "[" + std::to_string(k) + "]");
+            if (asked != program->locations.end()) location = asked->second;
+            if (!program->writes.count(location)) missing.push_back(k);
+        }
+        if (missing.empty()) return;
+        std::string list;
+        for (size_t i = 0; i < missing.size(); ++i)
+            list += std::string(i == 0                    ? ""
+                                : i + 1 == missing.size() ? " and "
+                                                          : ", ") +
+                    u.name + "[" + std::to_string(missing[i]) + "]";
+        const uint64_t first = writeOf(u);
+        AppFinding f = make("uniform-never-set");
+        f.uniform = u.name;
+        f.title = "elements of uniform " + u.type + " " + u.name + "[" + std::to_string(v->size()) +
+                  "] are never set: " + list;
+        f.detail = "The trace's glUniform* calls for " + u.name + " of " + programRef() +
+                   " (the last at " + callRef(first) + ") write " +
+                   std::to_string(v->size() - missing.size()) + " of its " +
+                   std::to_string(v->size()) + " elements before draw " + callRef(d.call.number) +
+                   "; " + list +
+                   " keep their default, all zeros (a count of 1 where the array has more?).";
+        f.fix = "upload all " + std::to_string(v->size()) + " elements, e.g. glUniform*v(" +
+                u.name + ", " + std::to_string(v->size()) + ", ...) at " + callRef(first) +
+                ", before the draw (" + callRef(d.call.number) + ")";
+        f.calls.push_back(first);
+        out.push_back(f);
     }
 
     void matrices() {

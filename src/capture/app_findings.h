@@ -51,6 +51,11 @@ std::vector<AppFinding> judgeDraw(const CapturedDraw &draw,
 // driver's message where it printed one), as findings `gl-error`, for calls up to `lastCall`.
 std::vector<AppFinding> glErrorFindings(const std::string &retraceLog, uint64_t lastCall);
 
+// One finding for each mistake repeated at several draws (the same id, title, uniform, unit
+// and texture: a uniform never set before each sphere of a grid), keeping the first draw's
+// words, every call involved, and how many more draws it holds at.
+void mergeRepeatedFindings(std::vector<AppFinding> &findings);
+
 // Ranks `findings` by appFindingIds() order (stable within an id).
 void rankAppFindings(std::vector<AppFinding> &findings);
 

@@ -48,9 +48,12 @@ nlohmann::json captureJson(const CaptureResult &r) {
         dj["findings"] = nlohmann::json::array();
         for (const AppFinding &f : d.findings) dj["findings"].push_back(f.id);
         // The shader on the application's inputs.
-        nlohmann::json sj = {{"judged", d.diagnosisExit >= 0}};
-        if (!d.sceneDir.empty())
-            sj["scene"] = d.sceneDir + "/scene.json", sj["uniforms"] = d.uniformsUsed;
+        nlohmann::json sj = {{"judged", d.diagnosisExit >= 0}, {"run", {d.runFirst, d.runLast}}};
+        if (d.runFirst != d.call)
+            sj["judgedWith"] = d.runFirst;
+        else if (!d.sceneDir.empty())
+            sj["scene"] = d.sceneDir + "/scene.json", sj["uniforms"] = d.uniformsUsed,
+            sj["unmodelled"] = d.unmodelled;
         else
             sj["notRebuilt"] = d.sceneReason;
         if (d.diagnosisExit >= 0)
@@ -104,7 +107,11 @@ std::string captureHtml(const CaptureResult &r) {
             if (file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0)
                 h += "<div class=\"tex\"><img src=\"draws/" + escapeHtml(file) +
                      "\" width=\"96\"><br>" + escapeHtml(key) + "</div>";
-        if (d.diagnosisExit >= 0) {
+        if (d.runFirst != d.call) {
+            h += "<p>Judged with draw calls " + std::to_string(d.runFirst) + " to " +
+                 std::to_string(d.runLast) + " as one scene (see call " +
+                 std::to_string(d.runFirst) + ").</p>";
+        } else if (d.diagnosisExit >= 0) {
             // The application's frame beside plumb's reference of the same inputs (the rebuilt
             // scene), and the program in plumb's harness on them.
             h +=
@@ -122,9 +129,13 @@ std::string captureHtml(const CaptureResult &r) {
                  "/index.html\">its report</a>).</p>";
             if (d.framePixels)
                 h += "<p>The application's pixels against the reference, over the " +
-                     std::to_string(d.framePixels) + " pixels the call changed: mean difference " +
-                     std::to_string(d.frameMeanDifference) + " in the output encoding, " +
-                     std::to_string(100.0 * d.frameFarShare) + "% beyond 8/255.</p>";
+                     std::to_string(d.framePixels) + " pixels " +
+                     (d.runLast != d.call ? "draw calls " + std::to_string(d.call) + " to " +
+                                                std::to_string(d.runLast)
+                                          : std::string("the call")) +
+                     " changed: mean difference " + std::to_string(d.frameMeanDifference) +
+                     " in the output encoding, " + std::to_string(100.0 * d.frameFarShare) +
+                     "% beyond 8/255.</p>";
         } else if (!d.sceneReason.empty()) {
             h += "<p>Judged for the application's state only: its scene could not be rebuilt (" +
                  escapeHtml(d.sceneReason) + ").</p>";

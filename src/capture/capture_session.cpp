@@ -91,20 +91,24 @@ std::optional<std::array<Image, 6>> applicationSky(
     return std::nullopt;
 }
 
-// What plumb diagnose and plumb check are told of the program: the options given to capture.
-void passProgramOptions(const CaptureOptions &o, std::vector<std::string> &argv) {
-    if (!o.bindingsPath.empty()) argv.insert(argv.end(), {"--bindings", o.bindingsPath});
+// What plumb diagnose and plumb check are told of the program: the options given to capture,
+// and the bindings of the rebuilt scene (the user's file's, and the names found there).
+void passProgramOptions(const CaptureOptions &o, const DrawScene &scene,
+                        std::vector<std::string> &argv) {
+    argv.insert(argv.end(), {"--bindings", scene.bindings});
     if (!o.outputEncoding.empty()) argv.insert(argv.end(), {"--output-encoding", o.outputEncoding});
     if (!o.model.empty()) argv.insert(argv.end(), {"--model", o.model});
 }
 
-// The application's own pixels of draw `d` against plumb's reference of its rebuilt scene
-// (plumb check's reference.exr, run as a child like the diagnosis), over the pixels the draw
-// changed, in the program's output encoding. "" when compared, else why it could not be.
-std::string compareFrame(const CaptureOptions &o, const CapturedDraw &d, const DrawScene &scene,
-                         const std::string &dir, const std::string &work, JudgedDraw &j) {
-    const DumpImage *after = d.dump.colourBuffer();
-    if (!d.before || !after) return "the dump holds no colour buffer before or after the draw";
+// The application's own pixels of a run of draws (`first` to `last`) against plumb's
+// reference of its rebuilt scene (plumb check's reference.exr, run as a child like the
+// diagnosis), over the pixels the run changed, in the program's output encoding. "" when
+// compared, else why it could not be.
+std::string compareFrame(const CaptureOptions &o, const CapturedDraw &first,
+                         const CapturedDraw &last, const DrawScene &scene, const std::string &dir,
+                         const std::string &work, JudgedDraw &j) {
+    const DumpImage *after = last.dump.colourBuffer();
+    if (!first.before || !after) return "the dump holds no colour buffer before or after the draw";
     const std::string checkDir = work + "/check-" + std::to_string(j.call);
     std::vector<std::string> argv = {o.plumb,
                                      "-q",
@@ -123,14 +127,14 @@ std::string compareFrame(const CaptureOptions &o, const CapturedDraw &d, const D
                                      std::to_string(scene.width),
                                      "--height",
                                      std::to_string(scene.height)};
-    passProgramOptions(o, argv);
+    passProgramOptions(o, scene, argv);
     const ProcessResult r = runProcess(argv, {}, work + "/check.log", work + "/check.log", 0);
     if (!r.started || r.exitCode == 2 || !fs::exists(checkDir + "/reference.exr"))
         return "plumb check could not render the reference of the rebuilt scene: " +
                tail(work + "/check.log", 1);
     const Image reference = readImage(checkDir + "/reference.exr");
     const Image frame = after->decode("framebuffer");
-    const Image &before = *d.before;
+    const Image &before = *first.before;
     if (reference.width != frame.width || reference.height != frame.height ||
         before.width != frame.width || before.height != frame.height)
         return "the reference is " + std::to_string(reference.width) + "x" +
@@ -167,140 +171,231 @@ std::string compareFrame(const CaptureOptions &o, const CapturedDraw &d, const D
     return "";
 }
 
-// Each draw whose scene can be rebuilt, diagnosed by plumb diagnose (run as a child, so that
-// its output and memory stay its own) with the program's sources from the trace.
-void judgeShaders(const CaptureOptions &o, const std::string &trace, const std::string &dir,
-                  const std::string &work, const std::vector<CapturedDraw> &draws,
-                  CaptureResult &result) {
-    const std::optional<std::array<Image, 6>> sky = applicationSky(draws, o.bindings);
-    for (size_t k = 0; k < draws.size(); ++k) {
-        const CapturedDraw &d = draws[k];
-        JudgedDraw &j = result.draws[k];
-        // The indices, from the element buffer's contents (apitrace dump --blobs).
-        std::optional<std::vector<uint32_t>> indices;
+// "draw call 12" or "draw calls 12 to 60".
+std::string runName(const JudgedDraw &first, const JudgedDraw &last) {
+    return first.call == last.call
+               ? "draw call " + std::to_string(first.call)
+               : "draw calls " + std::to_string(first.call) + " to " + std::to_string(last.call);
+}
+
+// What each draw reads beyond its dump (scene_export.h DrawGeometry): the indices of an
+// indexed draw from its element buffer's contents, and the vertices from the array buffers'
+// where the dump lists fewer than the draw reads. The contents are apitrace dump --blobs of
+// the glBufferData calls, each read once.
+class GeometryReader {
+  public:
+    GeometryReader(const CaptureOptions &o, const std::string &trace, const std::string &work)
+        : o_(o), trace_(trace), work_(work) {}
+
+    bool read(const CapturedDraw &d, DrawGeometry &out, std::string &why) {
+        out = {};
+        uint32_t base = 0, used = 0;
         if (d.call.name.rfind("glDrawElements", 0) == 0) {
             const unsigned eb = d.state.elementBuffer();
             const auto b = d.state.buffers.find(eb);
-            if (eb == 0 || b == d.state.buffers.end()) {
-                j.sceneReason = "no element buffer is bound";
-                continue;
-            }
-            const std::string n = std::to_string(b->second.dataCall);
-            runProcess({tool("apitrace"), "dump", "--blobs", "--calls=" + n, trace}, {}, "", "",
-                       o.timeoutSeconds, work);
-            const std::string blob = readText(work + "/blob_call" + n + ".bin");
+            if (eb == 0 || b == d.state.buffers.end())
+                return why = "no element buffer is bound", false;
+            const std::string *data = blob(b->second.dataCall);
             const std::string *at = d.call.arg("indices");
             const long long offset =
                 at && *at != "NULL" ? std::strtoll(at->c_str(), nullptr, 0) : 0;
-            std::string why;
-            indices =
-                readIndices(blob, d.call.text("type"), d.call.integer("count", 0), offset, &why);
-            if (!indices) {
-                j.sceneReason = why;
-                continue;
+            out.indices = readIndices(data ? *data : std::string(), d.call.text("type"),
+                                      d.call.integer("count", 0), offset, &why);
+            if (!out.indices) return false;
+            if (!out.indices->empty())
+                used = *std::max_element(out.indices->begin(), out.indices->end()) + 1;
+        } else {
+            base = uint32_t(std::max(0LL, d.call.integer("first", 0)));
+            used = uint32_t(std::max(0LL, d.call.integer("count", 0)));
+        }
+        const bool listed = d.dump.buffers.contains("vertices") &&
+                            d.dump.buffers["vertices"].is_array() &&
+                            d.dump.buffers["vertices"].size() >= used;
+        if (listed || used == 0) return true;
+        // The same arrays of the same buffer contents read over the same range decode alike.
+        std::string key = std::to_string(base) + "/" + std::to_string(used);
+        if (const auto a = d.state.vaoAttributes.find(d.state.currentVao);
+            a != d.state.vaoAttributes.end())
+            for (const auto &[index, attribute] : a->second) {
+                const auto b = d.state.buffers.find(attribute.buffer);
+                key += "/" + std::to_string(index) + ":" + std::to_string(attribute.call) + ":" +
+                       std::to_string(b == d.state.buffers.end() ? 0 : b->second.dataCall) +
+                       (attribute.enabled ? "e" : "d");
             }
+        auto known = vertices_.find(key);
+        if (known == vertices_.end()) {
+            std::optional<nlohmann::json> v = verticesFromBuffers(
+                d, base, used, [&](uint64_t call) { return blob(call); }, &why);
+            if (!v) return false;
+            known =
+                vertices_.emplace(key, std::make_shared<const nlohmann::json>(std::move(*v))).first;
         }
-        const std::string sceneDir = "draws/" + std::to_string(j.call) + "-scene";
-        const DrawScene scene = exportDrawScene(d, o.bindings, indices, sky, dir + "/" + sceneDir);
-        if (!scene.ok) {
-            j.sceneReason = scene.reason;
-            continue;
+        out.vertices = known->second;
+        return true;
+    }
+
+  private:
+    const std::string *blob(uint64_t call) {
+        if (call == 0) return nullptr;
+        const std::string n = std::to_string(call);
+        auto b = blobs_.find(n);
+        if (b == blobs_.end()) {
+            runProcess({tool("apitrace"), "dump", "--blobs", "--calls=" + n, trace_}, {}, "", "",
+                       o_.timeoutSeconds, work_);
+            const std::string file = work_ + "/blob_call" + n + ".bin";
+            b = blobs_.emplace(n, fs::exists(file) ? readText(file) : std::string()).first;
+            fs::remove(file);
         }
-        j.sceneDir = sceneDir;
-        j.uniformsUsed = scene.uniformsUsed;
-        j.diagnosisDir = "draws/" + std::to_string(j.call) + "-diagnosis";
-        const std::string json = work + "/diagnosis-" + std::to_string(j.call) + ".json";
-        std::vector<std::string> argv = {o.plumb,    "-q",
-                                         "diagnose", scene.scene,
-                                         "--vert",   scene.vert,
-                                         "--frag",   scene.frag,
-                                         "-o",       dir + "/" + j.diagnosisDir,
-                                         "--json",   json,
-                                         "--width",  std::to_string(scene.width),
-                                         "--height", std::to_string(scene.height)};
-        passProgramOptions(o, argv);
-        const std::string log = work + "/diagnosis-" + std::to_string(j.call) + ".log";
-        const ProcessResult r = runProcess(argv, {}, log, log, 0);
-        j.diagnosisExit = r.exitCode;
-        if (!r.started || r.exitCode == 2 || !fs::exists(json)) {
-            j.diagnosisVerdict = "could not judge: " + tail(log, 1);
-            result.cannotJudge.push_back("draw call " + std::to_string(j.call) +
-                                         ": plumb diagnose " + j.diagnosisVerdict);
-            continue;
+        return b->second.empty() ? nullptr : &b->second;
+    }
+    const CaptureOptions &o_;
+    const std::string &trace_, &work_;
+    std::map<std::string, std::string> blobs_;
+    std::map<std::string, std::shared_ptr<const nlohmann::json>> vertices_;
+};
+
+// The shader of one run of draws (consecutive, sharing program, camera and lights: one
+// scene) diagnosed by plumb diagnose (run as a child, so that its output and memory stay its
+// own) with the program's sources from the trace, and the run's pixels held against plumb's
+// reference. The judgement is the run's first draw's; the others point to it.
+void judgeRun(const CaptureOptions &o, const std::string &dir, const std::string &work,
+              const std::vector<CapturedDraw> &draws, size_t begin, size_t end,
+              const std::optional<std::array<Image, 6>> &sky, GeometryReader &geometryReader,
+              CaptureResult &result) {
+    JudgedDraw &j = result.draws[begin];
+    for (size_t k = begin; k < end; ++k)
+        result.draws[k].runFirst = j.call, result.draws[k].runLast = result.draws[end - 1].call;
+    const std::string run = runName(j, result.draws[end - 1]);
+    std::vector<const CapturedDraw *> members;
+    std::vector<DrawGeometry> geometry;
+    for (size_t k = begin; k < end; ++k) {
+        std::string why;
+        geometry.emplace_back();
+        if (!geometryReader.read(draws[k], geometry.back(), why)) {
+            j.sceneReason = "draw call " + std::to_string(draws[k].call.number) + ": " + why;
+            return;
         }
-        const nlohmann::json dj = nlohmann::json::parse(readText(json), nullptr, false);
-        j.diagnosisVerdict = dj.is_object() ? dj.value("verdict", "") : "";
-        const size_t first = result.shaderFindings.size();
-        const nlohmann::json none = nlohmann::json::array();
-        for (const nlohmann::json &f :
-             dj.is_object() && dj.contains("findings") ? dj["findings"] : none) {
-            if (f.value("id", "") == "unused-input") continue;
-            AppFinding a;
-            a.id = f.value("id", "");
-            a.draw = j.call;
-            a.calls = {j.call};
-            a.detail = f.value("detail", "");
-            a.title = "the shader of draw call " + std::to_string(j.call) + ": " + a.id +
-                      " (plumb diagnose on the captured inputs)";
-            if (f.contains("location") && f["location"].is_object() && f.contains("fix") &&
-                f["fix"].is_object()) {
-                const nlohmann::json &l = f["location"];
-                a.fix =
-                    "line " + std::to_string(l.value("line", 0)) + " of the program's " +
+        members.push_back(&draws[k]);
+    }
+    const std::string sceneDir = "draws/" + std::to_string(j.call) + "-scene";
+    const DrawScene scene =
+        exportDrawScene(members, geometry, o.bindings, sky, dir + "/" + sceneDir);
+    if (!scene.ok) {
+        j.sceneReason = scene.reason;
+        return;
+    }
+    j.sceneDir = sceneDir;
+    j.uniformsUsed = scene.uniformsUsed;
+    j.unmodelled = scene.unmodelled;
+    j.diagnosisDir = "draws/" + std::to_string(j.call) + "-diagnosis";
+    const std::string json = work + "/diagnosis-" + std::to_string(j.call) + ".json";
+    std::vector<std::string> argv = {o.plumb,    "-q",
+                                     "diagnose", scene.scene,
+                                     "--vert",   scene.vert,
+                                     "--frag",   scene.frag,
+                                     "-o",       dir + "/" + j.diagnosisDir,
+                                     "--json",   json,
+                                     "--width",  std::to_string(scene.width),
+                                     "--height", std::to_string(scene.height)};
+    passProgramOptions(o, scene, argv);
+    const std::string log = work + "/diagnosis-" + std::to_string(j.call) + ".log";
+    const ProcessResult r = runProcess(argv, {}, log, log, 0);
+    j.diagnosisExit = r.exitCode;
+    if (!r.started || r.exitCode == 2 || !fs::exists(json)) {
+        j.diagnosisVerdict = "could not judge: " + tail(log, 1);
+        result.cannotJudge.push_back(run + ": plumb diagnose " + j.diagnosisVerdict);
+        return;
+    }
+    const nlohmann::json dj = nlohmann::json::parse(readText(json), nullptr, false);
+    j.diagnosisVerdict = dj.is_object() ? dj.value("verdict", "") : "";
+    std::vector<uint64_t> calls;
+    for (size_t k = begin; k < end; ++k) calls.push_back(result.draws[k].call);
+    const size_t first = result.shaderFindings.size();
+    const nlohmann::json none = nlohmann::json::array();
+    for (const nlohmann::json &f :
+         dj.is_object() && dj.contains("findings") ? dj["findings"] : none) {
+        if (f.value("id", "") == "unused-input") continue;
+        AppFinding a;
+        a.id = f.value("id", "");
+        a.draw = j.call;
+        a.calls = calls;
+        a.detail = f.value("detail", "");
+        a.title = "the shader of " + run + ": " + a.id + " (plumb diagnose on the captured inputs)";
+        if (f.contains("location") && f["location"].is_object() && f.contains("fix") &&
+            f["fix"].is_object()) {
+            const nlohmann::json &l = f["location"];
+            a.fix = "line " + std::to_string(l.value("line", 0)) + " of the program's " +
                     (fs::path(l.value("file", std::string())).extension() == ".vert" ? "vertex"
                                                                                      : "fragment") +
                     std::string(" shader: `") + l.value("text", "") + "` -> `" +
                     f["fix"].value("replacement", "") + "`" +
                     (f["fix"].value("verified", false) ? " (verified)" : "");
-            }
-            if (a.fix.empty())
-                a.fix = "see the diagnosis report, " + j.diagnosisDir + "/index.html";
-            result.shaderFindings.push_back(a);
         }
-        // Fail closed: a frame that cannot be held against its reference is not judged.
-        if (const std::string why = compareFrame(o, d, scene, dir, work, j); !why.empty())
-            result.cannotJudge.push_back("draw call " + std::to_string(j.call) + ": " + why);
-        const bool explained = !j.findings.empty() || result.shaderFindings.size() > first;
-        const bool differs = j.framePixels > 0 && (j.frameMeanDifference > kFrameMeanLimit ||
-                                                   j.frameFarShare > kFrameFarShare);
-        if (differs && !explained) {
-            AppFinding a;
-            a.id = "unexplained-difference";
-            a.draw = j.call;
-            a.calls = {j.call};
-            a.measure = j.frameMeanDifference;
-            a.title =
-                "the application's frame differs from plumb's reference of its own inputs at draw "
-                "call " +
-                std::to_string(j.call);
-            a.detail = "Over the " + std::to_string(j.framePixels) + " pixels draw call " +
-                       std::to_string(j.call) +
-                       " changed, the application's colour differs from plumb's reference of the "
-                       "rebuilt scene by " +
-                       std::to_string(j.frameMeanDifference) +
-                       " on average in the output encoding, and " +
-                       std::to_string(100.0 * j.frameFarShare) +
-                       "% of them by more than 8/255; neither the state nor the shader's diagnosis "
-                       "explains it.";
-            a.fix =
-                "compare the frame with the reference in the report; look for state plumb's "
-                "harness does not reproduce "
-                "(blending, a colour mask, an sRGB framebuffer, a texture's format or filtering)";
-            result.shaderFindings.push_back(a);
-        }
-        if (r.exitCode == 1 && result.shaderFindings.size() == first)
-            result.shaderFindings.push_back({"unexplained-difference",
-                                             "the shader of draw call " + std::to_string(j.call) +
-                                                 " differs from the reference",
-                                             "plumb diagnose: " + j.diagnosisVerdict,
-                                             "see " + j.diagnosisDir + "/index.html",
-                                             {j.call},
-                                             j.call,
-                                             "",
-                                             -1,
-                                             0,
-                                             std::nullopt});
+        if (a.fix.empty()) a.fix = "see the diagnosis report, " + j.diagnosisDir + "/index.html";
+        result.shaderFindings.push_back(a);
     }
+    // Fail closed: a frame that cannot be held against its reference is not judged.
+    if (const std::string why = compareFrame(o, draws[begin], draws[end - 1], scene, dir, work, j);
+        !why.empty())
+        result.cannotJudge.push_back(run + ": " + why);
+    bool explained = result.shaderFindings.size() > first;
+    for (size_t k = begin; k < end; ++k) explained = explained || !result.draws[k].findings.empty();
+    const bool differs = j.framePixels > 0 && (j.frameMeanDifference > kFrameMeanLimit ||
+                                               j.frameFarShare > kFrameFarShare);
+    if (differs && !explained) {
+        AppFinding a;
+        a.id = "unexplained-difference";
+        a.draw = j.call;
+        a.calls = calls;
+        a.measure = j.frameMeanDifference;
+        a.title =
+            "the application's frame differs from plumb's reference of its own inputs at " + run;
+        a.detail = "Over the " + std::to_string(j.framePixels) + " pixels " + run +
+                   " changed, the application's colour differs from plumb's reference of the "
+                   "rebuilt scene by " +
+                   std::to_string(j.frameMeanDifference) +
+                   " on average in the output encoding, and " +
+                   std::to_string(100.0 * j.frameFarShare) +
+                   "% of them by more than 8/255; neither the state nor the shader's diagnosis "
+                   "explains it.";
+        std::string unmodelled;
+        for (const std::string &u : j.unmodelled)
+            unmodelled += (unmodelled.empty() ? "" : ", ") + u;
+        a.fix =
+            "compare the frame with the reference in the report; look for state plumb's "
+            "harness does not reproduce "
+            "(blending, a colour mask, an sRGB framebuffer, a texture's format or filtering" +
+            (unmodelled.empty() ? std::string(")")
+                                : "; uniforms no contract role takes, which the harness "
+                                  "leaves 0: " +
+                                      unmodelled + ")");
+        result.shaderFindings.push_back(a);
+    }
+    if (r.exitCode == 1 && result.shaderFindings.size() == first)
+        result.shaderFindings.push_back(
+            {"unexplained-difference", "the shader of " + run + " differs from the reference",
+             "plumb diagnose: " + j.diagnosisVerdict, "see " + j.diagnosisDir + "/index.html",
+             calls, j.call, "", -1, 0, std::nullopt});
+}
+
+// The frame's draws in runs of consecutive draws that share their frame setup
+// (frameSetupKey: one scene each), each run judged once.
+void judgeShaders(const CaptureOptions &o, const std::string &trace, const std::string &dir,
+                  const std::string &work, const std::vector<CapturedDraw> &draws,
+                  CaptureResult &result) {
+    const std::optional<std::array<Image, 6>> sky = applicationSky(draws, o.bindings);
+    std::vector<std::string> keys;
+    for (const CapturedDraw &d : draws) keys.push_back(frameSetupKey(d, o.bindings));
+    GeometryReader geometry(o, trace, work);
+    Progress progress("capture: judging shaders", draws.size(), o.quiet);
+    for (size_t begin = 0; begin < draws.size();) {
+        size_t end = begin + 1;
+        while (end < draws.size() && keys[end] == keys[begin]) ++end;
+        judgeRun(o, dir, work, draws, begin, end, sky, geometry, result);
+        progress.advance(end - begin);
+        begin = end;
+    }
+    progress.done();
 }
 
 }  // namespace
@@ -455,11 +550,25 @@ CaptureResult runCapture(const CaptureOptions &o, const std::string &dir) {
     progress.done();
     for (; next < calls.size(); ++next) state.apply(calls[next]);
     // 4. The shader on the application's own inputs.
-    if (o.judgeShader) judgeShaders(o, fs::absolute(trace).string(), dir, work, captured, result);
+    if (o.judgeShader) {
+        judgeShaders(o, fs::absolute(trace).string(), dir, work, captured, result);
+        // Fail closed: a frame none of whose draws could be rebuilt has had no shader judged;
+        // its state alone cannot clear it (--state-only asks for exactly that).
+        const bool anyJudged =
+            std::any_of(result.draws.begin(), result.draws.end(),
+                        [](const JudgedDraw &j) { return j.diagnosisExit >= 0; });
+        if (!anyJudged && !result.draws.empty())
+            result.cannotJudge.push_back(
+                "no draw call of frame " + std::to_string(frame) +
+                " could be rebuilt as a scene, so no shader was judged (draw call " +
+                std::to_string(result.draws[0].call) + ": " + result.draws[0].sceneReason +
+                "); --state-only judges the state alone");
+    }
     // 5. The GL errors up to the frame's last draw; the findings ranked.
     result.findings = glErrorFindings(lastLog, calls[f.draws.back()].number);
     for (const JudgedDraw &j : result.draws)
         result.findings.insert(result.findings.end(), j.findings.begin(), j.findings.end());
+    mergeRepeatedFindings(result.findings);
     rankAppFindings(result.findings);
     // The shader's findings after the application's: what it was given comes first.
     result.findings.insert(result.findings.end(), result.shaderFindings.begin(),

@@ -25,7 +25,6 @@ struct CaptureOptions {
     // the trace. Off with --state-only.
     bool judgeShader = true;
     std::string plumb;           // the plumb executable that runs the diagnosis
-    std::string bindingsPath;    // passed on to plumb diagnose
     std::string outputEncoding;  // what the program writes (plumb diagnose --output-encoding)
     std::string model;           // plumb diagnose --model, "" to infer
 };
@@ -43,11 +42,15 @@ struct JudgedDraw {
     std::vector<AppFinding> findings;
     // The shader on the application's inputs: the rebuilt scene (its folder, relative to the
     // report) or why it could not be rebuilt; plumb diagnose's verdict and report.
+    // Consecutive draws that share the program, camera and lights are one scene, judged once:
+    // the run's first draw holds the judgement, the others name the run.
+    uint64_t runFirst = 0, runLast = 0;
     std::string sceneDir, sceneReason, uniformsUsed;
+    std::vector<std::string> unmodelled;  // uniforms the harness leaves 0 (scene_export.h)
     std::string diagnosisDir, diagnosisVerdict;
     int diagnosisExit = -1;  // -1: not run
     // The application's own pixels against plumb's reference of the rebuilt scene (plumb
-    // check's reference.exr), over the pixels the draw changed, in the program's output
+    // check's reference.exr), over the pixels the run changed, in the program's output
     // encoding (0..1): how many, their mean |difference|, the share beyond kFrameFar.
     size_t framePixels = 0;
     double frameMeanDifference = 0, frameFarShare = 0;

@@ -176,6 +176,22 @@ void TraceState::apply(const TraceCall &c) {
         if (buffer) buffers[buffer] = {c.number, c.integer("size", 0)};
     } else if (n == "glNamedBufferData") {
         buffers[unsigned(c.integer("buffer", 0))] = {c.number, c.integer("size", 0)};
+    } else if (n == "glVertexAttribPointer" || n == "glVertexAttribPointerARB") {
+        VertexAttribute &a = vaoAttributes[currentVao][int(c.integer("index", 0))];
+        const bool enabled = a.enabled;
+        a = {boundBuffers["GL_ARRAY_BUFFER"],
+             int(c.integer("size", 4)),
+             c.text("type"),
+             c.text("normalized") == "GL_TRUE",
+             c.integer("stride", 0),
+             0,
+             enabled,
+             c.number};
+        if (const std::string *at = c.arg("pointer"); at && *at != "NULL")
+            a.offset = std::strtoll(at->c_str(), nullptr, 0);
+    } else if (n == "glEnableVertexAttribArray" || n == "glDisableVertexAttribArray") {
+        vaoAttributes[currentVao][int(c.integer("index", 0))].enabled =
+            n == "glEnableVertexAttribArray";
     } else if (n == "glEnable" || n == "glDisable") {
         lastSet[c.text("cap")] = c;
     } else if (n == "glDepthFunc" || n == "glDepthMask" || n == "glColorMask" ||

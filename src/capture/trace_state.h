@@ -48,6 +48,17 @@ struct BufferObject {
     long long size = 0;
 };
 
+// One vertex attribute array as glVertexAttribPointer set it (GL 4.6 section 10.3.2).
+struct VertexAttribute {
+    unsigned buffer = 0;  // the GL_ARRAY_BUFFER bound at the call
+    int size = 4;
+    std::string type;  // "GL_FLOAT", ...
+    bool normalized = false;
+    long long stride = 0, offset = 0;  // bytes; stride 0: tightly packed
+    bool enabled = false;
+    uint64_t call = 0;
+};
+
 class TraceState {
   public:
     void apply(const TraceCall &call);
@@ -62,6 +73,9 @@ class TraceState {
     unsigned currentVao = 0;
     std::map<std::string, unsigned> boundBuffers;   // target -> buffer (not the element one)
     std::map<unsigned, unsigned> vaoElementBuffer;  // vertex array -> its element buffer
+    // vertex array -> attribute index -> its array (the vertex array's state, like the
+    // element binding)
+    std::map<unsigned, std::map<int, VertexAttribute>> vaoAttributes;
     std::map<unsigned, BufferObject> buffers;
     // The element buffer of the current vertex array, 0 when none.
     unsigned elementBuffer() const;

@@ -44,7 +44,6 @@ int runCaptureCommand(const CaptureArgs &a) {
     o.timeoutSeconds = a.timeout;
     o.quiet = globalOptions().quiet;
     if (!a.bindings.empty()) o.bindings = readBindings(a.bindings);
-    o.bindingsPath = a.bindings;
     o.outputEncoding = a.outputEncoding;
     o.model = a.model;
     o.judgeShader = !a.stateOnly;
@@ -67,10 +66,24 @@ int runCaptureCommand(const CaptureArgs &a) {
     out.commit();
     {
         if (r.findings.empty()) {
+            // The draws whose shader was not judged, named: a pass covers their state only.
+            size_t stateOnly = 0;
+            std::string first;
+            for (const JudgedDraw &d : r.draws)
+                if (d.runFirst == d.call && d.diagnosisExit < 0 && !a.stateOnly) {
+                    ++stateOnly;
+                    if (first.empty())
+                        first = "call " + std::to_string(d.call) + ": " + d.sceneReason;
+                }
+            const std::string judged =
+                stateOnly == 0 ? std::string()
+                               : "; " + std::to_string(stateOnly) + " judged for " +
+                                     (stateOnly == 1 ? "its" : "their") + " state only (" + first +
+                                     (stateOnly > 1 ? ", ..." : "") + ")";
             std::printf(
-                "plumb capture: no finding in frame %d (%zu draw calls); report "
+                "plumb capture: no finding in frame %d (%zu draw calls%s); report "
                 "%s/index.html\n",
-                r.frame, r.draws.size(), a.outDir.c_str());
+                r.frame, r.draws.size(), judged.c_str(), a.outDir.c_str());
         } else {
             std::printf("plumb capture: %zu finding%s in frame %d; report %s/index.html\n",
                         r.findings.size(), r.findings.size() == 1 ? "" : "s", r.frame,
