@@ -129,6 +129,30 @@ TEST(StateDump, ReadsTheDumpLeniently) {
 
 // ---- The program's declarations and sampler roles ------------------------------------------
 
+// glretrace's float images (a GL_RGB32F texture, a GL_RG16F LUT, float cube faces): a PFM
+// header with scale 1 over little-endian rows in the order of its PNGs, the texture's last
+// uploaded row first. Decoded, row 0 is the first row the application uploaded and the
+// values are the uploaded ones.
+TEST(StateDump, ReadsFloatImagesAsGlretraceWritesThem) {
+    const float rows[2][2][3] = {{{0.25f, 1.f, 2.5f}, {3.f, 4.f, 5.f}},    // uploaded row 1
+                                 {{6.f, -7.f, 8.f}, {9.f, 10.f, 1e-3f}}};  // uploaded row 0
+    DumpImage img;
+    img.encoded = "PF\n2 2\n1\n";
+    img.encoded.append(reinterpret_cast<const char *>(rows), sizeof rows);
+    img.bottomUp = true;
+    const Image decoded = img.decode("lut");
+    ASSERT_EQ(decoded.width, 2);
+    ASSERT_EQ(decoded.height, 2);
+    ASSERT_EQ(decoded.channels, 3);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 2; ++x)
+            for (int c = 0; c < 3; ++c)
+                EXPECT_EQ(decoded.at(x, y)[c], rows[1 - y][x][c]) << x << "," << y << "," << c;
+    DumpImage cut = img;
+    cut.encoded.resize(cut.encoded.size() - 4);
+    EXPECT_THROW(cut.decode("lut"), InputError);
+}
+
 TEST(ProgramUniforms, ReadsDeclarations) {
     const std::string src =
         "#version 420 core\n"

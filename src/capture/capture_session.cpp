@@ -49,12 +49,18 @@ std::string tool(const std::string &name) {
     return path;
 }
 
-// Writes the dump's image to `path` as the file it was (PNG for 8-bit, PFM for float).
+// Writes the dump's image into `dir`, rows as glretrace wrote them: an 8-bit one as the PNG
+// it was, a float one as OpenEXR (glretrace's PFM files carry a header that other readers
+// take for big-endian data, state_dump.cpp).
 std::string saveImage(const DumpImage &image, const std::string &dir, const std::string &stem) {
-    const bool png = image.encoded.rfind("\x89PNG", 0) == 0;
-    const std::string name = stem + (png ? ".png" : ".pfm");
-    std::ofstream(dir + "/" + name, std::ios::binary) << image.encoded;
-    return name;
+    if (image.encoded.rfind("\x89PNG", 0) == 0) {
+        std::ofstream(dir + "/" + stem + ".png", std::ios::binary) << image.encoded;
+        return stem + ".png";
+    }
+    DumpImage asWritten = image;
+    asWritten.bottomUp = false;
+    writeImageFloat(dir + "/" + stem + ".exr", asWritten.decode(stem));
+    return stem + ".exr";
 }
 
 std::string fileStem(const std::string &key) {  // "GL_TEXTURE0, GL_TEXTURE_2D, level = 0"

@@ -1,5 +1,9 @@
 #include "capture/state_dump.h"
 
+#include <cctype>
+
+#include <optional>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -41,8 +45,43 @@ std::optional<std::string> decodeBase64(const std::string &text) {
     return out;
 }
 
+namespace {
+
+// A float image as glretrace writes it: a PFM header ("PF" RGB or "Pf" grey, width, height,
+// scale) and the rows in file order, the first row first, like its PNGs. glretrace writes
+// scale 1, which the PFM convention reads as big-endian rows from the bottom, but its data
+// are little-endian, in the same row order as its PNGs: measured on a GL_RGB32F texture
+// whose rows hold known values (docs/CAPTURE.md). A PFM reader that follows the convention
+// (OpenImageIO's) reads garbage from it, so it is read here as written.
+std::optional<Image> readGlretracePfm(const std::string &data) {
+    if (data.size() < 3 || data[0] != 'P' || (data[1] != 'F' && data[1] != 'f'))
+        return std::nullopt;
+    const int channels = data[1] == 'F' ? 3 : 1;
+    size_t at = 2;
+    std::string fields[3];
+    for (std::string &f : fields) {
+        while (at < data.size() && std::isspace(static_cast<unsigned char>(data[at]))) ++at;
+        while (at < data.size() && !std::isspace(static_cast<unsigned char>(data[at])))
+            f += data[at++];
+    }
+    ++at;  // the single white space character before the data
+    const int width = std::atoi(fields[0].c_str()), height = std::atoi(fields[1].c_str());
+    if (width <= 0 || height <= 0 || fields[2].empty()) return std::nullopt;
+    const size_t count = size_t(width) * size_t(height) * size_t(channels);
+    if (at > data.size() || data.size() - at < count * 4) return std::nullopt;
+    Image image(width, height, channels);
+    std::memcpy(image.pixels.data(), data.data() + at, count * 4);  // little-endian hosts
+    return image;
+}
+
+}  // namespace
+
 Image DumpImage::decode(const std::string &name) const {
-    Image image = readImageFromMemory(encoded.data(), encoded.size(), name);
+    const bool pfm = encoded.rfind("PF", 0) == 0 || encoded.rfind("Pf", 0) == 0;
+    std::optional<Image> read = pfm ? readGlretracePfm(encoded) : std::nullopt;
+    if (pfm && !read) throw InputError(name, "a float image of the state dump is not a whole PFM");
+    Image image =
+        read ? std::move(*read) : readImageFromMemory(encoded.data(), encoded.size(), name);
     if (bottomUp) {
         const size_t row = size_t(image.width) * size_t(image.channels);
         for (int y = 0; y < image.height / 2; ++y)

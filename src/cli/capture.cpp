@@ -81,9 +81,10 @@ int runCaptureCommand(const CaptureArgs &a) {
                                      (stateOnly == 1 ? "its" : "their") + " state only (" + first +
                                      (stateOnly > 1 ? ", ..." : "") + ")";
             std::printf(
-                "plumb capture: no finding in frame %d (%zu draw calls%s); report "
+                "plumb capture: no finding in frame %d (%zu draw call%s%s); report "
                 "%s/index.html\n",
-                r.frame, r.draws.size(), judged.c_str(), a.outDir.c_str());
+                r.frame, r.draws.size(), r.draws.size() == 1 ? "" : "s", judged.c_str(),
+                a.outDir.c_str());
         } else {
             std::printf("plumb capture: %zu finding%s in frame %d; report %s/index.html\n",
                         r.findings.size(), r.findings.size() == 1 ? "" : "s", r.frame,
