@@ -311,6 +311,76 @@ TEST(CubeSeams, FindsMisplacedFacesOfRealEnvironments) {
     }
 }
 
+// Faces turned or mirrored at upload (one face rotated, one flipped, every face flipped
+// vertically as an image loader's vertical flip does): found, and the fit's placement and
+// orientations, applied to the upload, give back the true faces texel for texel.
+TEST(CubeSeams, FindsTurnedFacesAndTheTurnThatRestoresThem) {
+    PLUMB_REQUIRE_SHARED_ASSET(dir, "env/Yokohama");
+    const char *const kNames[6] = {"right", "left", "top", "bottom", "front", "back"};
+    std::array<std::string, 6> files;
+    for (int f = 0; f < 6; ++f) files[size_t(f)] = dir + "/" + kNames[f] + ".jpg";
+    const std::array<Image, 6> faces = facesOf(*loadCubemapEnvironment(files, 64).cubemap);
+    const int n = faces[0].width;
+    // Forward maps, written as where each old texel goes.
+    const auto clockwise = [&](const Image &img) {
+        Image out = img;
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x)
+                std::copy_n(img.at(x, y), img.channels, out.at(n - 1 - y, x));
+        return out;
+    };
+    const auto upsideDown = [&](const Image &img) {
+        Image out = img;
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x)
+                std::copy_n(img.at(x, y), img.channels, out.at(x, n - 1 - y));
+        return out;
+    };
+    const auto sideways = [&](const Image &img) {
+        Image out = img;
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x)
+                std::copy_n(img.at(x, y), img.channels, out.at(n - 1 - x, y));
+        return out;
+    };
+    const auto restores = [&](const std::array<Image, 6> &upload, const std::array<int, 6> &placed,
+                              const std::array<int, 6> &turned) {
+        for (int t = 0; t < 6; ++t)
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const std::array<int, 2> at =
+                        cubeFaceOrientationSource(turned[size_t(t)], x, y, n);
+                    const float *a = upload[size_t(placed[size_t(t)])].at(at[0], at[1]);
+                    for (int c = 0; c < 3; ++c)
+                        if (a[c] != faces[size_t(t)].at(x, y)[c]) return false;
+                }
+        return true;
+    };
+    struct Case {
+        const char *what;
+        std::array<Image, 6> upload;
+    };
+    std::vector<Case> cases(3, Case{"", faces});
+    cases[0].what = "+Z rotated 90 degrees clockwise";
+    cases[0].upload[4] = clockwise(faces[4]);
+    cases[1].what = "+Y flipped left to right";
+    cases[1].upload[2] = sideways(faces[2]);
+    cases[2].what = "every face flipped vertically";
+    for (Image &f : cases[2].upload) f = upsideDown(f);
+    for (const Case &c : cases) {
+        const CubeSeamFit fit = fitCubeFaces(c.upload);
+        EXPECT_TRUE(fit.misplaced)
+            << c.what << ": cost " << fit.uploadedCost << " best " << fit.bestCost;
+        // The seams cannot tell the world from its mirror image upside down: one of the two
+        // is the truth.
+        EXPECT_TRUE(restores(c.upload, fit.best, fit.orientation) ||
+                    restores(c.upload, fit.mirrored, fit.mirroredOrientation))
+            << c.what << ": best " << fit.best[0] << fit.best[1] << fit.best[2] << fit.best[3]
+            << fit.best[4] << fit.best[5] << " turned " << fit.orientation[0] << fit.orientation[1]
+            << fit.orientation[2] << fit.orientation[3] << fit.orientation[4] << fit.orientation[5];
+    }
+}
+
 // ---- The draw rebuilt as a plumb scene -----------------------------------------------------
 
 // A quad drawn with the course report's spellings (light_position, light_colour) and names
@@ -703,6 +773,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "cubemap-faces-misplaced",
                 {"GL_TEXTURE_CUBE_MAP_POSITIVE_X", "GL_TEXTURE_CUBE_MAP_NEGATIVE_X"}},
         Planted{"tp8-cubemap-face-sizes", "texture-incomplete", {"every face"}},
+        Planted{"tp8-cubemap-faces-flipped",
+                "cubemap-faces-misplaced",
+                {"flipped vertically", "stbi_set_flip_vertically_on_load"}},
         Planted{"tp8-gl-error", "gl-error", {}},
         Planted{"tp8-framebuffer-srgb", "output-encoded-twice", {"glEnable(GL_FRAMEBUFFER_SRGB)"}},
         Planted{"tp8-nothing-drawn", "nothing-drawn", {}}),

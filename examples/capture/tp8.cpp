@@ -21,6 +21,8 @@
 //                                     encodes its output (gamma applied twice)
 //   PLANT_COLOUR_MASK                 the sphere drawn with its green channel masked: no state
 //                                     finding names it; the frame against the reference does
+//   PLANT_CUBEMAP_FACES_FLIPPED       every skybox face uploaded upside down, as an image
+//                                     loader does with stbi_set_flip_vertically_on_load(true)
 //
 // Usage: tp8 [--vert FILE] [--frag FILE] [--frames N] [--size WxH]
 // The shaders default to examples/course/normal_mapping.{vert,frag}; the textures and the
@@ -52,6 +54,7 @@
 #define PLANT_FRAMEBUFFER_SRGB 11
 #define PLANT_CUBEMAP_FACE_SIZES 12
 #define PLANT_COLOUR_MASK 13
+#define PLANT_CUBEMAP_FACES_FLIPPED 14
 #ifndef PLANT
 #define PLANT PLANT_NONE
 #endif
@@ -150,8 +153,12 @@ GLuint makeSkybox(int size) {
             for (int x = 0; x < size; ++x) {
                 glm::vec3 c = sky(faceDirection(face, 2.0f * (x + 0.5f) / size - 1.0f,
                                                 2.0f * (y + 0.5f) / size - 1.0f));
+                int row = y;
+#if PLANT == PLANT_CUBEMAP_FACES_FLIPPED
+                row = size - 1 - y;
+#endif
                 for (int k = 0; k < 3; ++k)
-                    texels[(y * size + x) * 3 + k] =
+                    texels[(row * size + x) * 3 + k] =
                         (unsigned char)std::lround(std::pow(c[k], 1.0f / 2.2f) * 255.0f);
             }
         int target = face;

@@ -687,26 +687,53 @@ struct DrawJudge {
         f.unit = unit;
         f.texture = b.texture;
         f.measure = fit.uploadedCost;
-        std::string moves;
-        for (int target = 0; target < 6; ++target) {
-            const int from = fit.best[size_t(target)];
-            if (from == target) continue;
-            uint64_t call = 0;
-            if (const auto i = t.images.find(kCubeFaceTargets[from]);
-                i != t.images.end() && i->second.count(0))
-                call = i->second.at(0).call;
-            if (call) f.calls.push_back(call);
-            moves += (moves.empty() ? "" : "; ") + std::string("the image uploaded to ") +
+        const auto moves = [&](const std::array<int, 6> &placed, const std::array<int, 6> &turned,
+                               bool collect) {
+            const bool allTurned = std::all_of(turned.begin(), turned.end(),
+                                               [&](int o) { return o == turned[0] && o != 0; });
+            if (allTurned && placed == std::array<int, 6>{0, 1, 2, 3, 4, 5})
+                return std::string("every face belongs on the target it was uploaded to, ") +
+                       cubeFaceOrientationName(turned[0]);
+            std::string m;
+            for (int target = 0; target < 6; ++target) {
+                const int from = placed[size_t(target)], o = turned[size_t(target)];
+                if (from == target && o == 0) continue;
+                uint64_t call = 0;
+                if (const auto i = t.images.find(kCubeFaceTargets[from]);
+                    i != t.images.end() && i->second.count(0))
+                    call = i->second.at(0).call;
+                if (call && collect) f.calls.push_back(call);
+                m += (m.empty() ? "" : "; ") + std::string("the image uploaded to ") +
                      kCubeFaceTargets[from] + (call ? " (" + callRef(call) + ")" : "") +
-                     " belongs on " + kCubeFaceTargets[target];
-        }
+                     (from == target ? std::string(" belongs there")
+                                     : " belongs on " + std::string(kCubeFaceTargets[target])) +
+                     (o ? std::string(", ") + cubeFaceOrientationName(o) : "");
+            }
+            return m;
+        };
+        const std::string best = moves(fit.best, fit.orientation, true);
+        const std::string mirror = moves(fit.mirrored, fit.mirroredOrientation, false);
+        // The seams cannot tell a world from its mirror image upside down; where the best
+        // placement trades the +Y and -Y faces, the mirror image (every face flipped
+        // vertically instead: what an image loader's vertical flip does) is said too.
+        const bool tradesY = fit.best[2] == 3 && fit.best[3] == 2;
+        const std::string first = best, second = tradesY ? mirror : std::string();
         f.title = "the faces of cube map " + std::to_string(b.texture) + " (" + s.name +
                   ") are on the wrong targets";
         f.detail = "The faces of texture " + std::to_string(b.texture) + " (unit " +
                    std::to_string(unit) + ") do not meet at their edges: the colour jumps by " +
                    fixed(fit.uploadedCost, 4) + " on average across the seams as uploaded, " +
-                   fixed(fit.bestCost, 4) + " with the faces placed as follows. " + moves + ".";
-        f.fix = "upload each face to its target: " + moves;
+                   fixed(fit.bestCost, 4) + " with the faces placed as follows. " + first + "." +
+                   (second.empty() ? std::string()
+                                   : " The seams are as continuous with the same sky upside down "
+                                     "(+Y and -Y traded, every face flipped vertically): " +
+                                         second + ".");
+        f.fix = "upload each face to its target: " + first +
+                (second.empty() ? std::string()
+                                : " (or, if the sky should be the other way up: " + second +
+                                      "; an image loader that flips every face vertically, "
+                                      "stbi_set_flip_vertically_on_load(true), gives one from "
+                                      "the other)");
         out.push_back(f);
     }
 
