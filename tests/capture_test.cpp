@@ -903,6 +903,55 @@ TEST(CaptureCli, PbrShaderBugGetsTheFindingOfPlumbDiagnose) {
     EXPECT_EQ(r.report["findings"].size(), 1u) << r.report["findings"].dump(2);
 }
 
+// A uniform outside the contract keeps the application's value in plumb's harness (the
+// rebuilt scene's bindings file gives it under "uniforms"): with LearnOpenGL's
+// `vec3(0.03) * albedo * ao` put back into TP9's shader and the application's ao = 1, the
+// capture names the ambient term as plumb diagnose names it given the same value.
+TEST(CaptureCli, UniformsOutsideTheContractKeepTheApplicationsValues) {
+    PLUMB_REQUIRE_CAPTURE_TOOLS();
+    const std::string dir = test::outputDir("capture") + "/tp9-ambient";
+    const std::string course = std::string(PLUMB_SOURCE_DIR) + "/examples/course";
+    std::string frag = slurp(course + "/pbr_lighting.frag");
+    for (const auto &[from, to] :
+         {std::pair<std::string, std::string>{"uniform float roughness;\n",
+                                              "uniform float roughness;\nuniform float ao;\n"},
+          {"vec3 color = Lo;", "vec3 color = vec3(0.03) * albedo * ao + Lo;"}}) {
+        const size_t at = frag.find(from);
+        ASSERT_NE(at, std::string::npos) << "examples/course/pbr_lighting.frag lacks " << from;
+        frag.replace(at, from.size(), to);
+    }
+    const std::string ambient = test::outputDir("capture") + "/ambient_ao.frag";
+    std::ofstream(ambient) << frag;
+    const CaptureRun r = capture(dir, "--output-encoding reinhard-gamma2.2 -- " + example("tp9") +
+                                          " --grid 3 --frag " + ambient);
+    ASSERT_EQ(r.code, 1) << r.out << r.err;
+    const nlohmann::json &shader = r.report["draws"][0]["shader"];
+    ASSERT_TRUE(shader.contains("scene")) << shader.dump(2);
+    const std::string sceneDir =
+        dir + "/" + fs::path(shader["scene"].get<std::string>()).parent_path().string();
+    const nlohmann::json bound = nlohmann::json::parse(slurp(sceneDir + "/bindings.json"));
+    EXPECT_EQ(bound["uniforms"]["ao"], r.report["draws"][0]["uniforms"]["ao"]) << bound.dump(2);
+    EXPECT_EQ(shader["constants"], nlohmann::json({"ao"})) << shader.dump(2);
+    // plumb diagnose on its own lights scene, told the same value.
+    nlohmann::json b = nlohmann::json::parse(slurp(course + "/pbr_lighting_bindings.json"));
+    b["uniforms"]["ao"] = r.report["draws"][0]["uniforms"]["ao"];
+    const std::string bindings = test::outputDir("capture") + "/ambient_bindings.json";
+    std::ofstream(bindings) << b.dump(2);
+    const std::string json = dir + "-diagnose.json";
+    const std::string cmd = std::string(PLUMB_EXE) + " -q diagnose " + PLUMB_SOURCE_DIR +
+                            "/scenes/diagnose/lights.json --vert " + course +
+                            "/pbr_lighting.vert --frag " + ambient + " --bindings " + bindings +
+                            " --output-encoding reinhard-gamma2.2 --width 160 -o " + dir +
+                            "-diagnose --json " + json + " >/dev/null 2>&1";
+    ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 1) << cmd;
+    const nlohmann::json d = nlohmann::json::parse(slurp(json));
+    ASSERT_FALSE(d["findings"].empty()) << d.dump(2);
+    ASSERT_FALSE(r.report["findings"].empty());
+    EXPECT_EQ(r.report["findings"][0]["id"], d["findings"][0]["id"])
+        << "capture: " << r.report["findings"].dump(2) << "\nreport: " << dir << "/index.html";
+    EXPECT_EQ(d["findings"][0]["id"], "ambient-constant-term") << d.dump(2);
+}
+
 // A colour texture uploaded as GL_SRGB8 (GL decodes it) and decoded again by the shader.
 TEST(CaptureCli, ColourTextureDecodedTwice) {
     PLUMB_REQUIRE_CAPTURE_TOOLS();

@@ -134,6 +134,9 @@ int main(int argc, char **argv) {
 
     glUseProgram(program);
     glUniform3f(glGetUniformLocation(program, "albedo"), 0.5f, 0.0f, 0.0f);
+    // LearnOpenGL's ambient occlusion factor; the clean shader has no ambient term and does
+    // not declare it (the location is then -1 and the call does nothing).
+    glUniform1f(glGetUniformLocation(program, "ao"), 1.0f);
     glUniformMatrix4fv(glGetUniformLocation(program, "projection"), 1, GL_FALSE,
                        glm::value_ptr(projection));
     glEnable(GL_DEPTH_TEST);

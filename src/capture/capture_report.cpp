@@ -53,7 +53,7 @@ nlohmann::json captureJson(const CaptureResult &r) {
             sj["judgedWith"] = d.runFirst;
         else if (!d.sceneDir.empty())
             sj["scene"] = d.sceneDir + "/scene.json", sj["uniforms"] = d.uniformsUsed,
-            sj["unmodelled"] = d.unmodelled;
+            sj["unmodelled"] = d.unmodelled, sj["constants"] = d.constants;
         else
             sj["notRebuilt"] = d.sceneReason;
         if (d.diagnosisExit >= 0)

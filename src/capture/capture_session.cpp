@@ -293,6 +293,7 @@ void judgeRun(const CaptureOptions &o, const std::string &dir, const std::string
     j.sceneDir = sceneDir;
     j.uniformsUsed = scene.uniformsUsed;
     j.unmodelled = scene.unmodelled;
+    j.constants = scene.constants;
     j.diagnosisDir = "draws/" + std::to_string(j.call) + "-diagnosis";
     const std::string json = work + "/diagnosis-" + std::to_string(j.call) + ".json";
     std::vector<std::string> argv = {o.plumb,    "-q",
@@ -372,8 +373,8 @@ void judgeRun(const CaptureOptions &o, const std::string &dir, const std::string
             "harness does not reproduce "
             "(blending, a colour mask, an sRGB framebuffer, a texture's format or filtering" +
             (unmodelled.empty() ? std::string(")")
-                                : "; uniforms no contract role takes, which the harness "
-                                  "leaves 0: " +
+                                : "; what the harness cannot give the application's "
+                                  "values: " +
                                       unmodelled + ")");
         result.shaderFindings.push_back(a);
     }

@@ -46,7 +46,7 @@ struct JudgedDraw {
     // the run's first draw holds the judgement, the others name the run.
     uint64_t runFirst = 0, runLast = 0;
     std::string sceneDir, sceneReason, uniformsUsed;
-    std::vector<std::string> unmodelled;  // uniforms the harness leaves 0 (scene_export.h)
+    std::vector<std::string> constants, unmodelled;  // scene_export.h DrawScene
     std::string diagnosisDir, diagnosisVerdict;
     int diagnosisExit = -1;  // -1: not run
     // The application's own pixels against plumb's reference of the rebuilt scene (plumb

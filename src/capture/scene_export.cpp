@@ -711,8 +711,13 @@ DrawScene exportDrawScene(const std::vector<const CapturedDraw *> &draws,
     out.frag = dir + "/shader.frag";
     std::ofstream(out.vert) << contractVertexSource(first.vertexSource, roles);
     std::ofstream(out.frag) << first.fragmentSource;
-    nlohmann::json bound = nlohmann::json::object();
-    for (const auto &[contract, name] : bindings) bound[contract] = name;
+    nlohmann::json bound = nlohmann::json::object(), constants = nlohmann::json::object();
+    for (const auto &[contract, name] : bindings)
+        if (isBindingConstant(contract))
+            constants[contract.substr(std::string(kBindingConstants).size() + 1)] =
+                nlohmann::json::parse(name, nullptr, false);
+        else
+            bound[contract] = name;
     const auto bind = [&](const std::string &contract, const std::string &name) {
         if (!name.empty() && name != contract && !bound.contains(contract)) bound[contract] = name;
     };
@@ -736,25 +741,40 @@ DrawScene exportDrawScene(const std::vector<const CapturedDraw *> &draws,
                                                 : "",
              sampler);
     bound.erase("");
+    // The uniforms no contract role takes keep the application's values (the bindings
+    // file's "uniforms"): the harness would leave them 0 (LearnOpenGL's `ao`, an exposure).
+    for (auto it = first.dump.uniforms.begin(); it != first.dump.uniforms.end(); ++it) {
+        std::string base = it.key();
+        if (const size_t bracket = base.find('['); bracket != std::string::npos)
+            base.resize(bracket);
+        bool mapped = findContractUniform(base) && !bound.contains(base);
+        for (auto b = bound.begin(); b != bound.end(); ++b) mapped = mapped || b.value() == base;
+        if (mapped || constants.contains(base)) continue;
+        const UniformDeclaration *decl = declarations.declaration(base);
+        const std::vector<double> v = uniformNumbers(it.value());
+        if ((decl && decl->type.rfind("sampler", 0) == 0) || v.empty() ||
+            !std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) {
+            out.unmodelled.push_back(base);
+            continue;
+        }
+        constants[base] = it.value();
+        out.constants.push_back(base);
+    }
+    if (!constants.empty()) bound[kBindingConstants] = constants;
     out.bindings = dir + "/bindings.json";
     std::ofstream(out.bindings) << bound.dump(2) << "\n";
     const auto said = [](const char *what, const std::string &name) {
         return name.empty() ? std::string() : std::string(", ") + what + " = " + name;
     };
+    std::string passed;
+    for (const std::string &c : out.constants) passed += (passed.empty() ? "" : ", ") + c;
     out.uniformsUsed = "model = " + (names.model.empty() ? std::string("identity") : names.model) +
                        ", view = " + names.view + ", projection = " + names.projection +
                        said("camera", names.camera) + said("light", names.lightPositions) +
                        said("light colour", names.lightColors) +
                        said("base colour", names.baseColor) + said("metallic", names.metallic) +
-                       said("roughness", names.roughness);
-    for (auto it = first.dump.uniforms.begin(); it != first.dump.uniforms.end(); ++it) {
-        std::string base = it.key();
-        if (const size_t bracket = base.find('['); bracket != std::string::npos)
-            base.resize(bracket);
-        bool mapped = false;
-        for (auto b = bound.begin(); b != bound.end(); ++b) mapped = mapped || b.value() == base;
-        if (!mapped && !findContractUniform(base)) out.unmodelled.push_back(base);
-    }
+                       said("roughness", names.roughness) +
+                       said("the application's values for", passed);
     out.ok = true;
     return out;
 }

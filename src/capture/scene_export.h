@@ -33,9 +33,12 @@ struct DrawScene {
     int width = 0, height = 0;  // the framebuffer's
     std::string bindings;       // the bindings file for the program (the user's + the names found)
     std::string uniformsUsed;   // "model = model, view = view, ..." for the report
-    // The uniforms the application set that no contract role takes: the harness leaves
-    // them 0, so a difference they make is not the shader's.
-    std::vector<std::string> unmodelled;
+    // The uniforms the application set that no contract role takes: the numbers are given
+    // to the harness as the application set them (`constants`, the bindings file's
+    // "uniforms"); samplers of no role and non-finite values cannot be (`unmodelled`: the
+    // harness leaves them 0 or binds a white texture, so a difference they make is not the
+    // shader's).
+    std::vector<std::string> constants, unmodelled;
 };
 
 // What the draws of one scene must share: the program's sources, every uniform but the

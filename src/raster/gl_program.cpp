@@ -4,15 +4,19 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
 #include "raster/glsl_tokens.h"
 #include "raster/loop_guard.h"
+#include "raster/shader_contract.h"
 
 namespace plumb {
 
@@ -511,9 +515,88 @@ void GlProgram::readInterface() {
 }
 
 void GlProgram::setBindings(const std::map<std::string, std::string> &contractToProgram) {
-    toProgram_ = contractToProgram;
+    toProgram_.clear();
     toContract_.clear();
-    for (const auto &[c, p] : contractToProgram) toContract_[p] = c;
+    constants_.clear();
+    for (const auto &[c, p] : contractToProgram) {
+        if (isBindingConstant(c)) {
+            std::vector<float> numbers;
+            const std::function<void(const nlohmann::json &)> flatten =
+                [&](const nlohmann::json &v) {
+                    if (v.is_number())
+                        numbers.push_back(v.get<float>());
+                    else if (v.is_array())
+                        for (const nlohmann::json &e : v) flatten(e);
+                };
+            flatten(nlohmann::json::parse(p, nullptr, false));
+            constants_[c.substr(std::string(kBindingConstants).size() + 1)] = numbers;
+            continue;
+        }
+        toProgram_[c] = p;
+        toContract_[p] = c;
+    }
+}
+
+void GlProgram::setConstants() const {
+    for (const auto &[name, v] : constants_) {
+        const auto at = byName_.find(name);
+        if (at == byName_.end()) continue;
+        const ActiveUniform &u = uniforms_[at->second];
+        // Components per element of the uniform's type; as many whole elements as given.
+        int n = 0;
+        switch (u.type) {
+            case GL_FLOAT:
+            case GL_INT:
+            case GL_BOOL:
+                n = 1;
+                break;
+            case GL_FLOAT_VEC2:
+                n = 2;
+                break;
+            case GL_FLOAT_VEC3:
+                n = 3;
+                break;
+            case GL_FLOAT_VEC4:
+                n = 4;
+                break;
+            case GL_FLOAT_MAT3:
+                n = 9;
+                break;
+            case GL_FLOAT_MAT4:
+                n = 16;
+                break;
+            default:
+                continue;  // samplers and the rest are not constants
+        }
+        const GLsizei count = std::min<GLsizei>(u.size, GLsizei(v.size()) / n);
+        if (count <= 0) continue;
+        switch (u.type) {
+            case GL_INT:
+            case GL_BOOL: {
+                std::vector<GLint> ints(v.begin(), v.begin() + count);
+                glUniform1iv(u.location, count, ints.data());
+                break;
+            }
+            case GL_FLOAT:
+                glUniform1fv(u.location, count, v.data());
+                break;
+            case GL_FLOAT_VEC2:
+                glUniform2fv(u.location, count, v.data());
+                break;
+            case GL_FLOAT_VEC3:
+                glUniform3fv(u.location, count, v.data());
+                break;
+            case GL_FLOAT_VEC4:
+                glUniform4fv(u.location, count, v.data());
+                break;
+            case GL_FLOAT_MAT3:
+                glUniformMatrix3fv(u.location, count, GL_FALSE, v.data());
+                break;
+            default:
+                glUniformMatrix4fv(u.location, count, GL_FALSE, v.data());
+                break;
+        }
+    }
 }
 
 std::string GlProgram::programName(const std::string &contractName) const {
@@ -552,6 +635,7 @@ GlProgram &GlProgram::operator=(GlProgram &&o) noexcept {
         byName_ = std::move(o.byName_);
         toProgram_ = std::move(o.toProgram_);
         toContract_ = std::move(o.toContract_);
+        constants_ = std::move(o.constants_);
     }
     return *this;
 }

@@ -107,6 +107,12 @@ class GlProgram {
     // uniform.
     std::string programName(const std::string &contractName) const;
     std::string contractName(const std::string &programName) const;
+    // The bindings file's values for uniforms outside the contract ("uniforms": {...}),
+    // set by setConstants() with each draw's contract uniforms.
+    bool hasConstant(const std::string &programName) const {
+        return constants_.count(programName) > 0;
+    }
+    void setConstants() const;
 
     // The active uniform behind contract name `name` (null when the program does not read
     // it).
@@ -149,6 +155,7 @@ class GlProgram {
     std::vector<ActiveUniform> uniforms_, attributes_;
     std::map<std::string, size_t> byName_;
     std::map<std::string, std::string> toProgram_, toContract_;
+    std::map<std::string, std::vector<float>> constants_;  // program name -> its numbers
 };
 
 }  // namespace plumb

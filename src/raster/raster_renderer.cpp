@@ -158,6 +158,7 @@ void setFrameUniforms(const GlProgram &p, const Scene &scene, const Camera &came
     p.set("specularStrength", frame.specularStrength);
     p.set("shininess", frame.shininess);
     setLightUniforms(p, frame.lights, frame.singleLight);
+    p.setConstants();
 }
 
 // Every active sampler gets its own unit (docs/CONTRACT.md "Shader contract"); what is bound

@@ -1,6 +1,9 @@
 #include "raster/shader_contract.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -75,6 +78,28 @@ std::map<std::string, std::string> readBindings(const std::string &path) {
                          "e.g. {\"cameraPosition\": \"viewPos\"}");
     std::map<std::string, std::string> out;
     for (auto it = j.begin(); it != j.end(); ++it) {
+        // "uniforms": values for the program's uniforms outside the contract.
+        if (it.key() == kBindingConstants) {
+            if (!it.value().is_object())
+                throw InputError(path,
+                                 "'uniforms' must be an object of the program's uniform "
+                                 "names and their values, e.g. {\"ao\": 1.0}");
+            for (auto u = it.value().begin(); u != it.value().end(); ++u) {
+                const std::function<bool(const nlohmann::json &)> numbers =
+                    [&](const nlohmann::json &v) {
+                        if (v.is_number()) return std::isfinite(v.get<double>());
+                        if (!v.is_array() || v.empty()) return false;
+                        return std::all_of(v.begin(), v.end(), numbers);
+                    };
+                if (!numbers(u.value()))
+                    throw InputError(path,
+                                     "uniforms: '" + u.key() +
+                                         "' must be a finite number or an array of them, got " +
+                                         u.value().dump());
+                out[std::string(kBindingConstants) + "." + u.key()] = u.value().dump();
+            }
+            continue;
+        }
         if (!findContractUniform(it.key())) {
             std::string list;
             for (const ContractUniform &u : contractUniforms())
@@ -151,7 +176,8 @@ ProgramInterface checkProgramInterface(GlProgram &program, const std::string &fr
     program.setBindings(bindings);
     ProgramInterface pi;
     for (const auto &[contract, name] : bindings)
-        if (!std::any_of(program.uniforms().begin(), program.uniforms().end(),
+        if (!isBindingConstant(contract) &&
+            !std::any_of(program.uniforms().begin(), program.uniforms().end(),
                          [&bound = name](const ActiveUniform &u) { return u.name == bound; }))
             warnings.add("bindings: '" + contract + "' maps to '" + name +
                          "', which the program does not read (not declared, or optimised away)");
@@ -160,6 +186,7 @@ ProgramInterface checkProgramInterface(GlProgram &program, const std::string &fr
         const ContractUniform *c = contract.empty() ? nullptr : findContractUniform(contract);
         const std::string shown =
             contract == u.name ? "'" + u.name + "'" : "'" + u.name + "' (" + contract + ")";
+        if (!c && program.hasConstant(u.name)) continue;  // the bindings file's value
         if (!c) {
             pi.unknown.push_back(u.name);
             warnings.add("uniform '" + u.name + "' (" + glslTypeName(u.type) +

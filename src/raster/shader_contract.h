@@ -32,8 +32,14 @@ const ContractUniform *findContractUniform(const std::string &name);
 
 // A bindings file: {"cameraPosition": "viewPos", ...} maps contract names onto the
 // program's. Unknown contract names and non-string values are InputErrors naming the
-// file.
+// file. Its "uniforms" object gives values to the program's uniforms outside the contract
+// ({"uniforms": {"ao": 1.0, "exposure": 2.0}}: the harness would leave them 0); they come
+// back as entries "uniforms.NAME" -> the value as JSON, which GlProgram::setBindings takes.
+inline constexpr const char *kBindingConstants = "uniforms";
 std::map<std::string, std::string> readBindings(const std::string &path);
+inline bool isBindingConstant(const std::string &key) {
+    return key.rfind(std::string(kBindingConstants) + ".", 0) == 0;
+}
 
 struct ProgramInterface {
     std::vector<std::string> reads;    // contract names the program reads (active)

@@ -53,6 +53,7 @@ void setCaptureUniforms(const GlProgram &p, const CaptureUniforms &u) {
     p.set("normalMatrix", u.normalMatrix);
     p.set("cameraPosition", u.cameraPosition);
     setLightUniforms(p, u.lights, u.singleLight);
+    p.setConstants();
 }
 
 // The vertices as the contract's four attributes, one interleaved buffer.

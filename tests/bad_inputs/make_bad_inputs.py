@@ -645,6 +645,12 @@ def bindings_cases(c):
              pending="src/raster (bindings JSON keeps the last duplicate)")
     bindings("number_overflow", '{"cameraPosition": 1e400}', "1e400")
     bindings("empty_file", "", "malformed JSON")
+    bindings("control_good_uniforms", '{"uniforms": {"ao": 1.0, "tint": [0.5, 0.5, 1]}}', "",
+             exit=0, control=True)
+    bindings("uniforms_not_an_object", '{"uniforms": [1.0]}', "'uniforms' must be an object")
+    bindings("uniform_value_not_a_number", '{"uniforms": {"ao": "one"}}',
+             "'ao' must be a finite number")
+    bindings("uniform_value_empty", '{"uniforms": {"tint": []}}', "'tint' must be a finite number")
     c.case("bindings_is_fifo", {"scene.json": SCENE, "p.vert": VERT, "p.frag": FRAG},
            ["raster", "scene.json", "-o", "out.exr", "--vert", "p.vert", "--frag", "p.frag",
             "--bindings", "b.json"], "not a regular file (a FIFO)", "b.json",
