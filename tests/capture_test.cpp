@@ -952,6 +952,20 @@ TEST(CaptureCli, UniformsOutsideTheContractKeepTheApplicationsValues) {
     EXPECT_EQ(d["findings"][0]["id"], "ambient-constant-term") << d.dump(2);
 }
 
+// A draw hidden behind nearer geometry under GL_LESS changes no pixel, as tp8-nothing-drawn's
+// does under GL_GREATER, but is no mistake: no finding.
+TEST(CaptureCli, DrawHiddenBehindNearerGeometryIsNotNothingDrawn) {
+    PLUMB_REQUIRE_CAPTURE_TOOLS();
+    const std::string dir = test::outputDir("capture") + "/hidden-draw";
+    const CaptureRun r = capture(dir, "--state-only -- " + example("tp8-hidden-draw"));
+    ASSERT_EQ(r.code, 0) << r.out << r.err << "\nreport: " << dir << "/index.html";
+    EXPECT_TRUE(r.report["findings"].empty()) << r.report["findings"].dump(2);
+    ASSERT_EQ(r.report["draws"].size(), 3u);  // the sphere, the hidden sphere, the skybox
+    // The case is real: the second draw left the colour buffer as the first did.
+    EXPECT_EQ(slurp(dir + "/" + r.report["draws"][0]["framebuffer"].get<std::string>()),
+              slurp(dir + "/" + r.report["draws"][1]["framebuffer"].get<std::string>()));
+}
+
 // A colour texture uploaded as GL_SRGB8 (GL decodes it) and decoded again by the shader.
 TEST(CaptureCli, ColourTextureDecodedTwice) {
     PLUMB_REQUIRE_CAPTURE_TOOLS();

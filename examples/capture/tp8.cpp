@@ -23,6 +23,8 @@
 //                                     finding names it; the frame against the reference does
 //   PLANT_CUBEMAP_FACES_FLIPPED       every skybox face uploaded upside down, as an image
 //                                     loader does with stbi_set_flip_vertically_on_load(true)
+//   PLANT_HIDDEN_DRAW                 no mistake: a second, small sphere drawn behind the first,
+//                                     which changes no pixel (hidden, not "nothing drawn")
 //
 // Usage: tp8 [--vert FILE] [--frag FILE] [--frames N] [--size WxH]
 // The shaders default to examples/course/normal_mapping.{vert,frag}; the textures and the
@@ -55,6 +57,7 @@
 #define PLANT_CUBEMAP_FACE_SIZES 12
 #define PLANT_COLOUR_MASK 13
 #define PLANT_CUBEMAP_FACES_FLIPPED 14
+#define PLANT_HIDDEN_DRAW 15
 #ifndef PLANT
 #define PLANT PLANT_NONE
 #endif
@@ -372,6 +375,16 @@ int main(int argc, char **argv) {
         glBindVertexArray(vao);
         glDrawElements(GL_TRIANGLES, (GLsizei)indices.size(), GL_UNSIGNED_INT, nullptr);
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+#if PLANT == PLANT_HIDDEN_DRAW
+        glm::mat4 behind = glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, -1.5f)),
+                                      glm::vec3(0.3f));
+        glm::mat3 behindNormals = glm::transpose(glm::inverse(glm::mat3(behind)));
+        glUniformMatrix4fv(glGetUniformLocation(program, "model"), 1, GL_FALSE,
+                           glm::value_ptr(behind));
+        glUniformMatrix3fv(glGetUniformLocation(program, "normalMatrix"), 1, GL_FALSE,
+                           glm::value_ptr(behindNormals));
+        glDrawElements(GL_TRIANGLES, (GLsizei)indices.size(), GL_UNSIGNED_INT, nullptr);
+#endif
 
         // The skybox last, at depth 1, where nothing was drawn.
         glDepthFunc(GL_LEQUAL);

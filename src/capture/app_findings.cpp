@@ -9,6 +9,7 @@
 
 #include "capture/cube_seams.h"
 #include "capture/normal_map_fit.h"
+#include "capture/scene_export.h"
 #include "diagnose/glsl_edit.h"
 
 namespace plumb {
@@ -774,6 +775,40 @@ struct DrawJudge {
         out.push_back(f);
     }
 
+    // Under a standard depth test (GL_LESS, GL's default, or GL_LEQUAL), a draw whose every
+    // vertex lands inside the view behind what the depth buffer already holds there
+    // (geometry drawn before it, nearer than the cleared depth) was hidden by that geometry:
+    // an object behind another, no mistake of the application's. The depth after the draw
+    // is the depth before it, since no fragment passed. Window depth is glDepthRange's
+    // default [0, 1] (GL 4.6 section 13.8.1).
+    bool hiddenByNearerGeometry() const {
+        const auto test = d.state.lastSet.find("GL_DEPTH_TEST");
+        if (test == d.state.lastSet.end() || test->second.name != "glEnable") return false;
+        const auto func = d.state.lastSet.find("glDepthFunc");
+        const std::string f = func == d.state.lastSet.end() ? "GL_LESS" : func->second.text("func");
+        if (f != "GL_LESS" && f != "GL_LEQUAL") return false;
+        const auto depthImage = d.dump.framebuffer.find("GL_DEPTH_COMPONENT");
+        if (depthImage == d.dump.framebuffer.end()) return false;
+        Image depth;
+        try {
+            depth = depthImage->second.decode("depth");
+        } catch (const std::exception &) {
+            return false;
+        }
+        const std::optional<std::vector<glm::dvec4>> clip = clipPositions(d, bindings);
+        if (!clip || clip->empty() || depth.empty()) return false;
+        for (const glm::dvec4 &c : *clip) {
+            if (c.w <= 0) return false;
+            const glm::dvec3 ndc = glm::dvec3(c) / c.w;
+            if (std::fabs(ndc.x) > 1 || std::fabs(ndc.y) > 1 || std::fabs(ndc.z) > 1) return false;
+            const int x = std::clamp(int((ndc.x * 0.5 + 0.5) * depth.width), 0, depth.width - 1);
+            const int y = std::clamp(int((0.5 - ndc.y * 0.5) * depth.height), 0, depth.height - 1);
+            const double stored = depth.at(x, y)[0], z = ndc.z * 0.5 + 0.5;
+            if (stored >= 1.0 || (f == "GL_LESS" ? z < stored : z <= stored)) return false;
+        }
+        return true;
+    }
+
     void drew() {
         if (!d.before) return;
         const DumpImage *after = d.dump.colourBuffer();
@@ -786,7 +821,7 @@ struct DrawJudge {
         }
         const Image &b = *d.before;
         if (a.width != b.width || a.height != b.height || a.channels != b.channels) return;
-        if (a.pixels != b.pixels) return;
+        if (a.pixels != b.pixels || hiddenByNearerGeometry()) return;
         AppFinding f = make("nothing-drawn");
         f.title = "draw " + callRef(d.call.number) + " changed no pixel";
         std::string state;

@@ -363,6 +363,40 @@ std::string frameSetupKey(const CapturedDraw &d,
     return key.dump();
 }
 
+std::optional<std::vector<glm::dvec4>> clipPositions(
+    const CapturedDraw &d, const std::map<std::string, std::string> &bindings) {
+    const std::map<std::string, std::string> roles =
+        attributeRoles(vertexInputs(d.vertexSource, tokenizeGlsl(d.vertexSource)));
+    const ProgramNames n = programNames(d, bindings);
+    const auto position = roles.find("position");
+    if (position == roles.end() || n.view.empty() || n.projection.empty() ||
+        !d.dump.buffers.contains("vertices") || !d.dump.buffers["vertices"].is_array())
+        return std::nullopt;
+    // gl_Position's expression names the matrices and the position (a skybox's
+    // mat4(mat3(view)) and .xyww would too, but then it also names other functions).
+    const std::string source = d.vertexSource;
+    const size_t at = source.find("gl_Position");
+    if (at == std::string::npos) return std::nullopt;
+    const std::string expression = source.substr(at, source.find(';', at) - at);
+    for (const std::string &name : {n.projection, n.view})
+        if (expression.find(name) == std::string::npos) return std::nullopt;
+    if (expression.find("mat3") != std::string::npos ||
+        expression.find(".xyww") != std::string::npos)
+        return std::nullopt;
+    const std::optional<glm::dmat4> model = mat4(d, n.model), view = mat4(d, n.view),
+                                    proj = mat4(d, n.projection);
+    if (!view || !proj) return std::nullopt;
+    const glm::dmat4 m = *proj * *view * model.value_or(glm::dmat4(1.0));
+    std::vector<glm::dvec4> out;
+    for (const nlohmann::json &v : d.dump.buffers["vertices"]) {
+        if (!v.contains(position->second)) return std::nullopt;
+        std::vector<double> p = uniformNumbers(v[position->second]);
+        if (p.size() < 3) return std::nullopt;
+        out.push_back(m * glm::dvec4(p[0], p[1], p[2], 1.0));
+    }
+    return out;
+}
+
 std::optional<nlohmann::json> verticesFromBuffers(
     const CapturedDraw &d, uint32_t base, size_t count,
     const std::function<const std::string *(uint64_t)> &blob, std::string *why) {

@@ -20,7 +20,9 @@
 #include <string>
 #include <vector>
 
+#include <glm/glm.hpp>
 #include "capture/app_findings.h"
+
 #include "image/image.h"
 
 namespace plumb {
@@ -63,6 +65,12 @@ DrawScene exportDrawScene(const std::vector<const CapturedDraw *> &draws,
                           const std::vector<DrawGeometry> &geometry,
                           const std::map<std::string, std::string> &bindings,
                           const std::optional<std::array<Image, 6>> &sky, const std::string &dir);
+
+// Where the draw's listed vertices land in clip space, when its vertex shader's gl_Position
+// is the product of the projection, view and model uniforms it names (the names found as
+// for the scene) with the position input: none when it is not, or a matrix is missing.
+std::optional<std::vector<glm::dvec4>> clipPositions(
+    const CapturedDraw &d, const std::map<std::string, std::string> &bindings);
 
 // The vertices `base` to `base + count - 1` of draw `d`, in the dump's form, decoded from
 // the contents of the array buffers its vertex array reads (`blob(call)`: the data of the
