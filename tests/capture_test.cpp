@@ -226,6 +226,51 @@ TEST(ProgramUniforms, StructMembersAreUniformsToo) {
         EXPECT_NE(x.id, "uniform-never-set") << x.title;  // every uniform was set
 }
 
+// LearnOpenGL's "Multiple lights": an array of structs, its size a #define. Each element's
+// members are uniforms as GL names them, and one never set is found by its element.
+TEST(ProgramUniforms, ArraysOfStructsAreTheirElementsMembers) {
+    const std::string frag =
+        "#version 330 core\n#define NR_POINT_LIGHTS 2\nstruct PointLight {\n    vec3 position;\n"
+        "    float constant;\n};\nuniform PointLight pointLights[NR_POINT_LIGHTS];\nout vec4 c;\n"
+        "void main() { vec3 s = vec3(0.0); for (int i = 0; i < NR_POINT_LIGHTS; ++i) s += "
+        "pointLights[i].position * pointLights[i].constant; c = vec4(s, 1.0); }\n";
+    const std::vector<UniformDeclaration> d = uniformDeclarations(frag);
+    ASSERT_EQ(d.size(), 4u);
+    EXPECT_EQ(d[0].name, "pointLights[0].position");
+    EXPECT_EQ(d[1].name, "pointLights[0].constant");
+    EXPECT_EQ(d[3].name, "pointLights[1].constant");
+    EXPECT_EQ(d[3].type, "float");
+    EXPECT_EQ(
+        uniformDeclarations("const int N = 3;\nstruct L { vec3 p; };\nuniform L l[N];\n").size(),
+        3u);
+
+    CapturedDraw draw;
+    ASSERT_TRUE(
+        parseTraceCall("90 glDrawArrays(mode = GL_TRIANGLES, first = 0, count = 3)", draw.call));
+    draw.fragmentSource = frag;
+    draw.declarations = d;
+    draw.dump.uniforms = {{"pointLights[0].position", {1, 2, 3}},
+                          {"pointLights[0].constant", 1.0},
+                          {"pointLights[1].position", {0, 0, 0}},
+                          {"pointLights[1].constant", 1.0}};
+    for (const char *line :
+         {"10 glUseProgram(program = 3)",
+          "11 glGetUniformLocation(program = 3, name = \"pointLights[0].position\") = 0",
+          "12 glUniform3f(location = 0, v0 = 1, v1 = 2, v2 = 3)",
+          "13 glGetUniformLocation(program = 3, name = \"pointLights[0].constant\") = 1",
+          "14 glUniform1f(location = 1, v0 = 1)",
+          "15 glGetUniformLocation(program = 3, name = \"pointLights[1].constant\") = 3",
+          "16 glUniform1f(location = 3, v0 = 1)"}) {
+        TraceCall c;
+        ASSERT_TRUE(parseTraceCall(line, c)) << line;
+        draw.state.apply(c);
+    }
+    const std::vector<AppFinding> f = judgeDraw(draw, {});
+    ASSERT_EQ(f.size(), 1u);
+    EXPECT_EQ(f[0].id, "uniform-never-set");
+    EXPECT_EQ(f[0].uniform, "pointLights[1].position");
+}
+
 TEST(ProgramUniforms, SamplerRolesFromUseBeforeNames) {
     // Names that say nothing: the use decides (a read remapped by * 2 - 1 is a normal map).
     const std::string frag =

@@ -53,6 +53,26 @@ std::map<std::string, std::vector<std::pair<std::string, std::string>>> structMe
     return out;
 }
 
+// The integer constants an array size may name: `#define N 4` and `const int N = 4;`.
+std::map<std::string, int> integerConstants(const Tokens &k) {
+    std::map<std::string, int> out;
+    for (size_t i = 0; i < k.size(); ++i) {
+        if (k.t[i].kind == GlslToken::Kind::Directive) {
+            const GlslDirective d = parseDirective(k.text, k.t[i]);
+            const size_t space = d.rest.find_first_of(" \t");
+            if (d.name != "define" || space == std::string::npos) continue;
+            const std::string value = d.rest.substr(d.rest.find_first_not_of(" \t", space));
+            if (!value.empty() && std::all_of(value.begin(), value.end(), ::isdigit))
+                out[d.rest.substr(0, space)] = std::atoi(value.c_str());
+        } else if (k.at(i) == "const" && k.at(i + 1) == "int" && k.at(i + 3) == "=" &&
+                   !k.at(i + 4).empty() &&
+                   std::isdigit(static_cast<unsigned char>(k.at(i + 4)[0]))) {
+            out[k.at(i + 2)] = std::atoi(k.at(i + 4).c_str());
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
 std::string lowerCase(std::string s) {
@@ -63,6 +83,7 @@ std::string lowerCase(std::string s) {
 std::vector<UniformDeclaration> uniformDeclarations(const std::string &source) {
     const Tokens k(source);
     const auto structs = structMembers(k);
+    const std::map<std::string, int> constants = integerConstants(k);
     std::vector<UniformDeclaration> out;
     int location = -1, binding = -1;  // the pending layout(...)'s
     for (size_t i = 0; i < k.size(); ++i) {
@@ -102,7 +123,9 @@ std::vector<UniformDeclaration> uniformDeclarations(const std::string &source) {
             d.location = location;
             d.binding = binding;
             if (k.at(j) == "[") {
-                d.arraySize = std::atoi(k.at(j + 1).c_str());
+                const auto named = constants.find(k.at(j + 1));
+                d.arraySize =
+                    named != constants.end() ? named->second : std::atoi(k.at(j + 1).c_str());
                 while (j < k.size() && k.at(j) != "]") ++j;
                 ++j;
             }
@@ -116,15 +139,21 @@ std::vector<UniformDeclaration> uniformDeclarations(const std::string &source) {
                     if (depth == 0 && (x == "," || x == ";")) break;
                 }
             }
-            // A struct uniform is its members, as GL names them ("material.diffuse").
-            if (const auto st = structs.find(type); st != structs.end() && d.arraySize == 0) {
-                for (const auto &[memberType, member] : st->second) {
-                    UniformDeclaration m = d;
-                    m.type = memberType;
-                    m.name = d.name + "." + member;
-                    m.location = -1;
-                    out.push_back(m);
-                }
+            // A struct uniform is its members, as GL names them ("material.diffuse"); an
+            // array of structs, each element's ("pointLights[2].position", LearnOpenGL's
+            // "Multiple lights"). GL 4.6 section 7.3.1.
+            if (const auto st = structs.find(type); st != structs.end()) {
+                const int elements = std::max(1, d.arraySize);
+                for (int e = 0; e < elements; ++e)
+                    for (const auto &[memberType, member] : st->second) {
+                        UniformDeclaration m = d;
+                        m.type = memberType;
+                        m.name = d.name + (d.arraySize > 0 ? "[" + std::to_string(e) + "]" : "") +
+                                 "." + member;
+                        m.location = -1;
+                        m.arraySize = 0;
+                        out.push_back(m);
+                    }
             } else {
                 out.push_back(d);
             }

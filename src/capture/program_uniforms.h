@@ -21,7 +21,9 @@ struct UniformDeclaration {
 
 // The uniform declarations of one shader stage's source (interface blocks are skipped); a
 // uniform of a struct type is listed as its members, named as GL names them
-// ("material.diffuse", LearnOpenGL's "Lighting maps"); arrays of structs are not expanded.
+// ("material.diffuse", LearnOpenGL's "Lighting maps"), an array of structs as each
+// element's members ("pointLights[2].position"), its size a number, a #define or a
+// `const int`.
 std::vector<UniformDeclaration> uniformDeclarations(const std::string &source);
 
 // `s` in lower case (ASCII), for matching the words of a program's names.
