@@ -43,6 +43,24 @@ std::string slurp(const std::string &p) {
     return s.str();
 }
 
+// A draw of fragment shader `frag` (its declarations read) at trace line `call`.
+CapturedDraw drawOf(const std::string &frag, const char *call) {
+    CapturedDraw d;
+    EXPECT_TRUE(parseTraceCall(call, d.call)) << call;
+    d.fragmentSource = frag;
+    d.declarations = uniformDeclarations(frag);
+    return d;
+}
+
+// Applies trace lines, as `apitrace dump` writes them, to `state`.
+void applyTrace(TraceState &state, std::initializer_list<const char *> lines) {
+    for (const char *line : lines) {
+        TraceCall c;
+        ASSERT_TRUE(parseTraceCall(line, c)) << line;
+        state.apply(c);
+    }
+}
+
 // ---- Reading apitrace's output ------------------------------------------------------------
 
 TEST(TraceCalls, ParsesDumpLines) {
@@ -193,29 +211,20 @@ TEST(ProgramUniforms, StructMembersAreUniformsToo) {
     EXPECT_EQ(d[3].name, "viewPos");
     EXPECT_EQ(samplerRole("material.diffuse", "sampler2D", frag, {}), SamplerRole::Colour);
 
-    CapturedDraw draw;
-    ASSERT_TRUE(
-        parseTraceCall("90 glDrawArrays(mode = GL_TRIANGLES, first = 0, count = 36)", draw.call));
-    draw.fragmentSource = frag;
-    draw.declarations = d;
+    CapturedDraw draw = drawOf(frag, "90 glDrawArrays(mode = GL_TRIANGLES, first = 0, count = 36)");
     draw.dump.uniforms = {{"material.diffuse", 0},
                           {"material.specular", 0},
                           {"material.shininess", 32.0},
                           {"viewPos", {0, 0, 3}}};
-    TraceState &st = draw.state;
-    for (const char *line :
-         {"10 glUseProgram(program = 3)", "11 glActiveTexture(texture = GL_TEXTURE0)",
-          "12 glBindTexture(target = GL_TEXTURE_2D, texture = 1)",
-          "13 glActiveTexture(texture = GL_TEXTURE1)",
-          "14 glBindTexture(target = GL_TEXTURE_2D, texture = 2)",
-          "15 glGetUniformLocation(program = 3, name = \"material.shininess\") = 2",
-          "16 glUniform1f(location = 2, v0 = 32)",
-          "17 glGetUniformLocation(program = 3, name = \"viewPos\") = 3",
-          "18 glUniform3fv(location = 3, count = 1, value = {0, 0, 3})"}) {
-        TraceCall c;
-        ASSERT_TRUE(parseTraceCall(line, c)) << line;
-        st.apply(c);
-    }
+    applyTrace(draw.state,
+               {"10 glUseProgram(program = 3)", "11 glActiveTexture(texture = GL_TEXTURE0)",
+                "12 glBindTexture(target = GL_TEXTURE_2D, texture = 1)",
+                "13 glActiveTexture(texture = GL_TEXTURE1)",
+                "14 glBindTexture(target = GL_TEXTURE_2D, texture = 2)",
+                "15 glGetUniformLocation(program = 3, name = \"material.shininess\") = 2",
+                "16 glUniform1f(location = 2, v0 = 32)",
+                "17 glGetUniformLocation(program = 3, name = \"viewPos\") = 3",
+                "18 glUniform3fv(location = 3, count = 1, value = {0, 0, 3})"});
     const std::vector<AppFinding> f = judgeDraw(draw, {});
     ASSERT_FALSE(f.empty());
     EXPECT_EQ(f[0].id, "sampler-units-collide");
@@ -244,27 +253,19 @@ TEST(ProgramUniforms, ArraysOfStructsAreTheirElementsMembers) {
         uniformDeclarations("const int N = 3;\nstruct L { vec3 p; };\nuniform L l[N];\n").size(),
         3u);
 
-    CapturedDraw draw;
-    ASSERT_TRUE(
-        parseTraceCall("90 glDrawArrays(mode = GL_TRIANGLES, first = 0, count = 3)", draw.call));
-    draw.fragmentSource = frag;
-    draw.declarations = d;
+    CapturedDraw draw = drawOf(frag, "90 glDrawArrays(mode = GL_TRIANGLES, first = 0, count = 3)");
     draw.dump.uniforms = {{"pointLights[0].position", {1, 2, 3}},
                           {"pointLights[0].constant", 1.0},
                           {"pointLights[1].position", {0, 0, 0}},
                           {"pointLights[1].constant", 1.0}};
-    for (const char *line :
-         {"10 glUseProgram(program = 3)",
-          "11 glGetUniformLocation(program = 3, name = \"pointLights[0].position\") = 0",
-          "12 glUniform3f(location = 0, v0 = 1, v1 = 2, v2 = 3)",
-          "13 glGetUniformLocation(program = 3, name = \"pointLights[0].constant\") = 1",
-          "14 glUniform1f(location = 1, v0 = 1)",
-          "15 glGetUniformLocation(program = 3, name = \"pointLights[1].constant\") = 3",
-          "16 glUniform1f(location = 3, v0 = 1)"}) {
-        TraceCall c;
-        ASSERT_TRUE(parseTraceCall(line, c)) << line;
-        draw.state.apply(c);
-    }
+    applyTrace(draw.state,
+               {"10 glUseProgram(program = 3)",
+                "11 glGetUniformLocation(program = 3, name = \"pointLights[0].position\") = 0",
+                "12 glUniform3f(location = 0, v0 = 1, v1 = 2, v2 = 3)",
+                "13 glGetUniformLocation(program = 3, name = \"pointLights[0].constant\") = 1",
+                "14 glUniform1f(location = 1, v0 = 1)",
+                "15 glGetUniformLocation(program = 3, name = \"pointLights[1].constant\") = 3",
+                "16 glUniform1f(location = 3, v0 = 1)"});
     const std::vector<AppFinding> f = judgeDraw(draw, {});
     ASSERT_EQ(f.size(), 1u);
     EXPECT_EQ(f[0].id, "uniform-never-set");

@@ -58,6 +58,40 @@ inline GLuint link(const char *app, const std::string &vert, const std::string &
     return program;
 }
 
+// The options both applications take: --vert FILE --frag FILE --frames N --size WxH, and
+// `--grid N` where `grid` is given. Exits with the usage line on anything else.
+struct Options {
+    std::string vertPath, fragPath;
+    int frames = 2, width = 320, height = 240;
+};
+
+inline Options parseOptions(const char *app, int argc, char **argv, std::string vert,
+                            std::string frag, int *grid = nullptr) {
+    Options o{std::move(vert), std::move(frag)};
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        const bool more = i + 1 < argc;
+        if (a == "--vert" && more)
+            o.vertPath = argv[++i];
+        else if (a == "--frag" && more)
+            o.fragPath = argv[++i];
+        else if (a == "--frames" && more)
+            o.frames = std::atoi(argv[++i]);
+        else if (grid && a == "--grid" && more && std::atoi(argv[i + 1]) > 0)
+            *grid = std::atoi(argv[++i]);
+        else if (a == "--size" && more &&
+                 std::sscanf(argv[i + 1], "%dx%d", &o.width, &o.height) == 2)
+            ++i;
+        else {
+            std::fprintf(stderr,
+                         "usage: %s [--vert FILE] [--frag FILE] [--frames N] [--size WxH]%s\n", app,
+                         grid ? " [--grid N]" : "");
+            std::exit(1);
+        }
+    }
+    return o;
+}
+
 // An sRGB-capable 3.3 core window (GL_FRAMEBUFFER_SRGB takes effect where enabled), current.
 inline GLFWwindow *openWindow(const char *app, const char *title, int width, int height) {
     if (!glfwInit()) {

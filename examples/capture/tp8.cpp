@@ -222,26 +222,11 @@ void main() {
 }  // namespace
 
 int main(int argc, char **argv) {
-    std::string vertPath = TP8_SHADER_DIR "/normal_mapping.vert";
-    std::string fragPath = TP8_SHADER_DIR "/normal_mapping.frag";
-    int frames = 2, width = 320, height = 240;
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        bool more = i + 1 < argc;
-        if (a == "--vert" && more)
-            vertPath = argv[++i];
-        else if (a == "--frag" && more)
-            fragPath = argv[++i];
-        else if (a == "--frames" && more)
-            frames = std::atoi(argv[++i]);
-        else if (a == "--size" && more && std::sscanf(argv[i + 1], "%dx%d", &width, &height) == 2)
-            ++i;
-        else {
-            std::fprintf(stderr,
-                         "usage: tp8 [--vert FILE] [--frag FILE] [--frames N] [--size WxH]\n");
-            return 1;
-        }
-    }
+    const course::Options o =
+        course::parseOptions("tp8", argc, argv, TP8_SHADER_DIR "/normal_mapping.vert",
+                             TP8_SHADER_DIR "/normal_mapping.frag");
+    const std::string &vertPath = o.vertPath, &fragPath = o.fragPath;
+    const int frames = o.frames, width = o.width, height = o.height;
     GLFWwindow *window = course::openWindow("tp8", "TP8", width, height);
 
     GLuint program = course::link("tp8", course::readFile("tp8", vertPath),

@@ -68,29 +68,12 @@ void makeSphereStrip(int segments, std::vector<float> &data, std::vector<unsigne
 }  // namespace
 
 int main(int argc, char **argv) {
-    std::string vertPath = TP9_SHADER_DIR "/pbr_lighting.vert";
-    std::string fragPath = TP9_SHADER_DIR "/pbr_lighting.frag";
-    int frames = 2, width = 320, height = 240, grid = 7;
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        bool more = i + 1 < argc;
-        if (a == "--vert" && more)
-            vertPath = argv[++i];
-        else if (a == "--frag" && more)
-            fragPath = argv[++i];
-        else if (a == "--frames" && more)
-            frames = std::atoi(argv[++i]);
-        else if (a == "--grid" && more && std::atoi(argv[i + 1]) > 0)
-            grid = std::atoi(argv[++i]);
-        else if (a == "--size" && more && std::sscanf(argv[i + 1], "%dx%d", &width, &height) == 2)
-            ++i;
-        else {
-            std::fprintf(stderr,
-                         "usage: tp9 [--vert FILE] [--frag FILE] [--frames N] [--size WxH] "
-                         "[--grid N]\n");
-            return 1;
-        }
-    }
+    int grid = 7;
+    const course::Options o =
+        course::parseOptions("tp9", argc, argv, TP9_SHADER_DIR "/pbr_lighting.vert",
+                             TP9_SHADER_DIR "/pbr_lighting.frag", &grid);
+    const std::string &vertPath = o.vertPath, &fragPath = o.fragPath;
+    const int frames = o.frames, width = o.width, height = o.height;
     GLFWwindow *window = course::openWindow("tp9", "TP9", width, height);
     GLuint program = course::link("tp9", course::readFile("tp9", vertPath),
                                   course::readFile("tp9", fragPath), "pbr");
