@@ -524,7 +524,10 @@ TEST(LoopGuard, CompileErrorsNameTheUsersLine) {
 // ---- The command line -----------------------------------------------------------------
 
 int run(const std::string &args, std::string *err) {
-    const std::string errFile = caseDir("cli") + "/stderr.txt";
+    // One file per test: ctest runs the tests of this file in parallel processes.
+    const std::string errFile = caseDir("cli") + "/stderr-" +
+                                ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                                ".txt";
     const int status =
         std::system((std::string(PLUMB_EXE) + " " + args + " >/dev/null 2>" + errFile).c_str());
     std::ifstream in(errFile);

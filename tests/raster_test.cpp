@@ -1105,8 +1105,10 @@ TEST(UserProgram, OutputEncodingsInvert) {
 // -------------------------------------------------------------------------
 
 int run(const std::string &args, std::string *err = nullptr) {
+    // One file per test: ctest runs the tests of this file in parallel processes.
     const std::string dir = caseDir("cli");
-    const std::string errFile = dir + "/stderr.txt";
+    const std::string errFile =
+        dir + "/stderr-" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
     const int status =
         std::system((std::string(PLUMB_EXE) + " " + args + " >/dev/null 2>" + errFile).c_str());
     if (err) {
