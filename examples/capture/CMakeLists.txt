@@ -14,6 +14,12 @@ function(course_app name shader_dir)
     target_compile_definitions(${target} PRIVATE PLANT=PLANT_${plant}
                                ${upper}_SHADER_DIR="${shader_dir}")
     target_link_libraries(${target} PRIVATE PkgConfig::GLFW PkgConfig::EPOXY glm::glm)
+    if(PLUMB_SANITIZE)
+      # The applications stand for the user's own program, which runs under apitrace's
+      # LD_PRELOAD wrapper, where an ASan runtime would have to come first: built plain.
+      target_compile_options(${target} PRIVATE -fno-sanitize=all)
+      target_link_options(${target} PRIVATE -fno-sanitize=all)
+    endif()
     set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                           ${CMAKE_BINARY_DIR}/examples)
   endforeach()
