@@ -272,6 +272,48 @@ TEST(ProgramUniforms, ArraysOfStructsAreTheirElementsMembers) {
     EXPECT_EQ(f[0].uniform, "pointLights[1].position");
 }
 
+// A draw that changed no pixel is hidden only when that is shown: every vertex in view behind
+// the stored depth. A model matrix of NaN shows nothing, and the draw is nothing-drawn.
+TEST(AppFindings, HiddenDrawIsShownNeverAssumed) {
+    CapturedDraw d = drawOf("#version 330 core\nout vec4 c; void main() { c = vec4(1.0); }\n",
+                            "20 glDrawArrays(mode = GL_TRIANGLES, first = 0, count = 3)");
+    d.vertexSource =
+        "#version 330 core\nlayout (location = 0) in vec3 aPos;\nuniform mat4 projection, view, "
+        "model;\nvoid main() { gl_Position = projection * view * model * vec4(aPos, 1.0); }\n";
+    for (const UniformDeclaration &u : uniformDeclarations(d.vertexSource))
+        d.declarations.push_back(u);
+    applyTrace(d.state, {"10 glEnable(cap = GL_DEPTH_TEST)"});
+    const nlohmann::json identity = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+    d.dump.uniforms = {{"projection", identity}, {"view", identity}, {"model", identity}};
+    d.dump.buffers["vertices"] = nlohmann::json::array();
+    for (const auto &p : {std::array<double, 3>{-0.5, -0.5, 0.5}, {0.5, -0.5, 0.5}, {0, 0.5, 0.5}})
+        d.dump.buffers["vertices"].push_back({{"aPos", {p[0], p[1], p[2]}}});
+    // The colour buffer before and after, the same; a depth of 0.5 everywhere, nearer than the
+    // triangle's 0.75.
+    const std::string png = test::outputDir("capture") + "/hidden-colour.png";
+    writeImage8(png, Image(4, 4, 3, 0.25f));
+    d.dump.framebuffer["GL_BACK"].encoded = slurp(png);
+    d.before = d.dump.framebuffer["GL_BACK"].decode("before");
+    const std::vector<float> depth(16, 0.5f);
+    d.dump.framebuffer["GL_DEPTH_COMPONENT"].encoded =
+        "Pf\n4 4\n1\n" +
+        std::string(reinterpret_cast<const char *>(depth.data()), depth.size() * sizeof(float));
+    const auto drawnNothing = [](const std::vector<AppFinding> &f) {
+        return std::any_of(f.begin(), f.end(),
+                           [](const AppFinding &x) { return x.id == "nothing-drawn"; });
+    };
+    EXPECT_FALSE(drawnNothing(judgeDraw(d, {}))) << "hidden behind the stored depth";
+    // With the cleared depth (1) nothing nearer hides it: nothing drawn.
+    CapturedDraw cleared = d;
+    const std::vector<float> one(16, 1.f);
+    cleared.dump.framebuffer["GL_DEPTH_COMPONENT"].encoded =
+        "Pf\n4 4\n1\n" +
+        std::string(reinterpret_cast<const char *>(one.data()), one.size() * sizeof(float));
+    EXPECT_TRUE(drawnNothing(judgeDraw(cleared, {}))) << "nothing nearer than the cleared depth";
+    d.dump.uniforms["model"] = {{"NaN", 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+    EXPECT_TRUE(drawnNothing(judgeDraw(d, {}))) << "a NaN matrix shows no hiding";
+}
+
 TEST(ProgramUniforms, SamplerRolesFromUseBeforeNames) {
     // Names that say nothing: the use decides (a read remapped by * 2 - 1 is a normal map).
     const std::string frag =

@@ -797,14 +797,17 @@ struct DrawJudge {
         }
         const std::optional<std::vector<glm::dvec4>> clip = clipPositions(d, bindings);
         if (!clip || clip->empty() || depth.empty()) return false;
+        // Every test is written so that a NaN (a matrix or a depth that is not finite) fails
+        // it: "hidden" must be shown, never assumed.
         for (const glm::dvec4 &c : *clip) {
-            if (c.w <= 0) return false;
+            if (!(c.w > 0)) return false;
             const glm::dvec3 ndc = glm::dvec3(c) / c.w;
-            if (std::fabs(ndc.x) > 1 || std::fabs(ndc.y) > 1 || std::fabs(ndc.z) > 1) return false;
+            if (!(std::fabs(ndc.x) <= 1 && std::fabs(ndc.y) <= 1 && std::fabs(ndc.z) <= 1))
+                return false;
             const int x = std::clamp(int((ndc.x * 0.5 + 0.5) * depth.width), 0, depth.width - 1);
             const int y = std::clamp(int((0.5 - ndc.y * 0.5) * depth.height), 0, depth.height - 1);
             const double stored = depth.at(x, y)[0], z = ndc.z * 0.5 + 0.5;
-            if (stored >= 1.0 || (f == "GL_LESS" ? z < stored : z <= stored)) return false;
+            if (!(stored < 1.0) || !(f == "GL_LESS" ? z >= stored : z > stored)) return false;
         }
         return true;
     }

@@ -148,7 +148,7 @@ std::string compareFrame(const CaptureOptions &o, const CapturedDraw &first,
                "x" + std::to_string(frame.height);
     const OutputEncoding encoding =
         o.outputEncoding.empty() ? OutputEncoding::Linear : parseOutputEncoding(o.outputEncoding);
-    size_t pixels = 0, far = 0;
+    size_t pixels = 0, far = 0, notFinite = 0;
     double sum = 0;
     for (int y = 0; y < frame.height; ++y)
         for (int x = 0; x < frame.width; ++x) {
@@ -160,12 +160,21 @@ std::string compareFrame(const CaptureOptions &o, const CapturedDraw &first,
             for (int c = 0; c < 3; ++c) {
                 const double e = std::fabs(
                     double(a[c]) - std::clamp(double(encodeOutput(encoding, ref[c])), 0.0, 1.0));
+                if (!std::isfinite(e)) {
+                    ++notFinite;
+                    continue;
+                }
                 sum += e / 3.0;
                 worst = std::max(worst, e);
             }
             ++pixels;
             far += worst > kFrameFar;
         }
+    // Fail closed: a pixel that cannot be compared is not a pixel that matches.
+    if (notFinite)
+        return std::to_string(notFinite) +
+               " channel values of the frame or of its reference are not finite (NaN or "
+               "infinite): the frame cannot be held against its reference";
     j.framePixels = pixels;
     j.frameMeanDifference = pixels ? sum / double(pixels) : 0.0;
     j.frameFarShare = pixels ? double(far) / double(pixels) : 0.0;
